@@ -1,0 +1,55 @@
+"""hrc-orchestrator: behaviour trees in YAML for human-robot collaborative assembly.
+
+The Python API in a few lines::
+
+    from orchestrator import load_tree, run
+
+    tree = load_tree("trees/assembly_demo.yaml")    # validates; raises TreeError
+    result = run(tree, episodes=3, seed=1)          # headless, on the simulated clock
+    assert result.ok, result.report()["summary"]
+
+Node types subclass :class:`Node`; worlds implement :class:`World`.
+"""
+
+from py_trees.common import Status
+
+from .blackboard import Blackboard
+from .errors import Diagnostic, Location, OrchestratorError, TreeError
+from .node import Context, Node, PortError
+from .ports import REQUIRED, Input, Key, Output, Port
+from .registry import NodeType, Registry
+from .runner import EpisodeResult, Runner, RunResult, run
+from .spec import TreeSpec
+from .treefile import find_tree, load_tree, load_tree_text
+from .world import MemoryWorld, World
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "REQUIRED",
+    "Blackboard",
+    "Context",
+    "Diagnostic",
+    "EpisodeResult",
+    "Input",
+    "Key",
+    "Location",
+    "MemoryWorld",
+    "Node",
+    "NodeType",
+    "OrchestratorError",
+    "Output",
+    "Port",
+    "PortError",
+    "Registry",
+    "RunResult",
+    "Runner",
+    "Status",
+    "TreeError",
+    "TreeSpec",
+    "World",
+    "find_tree",
+    "load_tree",
+    "load_tree_text",
+    "run",
+]

@@ -1,0 +1,158 @@
+"""Turning a validated :class:`~orchestrator.spec.TreeSpec` into a py_trees tree.
+
+All the work of the YAML layer happens here, once per episode: ports become constants or
+blackboard keys resolved to their absolute names, subtrees are expanded with their key
+remapping, and every behaviour gets its ``path`` (as in the event log) and ``hrc_type`` (the
+YAML node type). What is left to tick is plain py_trees behaviours — no wrapper costs anything
+per tick.
+
+>>> from orchestrator import load_tree_text, MemoryWorld
+>>> tree = load_tree_text("version: 1\\nroot: {sequence: [always_success]}")
+>>> root = build_tree(tree, new_context(MemoryWorld(), tree, seed=0))
+>>> [b.path for b in root.iterate()]
+['/sequence/always_success', '/sequence']
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import numpy as np
+import py_trees
+from py_trees.common import Status
+
+from .blackboard import Blackboard
+from .node import Const, Context, Ref
+from .ports import REQUIRED, parse_key, parse_ref
+from .registry import BuildArgs, Registry
+from .spec import NodeSpec, SubtreeDef, TreeSpec
+from .world import World
+
+
+class SubtreeInstance(py_trees.decorators.Decorator):
+    """The node a subtree instance becomes: writes its literal ports, then runs the subtree."""
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, context: Context, inits: list):
+        super().__init__(name=name, child=child)
+        self.context = context
+        self.inits = inits  # [(absolute key, literal value)]
+        self.reason: str | None = None
+
+    def initialise(self) -> None:
+        data = self.context.blackboard.data
+        for key, value in self.inits:
+            data[key] = copy.deepcopy(value)
+
+    def update(self) -> Status:
+        return self.decorated.status
+
+
+class _Scope:
+    __slots__ = ("prefix", "remap")
+
+    def __init__(self, prefix: str, remap: dict[str, str]):
+        self.prefix = prefix
+        self.remap = remap
+
+    def resolve(self, key: str) -> str:
+        return self.remap.get(key) or self.prefix + key
+
+
+class _Builder:
+    def __init__(self, tree: TreeSpec, registry: Registry, context: Context):
+        self.tree = tree
+        self.registry = registry
+        self.context = context
+
+    def node(self, spec: NodeSpec, scope: _Scope, path: str) -> py_trees.behaviour.Behaviour:
+        children_paths = _child_paths(spec.children, path)
+        node_type = self.registry.get(spec.type)
+        if node_type is None:
+            behaviour = self.instance(spec, self.tree.subtrees[spec.type], scope, path)
+        else:
+            children = [self.node(c, scope, p) for c, p in zip(spec.children, children_paths, strict=True)]
+            inputs: dict[str, Any] = {}
+            keys: dict[str, str | None] = {}
+            for port in node_type.ports:
+                value = spec.params.get(port.name, port.default)
+                if port.names_key:
+                    key = parse_key(value) if isinstance(value, str) else None
+                    keys[port.name] = scope.resolve(key) if key else None
+                    continue
+                ref = parse_ref(value) if port.name in spec.params else None
+                inputs[port.name] = Ref(scope.resolve(ref), port) if ref else Const(value)
+            args = BuildArgs(spec.label, self.context, inputs, keys, children)
+            behaviour = node_type.factory(args)
+        behaviour.path = path
+        behaviour.hrc_type = spec.type
+        behaviour.hrc_last = Status.INVALID
+        if not hasattr(behaviour, "reason"):
+            behaviour.reason = None
+        return behaviour
+
+    def instance(
+        self, spec: NodeSpec, subtree: SubtreeDef, scope: _Scope, path: str
+    ) -> py_trees.behaviour.Behaviour:
+        prefix = path + "/"
+        remap: dict[str, str] = {}
+        inits: list[tuple[str, Any]] = []
+        for pname, port in subtree.ports.items():
+            if pname in spec.params:
+                value = spec.params[pname]
+                key = parse_key(value) if port.direction == "out" else parse_ref(value)
+                if key:
+                    remap[pname] = scope.resolve(key)
+                else:
+                    inits.append((prefix + pname, value))
+            elif port.default is not REQUIRED:
+                inits.append((prefix + pname, port.default))
+        assert subtree.root is not None
+        inner = _Scope(prefix, remap)
+        child = self.node(subtree.root, inner, prefix + subtree.root.label)
+        return SubtreeInstance(spec.label, child, self.context, inits)
+
+
+def _child_paths(children: list[NodeSpec], path: str) -> list[str]:
+    """Paths of siblings; a label that repeats gets ``#2``, ``#3``... so paths stay unique."""
+    seen: dict[str, int] = {}
+    out = []
+    for child in children:
+        label = child.label
+        seen[label] = seen.get(label, 0) + 1
+        out.append(f"{path}/{label}" if seen[label] == 1 else f"{path}/{label}#{seen[label]}")
+    return out
+
+
+def initial_blackboard(tree: TreeSpec, overrides: dict[str, Any] | None = None) -> Blackboard:
+    """A fresh blackboard for an episode: the file's initial values, then ``overrides``."""
+    values = copy.deepcopy(tree.blackboard)
+    values.update(copy.deepcopy(overrides or {}))
+    return Blackboard(values)
+
+
+def episode_seed(seed: int, episode: int) -> int:
+    """The seed of episode ``episode`` of a run seeded with ``seed`` (independent of episode count)."""
+    return int(np.random.SeedSequence([seed, episode]).generate_state(1)[0])
+
+
+def new_context(
+    world: World,
+    tree: TreeSpec,
+    seed: int,
+    episode: int = 0,
+    blackboard: dict[str, Any] | None = None,
+) -> Context:
+    """The shared context of one episode (blackboard, seeded random generator, world)."""
+    rng = np.random.default_rng(np.random.SeedSequence([seed, episode, 1]))
+    return Context(world=world, blackboard=initial_blackboard(tree, blackboard), rng=rng, episode=episode)
+
+
+def build_tree(
+    tree: TreeSpec, context: Context, registry: Registry | None = None
+) -> py_trees.behaviour.Behaviour:
+    """Build the py_trees tree of ``tree`` for one episode."""
+    if tree.root is None:
+        raise ValueError(f"{tree.file}: the tree has no 'root' (a file of subtrees can only be included)")
+    registry = registry or Registry.default()
+    return _Builder(tree, registry, context).node(tree.root, _Scope("", {}), "/" + tree.root.label)

@@ -1,0 +1,303 @@
+"""The ``hrc`` command line (also ``python -m orchestrator``).
+
+::
+
+    hrc run                              # the default tree, headless
+    hrc run trees/assembly_demo.yaml --episodes 3 --seed 7 --log events.jsonl --report report.json
+    hrc validate trees/*.yaml            # FILE:LINE:COL: error: ... ; exit code 2 on any problem
+    hrc show trees/assembly_demo.yaml --format btcpp > demo.xml    # open it in Groot2
+    hrc list --json
+    hrc schema --out hrc-tree.schema.json
+
+Exit codes: 0 success; 1 an episode failed; 2 invalid input or usage; 130 interrupted (Ctrl-C).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from . import __version__
+from .errors import OrchestratorError, TreeError, UsageError
+from .registry import Registry
+from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
+from .source import load_yaml_text
+from .treefile import load_tree, shipped_trees
+from .world import MemoryWorld
+
+DEFAULT_TREE = "assembly_demo"
+EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.print_usage(sys.stderr)
+        print(f"hrc: error: {message}", file=sys.stderr)
+        raise SystemExit(EXIT_INVALID)
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a number >= 1, got {value}")
+    return value
+
+
+def _int(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not value > 0 or value != value or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+    return value
+
+
+def _parse_set(items: Sequence[str]) -> dict[str, Any]:
+    """``KEY=VALUE`` pairs; VALUE is read as a YAML value (``3``, ``true``, ``[a, b]``, ``text``)."""
+    from .ports import parse_key
+
+    out: dict[str, Any] = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        if not sep or parse_key(key) != key:
+            raise UsageError(f"--set expects KEY=VALUE with a key like 'part', got {item!r}")
+        try:
+            out[key] = load_yaml_text(text, f"--set {key}") if text.strip() else ""
+        except TreeError as exc:
+            raise UsageError(f"--set {key}: {exc.diagnostics[0].message}") from None
+    return out
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="hrc",
+        description="Behaviour trees in YAML for human-robot collaborative assembly.",
+        epilog="Exit codes: 0 success, 1 an episode failed, 2 invalid input or usage, 130 interrupted.",
+    )
+    parser.add_argument("--version", action="version", version=f"hrc {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    p = sub.add_parser("run", help="run a tree headless and report what happened")
+    p.add_argument(
+        "tree",
+        nargs="?",
+        default=DEFAULT_TREE,
+        help=f"a tree file, or the name of a shipped tree (default: {DEFAULT_TREE})",
+    )
+    p.add_argument("--episodes", type=_positive_int, default=1, help="how many episodes (default 1)")
+    p.add_argument("--seed", type=_int, default=0, help="seed of the run; same seed, same run (default 0)")
+    p.add_argument("--log", metavar="FILE", help="write the event log (JSON lines) to FILE")
+    p.add_argument("--report", metavar="FILE", help="write the report (JSON) to FILE")
+    p.add_argument(
+        "--time-limit",
+        type=_positive_float,
+        default=DEFAULT_TIME_LIMIT_S,
+        metavar="SECONDS",
+        help=f"simulated seconds per episode before the tree is halted (default {DEFAULT_TIME_LIMIT_S:g})",
+    )
+    p.add_argument(
+        "--period",
+        type=_positive_float,
+        default=0.02,
+        metavar="SECONDS",
+        help="control period: simulated seconds between ticks (default 0.02)",
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override an initial blackboard value (repeatable); VALUE is read as YAML",
+    )
+    p.add_argument("--quiet", action="store_true", help="print only the summary line")
+
+    p = sub.add_parser("validate", help="check tree files without running them")
+    p.add_argument("files", nargs="+", metavar="FILE")
+
+    p = sub.add_parser("show", help="print a tree as text, Graphviz dot or BehaviorTree.CPP XML")
+    p.add_argument("tree", help="a tree file or the name of a shipped tree")
+    p.add_argument("--format", choices=("text", "dot", "btcpp"), default="text")
+    p.add_argument("--out", metavar="FILE", help="write to FILE instead of the terminal")
+
+    p = sub.add_parser("list", help="list the node types and their ports")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+
+    p = sub.add_parser("schema", help="print the JSON Schema of tree files (for editors)")
+    p.add_argument("--out", metavar="FILE", help="write to FILE instead of the terminal")
+    return parser
+
+
+def _print_diagnostics(exc: TreeError) -> None:
+    for diagnostic in exc.diagnostics:
+        print(diagnostic, file=sys.stderr)
+    n = len(exc.diagnostics)
+    print(f"{n} error{'s' if n != 1 else ''}", file=sys.stderr)
+
+
+def _write_text(path: str | None, text: str) -> None:
+    if path is None:
+        sys.stdout.write(text if text.endswith("\n") else text + "\n")
+        return
+    target = Path(path)
+    tmp = target.with_name(target.name + ".tmp")
+    try:
+        tmp.write_text(text if text.endswith("\n") else text + "\n", encoding="utf-8")
+        tmp.replace(target)
+    except OSError as exc:
+        raise UsageError(f"cannot write {path}: {exc.strerror}") from None
+
+
+def _episode_line(result: EpisodeResult) -> str:
+    line = (
+        f"episode {result.episode}: {result.status} after {result.sim_time_s:.2f} s simulated"
+        f" ({result.ticks} ticks, {result.wall_time_s * 1000:.1f} ms wall)"
+    )
+    if result.stop_reason != "finished":
+        line += f" [{result.stop_reason}]"
+    if result.error:
+        line += f"\n  error: {result.error}"
+    return line
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    overrides = _parse_set(args.set)
+    tree = load_tree(args.tree, blackboard_keys=overrides)
+    if tree.root is None:
+        raise UsageError(f"{tree.file} has no 'root': it is a file of subtrees, to be included")
+    for path in (args.log, args.report):
+        if path is not None and not Path(path).parent.exists():
+            raise UsageError(f"cannot write {path}: folder {Path(path).parent} does not exist")
+    on_episode = None if args.quiet else (lambda r: print(_episode_line(r), flush=True))
+    log_stream = None
+    try:
+        if args.log is not None:
+            try:
+                log_stream = open(args.log, "w", encoding="utf-8")
+            except OSError as exc:
+                raise UsageError(f"cannot write {args.log}: {exc.strerror}") from None
+        runner = Runner(
+            tree,
+            world=MemoryWorld(args.period),
+            time_limit_s=args.time_limit,
+            log=log_stream,
+            blackboard=overrides,
+            on_episode=on_episode,
+        )
+        result = runner.run(args.episodes, args.seed)
+    finally:
+        if log_stream is not None:
+            log_stream.close()
+    summary = result.report()["summary"]
+    print(
+        f"{tree.name}: {summary['succeeded']}/{summary['episodes']} episodes succeeded"
+        f" (seed {args.seed}, {summary['sim_time_s']:.2f} s simulated)"
+        + (" — interrupted" if result.interrupted else "")
+    )
+    if args.report is not None:
+        try:
+            write_json_atomic(args.report, result.report())
+        except OSError as exc:
+            raise UsageError(f"cannot write {args.report}: {exc.strerror}") from None
+    return result.exit_code
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    status = EXIT_OK
+    for file in args.files:
+        try:
+            tree = load_tree(file)
+        except TreeError as exc:
+            _print_diagnostics(exc)
+            status = EXIT_INVALID
+            continue
+        n_nodes = sum(1 for _ in tree.root.walk()) if tree.root is not None else 0
+        print(f"{tree.file}: ok ({n_nodes} nodes, {len(tree.subtrees)} subtrees)")
+    return status
+
+
+def cmd_show(args: argparse.Namespace) -> int:
+    from . import export
+
+    tree = load_tree(args.tree)
+    if tree.root is None:
+        raise UsageError(f"{tree.file} has no 'root': nothing to show")
+    render = {"text": export.to_text, "dot": export.to_dot, "btcpp": export.to_btcpp}[args.format]
+    _write_text(args.out, render(tree))
+    return EXIT_OK
+
+
+def cmd_list(args: argparse.Namespace) -> int:
+    registry = Registry.default()
+    if args.json:
+        print(
+            json.dumps(
+                {"node_types": [t.describe() for t in registry], "problems": registry.problems}, indent=2
+            )
+        )
+        return EXIT_OK
+    for node_type in registry:
+        origin = "" if node_type.source == "builtin" else f"  [{node_type.source}]"
+        print(f"{node_type.name} ({node_type.kind}){origin}")
+        if node_type.doc:
+            print(f"    {node_type.doc}")
+        for port in node_type.ports:
+            default = "" if port.required else f" = {port.default!r}"
+            arrow = "->" if port.direction == "out" else "<-"
+            print(f"    {arrow} {port.name}: {port.type_name}{default}  {port.doc}".rstrip())
+    print(f"\nshipped trees: {', '.join(shipped_trees()) or 'none'}")
+    for problem in registry.problems:
+        print(f"warning: {problem}", file=sys.stderr)
+    return EXIT_OK
+
+
+def cmd_schema(args: argparse.Namespace) -> int:
+    from .schema import schema_json
+
+    _write_text(args.out, schema_json())
+    return EXIT_OK
+
+
+COMMANDS = {
+    "run": cmd_run,
+    "validate": cmd_validate,
+    "show": cmd_show,
+    "list": cmd_list,
+    "schema": cmd_schema,
+}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``hrc``; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return EXIT_INVALID
+    try:
+        return COMMANDS[args.command](args)
+    except TreeError as exc:
+        _print_diagnostics(exc)
+        return EXIT_INVALID
+    except (UsageError, OrchestratorError) as exc:
+        print(f"hrc: error: {exc}", file=sys.stderr)
+        return EXIT_INVALID
+    except KeyboardInterrupt:
+        print("hrc: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:  # `hrc show ... | head`
+        return EXIT_OK

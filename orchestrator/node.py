@@ -1,0 +1,189 @@
+"""The base class of node types, and what a node sees of the run it is part of.
+
+A node type is a py_trees behaviour with declared ports. Subclass :class:`Node`, declare
+``type_name`` and ``ports``, and implement the py_trees life cycle (``initialise`` each time it
+starts, ``update`` each tick — never blocking — and ``terminate`` on success, failure or
+preemption)::
+
+    from orchestrator import Input, Node, Output, Status
+
+    class CountDown(Node):
+        \"\"\"Run for ``ticks`` ticks, then succeed and write how long it took.\"\"\"
+
+        type_name = "count_down"
+        ports = (Input("ticks", int, 3, "ticks to run", minimum=0), Output("took_s"))
+
+        def initialise(self) -> None:
+            self.left = self.input("ticks")
+            self.started = self.now
+
+        def update(self) -> Status:
+            if self.left > 0:
+                self.left -= 1
+                return Status.RUNNING
+            self.output("took_s", self.now - self.started)
+            return Status.SUCCESS
+
+A failing node says why with :meth:`Node.fail`: the reason goes to the event log and into the
+report's counts of failure reasons.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
+import py_trees
+from py_trees.common import Status
+
+from .blackboard import Blackboard, MissingKey
+from .errors import OrchestratorError
+from .ports import Port, describe, type_matches
+
+if TYPE_CHECKING:
+    from .world import World
+
+
+class PortError(OrchestratorError):
+    """A port's value could not be read at run time (missing key, wrong type)."""
+
+
+@dataclass
+class Context:
+    """What every node of one episode shares: the world, the blackboard, randomness, the log.
+
+    ``emit`` adds an event to the event log (later node types log decisions, rewards and skill
+    measurements through it); ``record`` is the episode's entry in the report, to which node
+    types may add their own sections.
+    """
+
+    world: World
+    blackboard: Blackboard
+    rng: np.random.Generator
+    episode: int = 0
+    emit: Callable[[dict[str, Any]], None] = lambda event: None
+    record: dict[str, Any] = field(default_factory=dict)
+
+    def now(self) -> float:
+        """Simulated time of the world, in seconds."""
+        return self.world.time_s
+
+
+class Const:
+    """A port bound to a literal value."""
+
+    __slots__ = ("value",)
+
+    def __init__(self, value: Any):
+        self.value = value
+
+    def get(self, blackboard: Blackboard) -> Any:
+        return self.value
+
+    def __repr__(self) -> str:
+        return repr(self.value)
+
+
+class Ref:
+    """A port bound to a blackboard key (already resolved to its absolute name)."""
+
+    __slots__ = ("key", "port")
+
+    def __init__(self, key: str, port: Port):
+        self.key = key
+        self.port = port
+
+    def get(self, blackboard: Blackboard) -> Any:
+        value = blackboard.get(self.key)
+        if value is not None and not type_matches(self.port.type, value):
+            raise PortError(
+                f"port '{self.port.name}' expects {self.port.type_name} but key '{self.key}' "
+                f"holds {describe(value)}"
+            )
+        return value
+
+    def __repr__(self) -> str:
+        return "{" + self.key + "}"
+
+
+PortValue = Const | Ref
+
+
+class Node(py_trees.behaviour.Behaviour):
+    """Base class of leaf node types; see the module docstring for an example.
+
+    Attributes set by the builder: ``context`` (:class:`Context`), ``path`` (the node's path in
+    the tree, as in the event log), ``reason`` (why it last failed, or None).
+    """
+
+    type_name: ClassVar[str] = ""
+    kind: ClassVar[str] = "leaf"
+    ports: ClassVar[tuple[Port, ...]] = ()
+
+    def __init__(
+        self,
+        name: str,
+        context: Context,
+        inputs: dict[str, PortValue],
+        keys: dict[str, str | None],
+    ):
+        super().__init__(name=name)
+        self.context = context
+        self.reason: str | None = None
+        self._inputs = inputs
+        self._keys = keys
+
+    # -- ports ---------------------------------------------------------------------------------
+    def input(self, name: str) -> Any:
+        """The current value of input port ``name`` (a literal, or read from the blackboard)."""
+        try:
+            return self._inputs[name].get(self.context.blackboard)
+        except MissingKey as exc:
+            raise PortError(
+                f"{self.path}: port '{name}' reads key '{exc.args[0]}', which has no value"
+            ) from None
+        except PortError as exc:
+            raise PortError(f"{self.path}: {exc}") from None
+
+    def output(self, name: str, value: Any) -> None:
+        """Write ``value`` to the key that output port ``name`` is wired to (if any)."""
+        key = self._keys[name]
+        if key is not None:
+            self.context.blackboard.data[key] = value
+
+    def key(self, name: str) -> str | None:
+        """The absolute blackboard key that a key-naming port is wired to (None if unwired)."""
+        return self._keys[name]
+
+    # -- conveniences --------------------------------------------------------------------------
+    @property
+    def now(self) -> float:
+        """Simulated time in seconds."""
+        return self.context.world.time_s
+
+    @property
+    def world(self) -> World:
+        return self.context.world
+
+    @property
+    def rng(self) -> np.random.Generator:
+        return self.context.rng
+
+    def fail(self, reason: str, message: str = "") -> Status:
+        """Return FAILURE with a machine-readable ``reason`` and a human ``message``."""
+        self.reason = reason
+        self.feedback_message = message or reason
+        return Status.FAILURE
+
+    def initialise(self) -> None:
+        """Called each time the node starts (its status was not RUNNING)."""
+
+    def update(self) -> Status:
+        raise NotImplementedError(f"node type '{self.type_name}' does not implement update()")
+
+
+def node_path(behaviour: py_trees.behaviour.Behaviour) -> str:
+    """The path of any behaviour built by the orchestrator, e.g. ``/assembly/fetch/pick``."""
+    return getattr(behaviour, "path", behaviour.name)

@@ -1,0 +1,252 @@
+"""Decorators: one child, one rule.
+
+=============  ===========================================================================
+type           semantics
+=============  ===========================================================================
+inverter       SUCCESS becomes FAILURE and FAILURE becomes SUCCESS.
+retry          re-runs a failing child until it succeeds, ``attempts`` tries in all.
+repeat         runs the child ``times`` times in a row; fails as soon as it fails.
+timeout        fails with reason ``timeout`` (halting the child) once ``seconds`` of
+               simulated time have passed since it started.
+force_success  SUCCESS once the child has finished, whatever its outcome.
+force_failure  FAILURE once the child has finished, whatever its outcome.
+guard          ticks the child only while a blackboard condition holds; when it stops
+               holding, halts the child and fails with reason ``guard``.
+for_each       runs the child once per item of a list, binding the item to a key; fails
+               when the child fails on an item.
+=============  ===========================================================================
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+import py_trees
+from py_trees.common import Status
+
+from ..node import Context, PortError
+from ..ports import REQUIRED, Input, Key, Output, Port
+from ..registry import BuildArgs, builtin_factory
+from .compare import condition_ports, evaluate
+
+
+@builtin_factory("inverter", "decorator", (), "Swap the child's SUCCESS and FAILURE.")
+def _inverter(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+    return py_trees.decorators.Inverter(args.name, args.children[0])
+
+
+@builtin_factory(
+    "retry",
+    "decorator",
+    (Input("attempts", int, doc="how many tries in all before giving up", minimum=1, static=True),),
+    "Run the child again after a failure, up to `attempts` tries in all.",
+)
+def _retry(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+    return py_trees.decorators.Retry(args.name, args.children[0], num_failures=args.literal("attempts"))
+
+
+@builtin_factory(
+    "repeat",
+    "decorator",
+    (Input("times", int, doc="how many successful runs in a row", minimum=1, static=True),),
+    "Run the child `times` times in a row; fail as soon as it fails.",
+)
+def _repeat(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+    return py_trees.decorators.Repeat(args.name, args.children[0], num_success=args.literal("times"))
+
+
+@builtin_factory(
+    "force_success", "decorator", (), "Succeed once the child has finished, whatever its outcome."
+)
+def _force_success(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+    return py_trees.decorators.FailureIsSuccess(args.name, args.children[0])
+
+
+@builtin_factory("force_failure", "decorator", (), "Fail once the child has finished, whatever its outcome.")
+def _force_failure(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+    return py_trees.decorators.SuccessIsFailure(args.name, args.children[0])
+
+
+class _Decorator(py_trees.decorators.Decorator):
+    """A decorator that decides before ticking its child (py_trees' ticks the child first)."""
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, context: Context):
+        super().__init__(name=name, child=child)
+        self.context = context
+        self.reason: str | None = None
+
+    def update(self) -> Status:  # unused: tick() decides
+        return self.decorated.status
+
+    def _finish(self, status: Status) -> Iterator[py_trees.behaviour.Behaviour]:
+        self.stop(status)  # halts a running child
+        yield self
+
+
+class Timeout(_Decorator):
+    """Fail with reason ``timeout`` once ``seconds`` of simulated time have passed."""
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, context: Context, seconds: float):
+        super().__init__(name, child, context)
+        self.seconds = seconds
+        self.deadline = 0.0
+
+    def initialise(self) -> None:
+        self.reason = None
+        self.deadline = self.context.now() + self.seconds
+
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        if self.status != Status.RUNNING:
+            self.initialise()
+        if self.context.now() >= self.deadline - 1e-9:
+            self.reason = "timeout"
+            self.feedback_message = f"timed out after {self.seconds:g} s"
+            yield from self._finish(Status.FAILURE)
+            return
+        yield from self.decorated.tick()
+        status = self.decorated.status
+        self.feedback_message = f"{max(0.0, self.deadline - self.context.now()):.2f} s left"
+        if status != Status.RUNNING:
+            self.stop(status)
+        self.status = status
+        yield self
+
+
+@builtin_factory(
+    "timeout",
+    "decorator",
+    (Input("seconds", float, doc="simulated seconds the child may run", minimum=0.0, static=True),),
+    "Fail (halting the child) once `seconds` of simulated time have passed.",
+)
+def _timeout(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+    return Timeout(args.name, args.children[0], args.context, float(args.literal("seconds")))
+
+
+class Guard(_Decorator):
+    """Tick the child only while a condition on the blackboard holds."""
+
+    def __init__(
+        self,
+        name: str,
+        child: py_trees.behaviour.Behaviour,
+        context: Context,
+        key: str,
+        op: str,
+        value: Any,
+    ):
+        super().__init__(name, child, context)
+        self.key, self.op, self.value = key, op, value
+
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        if self.status != Status.RUNNING:
+            self.reason = None
+            self.initialise()
+        bb = self.context.blackboard
+        if not evaluate(self.key, self.op, self.value.get(bb), bb, self.name):
+            self.reason = "guard"
+            self.feedback_message = f"condition {self.key} {self.op} {self.value!r} does not hold"
+            yield from self._finish(Status.FAILURE)
+            return
+        yield from self.decorated.tick()
+        status = self.decorated.status
+        if status != Status.RUNNING:
+            self.stop(status)
+        self.status = status
+        yield self
+
+
+@builtin_factory(
+    "guard",
+    "decorator",
+    condition_ports("=="),
+    "Run the child only while a blackboard condition holds; halt it and fail when it stops holding.",
+)
+def _guard(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+    return Guard(
+        args.name,
+        args.children[0],
+        args.context,
+        args.keys["key"] or "",
+        args.literal("op"),
+        args.inputs["value"],
+    )
+
+
+class ForEach(_Decorator):
+    """Run the child once per item of a list, binding each item to a key in turn."""
+
+    def __init__(
+        self,
+        name: str,
+        child: py_trees.behaviour.Behaviour,
+        context: Context,
+        items: Any,
+        target: str,
+        index_key: str | None,
+    ):
+        super().__init__(name, child, context)
+        self.items_port = items
+        self.target = target
+        self.index_key = index_key
+        self.items: list[Any] = []
+        self.index = 0
+
+    def _bind(self) -> None:
+        data = self.context.blackboard.data
+        data[self.target] = self.items[self.index]
+        if self.index_key is not None:
+            data[self.index_key] = self.index
+
+    def initialise(self) -> None:
+        self.reason = None
+        items = self.items_port.get(self.context.blackboard)
+        if not isinstance(items, list | tuple):
+            raise PortError(f"{self.name}: 'items' must be a list, got {type(items).__name__}")
+        self.items = list(items)
+        self.index = 0
+        if self.items:
+            self._bind()
+
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        if self.status != Status.RUNNING:
+            self.initialise()
+        if self.index >= len(self.items):
+            self.feedback_message = "no items"
+            yield from self._finish(Status.SUCCESS)
+            return
+        yield from self.decorated.tick()
+        status = self.decorated.status
+        if status == Status.SUCCESS:
+            self.index += 1
+            if self.index < len(self.items):
+                self._bind()
+                status = Status.RUNNING
+        elif status == Status.FAILURE:
+            self.reason = "item_failed"
+        self.feedback_message = f"item {min(self.index + 1, len(self.items))} of {len(self.items)}"
+        if status != Status.RUNNING:
+            self.stop(status)
+        self.status = status
+        yield self
+
+
+@builtin_factory(
+    "for_each",
+    "decorator",
+    (
+        Input("items", list, doc="the list to go through (a literal list or a {key})"),
+        Port("as", Key, REQUIRED, "the key each item is written to while the child runs for it", "out"),
+        Output("index", doc="the key the item's 0-based position is written to"),
+    ),
+    "Run the child once for each item of a list, binding the item to a key.",
+)
+def _for_each(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+    return ForEach(
+        args.name,
+        args.children[0],
+        args.context,
+        args.inputs["items"],
+        args.keys["as"] or "",
+        args.keys["index"],
+    )

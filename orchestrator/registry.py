@@ -1,0 +1,203 @@
+"""The registry of node types: names the YAML uses, with their declared ports.
+
+Built-in node types register here; third-party packages add theirs through the entry-point group
+``hrc_orchestrator.nodes`` — in the plug-in's ``pyproject.toml``::
+
+    [project.entry-points."hrc_orchestrator.nodes"]
+    beep = "my_package.nodes:Beep"
+
+The entry point's value is a :class:`~orchestrator.node.Node` subclass (registered under its
+``type_name``) or a :class:`NodeType`. ``hrc list`` shows every registered type with its ports.
+
+>>> reg = Registry.default()
+>>> reg.get("sequence").kind
+'composite'
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from importlib import metadata
+from typing import Any
+
+import py_trees
+
+from .errors import RegistryError
+from .ports import Port
+
+ENTRY_POINT_GROUP = "hrc_orchestrator.nodes"
+KINDS = ("leaf", "decorator", "composite")
+
+
+@dataclass
+class BuildArgs:
+    """What a node type's factory receives to make its behaviour."""
+
+    name: str
+    context: Any  # orchestrator.node.Context
+    inputs: dict[str, Any]  # value port name -> Const | Ref
+    keys: dict[str, str | None]  # key-naming port (outputs, Key inputs) -> absolute key or None
+    children: list[py_trees.behaviour.Behaviour] = field(default_factory=list)
+
+    def literal(self, port: str) -> Any:
+        """The literal value of a static port."""
+        return self.inputs[port].value
+
+
+Factory = Callable[[BuildArgs], py_trees.behaviour.Behaviour]
+
+
+@dataclass(frozen=True)
+class NodeType:
+    """A registered node type: its YAML name, kind, ports, doc line and factory."""
+
+    name: str
+    kind: str
+    ports: tuple[Port, ...]
+    doc: str
+    factory: Factory
+    source: str = "builtin"
+    #: Optional extra check at validation time: (params, number of children) -> [(port, problem)].
+    check: Callable[[dict[str, Any], int], list[tuple[str, str]]] | None = None
+
+    def port(self, name: str) -> Port | None:
+        for port in self.ports:
+            if port.name == name:
+                return port
+        return None
+
+    @classmethod
+    def from_class(cls, node_class: type, source: str = "builtin") -> NodeType:
+        """Make a NodeType from a :class:`~orchestrator.node.Node` subclass."""
+        name = getattr(node_class, "type_name", "")
+        if not name:
+            raise RegistryError(f"{node_class.__qualname__} has no type_name")
+        ports = tuple(getattr(node_class, "ports", ()))
+
+        def factory(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+            return node_class(args.name, args.context, args.inputs, args.keys)
+
+        doc = (node_class.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
+        return cls(name, getattr(node_class, "kind", "leaf"), ports, doc, factory, source)
+
+    def describe(self) -> dict[str, Any]:
+        """A JSON-ready description, as printed by ``hrc list --json``."""
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "doc": self.doc,
+            "source": self.source,
+            "ports": [p.describe() for p in self.ports],
+        }
+
+
+RESERVED_PORTS = ("name", "child", "children")
+
+
+class Registry:
+    """Node types by name."""
+
+    _default: Registry | None = None
+
+    def __init__(self) -> None:
+        self._types: dict[str, NodeType] = {}
+        self.problems: list[str] = []  # plug-ins that could not be loaded
+
+    def register(self, node_type: NodeType | type, source: str | None = None) -> NodeType:
+        """Add a node type (a NodeType or a Node subclass); its name must be new."""
+        if not isinstance(node_type, NodeType):
+            node_type = NodeType.from_class(node_type, source or "builtin")
+        if node_type.kind not in KINDS:
+            raise RegistryError(f"node type '{node_type.name}': kind must be one of {KINDS}")
+        if node_type.name in self._types:
+            other = self._types[node_type.name].source
+            raise RegistryError(f"node type '{node_type.name}' is already registered (by {other})")
+        seen: set[str] = set()
+        for port in node_type.ports:
+            if port.name in RESERVED_PORTS or port.name in seen:
+                raise RegistryError(f"node type '{node_type.name}': bad or repeated port name '{port.name}'")
+            seen.add(port.name)
+        self._types[node_type.name] = node_type
+        return node_type
+
+    def get(self, name: str) -> NodeType | None:
+        return self._types.get(name)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._types
+
+    def __iter__(self) -> Iterator[NodeType]:
+        return iter(sorted(self._types.values(), key=lambda t: t.name))
+
+    def names(self) -> list[str]:
+        return sorted(self._types)
+
+    def copy(self) -> Registry:
+        """A registry with the same types, to which a test can add its own."""
+        other = Registry()
+        other._types = dict(self._types)
+        other.problems = list(self.problems)
+        return other
+
+    def load_entry_points(self, group: str = ENTRY_POINT_GROUP) -> None:
+        """Register the node types that installed packages declare in ``group``."""
+        for entry in sorted(metadata.entry_points(group=group), key=lambda e: e.name):
+            dist = entry.dist.name if entry.dist is not None else "?"
+            source = f"{dist} ({entry.value})"
+            try:
+                loaded = entry.load()
+                node_type = loaded if isinstance(loaded, NodeType) else NodeType.from_class(loaded, source)
+                if node_type.name != entry.name:
+                    raise RegistryError(
+                        f"entry point is named '{entry.name}' but the node type is '{node_type.name}'"
+                    )
+                if isinstance(loaded, NodeType):
+                    node_type = NodeType(**{**node_type.__dict__, "source": source})
+                self.register(node_type)
+            except Exception as exc:  # a broken plug-in must not take the others down
+                self.problems.append(f"plug-in node type '{entry.name}' from {source}: {exc}")
+
+    @classmethod
+    def default(cls) -> Registry:
+        """The built-in node types plus every installed plug-in (loaded once per process)."""
+        if cls._default is None:
+            from . import nodes  # noqa: F401 - registers the built-ins into BUILTINS
+
+            registry = BUILTINS.copy()
+            registry.load_entry_points()
+            for problem in registry.problems:
+                print(f"hrc: warning: {problem}", file=sys.stderr)
+            cls._default = registry
+        return cls._default
+
+    @classmethod
+    def reset_default(cls) -> None:
+        """Forget the cached default registry (after installing a plug-in in a running process)."""
+        cls._default = None
+
+
+BUILTINS = Registry()
+
+
+def builtin(node_class: type) -> type:
+    """Class decorator that registers a built-in Node subclass."""
+    BUILTINS.register(node_class)
+    return node_class
+
+
+def builtin_factory(
+    name: str,
+    kind: str,
+    ports: tuple[Port, ...],
+    doc: str,
+    check: Callable[[dict[str, Any], int], list[tuple[str, str]]] | None = None,
+) -> Callable[[Factory], Factory]:
+    """Decorator that registers a built-in factory function (for wrapped py_trees classes)."""
+
+    def wrap(factory: Factory) -> Factory:
+        BUILTINS.register(NodeType(name, kind, ports, doc, factory, check=check))
+        return factory
+
+    return wrap

@@ -1,0 +1,411 @@
+"""Running a tree headless on the world's simulated clock, and what happened.
+
+The runner builds the tree afresh for every episode, ticks it once per control period and lets
+the world advance between ticks, until the root finishes or the simulated-time limit is reached.
+On that limit, on Ctrl-C or on an error in a node, it halts the tree so that every running
+node's ``terminate`` runs. A run is deterministic for a seed: the same events and the same report
+(but for the wall-clock fields ``wall_time_s`` and ``rtf``).
+
+In a user's own test::
+
+    from orchestrator import load_tree, run
+
+    result = run(load_tree("trees/assembly_demo.yaml"), episodes=2, seed=7)
+    assert result.ok
+    assert result.episodes[0].outcomes["for_each"]["SUCCESS"] == 1
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO, Any
+
+import py_trees
+from py_trees.common import Status
+
+from .build import build_tree, episode_seed, new_context
+from .node import Context
+from .registry import Registry
+from .spec import TreeSpec
+from .world import MemoryWorld, World
+
+REPORT_FORMAT = "hrc-report/1"
+DEFAULT_TIME_LIMIT_S = 600.0
+_RUNNING, _SUCCESS, _FAILURE, _INVALID = Status.RUNNING, Status.SUCCESS, Status.FAILURE, Status.INVALID
+
+
+def _json_default(value: Any) -> Any:
+    """numpy scalars and arrays, sets and paths in events and reports become plain JSON."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    if isinstance(value, set | frozenset | tuple):
+        return list(value)
+    return str(value)
+
+
+def _finite(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
+@dataclass
+class EpisodeResult:
+    """The outcome of one episode. ``outcomes`` counts finishes by node type:
+    ``{"pick": {"SUCCESS": 3, "FAILURE": 1, "halted": 0, "reasons": {"unreachable": 1}}}``."""
+
+    episode: int
+    seed: int
+    status: str  # "SUCCESS" or "FAILURE"
+    stop_reason: str  # "finished", "time_limit", "interrupted" or "error"
+    sim_time_s: float
+    wall_time_s: float
+    ticks: int
+    outcomes: dict[str, dict[str, Any]]
+    error: str | None = None
+    blackboard: dict[str, Any] = field(default_factory=dict, repr=False)
+    record: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "SUCCESS"
+
+    def report(self) -> dict[str, Any]:
+        """This episode's entry in the report."""
+        out: dict[str, Any] = {
+            "episode": self.episode,
+            "seed": self.seed,
+            "status": self.status,
+            "stop_reason": self.stop_reason,
+            "sim_time_s": round(self.sim_time_s, 9),
+            "wall_time_s": self.wall_time_s,
+            "ticks": self.ticks,
+            "outcomes": self.outcomes,
+        }
+        if self.error is not None:
+            out["error"] = self.error
+        out.update(self.record)
+        return out
+
+
+@dataclass
+class RunResult:
+    """All episodes of a run; ``report()`` is what ``hrc run --report`` writes."""
+
+    tree: TreeSpec
+    seed: int
+    episodes: list[EpisodeResult]
+    world: dict[str, Any]
+    time_limit_s: float
+    interrupted: bool = False
+
+    @property
+    def ok(self) -> bool:
+        """True when every episode's root succeeded."""
+        return bool(self.episodes) and all(e.ok for e in self.episodes) and not self.interrupted
+
+    @property
+    def exit_code(self) -> int:
+        """0 when every episode succeeded, 1 when any failed, 130 when interrupted."""
+        if self.interrupted:
+            return 130
+        return 0 if self.ok else 1
+
+    def report(self) -> dict[str, Any]:
+        n = len(self.episodes)
+        succeeded = sum(e.ok for e in self.episodes)
+        sim = sum(e.sim_time_s for e in self.episodes)
+        wall = sum(e.wall_time_s for e in self.episodes)
+        return {
+            "format": REPORT_FORMAT,
+            "tree": self.tree.name,
+            "file": self.tree.file,
+            "seed": self.seed,
+            "world": self.world,
+            "time_limit_s": self.time_limit_s,
+            "episodes": [e.report() for e in self.episodes],
+            "summary": {
+                "episodes": n,
+                "succeeded": succeeded,
+                "failed": n - succeeded,
+                "success_rate": succeeded / n if n else 0.0,
+                "interrupted": self.interrupted,
+                "sim_time_s": round(sim, 9),
+                "wall_time_s": wall,
+                "ticks": sum(e.ticks for e in self.episodes),
+                "rtf": _finite(sim / wall) if wall > 0 else None,
+                "outcomes": merge_outcomes(e.outcomes for e in self.episodes),
+            },
+        }
+
+    def write_report(self, path: str | Path) -> None:
+        write_json_atomic(path, self.report())
+
+
+def merge_outcomes(many: Any) -> dict[str, dict[str, Any]]:
+    """Add up per-type outcome counts of several episodes."""
+    total: dict[str, dict[str, Any]] = {}
+    for outcomes in many:
+        for type_name, counts in outcomes.items():
+            into = total.setdefault(type_name, {"SUCCESS": 0, "FAILURE": 0, "halted": 0, "reasons": {}})
+            for k in ("SUCCESS", "FAILURE", "halted"):
+                into[k] += counts[k]
+            for reason, n in counts["reasons"].items():
+                into["reasons"][reason] = into["reasons"].get(reason, 0) + n
+    return dict(sorted(total.items()))
+
+
+def write_json_atomic(path: str | Path, data: Any) -> None:
+    """Write JSON to ``path`` through a temporary file, so a crash never leaves half a file."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2, default=_json_default) + "\n", encoding="utf-8")
+    tmp.replace(path)
+
+
+class EventLog:
+    """Writes events as JSON lines: ``{"t": 0.04, "tick": 2, "episode": 0, "event": "status", ...}``."""
+
+    def __init__(self, stream: IO[str]):
+        self.stream = stream
+
+    def write(self, event: dict[str, Any]) -> None:
+        self.stream.write(json.dumps(event, default=_json_default, separators=(",", ":")) + "\n")
+
+
+class _Episode:
+    """Ticks one built tree and keeps its books: outcome counts and status events."""
+
+    def __init__(self, root: py_trees.behaviour.Behaviour, context: Context, log: EventLog | None):
+        self.root = root
+        self.context = context
+        self.log = log
+        self.tick_index = 0
+        self.running: set[py_trees.behaviour.Behaviour] = set()
+        self.counts: dict[str, list[int]] = {}
+        self.reasons: dict[str, dict[str, int]] = {}
+
+    def emit(self, event: dict[str, Any]) -> None:
+        if self.log is not None:
+            head = {
+                "t": round(self.context.world.time_s, 9),
+                "tick": self.tick_index,
+                "episode": self.context.episode,
+            }
+            self.log.write({**head, **event})
+
+    def _changed(self, node: py_trees.behaviour.Behaviour, old: Status, new: Status) -> None:
+        if new is not _RUNNING:
+            counts = self.counts.get(node.hrc_type)
+            if counts is None:
+                counts = self.counts[node.hrc_type] = [0, 0, 0]
+            if new is _SUCCESS:
+                counts[0] += 1
+            elif new is _FAILURE:
+                counts[1] += 1
+                reason = node.reason
+                if reason:
+                    by_reason = self.reasons.setdefault(node.hrc_type, {})
+                    by_reason[reason] = by_reason.get(reason, 0) + 1
+            else:
+                counts[2] += 1
+        if self.log is not None:
+            event = {
+                "event": "status",
+                "path": node.path,
+                "type": node.hrc_type,
+                "from": "RUNNING" if old is _RUNNING else "INVALID",
+                "to": new.name if new is not _INVALID else "HALTED",
+            }
+            if node.feedback_message:
+                event["feedback"] = node.feedback_message
+            if new is _FAILURE and node.reason:
+                event["reason"] = node.reason
+            self.emit(event)
+
+    def tick(self) -> None:
+        """Tick the tree once and record every status change it caused."""
+        self.tick_index += 1
+        running = self.running
+        for node in self.root.tick():
+            new = node.status
+            old = node.hrc_last
+            if new is _RUNNING:
+                if old is not _RUNNING:
+                    node.hrc_last = new
+                    running.add(node)
+                    self._changed(node, old, new)
+            else:
+                node.hrc_last = new
+                if old is _RUNNING:
+                    running.discard(node)
+                self._changed(node, old, new)
+        if running:
+            self._collect_halted()
+
+    def _collect_halted(self) -> None:
+        for node in [n for n in self.running if n.status is not _RUNNING]:
+            self.running.discard(node)
+            node.hrc_last = node.status
+            self._changed(node, _RUNNING, node.status)
+
+    def halt(self) -> None:
+        """Preempt the whole tree: every running node's terminate() runs."""
+        if self.root.status is _RUNNING:
+            self.root.stop(_INVALID)
+        self._collect_halted()
+
+    def outcomes(self) -> dict[str, dict[str, Any]]:
+        return {
+            t: {
+                "SUCCESS": c[0],
+                "FAILURE": c[1],
+                "halted": c[2],
+                "reasons": dict(sorted(self.reasons.get(t, {}).items())),
+            }
+            for t, c in sorted(self.counts.items())
+        }
+
+
+def _node_in_traceback(exc: BaseException) -> str | None:
+    """The path of the innermost tree node on the traceback of ``exc``."""
+    found = None
+    tb = exc.__traceback__
+    while tb is not None:
+        owner = tb.tb_frame.f_locals.get("self")
+        if isinstance(owner, py_trees.behaviour.Behaviour) and hasattr(owner, "path"):
+            found = owner.path
+        tb = tb.tb_next
+    return found
+
+
+class Runner:
+    """Runs a validated tree for some episodes on a world.
+
+    ``on_episode`` is called with each :class:`EpisodeResult` as it completes (the CLI prints
+    progress with it).
+    """
+
+    def __init__(
+        self,
+        tree: TreeSpec,
+        world: World | None = None,
+        registry: Registry | None = None,
+        time_limit_s: float = DEFAULT_TIME_LIMIT_S,
+        log: IO[str] | None = None,
+        blackboard: dict[str, Any] | None = None,
+        on_episode: Callable[[EpisodeResult], None] | None = None,
+    ):
+        if not time_limit_s > 0:
+            raise ValueError(f"time_limit_s must be > 0, got {time_limit_s!r}")
+        if tree.root is None:
+            raise ValueError(f"{tree.file}: the tree has no 'root'")
+        self.tree = tree
+        self.world = world or MemoryWorld()
+        self.registry = registry or Registry.default()
+        self.time_limit_s = float(time_limit_s)
+        self.log = EventLog(log) if log is not None else None
+        self.blackboard = blackboard or {}
+        self.on_episode = on_episode
+
+    def run(self, episodes: int = 1, seed: int = 0) -> RunResult:
+        """Run ``episodes`` episodes; episode k always gets the same seed for a given ``seed``."""
+        if episodes < 1:
+            raise ValueError(f"episodes must be >= 1, got {episodes!r}")
+        results: list[EpisodeResult] = []
+        interrupted = False
+        try:
+            for index in range(episodes):
+                result = self.run_episode(index, seed)
+                results.append(result)
+                if self.on_episode is not None:
+                    self.on_episode(result)
+                if result.stop_reason == "interrupted":
+                    interrupted = True
+                    break
+        finally:
+            self.world.close()
+        return RunResult(self.tree, seed, results, self.world.describe(), self.time_limit_s, interrupted)
+
+    def run_episode(self, index: int, seed: int) -> EpisodeResult:
+        """Run episode ``index`` of a run seeded with ``seed``."""
+        eseed = episode_seed(seed, index)
+        wall_start = time.perf_counter()
+        world = self.world
+        world.reset(eseed)
+        context = new_context(world, self.tree, seed, index, self.blackboard)
+        episode: _Episode | None = None
+        stop_reason, error = "finished", None
+        try:
+            root = build_tree(self.tree, context, self.registry)
+            episode = _Episode(root, context, self.log)
+            context.emit = episode.emit
+            episode.emit({"event": "episode_start", "seed": eseed, "tree": self.tree.name})
+            for node in root.iterate():
+                node.setup()
+            limit = self.time_limit_s - 1e-9
+            while True:
+                episode.tick()
+                if root.status is _SUCCESS or root.status is _FAILURE:
+                    break
+                if world.time_s >= limit:
+                    stop_reason = "time_limit"
+                    break
+                world.advance()
+        except KeyboardInterrupt:
+            stop_reason = "interrupted"
+        except Exception as exc:
+            where = _node_in_traceback(exc)
+            stop_reason = "error"
+            error = f"{type(exc).__name__}: {exc}" + (f" (in node {where})" if where else "")
+        if episode is not None and stop_reason != "finished":
+            try:
+                episode.halt()
+            except Exception as exc:  # a terminate() that raises must not hide the first error
+                error = (error + "; " if error else "") + f"while halting: {type(exc).__name__}: {exc}"
+        status = "SUCCESS" if episode is not None and episode.root.status is _SUCCESS else "FAILURE"
+        ticks = episode.tick_index if episode is not None else 0
+        result = EpisodeResult(
+            episode=index,
+            seed=eseed,
+            status=status,
+            stop_reason=stop_reason,
+            sim_time_s=world.time_s,
+            wall_time_s=time.perf_counter() - wall_start,
+            ticks=ticks,
+            outcomes=episode.outcomes() if episode is not None else {},
+            error=error,
+            blackboard=context.blackboard.snapshot(),
+            record=context.record,
+        )
+        if episode is not None:
+            end = {"event": "episode_end", "status": status, "stop_reason": stop_reason}
+            if error:
+                end["error"] = error
+            episode.emit(end)
+        return result
+
+
+def run(
+    tree: TreeSpec,
+    *,
+    episodes: int = 1,
+    seed: int = 0,
+    world: World | None = None,
+    time_limit_s: float = DEFAULT_TIME_LIMIT_S,
+    log: str | Path | IO[str] | None = None,
+    blackboard: dict[str, Any] | None = None,
+    registry: Registry | None = None,
+) -> RunResult:
+    """Run ``tree`` headless and return what happened (see the module docstring).
+
+    ``log`` is a path or an open text stream for the JSON-lines event log; ``blackboard``
+    overrides initial values of the file's ``blackboard:`` section.
+    """
+    if isinstance(log, str | Path):
+        with open(log, "w", encoding="utf-8") as stream:
+            return Runner(tree, world, registry, time_limit_s, stream, blackboard).run(episodes, seed)
+    return Runner(tree, world, registry, time_limit_s, log, blackboard).run(episodes, seed)

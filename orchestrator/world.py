@@ -1,0 +1,70 @@
+"""The World interface: the simulated clock that a tree runs on, and what it acts upon.
+
+The runner ticks the tree once per control period, then asks the world to advance by one
+control period (a physics world steps its simulation and its robot controller there). Nothing
+waits on the wall clock, so a headless run is as fast as the CPU allows and repeatable for a
+seed. The MuJoCo world of ``scenes`` implements this interface; :class:`MemoryWorld` is the
+minimal one, with no physics, for testing trees and node types.
+
+>>> world = MemoryWorld(control_period_s=0.02)
+>>> world.reset(seed=1); world.advance(); world.advance()
+>>> round(world.time_s, 3)
+0.04
+"""
+
+from __future__ import annotations
+
+import abc
+from typing import Any
+
+
+class World(abc.ABC):
+    """What the runner needs of a world."""
+
+    #: Simulated seconds between two ticks of the tree.
+    control_period_s: float = 0.02
+
+    @property
+    @abc.abstractmethod
+    def time_s(self) -> float:
+        """Simulated time since the last reset, in seconds."""
+
+    @abc.abstractmethod
+    def reset(self, seed: int) -> None:
+        """Start a new episode at time zero; all randomness of the episode derives from ``seed``."""
+
+    @abc.abstractmethod
+    def advance(self) -> None:
+        """Advance the simulation by one control period."""
+
+    def close(self) -> None:  # noqa: B027 - optional
+        """Release resources (renderers, viewers). Called once when the run ends."""
+
+    def describe(self) -> dict[str, Any]:
+        """A JSON-ready description of the world for the report."""
+        return {"world": type(self).__name__, "control_period_s": self.control_period_s}
+
+
+class MemoryWorld(World):
+    """A world that is only a clock (and a dictionary ``state`` tests may use)."""
+
+    def __init__(self, control_period_s: float = 0.02):
+        if not control_period_s > 0:
+            raise ValueError(f"control_period_s must be > 0, got {control_period_s!r}")
+        self.control_period_s = float(control_period_s)
+        self.steps = 0
+        self.seed = 0
+        self.state: dict[str, Any] = {}
+
+    @property
+    def time_s(self) -> float:
+        # counted in whole periods so that time never drifts by float accumulation
+        return self.steps * self.control_period_s
+
+    def reset(self, seed: int) -> None:
+        self.steps = 0
+        self.seed = seed
+        self.state = {}
+
+    def advance(self) -> None:
+        self.steps += 1
