@@ -373,7 +373,7 @@ class Runner:
             seed=eseed,
             status=status,
             stop_reason=stop_reason,
-            sim_time_s=world.time_s,
+            sim_time_s=round(world.time_s, 9),  # to the nanosecond: no float dust in reports
             wall_time_s=time.perf_counter() - wall_start,
             ticks=ticks,
             outcomes=episode.outcomes() if episode is not None else {},

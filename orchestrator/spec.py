@@ -30,6 +30,7 @@ class NodeSpec:
     children: list[NodeSpec] = field(default_factory=list)
     children_form: str | None = None  # "children", "child", "list" or None (none given)
     shorthand: tuple[Any, Location] | None = None  # `wait: 0.5` — a bare value for the one port
+    broken_children: bool = False  # a child could not be read (already reported)
 
     @property
     def label(self) -> str:

@@ -297,7 +297,12 @@ class _Reader:
             if not keys:
                 self.error(value.loc, "empty node", "write a node type, e.g. 'always_success'")
                 return None
-            hint = f"if {', '.join(repr(k) for k in keys[1:])} are ports of '{keys[0]}', indent them under it"
+            rest = ", ".join(repr(k) for k in keys[1:])
+            hint = (
+                f"if {rest} is a port of '{keys[0]}', indent it under '{keys[0]}:'"
+                if len(keys) == 2
+                else f"if {rest} are ports of '{keys[0]}', indent them under '{keys[0]}:'"
+            )
             self.error(
                 value.loc,
                 f"a node has exactly one key, its type; found {len(keys)}: {', '.join(keys)}",
@@ -311,6 +316,7 @@ class _Reader:
         if isinstance(body, YSeq):
             spec.children_form = "list"
             spec.children = self.children(body)
+            spec.broken_children = len(spec.children) != len(body)
             return spec
         if not isinstance(body, YMap):
             spec.shorthand = (body, value.where(type_name))
@@ -328,10 +334,12 @@ class _Reader:
                     self.error(vloc, "'children' must be a list of nodes")
                 else:
                     spec.children = self.children(item)
+                    spec.broken_children = len(spec.children) != len(item)
             elif key == "child":
                 spec.children_form = "child"
                 child = self.node(item, vloc)
                 spec.children = [child] if child is not None else []
+                spec.broken_children = child is None
             else:
                 spec.params[str(key)] = item
                 spec.param_locs[str(key)] = vloc

@@ -110,6 +110,8 @@ class _Validator:
 
     def children_shape(self, spec: NodeSpec, node_type: NodeType) -> None:
         kind, form, n = node_type.kind, spec.children_form, len(spec.children)
+        if spec.broken_children:
+            return  # the child that could not be read is reported already
         if kind == "leaf" and form is not None:
             self.error(spec.loc, f"'{spec.type}' is a leaf and takes no children")
         elif kind == "decorator":
@@ -130,8 +132,8 @@ class _Validator:
                 )
 
     def ports(self, spec: NodeSpec, node_type: NodeType, scope: _Scope) -> None:
-        if spec.shorthand is not None:
-            self.apply_shorthand(spec, node_type)
+        if spec.shorthand is not None and not self.apply_shorthand(spec, node_type):
+            return
         for pname, value in spec.params.items():
             port = node_type.port(pname)
             if port is None:
@@ -154,7 +156,7 @@ class _Validator:
                 loc = spec.param_locs.get(pname, spec.loc)
                 self.error(loc, f"bad value {describe(spec.params.get(pname))} for port '{pname}'", problem)
 
-    def apply_shorthand(self, spec: NodeSpec, node_type: NodeType) -> None:
+    def apply_shorthand(self, spec: NodeSpec, node_type: NodeType) -> bool:
         assert spec.shorthand is not None
         value, loc = spec.shorthand
         candidates = [p for p in node_type.ports if p.required] or list(node_type.ports)
@@ -165,11 +167,12 @@ class _Validator:
                 f"'{spec.type}' takes its ports as a mapping, not a bare value {value!r}",
                 f"write '{spec.type}: {{port: value}}'; its ports are: {names}",
             )
-            return
+            return False
         spec.params = {candidates[0].name: value}
         spec.param_locs = {candidates[0].name: loc}
         spec.param_key_locs = {candidates[0].name: loc}
         spec.shorthand = None
+        return True
 
     def port_value(self, spec: NodeSpec, port: Port, value: Any, loc: Location, scope: _Scope) -> None:
         if port.names_key:

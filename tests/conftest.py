@@ -1,0 +1,29 @@
+"""Shared helpers: build a tree from a YAML string and run it headless."""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from orchestrator import RunResult, TreeError, load_tree_text, run
+
+DATA = Path(__file__).parent / "data"
+
+
+def tree_text(body: str) -> str:
+    """A tree file around ``body`` (the root node, indented as under 'root:')."""
+    return "version: 1\nname: t\nroot:\n" + textwrap.indent(textwrap.dedent(body).strip("\n"), "  ") + "\n"
+
+
+def run_yaml(text: str, **kwargs) -> RunResult:
+    """Load a whole tree file given as text and run it."""
+    return run(load_tree_text(textwrap.dedent(text)), **kwargs)
+
+
+def errors_of(text: str, file: str = "t.yaml", base_dir: str | Path = ".") -> list[str]:
+    """The diagnostics of an invalid tree, as printed (``file:line:col: error: ...``)."""
+    with pytest.raises(TreeError) as info:
+        load_tree_text(textwrap.dedent(text), file=file, base_dir=base_dir)
+    return [str(d) for d in info.value.diagnostics]

@@ -1,0 +1,5 @@
+version: 1
+root:
+  sequence:
+    - wait:
+      seconds: 1
