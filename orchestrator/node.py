@@ -97,7 +97,11 @@ class Ref:
 
     def get(self, blackboard: Blackboard) -> Any:
         value = blackboard.get(self.key)
-        if value is not None and not type_matches(self.port.type, value):
+        if value is None:
+            if self.port.type is object:
+                return None
+            raise MissingKey(self.key)  # a typed port cannot take "no value"
+        if not type_matches(self.port.type, value):
             raise PortError(
                 f"port '{self.port.name}' expects {self.port.type_name} but key '{self.key}' "
                 f"holds {describe(value)}"

@@ -242,6 +242,8 @@ class _Episode:
                 node.hrc_last = new
                 if old is _RUNNING:
                     running.discard(node)
+                    if running:  # children it halted on finishing are logged before it
+                        self._collect_halted()
                 self._changed(node, old, new)
         if running:
             self._collect_halted()

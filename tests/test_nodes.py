@@ -12,7 +12,9 @@ REG = registry_with_probe()
 
 
 def go(root: str, blackboard: str = "{}", **kwargs) -> tuple[RunResult, MemoryWorld]:
-    text = f"version: 1\nname: t\nblackboard: {blackboard}\nroot:\n" + textwrap.indent(textwrap.dedent(root), "  ")
+    text = f"version: 1\nname: t\nblackboard: {blackboard}\nroot:\n" + textwrap.indent(
+        textwrap.dedent(root), "  "
+    )
     world = MemoryWorld(0.1)
     kwargs.setdefault("time_limit_s", 10.0)
     result = run(load_tree_text(text, registry=REG), world=world, registry=REG, **kwargs)
@@ -201,9 +203,7 @@ def test_for_each_over_an_empty_list_succeeds_without_running_the_child():
 
 
 def test_for_each_fails_on_the_failing_item():
-    result, _ = go(
-        "for_each: {items: [1, 2, 3], as: x, child: {check: {key: x, op: '<', value: 2}}}"
-    )
+    result, _ = go("for_each: {items: [1, 2, 3], as: x, child: {check: {key: x, op: '<', value: 2}}}")
     assert not result.ok
     assert result.episodes[0].blackboard["x"] == 2
     assert result.episodes[0].outcomes["for_each"]["reasons"] == {"item_failed": 1}

@@ -49,7 +49,9 @@ def test_custom_tags_are_refused():
 def test_duplicate_keys_are_errors_not_silently_dropped():
     with pytest.raises(TreeError) as info:
         load_yaml_text("name: a\nversion: 1\nname: b\n", "dup.yaml")
-    assert str(info.value.diagnostics[0]).startswith("dup.yaml:3:1: error: duplicate key 'name' (first at line 1)")
+    assert str(info.value.diagnostics[0]).startswith(
+        "dup.yaml:3:1: error: duplicate key 'name' (first at line 1)"
+    )
 
 
 def test_billion_laughs_is_refused_fast_and_small():

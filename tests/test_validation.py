@@ -25,12 +25,18 @@ def test_all_problems_of_a_file_are_reported_in_one_pass_with_exact_lines():
     assert "unknown node type 'sequnce'\n  hint: did you mean 'sequence'?" in text
     assert "bad value string 'soon' for port 'seconds' of 'wait'\n  hint: expected number" in text
     assert "unknown port 'secs' for 'wait'\n  hint: did you mean 'seconds'?" in text
-    assert "key 'prat' is read here but nothing in the tree gives it a value\n  hint: did you mean 'parts'?" in text
+    assert (
+        "key 'prat' is read here but nothing in the tree gives it a value\n  hint: did you mean 'parts'?"
+        in text
+    )
     assert "'inverter' is a decorator: it takes one 'child:', not a list" in text
     assert "'for_each' is missing port 'as' (key)" in text
     assert "port 'seconds' of 'timeout' takes a literal value, not a reference" in text
     assert "duplicate node name 'twice' in the tree (first at line 19)" in text
-    assert all(d.startswith(str(path.relative_to(Path.cwd())) if path.is_relative_to(Path.cwd()) else "") for d in found)
+    assert all(
+        d.startswith(str(path.relative_to(Path.cwd())) if path.is_relative_to(Path.cwd()) else "")
+        for d in found
+    )
 
 
 def test_misindented_ports_point_at_the_node_with_a_fix():
@@ -121,7 +127,9 @@ def test_leaf_with_children_and_composite_without():
 
 
 def test_parallel_threshold_checked_against_children():
-    found = errors_of("version: 1\nroot:\n  parallel:\n    success: 3\n    children: [always_success, running]\n")
+    found = errors_of(
+        "version: 1\nroot:\n  parallel:\n    success: 3\n    children: [always_success, running]\n"
+    )
     assert found == [
         "t.yaml:4:14: error: bad value integer 3 for port 'success'\n"
         "  hint: expected 'all', 'one' or a number from 1 to 2"
@@ -135,7 +143,10 @@ def test_choices_and_minimum():
     )
     assert "t.yaml:4:27: error: bad value string '=>' for port 'op' of 'check'" in found[0]
     assert "expected one of 'exists', '=='" in found[0]
-    assert "t.yaml:5:25: error: bad value integer 0 for port 'attempts' of 'retry'\n  hint: expected a value >= 1" in found[1]
+    assert (
+        "t.yaml:5:25: error: bad value integer 0 for port 'attempts' of 'retry'\n  hint: expected a value >= 1"
+        in found[1]
+    )
 
 
 def test_subtree_instance_ports_are_checked():
@@ -171,7 +182,10 @@ def test_subtree_has_its_own_key_namespace():
         root: go
         """
     )
-    assert "t.yaml:5:25: error: key 'speed' is read here but nothing in the subtree 'go' gives it a value" in found[0]
+    assert (
+        "t.yaml:5:25: error: key 'speed' is read here but nothing in the subtree 'go' gives it a value"
+        in found[0]
+    )
 
 
 def test_subtree_shadowing_a_node_type_and_defined_twice():

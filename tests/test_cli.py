@@ -1,0 +1,159 @@
+"""The hrc command line: exit codes, messages without tracebacks, files written safely."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from conftest import DATA
+
+from orchestrator.cli import main
+
+REPO = Path(__file__).parents[1]
+
+
+def hrc(capsys, *args: str) -> tuple[int, str, str]:
+    try:
+        code = main(list(args))
+    except SystemExit as exc:  # argparse usage errors
+        code = exc.code
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_run_default_tree(capsys, tmp_path):
+    code, out, err = hrc(
+        capsys, "run", "--report", str(tmp_path / "r.json"), "--log", str(tmp_path / "e.jsonl")
+    )
+    assert code == 0, err
+    assert "assembly_demo: 1/1 episodes succeeded (seed 0" in out
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert report["summary"]["succeeded"] == 1
+    assert (tmp_path / "e.jsonl").read_text().count("\n") > 10
+
+
+def test_run_exit_code_1_when_an_episode_fails(capsys, tmp_path):
+    tree = tmp_path / "fail.yaml"
+    tree.write_text("version: 1\nroot: {always_failure: {reason: nope}}\n")
+    code, out, _ = hrc(capsys, "run", str(tree), "--episodes", "2")
+    assert code == 1
+    assert "episode 0: FAILURE" in out and "0/2 episodes succeeded" in out
+
+
+def test_run_invalid_tree_exit_2_with_diagnostics(capsys):
+    code, out, err = hrc(capsys, "run", str(DATA / "broken" / "many_errors.yaml"))
+    assert code == 2 and out == ""
+    assert "many_errors.yaml:6:3: error: unknown node type 'sequnce'" in err
+    assert err.rstrip().endswith("10 errors") and "Traceback" not in err
+
+
+def test_time_limit_and_set(capsys, tmp_path):
+    tree = tmp_path / "t.yaml"
+    tree.write_text(
+        "version: 1\nblackboard: {n: 0}\nroot:\n  sequence:\n    - check: {key: n, value: 4}\n    - running\n"
+    )
+    code, out, _ = hrc(capsys, "run", str(tree), "--set", "n=4", "--time-limit", "0.5", "--period", "0.1")
+    assert code == 1 and "after 0.50 s simulated (6 ticks" in out and "[time_limit]" in out
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["run", "--episodes", "0"], "expected a number >= 1"),
+        (["run", "--episodes", "many"], "expected a whole number"),
+        (["run", "--time-limit", "-1"], "expected a positive number of seconds"),
+        (["run", "--period", "nan"], "expected a positive number of seconds"),
+        (["run", "--set", "no-equals"], "--set expects KEY=VALUE"),
+        (["run", "--set", "bad key=1"], "--set expects KEY=VALUE"),
+        (["run", "--set", "k=[1,"], "--set k: YAML syntax error"),
+        (["run", "--log", "/no/such/folder/e.jsonl"], "cannot write /no/such/folder/e.jsonl"),
+        (["run", "no_such_tree"], "no_such_tree:1:1: error: cannot read file"),
+        (["show", "assembly_demo", "--format", "svg"], "invalid choice: 'svg'"),
+        (["frobnicate"], "invalid choice: 'frobnicate'"),
+    ],
+)
+def test_bad_input_exits_2_without_traceback(capsys, args, message):
+    code, _, err = hrc(capsys, *args)
+    assert code == 2
+    assert message in err and "Traceback" not in err
+
+
+def test_run_refuses_a_file_of_subtrees(capsys):
+    code, _, err = hrc(capsys, "run", str(DATA / "include" / "library.yaml"))
+    assert code == 2 and "has no 'root'" in err
+
+
+def test_validate_many_files(capsys):
+    good = str(DATA / "include" / "main.yaml")
+    code, out, err = hrc(capsys, "validate", good, str(DATA / "broken" / "version.yaml"))
+    assert code == 2
+    assert "main.yaml: ok (4 nodes, 1 subtrees)" in out
+    assert "version.yaml:1:10: error: unsupported version 2" in err
+    assert hrc(capsys, "validate", good)[0] == 0
+
+
+def test_every_shipped_tree_validates(capsys):
+    trees = sorted((REPO / "trees").glob("*.yaml"))
+    assert trees
+    code, out, err = hrc(capsys, "validate", *map(str, trees))
+    assert code == 0, err
+
+
+def test_list_json_and_text(capsys):
+    code, out, _ = hrc(capsys, "list", "--json")
+    data = json.loads(out)
+    names = {t["name"] for t in data["node_types"]}
+    assert {
+        "sequence",
+        "reactive_selector",
+        "parallel",
+        "timeout",
+        "for_each",
+        "set",
+        "check",
+        "wait_for",
+    } <= names
+    timeout = next(t for t in data["node_types"] if t["name"] == "timeout")
+    assert timeout["ports"][0] == {
+        "name": "seconds",
+        "type": "number",
+        "direction": "in",
+        "required": True,
+        "minimum": 0.0,
+        "static": True,
+        "doc": "simulated seconds the child may run",
+    }
+    code, out, _ = hrc(capsys, "list")
+    assert code == 0 and "timeout (decorator)" in out and "<- seconds: number" in out
+
+
+def test_show_writes_each_format(capsys, tmp_path):
+    for fmt, marker in (("text", "assembly_demo"), ("dot", "digraph"), ("btcpp", 'BTCPP_format="4"')):
+        out_file = tmp_path / f"tree.{fmt}"
+        code, _, err = hrc(capsys, "show", "assembly_demo", "--format", fmt, "--out", str(out_file))
+        assert code == 0, err
+        assert marker in out_file.read_text()
+
+
+def test_schema_is_json(capsys, tmp_path):
+    code, out, _ = hrc(capsys, "schema")
+    assert code == 0 and json.loads(out)["$schema"].startswith("http://json-schema.org/")
+
+
+def test_an_existing_report_survives_a_failed_write(capsys, tmp_path):
+    report = tmp_path / "report.json"
+    report.write_text('{"old": true}\n')
+    code, _, _ = hrc(capsys, "run", str(DATA / "broken" / "version.yaml"), "--report", str(report))
+    assert code == 2 and json.loads(report.read_text()) == {"old": True}
+
+
+def test_python_dash_m_and_no_command():
+    out = subprocess.run(
+        [sys.executable, "-m", "orchestrator", "run", "--quiet"], cwd=REPO, capture_output=True, text=True
+    )
+    assert out.returncode == 0 and "episodes succeeded" in out.stdout
+    out = subprocess.run([sys.executable, "-m", "orchestrator"], cwd=REPO, capture_output=True, text=True)
+    assert out.returncode == 2 and "usage: hrc" in out.stdout

@@ -1,0 +1,120 @@
+"""Node types from an out-of-tree package, found through the entry-point group, used from YAML."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from orchestrator import Input, Node, Registry, Status, load_tree_text, run
+from orchestrator.errors import RegistryError
+
+PLUGIN = Path(__file__).parent / "plugins" / "hrc_demo_plugin"
+
+
+@pytest.fixture(scope="module")
+def plugin_site(tmp_path_factory) -> Path:
+    """The example plug-in, installed with pip into a folder of its own (offline, no deps)."""
+    target = tmp_path_factory.mktemp("site")
+    source = tmp_path_factory.mktemp("src") / "hrc_demo_plugin"
+    shutil.copytree(PLUGIN, source)  # build outside the repository: it leaves build files behind
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--no-deps",
+            "--no-build-isolation",
+            "--no-index",
+            "--target",
+            str(target),
+            str(source),
+        ],
+        check=True,
+        capture_output=True,
+    )
+    return target
+
+
+def hrc(args: list[str], site: Path, tmp_path: Path) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(site), str(Path(__file__).parents[1])])}
+    return subprocess.run(
+        [sys.executable, "-m", "orchestrator", *args], env=env, cwd=tmp_path, capture_output=True, text=True
+    )
+
+
+def test_installed_plugin_appears_in_hrc_list(plugin_site, tmp_path):
+    out = hrc(["list", "--json"], plugin_site, tmp_path)
+    assert out.returncode == 0, out.stderr
+    types = {t["name"]: t for t in json.loads(out.stdout)["node_types"]}
+    beep = types["beep"]
+    assert beep["kind"] == "leaf" and beep["source"].startswith("hrc-demo-plugin")
+    assert [p["name"] for p in beep["ports"]] == ["times", "count"]
+
+
+def test_a_tree_uses_the_plugin_node_unchanged(plugin_site, tmp_path):
+    tree = tmp_path / "beeps.yaml"
+    tree.write_text(
+        "version: 1\nname: beeps\nroot:\n  sequence:\n    - beep: {times: 3, count: n}\n"
+        "    - check: {key: n, value: 3}\n"
+    )
+    out = hrc(["run", str(tree), "--report", "r.json"], plugin_site, tmp_path)
+    assert out.returncode == 0, out.stdout + out.stderr
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert report["episodes"][0]["outcomes"]["beep"]["SUCCESS"] == 1
+    assert report["episodes"][0]["ticks"] == 3
+    # and without the plug-in installed, the same file is invalid, with a clear message
+    bare = subprocess.run(
+        [sys.executable, "-m", "orchestrator", "validate", str(tree)],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(Path(__file__).parents[1])},
+    )
+    assert bare.returncode == 2 and "beeps.yaml:5:7: error: unknown node type 'beep'" in bare.stderr
+
+
+class Twice(Node):
+    """Succeed on the second tick."""
+
+    type_name = "twice"
+    ports = (Input("label", str, "x", "a label"),)
+
+    def initialise(self) -> None:
+        self.ticks = 0
+
+    def update(self) -> Status:
+        self.ticks += 1
+        return Status.SUCCESS if self.ticks == 2 else Status.RUNNING
+
+
+def test_registering_a_node_type_in_code():
+    registry = Registry.default().copy()
+    registry.register(Twice)
+    tree = load_tree_text("version: 1\nroot: {twice: {label: hi}}\n", registry=registry)
+    result = run(tree, registry=registry)
+    assert result.ok and result.episodes[0].ticks == 2
+    with pytest.raises(RegistryError, match="already registered"):
+        registry.register(Twice)
+
+
+def test_a_broken_plugin_is_reported_and_does_not_break_the_others(tmp_path):
+    site = tmp_path / "site"
+    (site / "broken_plugin-0.1.dist-info").mkdir(parents=True)
+    (site / "broken_plugin-0.1.dist-info" / "METADATA").write_text(
+        "Metadata-Version: 2.1\nName: broken-plugin\nVersion: 0.1\n"
+    )
+    (site / "broken_plugin-0.1.dist-info" / "entry_points.txt").write_text(
+        "[hrc_orchestrator.nodes]\nghost = no_such_module:Ghost\n"
+    )
+    out = hrc(["list"], site, tmp_path)
+    assert out.returncode == 0
+    assert "plug-in node type 'ghost' from broken-plugin" in out.stderr and "No module named" in out.stderr
+    assert "sequence (composite)" in out.stdout
