@@ -98,7 +98,7 @@ def test_validate_many_files(capsys):
 def test_every_shipped_tree_validates(capsys):
     trees = sorted((REPO / "trees").glob("*.yaml"))
     assert trees
-    code, out, err = hrc(capsys, "validate", *map(str, trees))
+    code, _, err = hrc(capsys, "validate", *map(str, trees))
     assert code == 0, err
 
 

@@ -121,7 +121,7 @@ def test_parallel_fails_once_the_threshold_is_out_of_reach():
 
 
 def test_parallel_all_fails_on_the_first_failure_and_halts_the_rest():
-    result, world = go("parallel: [running, {always_failure: {reason: nope}}]")
+    result, _ = go("parallel: [running, {always_failure: {reason: nope}}]")
     assert not result.ok and outcome(result, "running")["halted"] == 1
     assert outcome(result, "always_failure")["reasons"] == {"nope": 1}
 
@@ -134,16 +134,16 @@ def test_inverter_and_force():
 
 
 def test_retry_counts_attempts():
-    result, world = go("retry: {attempts: 3, child: {probe: {fail_first: 2}}}")
+    result, _ = go("retry: {attempts: 3, child: {probe: {fail_first: 2}}}")
     assert result.ok and outcome(result, "probe")["FAILURE"] == 2 and outcome(result, "probe")["SUCCESS"] == 1
-    result, world = go("retry: {attempts: 2, child: {probe: {fail_first: 2}}}")
+    result, _ = go("retry: {attempts: 2, child: {probe: {fail_first: 2}}}")
     assert not result.ok and outcome(result, "probe")["FAILURE"] == 2
 
 
 def test_repeat_runs_the_child_n_times():
-    result, world = go("repeat: {times: 4, child: probe}")
+    result, _ = go("repeat: {times: 4, child: probe}")
     assert result.ok and outcome(result, "probe")["SUCCESS"] == 4
-    result, world = go("repeat: {times: 4, child: {probe: {fail_first: 2}}}")
+    result, _ = go("repeat: {times: 4, child: {probe: {fail_first: 2}}}")
     assert not result.ok and outcome(result, "probe")["FAILURE"] == 1
 
 

@@ -43,8 +43,7 @@ def test_same_seed_same_events_and_report():
     assert first == again
     assert first[1] != "" and first[1] == again[1]
     assert first != other  # the episode seeds, and so the random draws, differ
-    draws = [e for e in first[0]["episodes"]]
-    assert len({e["seed"] for e in draws}) == 3
+    assert len({e["seed"] for e in first[0]["episodes"]}) == 3
 
 
 def test_random_draws_come_from_the_episode_seed():
@@ -69,7 +68,6 @@ def test_time_limit_halts_the_tree_and_terminate_runs():
 
 def test_ctrl_c_halts_the_tree_and_stops_the_run():
     world = MemoryWorld(0.1)
-    tree = load("sequence: [{probe: {ticks: 100, name: hold}}]")
     tree = load_tree_text(
         "version: 1\nroot:\n  parallel:\n    - probe: {ticks: 100, name: hold}\n"
         "    - probe: {ticks: 100, interrupt_at: 0.5, name: trigger}\n",
@@ -152,7 +150,7 @@ def test_event_log_lines():
         (0.04, 3, "/timeout/running", "RUNNING", "HALTED"),
         (0.04, 3, "/timeout", "RUNNING", "FAILURE"),
     ]
-    failure = [e for e in events if e.get("to") == "FAILURE"][0]
+    failure = next(e for e in events if e.get("to") == "FAILURE")
     assert failure["reason"] == "timeout" and failure["feedback"] == "timed out after 0.04 s"
     assert events[-1]["status"] == "FAILURE"
 

@@ -33,10 +33,7 @@ def test_all_problems_of_a_file_are_reported_in_one_pass_with_exact_lines():
     assert "'for_each' is missing port 'as' (key)" in text
     assert "port 'seconds' of 'timeout' takes a literal value, not a reference" in text
     assert "duplicate node name 'twice' in the tree (first at line 19)" in text
-    assert all(
-        d.startswith(str(path.relative_to(Path.cwd())) if path.is_relative_to(Path.cwd()) else "")
-        for d in found
-    )
+    assert all(d.split(":")[0].endswith("broken/many_errors.yaml") for d in found)
 
 
 def test_misindented_ports_point_at_the_node_with_a_fix():
@@ -95,7 +92,8 @@ def test_names_from_other_libraries_get_a_hint():
 def test_bad_reference_syntax():
     found = errors_of("version: 1\nroot:\n  wait: {seconds: '{ t }'}\n")
     assert found == [
-        "t.yaml:3:19: error: malformed reference '{ t }'\n  hint: a reference is '{key}' with no spaces inside"
+        "t.yaml:3:19: error: malformed reference '{ t }'\n"
+        "  hint: a reference is '{key}' with no spaces inside"
     ]
 
 
@@ -121,7 +119,8 @@ def test_leaf_with_children_and_composite_without():
     found = errors_of("version: 1\nroot:\n  sequence:\n    - wait: [always_success]\n    - selector: []\n")
     assert found == [
         "t.yaml:4:7: error: 'wait' is a leaf and takes no children",
-        "t.yaml:4:7: error: 'wait' is missing port 'seconds' (number)\n  hint: seconds: simulated seconds to wait",
+        "t.yaml:4:7: error: 'wait' is missing port 'seconds' (number)\n"
+        "  hint: seconds: simulated seconds to wait",
         "t.yaml:5:7: error: 'selector' has no children\n  hint: give it a list of nodes under 'children:'",
     ]
 
@@ -138,14 +137,14 @@ def test_parallel_threshold_checked_against_children():
 
 def test_choices_and_minimum():
     found = errors_of(
-        "version: 1\nroot:\n  sequence:\n    - check: {key: k, op: '=>'}\n    - retry: {attempts: 0, child: running}\n"
-        "blackboard: {k: 1}\n"
+        "version: 1\nroot:\n  sequence:\n    - check: {key: k, op: '=>'}\n"
+        "    - retry: {attempts: 0, child: running}\nblackboard: {k: 1}\n"
     )
     assert "t.yaml:4:27: error: bad value string '=>' for port 'op' of 'check'" in found[0]
     assert "expected one of 'exists', '=='" in found[0]
     assert (
-        "t.yaml:5:25: error: bad value integer 0 for port 'attempts' of 'retry'\n  hint: expected a value >= 1"
-        in found[1]
+        "t.yaml:5:25: error: bad value integer 0 for port 'attempts' of 'retry'\n"
+        "  hint: expected a value >= 1" in found[1]
     )
 
 
