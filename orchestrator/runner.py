@@ -177,16 +177,38 @@ class EventLog:
 
 
 class _Episode:
-    """Ticks one built tree and keeps its books: outcome counts and status events."""
+    """Ticks one built tree and keeps its books: outcome counts and status events.
+
+    A node's status *changes* are recorded: when it starts, finishes, or is halted. Each new
+    run of a node counts, because it is reset to INVALID (through ``stop``) before it runs again:
+    a composite starting anew resets its children, ``for_each``, ``repeat`` and ``retry`` reset
+    theirs between runs. A node that a still-running reactive parent re-ticks with the same
+    result is one outcome, not one per tick.
+    """
 
     def __init__(self, root: py_trees.behaviour.Behaviour, context: Context, log: EventLog | None):
         self.root = root
         self.context = context
         self.log = log
         self.tick_index = 0
-        self.running: set[py_trees.behaviour.Behaviour] = set()
         self.counts: dict[str, list[int]] = {}
         self.reasons: dict[str, dict[str, int]] = {}
+        for node in root.iterate():
+            node.stop = self._watch_stop(node, node.stop)
+
+    def _watch_stop(self, node: py_trees.behaviour.Behaviour, stop: Callable[[Status], None]):
+        """Wrap ``node.stop`` to see resets and halts, which the tick generator does not yield."""
+
+        def watched(new_status: Status) -> None:
+            stop(new_status)  # children halted by this stop are recorded first, inside it
+            if new_status is _INVALID:
+                old = node.hrc_last
+                if old is not _INVALID:
+                    node.hrc_last = _INVALID
+                    if old is _RUNNING:
+                        self._changed(node, old, _INVALID)
+
+        return watched
 
     def emit(self, event: dict[str, Any]) -> None:
         if self.log is not None:
@@ -208,7 +230,9 @@ class _Episode:
                 counts[1] += 1
                 reason = node.reason
                 if reason:
-                    by_reason = self.reasons.setdefault(node.hrc_type, {})
+                    by_reason = self.reasons.get(node.hrc_type)
+                    if by_reason is None:
+                        by_reason = self.reasons[node.hrc_type] = {}
                     by_reason[reason] = by_reason.get(reason, 0) + 1
             else:
                 counts[2] += 1
@@ -217,7 +241,7 @@ class _Episode:
                 "event": "status",
                 "path": node.path,
                 "type": node.hrc_type,
-                "from": "RUNNING" if old is _RUNNING else "INVALID",
+                "from": old.name,
                 "to": new.name if new is not _INVALID else "HALTED",
             }
             if node.feedback_message:
@@ -229,36 +253,17 @@ class _Episode:
     def tick(self) -> None:
         """Tick the tree once and record every status change it caused."""
         self.tick_index += 1
-        running = self.running
         for node in self.root.tick():
             new = node.status
-            old = node.hrc_last
-            if new is _RUNNING:
-                if old is not _RUNNING:
-                    node.hrc_last = new
-                    running.add(node)
-                    self._changed(node, old, new)
-            else:
+            if new is not node.hrc_last:
+                old = node.hrc_last
                 node.hrc_last = new
-                if old is _RUNNING:
-                    running.discard(node)
-                    if running:  # children it halted on finishing are logged before it
-                        self._collect_halted()
                 self._changed(node, old, new)
-        if running:
-            self._collect_halted()
-
-    def _collect_halted(self) -> None:
-        for node in [n for n in self.running if n.status is not _RUNNING]:
-            self.running.discard(node)
-            node.hrc_last = node.status
-            self._changed(node, _RUNNING, node.status)
 
     def halt(self) -> None:
         """Preempt the whole tree: every running node's terminate() runs."""
         if self.root.status is _RUNNING:
             self.root.stop(_INVALID)
-        self._collect_halted()
 
     def outcomes(self) -> dict[str, dict[str, Any]]:
         return {

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import Diagnostic, Location, TreeError, did_you_mean
-from .ports import KEY_PATTERN, REQUIRED, TYPE_NAMES, parse_key
+from .ports import KEY_PATTERN, REQUIRED, TYPE_NAMES, parse_key, type_matches
 from .source import YMap, YSeq, load_yaml_file, load_yaml_text, location_of
 from .spec import SUPPORTED_VERSIONS, NodeSpec, SubtreeDef, SubtreePort, TreeSpec
 
@@ -279,6 +279,11 @@ class _Reader:
                     port.doc = str(value)
             if port.direction == "out" and port.default is not REQUIRED:
                 self.error(loc, f"output port '{pname}' cannot have a default")
+            elif port.default not in (REQUIRED, None) and not type_matches(port.type, port.default):
+                self.error(
+                    pbody.where("default"),
+                    f"default {port.default!r} of port '{pname}' is not of its type {TYPE_NAMES[port.type]}",
+                )
             subtree.ports[pname] = port
 
     # -- nodes -----------------------------------------------------------------------------

@@ -157,3 +157,43 @@ def test_python_dash_m_and_no_command():
     assert out.returncode == 0 and "episodes succeeded" in out.stdout
     out = subprocess.run([sys.executable, "-m", "orchestrator"], cwd=REPO, capture_output=True, text=True)
     assert out.returncode == 2 and "usage: hrc" in out.stdout
+
+
+def test_ctrl_c_halts_the_tree_writes_the_report_and_exits_130(tmp_path):
+    import select
+    import signal
+
+    tree = tmp_path / "forever.yaml"
+    tree.write_text("version: 1\nroot:\n  repeat: {times: 1000000000, child: always_success}\n")
+    report = tmp_path / "r.json"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "orchestrator",
+            "run",
+            str(tree),
+            "--time-limit",
+            "1e9",
+            "--log",
+            "/dev/stdout",
+            "--report",
+            str(report),
+        ],
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stdout is not None
+    ready, _, _ = select.select([proc.stdout], [], [], 120)  # a guard against a hang, not a timing
+    assert ready, "the run printed nothing"
+    first = proc.stdout.readline()  # the run has started once the log has reached the pipe
+    assert '"event":"episode_start"' in first
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err
+    episode = json.loads(report.read_text())["episodes"][0]
+    assert episode["stop_reason"] == "interrupted" and episode["status"] == "FAILURE"
+    assert '"to":"HALTED"' in out  # the running repeat was halted

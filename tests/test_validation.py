@@ -230,3 +230,11 @@ def test_shorthand_for_a_single_required_port():
         "t.yaml:3:8: error: 'set' takes its ports as a mapping, not a bare value 3\n"
         "  hint: write 'set: {port: value}'; its ports are: key, value"
     )
+
+
+def test_subtree_port_default_must_match_its_type():
+    found = errors_of(
+        "version: 1\nsubtrees:\n  s:\n    ports:\n      n: {type: integer, default: many}\n"
+        "    root: always_success\nroot: s\n"
+    )
+    assert found == ["t.yaml:5:35: error: default 'many' of port 'n' is not of its type integer"]

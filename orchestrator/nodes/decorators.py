@@ -36,6 +36,26 @@ def _inverter(args: BuildArgs) -> py_trees.behaviour.Behaviour:
     return py_trees.decorators.Inverter(args.name, args.children[0])
 
 
+class Retry(py_trees.decorators.Retry):
+    """py_trees' Retry, resetting the child before each new try so every try is its own run."""
+
+    def update(self) -> Status:
+        status = super().update()
+        if status == Status.RUNNING and self.decorated.status == Status.FAILURE:
+            self.decorated.stop(Status.INVALID)
+        return status
+
+
+class Repeat(py_trees.decorators.Repeat):
+    """py_trees' Repeat, resetting the child before each new run so every run is its own run."""
+
+    def update(self) -> Status:
+        status = super().update()
+        if status == Status.RUNNING and self.decorated.status == Status.SUCCESS:
+            self.decorated.stop(Status.INVALID)
+        return status
+
+
 @builtin_factory(
     "retry",
     "decorator",
@@ -43,7 +63,7 @@ def _inverter(args: BuildArgs) -> py_trees.behaviour.Behaviour:
     "Run the child again after a failure, up to `attempts` tries in all.",
 )
 def _retry(args: BuildArgs) -> py_trees.behaviour.Behaviour:
-    return py_trees.decorators.Retry(args.name, args.children[0], num_failures=args.literal("attempts"))
+    return Retry(args.name, args.children[0], num_failures=args.literal("attempts"))
 
 
 @builtin_factory(
@@ -53,7 +73,7 @@ def _retry(args: BuildArgs) -> py_trees.behaviour.Behaviour:
     "Run the child `times` times in a row; fail as soon as it fails.",
 )
 def _repeat(args: BuildArgs) -> py_trees.behaviour.Behaviour:
-    return py_trees.decorators.Repeat(args.name, args.children[0], num_success=args.literal("times"))
+    return Repeat(args.name, args.children[0], num_success=args.literal("times"))
 
 
 @builtin_factory(
@@ -220,6 +240,7 @@ class ForEach(_Decorator):
         if status == Status.SUCCESS:
             self.index += 1
             if self.index < len(self.items):
+                self.decorated.stop(Status.INVALID)  # each item is a run of its own
                 self._bind()
                 status = Status.RUNNING
         elif status == Status.FAILURE:

@@ -1,0 +1,485 @@
+"""Exporting a validated tree: a text drawing, a Graphviz graph, BehaviorTree.CPP v4 XML.
+
+Each exporter takes a :class:`~orchestrator.spec.TreeSpec` as returned by
+:func:`~orchestrator.treefile.load_tree` (validated: every node type is registered or is a
+subtree, shorthands are normalised into ``params``) and returns text::
+
+    from pathlib import Path
+
+    from orchestrator import load_tree
+    from orchestrator.export import to_btcpp, to_dot, to_text
+
+    tree = load_tree("trees/assembly_demo.yaml")
+    print(to_text(tree))                                        # for a terminal
+    Path("demo.dot").write_text(to_dot(tree))                   # dot -Tsvg demo.dot > demo.svg
+    Path("demo.xml").write_text(to_btcpp(tree))                 # open in Groot2
+
+The text view of a small tree, with a subtree ``fetch`` instantiated for each part::
+
+    demo  (demo.yaml)
+    sequence "main"
+    ├── for_each items={parts} as=part
+    │   └── fetch (subtree) part={part} done=fetched
+    │       └── sequence
+    │           ├── wait seconds=0.2
+    │           └── set key=done value=true
+    └── parallel success=one
+        ├── always_success
+        └── running
+
+The text and Graphviz views expand every subtree instance in place; the XML keeps subtrees as
+``<SubTree>`` references to one ``<BehaviorTree>`` per subtree, as BehaviorTree.CPP does.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from typing import Any
+
+import yaml
+
+from .build import _child_paths
+from .ports import REQUIRED, Port, parse_key, parse_ref
+from .registry import NodeType, Registry
+from .spec import NodeSpec, SubtreeDef, TreeSpec
+
+__all__ = ["to_btcpp", "to_dot", "to_text"]
+
+
+# -- the expanded tree shared by the text and Graphviz views -------------------------------------
+@dataclass
+class _Item:
+    """One node of the expanded tree: a node of the file, or a subtree definition (no root)."""
+
+    type: str
+    kind: str  # leaf, decorator, composite, subtree (an instance), definition, unknown
+    name: str | None = None
+    params: dict[str, Any] = field(default_factory=dict)
+    doc: str = ""
+    path: str = ""  # as in the event log: /main/for_each/fetch/sequence
+    children: list[_Item] = field(default_factory=list)
+
+
+def _expand(
+    spec: NodeSpec, tree: TreeSpec, registry: Registry, path: str, stack: tuple[str, ...] = ()
+) -> _Item:
+    node_type = registry.get(spec.type)
+    subtree = tree.subtrees.get(spec.type) if node_type is None else None
+    if subtree is None:
+        # an unregistered type only in a tree that was not validated: draw what is there
+        kind, doc = (node_type.kind, node_type.doc) if node_type is not None else ("unknown", "")
+        item = _Item(spec.type, kind, spec.name, dict(spec.params), doc, path)
+        paths = _child_paths(spec.children, path)
+        item.children = [
+            _expand(c, tree, registry, p, stack) for c, p in zip(spec.children, paths, strict=True)
+        ]
+        return item
+    if subtree.name in stack:  # validation reports this; never loop here
+        chain = " -> ".join([*stack, subtree.name])
+        raise ValueError(f"subtree '{subtree.name}' instantiates itself: {chain}")
+    item = _Item(spec.type, "subtree", spec.name, dict(spec.params), subtree.doc, path)
+    if subtree.root is not None:
+        inner = f"{path}/{subtree.root.label}"
+        item.children = [_expand(subtree.root, tree, registry, inner, (*stack, subtree.name))]
+    return item
+
+
+def _definition(subtree: SubtreeDef, tree: TreeSpec, registry: Registry) -> _Item:
+    """A subtree definition as a top-level item, for files that only define subtrees."""
+    ports = {name: port.direction for name, port in subtree.ports.items()}
+    item = _Item(subtree.name, "definition", None, ports, subtree.doc)
+    if subtree.root is not None:  # paths inside a definition are relative to an instance
+        item.children = [_expand(subtree.root, tree, registry, subtree.root.label, (subtree.name,))]
+    return item
+
+
+def _top_items(tree: TreeSpec, registry: Registry) -> list[_Item]:
+    """The root, expanded; or, for a file of subtrees only, each definition."""
+    if tree.root is not None:
+        return [_expand(tree.root, tree, registry, "/" + tree.root.label)]
+    return [_definition(subtree, tree, registry) for subtree in tree.subtrees.values()]
+
+
+# -- values as the YAML wrote them ---------------------------------------------------------------
+_RESOLVER = yaml.resolver.Resolver()
+_YAML_STR = "tag:yaml.org,2002:str"
+# YAML's indicators, plus `=` and `<` so that `op="=="` does not read as `op===`
+_QUOTE_FIRST = "?:,[]{}#&*!|>'\"%@`=<"
+
+
+def _needs_quotes(text: str) -> bool:
+    """Whether a string must be quoted to read back as that string (YAML's plain-scalar rules)."""
+    if parse_ref(text) is not None:
+        return False  # `{part}` is shown as written: it is how a tree file says "a key"
+    if not text or text[0] in _QUOTE_FIRST or any(c.isspace() or c in "\"'" for c in text):
+        return True
+    return _RESOLVER.resolve(yaml.ScalarNode, text, (True, False)) != _YAML_STR
+
+
+def _show(value: Any) -> str:
+    """A port value as YAML's flow style writes it: ``0.2``, ``true``, ``[a, b]``, ``{x: 1}``."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if value is None:
+        return "null"
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False) if _needs_quotes(value) else value
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{_show(k)}: {_show(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_show(v) for v in value) + "]"
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+def _port_texts(item: _Item) -> list[str]:
+    if item.kind == "definition":  # its ports by direction: `in=part,count out=done`
+        return [
+            f"{direction}=" + ",".join(n for n, d in item.params.items() if d == direction)
+            for direction in ("in", "out")
+            if direction in item.params.values()
+        ]
+    return [f"{name}={_show(value)}" for name, value in item.params.items()]
+
+
+# -- text ---------------------------------------------------------------------------------------
+def _line(item: _Item) -> str:
+    parts = [item.type]
+    if item.name is not None:
+        parts.append(json.dumps(item.name, ensure_ascii=False))
+    if item.kind == "subtree":
+        parts.append("(subtree)")
+    elif item.kind == "definition":
+        parts.append("(subtree definition)")
+    return " ".join(parts + _port_texts(item))
+
+
+def _draw(item: _Item, prefix: str, lines: list[str]) -> None:
+    for i, child in enumerate(item.children):
+        last = i == len(item.children) - 1
+        lines.append(prefix + ("└── " if last else "├── ") + _line(child))
+        _draw(child, prefix + ("    " if last else "│   "), lines)
+
+
+def to_text(tree: TreeSpec, registry: Registry | None = None) -> str:
+    """The tree drawn for a terminal, one node per line, subtree instances expanded beneath them.
+
+    >>> from orchestrator import load_tree_text
+    >>> tree = load_tree_text("version: 1\\nname: t\\nroot: {retry: {attempts: 2, child: running}}")
+    >>> print(to_text(tree), end="")
+    t  (<string>)
+    retry attempts=2
+    └── running
+    """
+    registry = registry or Registry.default()
+    lines = [f"{tree.name}  ({tree.file})"]
+    for item in _top_items(tree, registry):
+        lines.append(_line(item))
+        _draw(item, "", lines)
+    return "\n".join(lines) + "\n"
+
+
+# -- Graphviz -----------------------------------------------------------------------------------
+_DOT_SHAPES = {
+    "composite": 'shape=box, style="filled", fillcolor="#dbe8f7"',
+    "decorator": 'shape=hexagon, style="filled", fillcolor="#fbefd5"',
+    "leaf": 'shape=box, style="rounded,filled", fillcolor="#e3f4e1"',
+    "subtree": 'shape=folder, style="dashed"',
+    "definition": 'shape=folder, style="bold"',
+    "unknown": 'shape=box, style="dotted"',
+}
+
+
+def _dot_string(text: str) -> str:
+    """A DOT double-quoted string; newlines become ``\\n`` line breaks of a label."""
+    escaped = text.replace("\\", "\\\\").replace('"', '\\"')
+    return '"' + escaped.replace("\r\n", "\n").replace("\r", "\n").replace("\n", "\\n") + '"'
+
+
+def to_dot(tree: TreeSpec, registry: Registry | None = None) -> str:
+    """A Graphviz ``digraph`` of the tree: one graph node per tree node (subtrees expanded).
+
+    Graph nodes are ``n0``, ``n1``, ... in depth-first order, so the ids of a file's nodes stay
+    the same from one export to the next. Render with ``dot -Tsvg tree.dot -o tree.svg``.
+    """
+    registry = registry or Registry.default()
+    title = f"{tree.name}  ({tree.file})"
+    out = [
+        f"digraph {_dot_string(tree.name)} {{",
+        # ordering=out keeps children left to right in the order they run
+        f'  graph [label={_dot_string(title)}, labelloc=t, rankdir=TB, ordering=out, fontname="Helvetica"];',
+        '  node [fontname="Helvetica", fontsize=11];',
+        "  edge [arrowsize=0.7];",
+    ]
+    edges: list[str] = []
+    counter = 0
+
+    def visit(item: _Item) -> None:
+        nonlocal counter
+        node_id = f"n{counter}"
+        counter += 1
+        lines = [item.type + (" (subtree)" if item.kind == "subtree" else "")]
+        if item.name is not None:
+            lines.append(item.name)
+        lines += _port_texts(item)
+        label = "\n".join(lines)
+        attrs = f"label={_dot_string(label)}, {_DOT_SHAPES[item.kind]}"
+        tooltip = "\n".join(t for t in (item.path, item.doc) if t)
+        if tooltip:
+            attrs += f", tooltip={_dot_string(tooltip)}"
+        out.append(f"  {node_id} [{attrs}];")
+        # the edge into an expanded subtree is dashed, like the instance's box
+        style = " [style=dashed]" if item.kind == "subtree" else ""
+        for child in item.children:
+            edges.append(f"  {node_id} -> n{counter}{style};")  # the id visit() gives the child
+            visit(child)
+
+    for item in _top_items(tree, registry):
+        visit(item)
+    return "\n".join([*out, *edges, "}"]) + "\n"
+
+
+# -- BehaviorTree.CPP v4 ------------------------------------------------------------------------
+#: hrc types written as the BT.CPP v4 built-in of the same semantics (the others need a model).
+BTCPP_BUILTINS = {
+    "sequence": "Sequence",
+    "reactive_sequence": "ReactiveSequence",
+    "selector": "Fallback",
+    "reactive_selector": "ReactiveFallback",
+    "parallel": "Parallel",
+    "inverter": "Inverter",
+    "retry": "RetryUntilSuccessful",
+    "repeat": "Repeat",
+    "timeout": "Timeout",
+    "force_success": "ForceSuccess",
+    "force_failure": "ForceFailure",
+    "always_success": "AlwaysSuccess",
+    "always_failure": "AlwaysFailure",
+    "wait": "Sleep",
+}
+
+# Names BT.CPP gives a meaning of its own: a plug-in type called so is written in the explicit
+# form `<Action ID="...">` so that it is not read as BT.CPP's node.
+_BTCPP_RESERVED = {
+    *BTCPP_BUILTINS.values(),
+    "root",
+    "BehaviorTree",
+    "TreeNodesModel",
+    "SubTree",
+    "Action",
+    "Condition",
+    "Control",
+    "Decorator",
+    "SequenceWithMemory",
+    "ParallelAll",
+    "IfThenElse",
+    "WhileDoElse",
+    "Switch2",
+    "Switch3",
+    "Switch4",
+    "Switch5",
+    "Switch6",
+    "KeepRunningUntilFailure",
+    "RunOnce",
+    "Delay",
+    "Precondition",
+    "Script",
+    "ScriptCondition",
+    "SetBlackboard",
+    "UnsetBlackboard",
+    "WasEntryUpdated",
+    "SkipUnlessUpdated",
+    "WaitValueUpdate",
+    "LoopInt",
+    "LoopDouble",
+    "LoopString",
+    "LoopBool",
+}
+_XML_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
+
+#: C++ type names shown in Groot2 for hrc port types; the others take any type.
+_CPP_TYPES = {str: "std::string", int: "int", float: "double", bool: "bool"}
+_ANY_CPP_TYPE = "BT::AnyTypeAllowed"
+
+
+def _attr(value: Any) -> str:
+    """An XML attribute value: strings as they are, everything else as compact JSON."""
+    if isinstance(value, str):
+        return value
+    return json.dumps(value, separators=(",", ":"), ensure_ascii=False, default=str)
+
+
+def _key_attr(value: Any) -> str:
+    """The value of a key-naming port, braced as BT.CPP writes a blackboard entry."""
+    key = parse_key(value) if isinstance(value, str) else None
+    return "{" + key + "}" if key else _attr(value)
+
+
+def _millis(seconds: Any) -> str | None:
+    """Seconds as whole milliseconds, or None for a value that is not a literal number."""
+    if isinstance(seconds, bool) or not isinstance(seconds, int | float):
+        return None
+    return str(round(seconds * 1000))
+
+
+_COUNTS = {"retry": ("attempts", "num_attempts"), "repeat": ("times", "num_cycles")}
+
+
+def _builtin_attrs(spec: NodeSpec, node_type: NodeType) -> tuple[str, dict[str, str]] | None:
+    """The BT.CPP built-in element and its attributes for ``spec``, or None to write it as itself."""
+    params = spec.params
+    if spec.type == "parallel":
+        n = len(spec.children)
+        port = node_type.port("success")
+        success = params.get("success", port.default if port is not None else "all")
+        needed = n if success == "all" else min(1, n) if success == "one" else success
+        if isinstance(needed, bool) or not isinstance(needed, int):
+            return None
+        # hrc fails as soon as more than n - needed children have failed
+        return "Parallel", {"success_count": str(needed), "failure_count": str(n - needed + 1)}
+    if spec.type in _COUNTS:
+        port, attribute = _COUNTS[spec.type]
+        count = params.get(port)
+        if isinstance(count, bool) or not isinstance(count, int):
+            return None
+        return BTCPP_BUILTINS[spec.type], {attribute: str(count)}
+    if spec.type in ("timeout", "wait"):
+        msec = _millis(params.get("seconds"))
+        # a wait of "{key}" seconds stays a `wait`: Sleep's msec would read the key as milliseconds
+        return None if msec is None else (BTCPP_BUILTINS[spec.type], {"msec": msec})
+    if spec.type == "always_failure":
+        return "AlwaysFailure", {}  # BT.CPP has no failure reasons
+    if not node_type.ports:
+        return BTCPP_BUILTINS[spec.type], {}
+    return None
+
+
+class _BtcppWriter:
+    def __init__(self, tree: TreeSpec, registry: Registry):
+        self.tree = tree
+        self.registry = registry
+        self.models: dict[str, NodeType] = {}  # the types written as themselves
+
+    def node(self, spec: NodeSpec, parent: ET.Element) -> None:
+        node_type = self.registry.get(spec.type)
+        subtree = self.tree.subtrees.get(spec.type) if node_type is None else None
+        attrs: dict[str, str] = {}
+        if subtree is not None:
+            tag = "SubTree"
+            attrs["ID"] = subtree.name
+            ports = self.instance_ports(spec, subtree)
+        elif node_type is None:
+            tag = self.element_name(spec.type, "Action", attrs)
+            ports = {k: _attr(v) for k, v in spec.params.items()}
+        else:
+            mapped = _builtin_attrs(spec, node_type) if spec.type in BTCPP_BUILTINS else None
+            if mapped is not None:
+                tag, ports = mapped
+            else:
+                self.models.setdefault(node_type.name, node_type)
+                tag = self.element_name(spec.type, _model_tag(node_type), attrs)
+                ports = {}
+                for pname, value in spec.params.items():
+                    port = node_type.port(pname)
+                    ports[pname] = _key_attr(value) if port is not None and port.names_key else _attr(value)
+        if spec.name is not None:
+            attrs["name"] = spec.name
+        attrs.update(ports)
+        element = ET.SubElement(parent, tag, attrs)
+        for child in spec.children:
+            self.node(child, element)
+
+    @staticmethod
+    def element_name(type_name: str, model_tag: str, attrs: dict[str, str]) -> str:
+        """``<type .../>``, or ``<Action ID="type" .../>`` when the name cannot be an element's."""
+        if _XML_NAME.fullmatch(type_name) and type_name not in _BTCPP_RESERVED:
+            return type_name
+        attrs["ID"] = type_name
+        return model_tag
+
+    @staticmethod
+    def instance_ports(spec: NodeSpec, subtree: SubtreeDef) -> dict[str, str]:
+        ports: dict[str, str] = {}
+        for pname, port in subtree.ports.items():
+            if pname in spec.params:
+                value = spec.params[pname]
+                ports[pname] = _key_attr(value) if port.direction == "out" else _attr(value)
+            elif port.direction == "in" and port.default is not REQUIRED:
+                # BT.CPP has no port defaults for subtrees: an unset port would have no value
+                ports[pname] = _attr(port.default)
+        return ports
+
+    def used_subtrees(self) -> list[SubtreeDef]:
+        """The subtrees the main tree instantiates, directly or not (all of them when it has no root)."""
+        if self.tree.root is None:
+            return list(self.tree.subtrees.values())
+        used: set[str] = set()
+        pending = [self.tree.root]
+        while pending:
+            for spec in pending.pop().walk():
+                subtree = self.tree.subtrees.get(spec.type)
+                if subtree is not None and spec.type not in self.registry and subtree.name not in used:
+                    used.add(subtree.name)
+                    if subtree.root is not None:
+                        pending.append(subtree.root)
+        return [s for s in self.tree.subtrees.values() if s.name in used]
+
+    def model(self, parent: ET.Element) -> None:
+        models = ET.SubElement(parent, "TreeNodesModel")
+        for name in sorted(self.models):
+            node_type = self.models[name]
+            element = ET.SubElement(models, _model_tag(node_type), {"ID": name})
+            for port in node_type.ports:
+                tag = "output_port" if port.direction == "out" else "input_port"
+                ET.SubElement(element, tag, _port_model(port)).text = port.doc or None
+
+
+def _model_tag(node_type: NodeType) -> str:
+    if node_type.name == "check":
+        return "Condition"
+    return {"leaf": "Action", "decorator": "Decorator", "composite": "Control"}[node_type.kind]
+
+
+def _port_model(port: Port) -> dict[str, str]:
+    attrs = {"name": port.name, "type": _CPP_TYPES.get(port.type, _ANY_CPP_TYPE)}
+    if not port.required and port.default is not None:
+        attrs["default"] = _key_attr(port.default) if port.names_key else _attr(port.default)
+    return attrs
+
+
+def _unique_id(name: str, taken: set[str]) -> str:
+    """``name``, else ``name_main``, else ``name_main2``, ... whichever is not taken."""
+    candidate, n = (name if name not in taken else f"{name}_main"), 2
+    while candidate in taken:
+        candidate, n = f"{name}_main{n}", n + 1
+    return candidate
+
+
+def to_btcpp(tree: TreeSpec, registry: Registry | None = None) -> str:
+    """BehaviorTree.CPP v4 XML of the tree, as Groot2 opens it.
+
+    Built-ins map to the BT.CPP built-in of the same semantics (``selector`` is ``Fallback``,
+    ``parallel: {success: one}`` is ``Parallel success_count="1" failure_count="N"``, times
+    in seconds become ``msec``); every other type is written as an element of its own name and
+    declared with its ports in ``<TreeNodesModel>``. Key-naming ports are written ``{key}``.
+    A subtree becomes a ``<BehaviorTree>`` of its own and each instance a ``<SubTree ID=..>``
+    whose attributes remap its ports; an input port left at its default is written with it.
+    """
+    registry = registry or Registry.default()
+    writer = _BtcppWriter(tree, registry)
+    subtrees = writer.used_subtrees()
+    # a BehaviorTree ID is unique in a file; a tree named like one of its subtrees is renamed
+    main_id = _unique_id(tree.name, {s.name for s in subtrees})
+    root = ET.Element("root", {"BTCPP_format": "4"})
+    if tree.root is not None:
+        root.set("main_tree_to_execute", main_id)
+        writer.node(tree.root, ET.SubElement(root, "BehaviorTree", {"ID": main_id}))
+    for subtree in subtrees:
+        element = ET.SubElement(root, "BehaviorTree", {"ID": subtree.name})
+        if subtree.root is not None:
+            writer.node(subtree.root, element)
+    writer.model(root)
+    ET.indent(root, space="  ")
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
