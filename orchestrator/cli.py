@@ -27,9 +27,9 @@ from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
 from .source import load_yaml_text
 from .treefile import load_tree, shipped_trees
-from .world import MemoryWorld
+from .world import MemoryWorld, WorldError, open_world
 
-DEFAULT_TREE = "assembly_demo"
+DEFAULT_TREE = "pick_and_handover"
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
@@ -124,6 +124,17 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="KEY=VALUE",
         help="override an initial blackboard value (repeatable); VALUE is read as YAML",
     )
+    p.add_argument(
+        "--scene", help="run in this scene instead of the tree's 'scene:' (a name or an MJCF path)"
+    )
+    p.add_argument(
+        "--physics",
+        choices=("dynamic", "kinematic"),
+        default="dynamic",
+        help="dynamic: contact physics; kinematic: trajectories followed exactly, for long runs",
+    )
+    p.add_argument("--video", metavar="FILE.mp4", help="render the run offscreen to an mp4 video")
+    p.add_argument("--viewer", action="store_true", help="watch the run in MuJoCo's viewer (needs a display)")
     p.add_argument("--quiet", action="store_true", help="print only the summary line")
 
     p = sub.add_parser("validate", help="check tree files without running them")
@@ -174,6 +185,31 @@ def _episode_line(result: EpisodeResult) -> str:
     return line
 
 
+def _world_for(tree: Any, args: argparse.Namespace) -> Any:
+    """The world a run happens in: the tree's scene (or --scene) in MuJoCo, else a plain clock."""
+    scene = args.scene or tree.scene
+    if scene is None:
+        for flag, value in (("--video", args.video), ("--viewer", args.viewer)):
+            if value:
+                raise UsageError(f"{flag} needs a scene: the tree has no 'scene:' (give one with --scene)")
+        return MemoryWorld(args.period)
+    try:
+        world = open_world(scene, physics=args.physics, control_period_s=args.period)
+    except WorldError as exc:
+        raise UsageError(f"cannot open scene '{scene}': {exc}") from None
+    try:
+        if args.video:
+            if not args.video.endswith(".mp4"):
+                raise UsageError(f"--video writes an mp4 file, got {args.video!r}")
+            world.record_video(args.video)
+        if args.viewer:
+            world.open_viewer()
+    except ValueError as exc:  # the world says why it cannot record or show
+        world.close()
+        raise UsageError(str(exc)) from None
+    return world
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     overrides = _parse_set(args.set)
     tree = load_tree(args.tree, blackboard_keys=overrides)
@@ -190,9 +226,10 @@ def cmd_run(args: argparse.Namespace) -> int:
                 log_stream = open(args.log, "w", encoding="utf-8")
             except OSError as exc:
                 raise UsageError(f"cannot write {args.log}: {exc.strerror}") from None
+        world = _world_for(tree, args)
         runner = Runner(
             tree,
-            world=MemoryWorld(args.period),
+            world=world,
             time_limit_s=args.time_limit,
             log=log_stream,
             blackboard=overrides,

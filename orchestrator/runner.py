@@ -362,6 +362,8 @@ class Runner:
                     stop_reason = "time_limit"
                     break
                 world.advance()
+                for event in world.pop_events():
+                    episode.emit(event)
         except KeyboardInterrupt:
             stop_reason = "interrupted"
         except Exception as exc:

@@ -40,6 +40,10 @@ class World(abc.ABC):
     def close(self) -> None:  # noqa: B027 - optional
         """Release resources (renderers, viewers). Called once when the run ends."""
 
+    def pop_events(self) -> list[dict[str, Any]]:
+        """Events the world itself saw since the last call (the person took a part, ...), for the log."""
+        return []
+
     def describe(self) -> dict[str, Any]:
         """A JSON-ready description of the world for the report."""
         return {"world": type(self).__name__, "control_period_s": self.control_period_s}
@@ -68,3 +72,30 @@ class MemoryWorld(World):
 
     def advance(self) -> None:
         self.steps += 1
+
+
+WORLDS_ENTRY_POINT_GROUP = "hrc_orchestrator.worlds"
+
+
+class WorldError(ValueError):
+    """A world could not be opened (unknown kind, missing scene, bad option)."""
+
+
+def open_world(scene: str, kind: str = "mujoco", **options: Any) -> World:
+    """Open the world of ``kind`` on ``scene``, through the ``hrc_orchestrator.worlds`` entry points.
+
+    The orchestrator never imports a simulator itself: the MuJoCo world is a plug-in like any
+    other (``scenes.world:open_world``). ``options`` go to the world's factory (``physics``,
+    ``control_period_s``, ...).
+    """
+    from importlib import metadata
+
+    found = {e.name: e for e in metadata.entry_points(group=WORLDS_ENTRY_POINT_GROUP)}
+    if kind not in found:
+        known = ", ".join(sorted(found)) or "none installed"
+        raise WorldError(f"no world of kind '{kind}' (installed: {known})")
+    factory = found[kind].load()
+    try:
+        return factory(scene, **options)
+    except (ValueError, KeyError, OSError) as exc:
+        raise WorldError(str(exc)) from None

@@ -39,7 +39,7 @@ class Limits:
     torque: np.ndarray
 
     def scaled(self, speed: float) -> Limits:
-        """Limits for a speed scale in (0, 1]: velocity × s, acceleration × s², jerk × s³.
+        """Limits for a speed scale in (0, 1]: velocity x s, acceleration x s², jerk x s³.
 
         Scaling this way makes a trajectory exactly ``1/s`` times slower in time.
         """
@@ -156,11 +156,15 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
     )
     axis_name = tool.get("approach_axis", "z")
     if axis_name not in ("x", "y", "z"):
-        r.problems.append(_err(tool.where("approach_axis"), f"approach_axis must be x, y or z, got {axis_name!r}"))
+        r.problems.append(
+            _err(tool.where("approach_axis"), f"approach_axis must be x, y or z, got {axis_name!r}")
+        )
         axis_name = "z"
     mjcf = path.parent / r.text(doc, "mjcf")
     if r.text(doc, "mjcf") and not mjcf.is_file():
-        r.problems.append(_err(doc.where("mjcf"), f"MJCF file '{doc.get('mjcf')}' not found (looked for {mjcf})"))
+        r.problems.append(
+            _err(doc.where("mjcf"), f"MJCF file '{doc.get('mjcf')}' not found (looked for {mjcf})")
+        )
     spec = RobotSpec(
         name=r.text(doc, "name"),
         file=path,

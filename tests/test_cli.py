@@ -29,7 +29,7 @@ def test_run_default_tree(capsys, tmp_path):
         capsys, "run", "--report", str(tmp_path / "r.json"), "--log", str(tmp_path / "e.jsonl")
     )
     assert code == 0, err
-    assert "assembly_demo: 1/1 episodes succeeded (seed 0" in out
+    assert "pick_and_handover: 1/1 episodes succeeded (seed 0" in out
     report = json.loads((tmp_path / "r.json").read_text())
     assert report["summary"]["succeeded"] == 1
     assert (tmp_path / "e.jsonl").read_text().count("\n") > 10

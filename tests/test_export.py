@@ -131,22 +131,22 @@ def test_text_of_a_file_of_subtrees_only_shows_each_definition():
         version: 1
         name: library
         subtrees:
-          pick:
+          fetch:
             ports: {part: {}, got: {direction: out}}
             root: {set: {key: got, value: "{part}"}}
-          pick_two:
-            root: {sequence: [{pick: {part: a}}, {pick: {part: b}}]}
+          fetch_two:
+            root: {sequence: [{fetch: {part: a}}, {fetch: {part: b}}]}
         """
     )
     assert to_text(tree).splitlines() == [
         "library  (<string>)",
-        "pick (subtree definition) in=part out=got",
+        "fetch (subtree definition) in=part out=got",
         "└── set key=got value={part}",
-        "pick_two (subtree definition)",
+        "fetch_two (subtree definition)",
         "└── sequence",
-        "    ├── pick (subtree) part=a",
+        "    ├── fetch (subtree) part=a",
         "    │   └── set key=got value={part}",
-        "    └── pick (subtree) part=b",
+        "    └── fetch (subtree) part=b",
         "        └── set key=got value={part}",
     ]
 
@@ -396,24 +396,24 @@ def test_btcpp_has_one_behavior_tree_per_used_subtree_with_unique_ids():
     tree = load(
         """\
         version: 1
-        name: pick
+        name: fetch
         subtrees:
-          pick:
-            root: {sequence: [{place: {}}, always_success]}
-          place:
+          fetch:
+            root: {sequence: [{put: {}}, always_success]}
+          put:
             root: always_success
           unused:
             root: running
-        root: {pick: {name: first}}
+        root: {fetch: {name: first}}
         """
     )
     root = btcpp(tree)
     # the main tree is named like a subtree: its ID is made unique
-    assert root.get("main_tree_to_execute") == "pick_main"
+    assert root.get("main_tree_to_execute") == "fetch_main"
     trees = behavior_trees(root)
-    assert list(trees) == ["pick_main", "pick", "place"]
-    assert trees["pick_main"][0].attrib == {"ID": "pick", "name": "first"}
-    assert trees["pick"][0][0].attrib == {"ID": "place"}
+    assert list(trees) == ["fetch_main", "fetch", "put"]
+    assert trees["fetch_main"][0].attrib == {"ID": "fetch", "name": "first"}
+    assert trees["fetch"][0][0].attrib == {"ID": "put"}
 
 
 def test_btcpp_of_a_file_of_subtrees_only():

@@ -28,7 +28,10 @@ def test_the_hand_takes_an_offered_part_and_puts_it_down_later():
     assert [e[1:] for e in events] == [("take", "block_red"), ("put_down", "block_red")]
     took_at = events[0][0]
     # it reacts after its reaction time, then reaches the 10 cm at its reach speed
-    assert took_at >= offered_from + params.reaction_time_s + (0.1 - params.grasp_distance) / params.reach_speed - dt
+    assert (
+        took_at
+        >= offered_from + params.reaction_time_s + (0.1 - params.grasp_distance) / params.reach_speed - dt
+    )
     assert body.waited_s == took_at
     assert np.allclose(hand, REST)
 

@@ -27,8 +27,12 @@ def test_speed_scaling_makes_motions_proportionally_slower():
 
 def test_a_broken_spec_lists_every_problem(tmp_path):
     good = load_robot_spec("panda").file.read_text()
-    broken = good.replace("velocity: [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]", "velocity: [2.175, 2.175]")
-    broken = broken.replace("mjcf: panda.xml", "mjcf: nowhere.xml").replace("approach_axis: z", "approach_axis: w")
+    broken = good.replace(
+        "velocity: [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]", "velocity: [2.175, 2.175]"
+    )
+    broken = broken.replace("mjcf: panda.xml", "mjcf: nowhere.xml").replace(
+        "approach_axis: z", "approach_axis: w"
+    )
     path = tmp_path / "robot.yaml"
     path.write_text(broken)
     with pytest.raises(RobotSpecError) as info:

@@ -50,8 +50,8 @@ GOOD_TREES = [
     name: library
     include: []
     subtrees:
-      pick:
-        doc: pick a part
+      fetch:
+        doc: fetch a part
         ports:
           part: {default: bolt}
           count: {type: integer, default: 1}
@@ -59,7 +59,7 @@ GOOD_TREES = [
           anything: null
         root: {set: {key: got, value: "{part}"}}
       twice:
-        root: {repeat: {times: 2, child: {pick: {name: one pick, count: 2, anything: [1]}}}}
+        root: {repeat: {times: 2, child: {fetch: {name: one fetch, count: 2, anything: [1]}}}}
     """,
 ]
 

@@ -1,0 +1,83 @@
+<!--
+  Transparent TD learning (paper 003): the robot points at five coloured balls aligned in
+  fixed positions, in a taught sequence. The paper does not name the colours; these are red,
+  green, blue, yellow, purple. Each 5 cm ball (50 g) rests on three pegs of a static cup, so
+  it stays in place; ball_<colour>_target is the pointing target at its centre.
+
+  Names and conventions: scenes/SCENES.md. Parts: ball_red, ball_green, ball_blue, ball_yellow, ball_purple.
+-->
+<mujoco model="coloured_balls">
+  <include file="robots/panda/panda.xml"/>
+  <include file="common/workcell.xml"/>
+
+  <worldbody>
+    <!-- cup of the red ball: a foot and three pegs the ball rests on -->
+    <geom name="cup_red" class="fixture" type="cylinder" size="0.03 0.004" pos="0.5 -0.24 0.004" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_red_peg_1" class="fixture" type="sphere" size="0.006" pos="0.516 -0.24 0.014" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_red_peg_2" class="fixture" type="sphere" size="0.006" pos="0.492 -0.22614 0.014" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_red_peg_3" class="fixture" type="sphere" size="0.006" pos="0.492 -0.25386 0.014" rgba="0.3 0.3 0.32 1"/>
+    <!-- cup of the green ball: a foot and three pegs the ball rests on -->
+    <geom name="cup_green" class="fixture" type="cylinder" size="0.03 0.004" pos="0.5 -0.12 0.004" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_green_peg_1" class="fixture" type="sphere" size="0.006" pos="0.516 -0.12 0.014" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_green_peg_2" class="fixture" type="sphere" size="0.006" pos="0.492 -0.10614 0.014" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_green_peg_3" class="fixture" type="sphere" size="0.006" pos="0.492 -0.13386 0.014" rgba="0.3 0.3 0.32 1"/>
+    <!-- cup of the blue ball: a foot and three pegs the ball rests on -->
+    <geom name="cup_blue" class="fixture" type="cylinder" size="0.03 0.004" pos="0.5 0 0.004" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_blue_peg_1" class="fixture" type="sphere" size="0.006" pos="0.516 0 0.014" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_blue_peg_2" class="fixture" type="sphere" size="0.006" pos="0.492 0.01386 0.014" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_blue_peg_3" class="fixture" type="sphere" size="0.006" pos="0.492 -0.01386 0.014" rgba="0.3 0.3 0.32 1"/>
+    <!-- cup of the yellow ball: a foot and three pegs the ball rests on -->
+    <geom name="cup_yellow" class="fixture" type="cylinder" size="0.03 0.004" pos="0.5 0.12 0.004" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_yellow_peg_1" class="fixture" type="sphere" size="0.006" pos="0.516 0.12 0.014" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_yellow_peg_2" class="fixture" type="sphere" size="0.006" pos="0.492 0.13386 0.014" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_yellow_peg_3" class="fixture" type="sphere" size="0.006" pos="0.492 0.10614 0.014" rgba="0.3 0.3 0.32 1"/>
+    <!-- cup of the purple ball: a foot and three pegs the ball rests on -->
+    <geom name="cup_purple" class="fixture" type="cylinder" size="0.03 0.004" pos="0.5 0.24 0.004" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_purple_peg_1" class="fixture" type="sphere" size="0.006" pos="0.516 0.24 0.014" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_purple_peg_2" class="fixture" type="sphere" size="0.006" pos="0.492 0.25386 0.014" rgba="0.3 0.3 0.32 1"/>
+    <geom name="cup_purple_peg_3" class="fixture" type="sphere" size="0.006" pos="0.492 0.22614 0.014" rgba="0.3 0.3 0.32 1"/>
+
+    <body name="ball_red" pos="0.5 -0.24 0.04055">
+      <freejoint name="ball_red"/>
+      <geom name="ball_red" class="part" type="sphere" size="0.025" mass="0.05" rgba="0.9 0.12 0.1 1"/>
+      <site name="ball_red_grasp" class="grasp" quat="0 1 0 0"/>
+      <site name="ball_red_target" class="target"/>
+    </body>
+    <body name="ball_green" pos="0.5 -0.12 0.04055">
+      <freejoint name="ball_green"/>
+      <geom name="ball_green" class="part" type="sphere" size="0.025" mass="0.05" rgba="0.1 0.75 0.2 1"/>
+      <site name="ball_green_grasp" class="grasp" quat="0 1 0 0"/>
+      <site name="ball_green_target" class="target"/>
+    </body>
+    <body name="ball_blue" pos="0.5 0 0.04055">
+      <freejoint name="ball_blue"/>
+      <geom name="ball_blue" class="part" type="sphere" size="0.025" mass="0.05" rgba="0.12 0.3 0.9 1"/>
+      <site name="ball_blue_grasp" class="grasp" quat="0 1 0 0"/>
+      <site name="ball_blue_target" class="target"/>
+    </body>
+    <body name="ball_yellow" pos="0.5 0.12 0.04055">
+      <freejoint name="ball_yellow"/>
+      <geom name="ball_yellow" class="part" type="sphere" size="0.025" mass="0.05" rgba="0.95 0.85 0.1 1"/>
+      <site name="ball_yellow_grasp" class="grasp" quat="0 1 0 0"/>
+      <site name="ball_yellow_target" class="target"/>
+    </body>
+    <body name="ball_purple" pos="0.5 0.24 0.04055">
+      <freejoint name="ball_purple"/>
+      <geom name="ball_purple" class="part" type="sphere" size="0.025" mass="0.05" rgba="0.55 0.2 0.75 1"/>
+      <site name="ball_purple_grasp" class="grasp" quat="0 1 0 0"/>
+      <site name="ball_purple_target" class="target"/>
+    </body>
+
+
+  </worldbody>
+
+  <!-- the person takes a part by activating its weld to the hand (set eq_data's relative pose
+       to the current one first: without it the weld pulls the part to its qpos0 offset) -->
+  <equality>
+    <weld name="person_grasp_ball_red" body1="person_hand" body2="ball_red" active="false" solref="0.005 1"/>
+    <weld name="person_grasp_ball_green" body1="person_hand" body2="ball_green" active="false" solref="0.005 1"/>
+    <weld name="person_grasp_ball_blue" body1="person_hand" body2="ball_blue" active="false" solref="0.005 1"/>
+    <weld name="person_grasp_ball_yellow" body1="person_hand" body2="ball_yellow" active="false" solref="0.005 1"/>
+    <weld name="person_grasp_ball_purple" body1="person_hand" body2="ball_purple" active="false" solref="0.005 1"/>
+  </equality>
+</mujoco>

@@ -1,0 +1,116 @@
+"""``handover``: give the held part to the person, releasing it only once they hold it."""
+
+from __future__ import annotations
+
+import numpy as np
+from py_trees.common import Status
+
+from orchestrator import Input, Output
+
+from .skill import Run, Skill, SkillFailed
+
+#: How far short of the person's waiting hand the part is offered (m): the person reaches the rest.
+DROP_OFF_DISTANCES = {"close": 0.0, "middle": 0.10, "far": 0.20}
+#: Tool speeds count as "near the person" within this distance of their hand (m).
+NEAR_PERSON_M = 0.5
+
+
+class Handover(Skill):
+    """Hand the held part to the person.
+
+    After ``delay_s`` (the robot's reaction time) it carries the part towards the handover
+    region, stopping ``drop_off_distance`` short of the person's waiting hand (``close``,
+    ``middle``, ``far``), holds it there until the person has taken it — the part welded to
+    their palm — and only then opens and retreats. Fails with ``object_missing`` (nothing held),
+    ``timeout`` (nobody took it within ``max_wait_s``), ``grasp_lost`` or ``unreachable``.
+
+    It records what the person experienced — ``peak_tool_speed`` near them (m/s),
+    ``release_distance_m`` (their palm to the part at release), ``waited_s`` (from when they
+    expected a part until they had it) and ``right_part`` — in the report's ``skills`` list,
+    the event log, and the ``experience`` output.
+    """
+
+    type_name = "handover"
+    ports = (
+        *Skill.ports,
+        Input("part", str, doc="the held part to hand over"),
+        Input(
+            "drop_off_distance",
+            str,
+            "close",
+            "how far from the person's hand the part is offered",
+            choices=tuple(DROP_OFF_DISTANCES),
+        ),
+        Input("delay_s", float, 0.0, "reaction time before the robot moves (s)", minimum=0.0),
+        Input("requested", str, "", "the part the person asked for (empty: the part given)"),
+        Input("max_wait_s", float, 15.0, "how long to hold the part out before giving up (s)", minimum=0.0),
+        Output("experience", "the key that receives the measurements (a mapping)"),
+    )
+
+    def run(self) -> Run:
+        world, part = self.world, self.input("part")
+        self.require_part(part)
+        if not world.has_person:
+            raise SkillFailed("object_missing", "the scene has no person to hand over to")
+        if not world.in_gripper(part):
+            raise SkillFailed("object_missing", f"'{part}' is not in the gripper")
+        requested = self.input("requested") or part
+        drop_off = self.input("drop_off_distance")
+        self.measurements.update(part=part, requested=requested, drop_off_distance=drop_off, speed=self.speed)
+        self.allowed_contacts = {part}
+        self.carrying = part
+        self.peak = 0.0
+        world.person.expect(requested, self.now)
+        yield from self.wait(self.input("delay_s"))
+        tool, rot = world.tool_pose()
+        grasp_to_tool = tool - world.grasp_point(part)
+        region = world.site_pos("handover_region")
+        toward_robot = np.array([-region[0], -region[1], 0.0])
+        toward_robot /= np.linalg.norm(toward_robot)
+        offer = region + np.array([0.0, 0.0, world.person.params.palm_below])
+        offer = offer + DROP_OFF_DISTANCES[drop_off] * toward_robot
+        yield from self.move_pose(offer + grasp_to_tool, rot)
+        waited_from = self.now
+        while not world.in_person_hand(part):
+            if self.now - waited_from >= self.input("max_wait_s") - 1e-9:
+                raise SkillFailed("timeout", f"nobody took '{part}' within {self.input('max_wait_s'):g} s")
+            if not world.in_gripper(part):
+                raise SkillFailed("grasp_lost", f"'{part}' fell before the person took it")
+            yield
+        palm = world.body_pose("person_hand")[0]
+        self.measurements["release_distance_m"] = round(
+            float(np.linalg.norm(world.grasp_point(part) - palm)), 4
+        )
+        self.carrying = None
+        yield from self.grip(world.robot.gripper_open)
+        self.allowed_contacts = set()
+        tool, rot = world.tool_pose()
+        yield from self.move_line(tool + 0.15 * toward_robot + np.array([0.0, 0.0, 0.05]), rot)
+        if not world.in_person_hand(part):
+            raise SkillFailed("grasp_lost", f"the person does not hold '{part}' after the release")
+        self.measurements.update(
+            peak_tool_speed=round(self.peak, 4),
+            waited_s=round(world.person.waited_s, 4) if world.person.waited_s is not None else None,
+            right_part=part == requested,
+        )
+        self.output(
+            "experience",
+            {
+                k: self.measurements[k]
+                for k in (
+                    "peak_tool_speed",
+                    "release_distance_m",
+                    "waited_s",
+                    "right_part",
+                    "drop_off_distance",
+                    "speed",
+                )
+            },
+        )
+        return Status.SUCCESS
+
+    def on_tick(self) -> None:
+        world = self.world
+        tool = world.tool_pose()[0]
+        if float(np.linalg.norm(tool - world.body_pose("person_hand")[0])) <= NEAR_PERSON_M:
+            self.peak = max(self.peak, world.tool_speed)

@@ -1,0 +1,58 @@
+"""``pick``: grasp a part from above and lift it."""
+
+from __future__ import annotations
+
+import numpy as np
+from py_trees.common import Status
+
+from orchestrator import Input, Output
+
+from .poses import closing_yaw, top_down
+from .skill import Run, Skill, SkillFailed
+
+
+class Pick(Skill):
+    """Pick a part: open, move above it, descend in a straight line, close, check, lift.
+
+    Fails with ``object_missing`` (no such part, or the person has it), ``unreachable``,
+    ``grasp_missed`` (the fingers closed on nothing) or ``grasp_lost`` (it slipped while lifting).
+    """
+
+    type_name = "pick"
+    ports = (
+        *Skill.ports,
+        Input("part", str, doc="the part to pick"),
+        Input(
+            "approach",
+            float,
+            0.10,
+            "height of the straight-line approach above the grasp point (m)",
+            minimum=0.0,
+        ),
+        Input("lift", float, 0.12, "how high to lift the part above where it was grasped (m)", minimum=0.0),
+        Output("holding", "the key that receives the part's name once it is held"),
+    )
+
+    def run(self) -> Run:
+        world, part = self.world, self.input("part")
+        self.require_part(part)
+        if world.in_person_hand(part):
+            raise SkillFailed("object_missing", f"the person holds '{part}'")
+        self.measurements["part"] = part
+        self.allowed_contacts = {part}
+        grasp = world.grasp_point(part)
+        _, tool_rot = world.tool_pose()
+        rot = top_down(closing_yaw(world.body_pose(part)[1], tool_rot))
+        up = np.array([0.0, 0.0, 1.0])
+        yield from self.grip(world.robot.gripper_open)
+        yield from self.move_pose(grasp + self.input("approach") * up, rot)
+        yield from self.move_line(grasp, rot, speed=min(self.speed, 0.4))
+        start_z = world.part_pos(part)[2]
+        yield from self.grip(world.robot.gripper_closed)
+        if not world.in_gripper(part):
+            raise SkillFailed("grasp_missed", f"the fingers closed but '{part}' is not between them")
+        self.carrying = part
+        yield from self.move_line(grasp + self.input("lift") * up, rot, speed=min(self.speed, 0.4))
+        self.measurements["lift_m"] = round(float(world.part_pos(part)[2] - start_z), 4)
+        self.output("holding", part)
+        return Status.SUCCESS

@@ -1,0 +1,52 @@
+"""``point``: point the gripper at a target, certainly or hesitantly."""
+
+from __future__ import annotations
+
+import numpy as np
+from py_trees.common import Status
+
+from orchestrator import Input
+
+from .poses import looking_along, ray_miss
+from .skill import Run, Skill, SkillFailed
+
+
+class Point(Skill):
+    """Point the tool's approach axis at a target (a site, body or part) from ``distance`` away.
+
+    ``certain`` goes straight to the pointing pose; ``uncertain`` stops half-way, hesitates for
+    ``hesitation_s`` while already aiming at the target, then commits. Records ``ray_miss_m``, how
+    far the pointing ray passes from the target's centre.
+    """
+
+    type_name = "point"
+    ports = (
+        *Skill.ports,
+        Input("target", str, doc="what to point at: a site, body or part name"),
+        Input("style", str, "certain", "certain or uncertain", choices=("certain", "uncertain")),
+        Input("distance", float, 0.22, "distance of the tool from the target (m)", minimum=0.05),
+        Input("hesitation_s", float, 0.8, "how long an uncertain point hesitates (s)", minimum=0.0),
+    )
+
+    def run(self) -> Run:
+        world, name = self.world, self.input("target")
+        try:
+            target = world.grasp_point(name) if name in world.parts else world.frame(name)[0]
+        except KeyError:
+            raise SkillFailed("object_missing", f"nothing named '{name}' in the scene to point at") from None
+        base = world.body_pose(world.robot_base)[0]
+        back = np.array([base[0] - target[0], base[1] - target[1], 0.0])
+        back = back / (np.linalg.norm(back) or 1.0)
+        direction = back * np.cos(np.pi / 4) + np.array([0.0, 0.0, np.sin(np.pi / 4)])
+        pose = target + self.input("distance") * direction
+        self.measurements.update(target=name, style=self.input("style"))
+        if self.input("style") == "uncertain":
+            tool, _ = world.tool_pose()
+            halfway = tool + 0.5 * (pose - tool)
+            yield from self.move_pose(halfway, looking_along(target - halfway))
+            yield from self.wait(self.input("hesitation_s"))
+        yield from self.move_pose(pose, looking_along(target - pose))
+        yield from self.wait(0.1)
+        tool, rot = world.tool_pose()
+        self.measurements["ray_miss_m"] = round(ray_miss(tool, rot[:, world.robot.approach_axis], target), 4)
+        return Status.SUCCESS

@@ -1,0 +1,196 @@
+"""The base of robot skills: plan when started, watch the motion on the world's clock, brake when halted.
+
+A skill is a node type whose ``run`` is a generator, read top to bottom like the task it does;
+it ``yield``s while it waits for the world (each ``yield`` is one tick) and returns a status::
+
+    class Wave(Skill):
+        type_name = "wave"
+        ports = (*Skill.ports, Input("times", int, 2, "how many waves"))
+
+        def run(self):
+            for _ in range(self.input("times")):
+                yield from self.move_pose(self.world.site_pos("handover_region"), DOWN, speed=0.5)
+                yield from self.go(self.world.robot.home)
+            return Status.SUCCESS     # or: raise SkillFailed("timeout", "nobody waved back")
+
+Planning failures (:mod:`skills.motion` exceptions) become FAILURE with their reason
+(``unreachable``, ``torque_limit``); ``raise SkillFailed(reason, message)`` anywhere in ``run``
+fails with the others (``grasp_missed``, ``grasp_lost``, ``object_missing``, ``timeout``,
+``collision``). A skill that
+is halted while the arm moves brakes it to rest within the acceleration and jerk limits.
+
+Every finished skill adds an entry to the episode's ``skills`` list in the report (type, path,
+outcome, reason, timing and the skill's own measurements) and a ``skill`` event to the log.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Generator
+from typing import Any
+
+import numpy as np
+from py_trees.common import Status
+
+from orchestrator import Input, Node, Output, PortError
+
+from .motion import MotionError
+
+Run = Generator[None, None, Status]
+Wait = Generator[None, None, None]
+
+
+class SkillFailed(Exception):
+    """Raised inside a skill's ``run`` to fail with a reason: ``raise SkillFailed("grasp_lost", "...")``."""
+
+    def __init__(self, reason: str, message: str = ""):
+        super().__init__(message or reason)
+        self.reason = reason
+        self.message = message or reason
+
+
+#: Tool orientation for top-down grasps: the approach axis points down.
+DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+
+
+class Skill(Node):
+    """Base class of skills; subclasses implement :meth:`run`."""
+
+    ports = (
+        Input("speed", float, 0.5, "speed scale of the motions, in (0, 1]", minimum=0.01),
+        Output("reason", "the key that receives the failure reason (null on success)"),
+    )
+
+    def setup(self, **kwargs: Any) -> None:
+        world = self.context.world
+        if not hasattr(world, "planner"):
+            raise PortError(
+                f"{self.path}: the skill '{self.type_name}' needs a robot world; give the tree a 'scene:' "
+                f"(the world here is {type(world).__name__})"
+            )
+
+    def initialise(self) -> None:
+        self.reason = None
+        self.started = self.now
+        self.measurements: dict[str, Any] = {}
+        self.allowed_contacts: set[str] = set()
+        self.carrying: str | None = None  # a part that must stay in the gripper while moving
+        self._moving = False
+        self._run = self.run()
+
+    def run(self) -> Run:
+        raise NotImplementedError
+
+    def update(self) -> Status:
+        try:
+            next(self._run)
+        except StopIteration as done:
+            return self._finished(done.value)
+        except (MotionError, SkillFailed) as exc:
+            return self._finished(self.fail(exc.reason, str(exc)))
+        return Status.RUNNING
+
+    def _finished(self, status: Status) -> Status:
+        self._moving = False
+        if self._keys.get("reason") is not None:
+            self.output("reason", self.reason if status == Status.FAILURE else None)
+        return status
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID and self._moving and not self.world.motion_done():
+            self._brake()
+            self.measurements["braked_at_s"] = round(self.now, 6)
+        self._moving = False
+        self._record(new_status)
+
+    def _record(self, status: Status) -> None:
+        entry = {
+            "type": self.type_name,
+            "path": self.path,
+            "outcome": "HALTED" if status == Status.INVALID else status.name,
+            "reason": self.reason if status == Status.FAILURE else None,
+            "t_start": round(self.started, 6),
+            "duration_s": round(self.now - self.started, 6),
+            **self.measurements,
+        }
+        self.context.record.setdefault("skills", []).append(entry)
+        self.context.emit({"event": "skill", **entry})
+
+    # -- building blocks for run() ------------------------------------------------------------
+    @property
+    def speed(self) -> float:
+        return min(1.0, float(self.input("speed")))
+
+    def follow(self, plan: Any) -> Wait:
+        """Follow a plan's trajectory until it ends; fail with ``collision`` if the arm hits something."""
+        world = self.world
+        world.follow(plan.trajectory)
+        self._moving = True
+        self.measurements.setdefault("plans", 0)
+        self.measurements["plans"] += 1
+        slipping = 0
+        while not world.motion_done():
+            yield
+            self.on_tick()
+            if world.physics == "dynamic":
+                hits = world.robot_collisions(self.allowed_contacts)
+                if hits:
+                    self._brake()
+                    raise SkillFailed("collision", f"the arm touched {', '.join(sorted(set(hits)))}")
+            if self.carrying is not None:
+                # contacts flicker for a step now and then: lost means gone for 0.1 s
+                slipping = 0 if world.in_gripper(self.carrying) else slipping + 1
+                if slipping * world.control_period_s >= 0.1 - 1e-9:
+                    self._brake()
+                    raise SkillFailed("grasp_lost", f"'{self.carrying}' slipped out of the gripper")
+        self._moving = False
+
+    def on_tick(self) -> None:
+        """Called every tick while the arm moves (a skill measures what it needs here)."""
+
+    def _brake(self) -> None:
+        q, qd, qdd = self.world.reference_state()
+        self.world.follow(self.world.planner.brake(q, qd, qdd))
+        self._moving = False
+
+    def go(self, q_goal: np.ndarray, speed: float | None = None) -> Wait:
+        """Move to a joint configuration."""
+        q0, _, _ = self.world.reference_state()
+        plan = self.world.planner.to_joints(q0, np.asarray(q_goal, dtype=float), speed or self.speed)
+        yield from self.follow(plan)
+
+    def move_pose(self, pos: np.ndarray, rot: np.ndarray, speed: float | None = None) -> Wait:
+        """Move the tool to a pose (inverse kinematics, then a joint motion)."""
+        q0, _, _ = self.world.reference_state()
+        plan = self.world.planner.to_pose(q0, pos, rot, speed or self.speed)
+        yield from self.follow(plan)
+
+    def move_line(self, pos: np.ndarray, rot: np.ndarray, speed: float | None = None) -> Wait:
+        """Move the tool along a straight line to a pose (approach and retreat)."""
+        q0, _, _ = self.world.reference_state()
+        plan = self.world.planner.line(q0, pos, rot, speed or self.speed)
+        yield from self.follow(plan)
+
+    def grip(self, opening: float, settle_s: float = 0.6) -> Wait:
+        """Command the fingers and wait until they stop moving (or ``settle_s`` passes)."""
+        world = self.world
+        world.set_gripper(opening)
+        start, last = self.now, world.gripper_opening()
+        while True:
+            yield
+            current = world.gripper_opening()
+            if (self.now - start >= 0.1 and abs(current - last) < 2e-5) or self.now - start >= settle_s:
+                return
+            last = current
+
+    def wait(self, seconds: float) -> Wait:
+        """Wait in place for ``seconds`` of simulated time."""
+        until = self.now + seconds
+        while self.now < until - 1e-9:
+            yield
+
+    def require_part(self, part: str) -> None:
+        """Fail with ``object_missing`` unless ``part`` is in the scene."""
+        if part not in self.world.parts:
+            raise SkillFailed(
+                "object_missing", f"no part '{part}' in the scene (parts: {', '.join(self.world.parts)})"
+            )

@@ -1,0 +1,93 @@
+"""Torques: plans stay within the torque limits, a plan over them is slowed down or refused, and
+pinocchio's model of the robot matches MuJoCo's."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import mujoco
+import numpy as np
+import pytest
+
+from scenes.robot import Limits
+from skills.motion import DynamicsChecker, MotionPlanner, TorqueLimit, plan_joint_motion
+
+GOAL = np.array([0.45, -0.2, 0.25])  # above the table, in front of the robot
+
+
+def _with_torque_limits(spec, torque):
+    limits = spec.limits
+    return dataclasses.replace(spec, limits=Limits(limits.velocity, limits.acceleration, limits.jerk, torque))
+
+
+def test_a_normal_plan_is_within_the_torque_limits(planner, spec, down):
+    plan = planner.to_pose(spec.home, GOAL, down, speed=1.0)
+    assert plan.speed == 1.0
+    assert plan.dynamics.within_limits, plan.dynamics
+    assert 0.05 < plan.dynamics.max_ratio <= 1.0  # gravity alone needs some torque
+    assert plan.ik_ms > 0 and plan.trajectory_ms > 0 and plan.dynamics_ms > 0
+
+
+def test_a_plan_over_a_reduced_torque_limit_is_slowed_down(planner, spec, down):
+    # Torque limits just above what the plan needs at 70 % speed: at full speed it needs more.
+    q_goal = planner.to_pose(spec.home, GOAL, down).q_end
+    slower = plan_joint_motion(spec.home, q_goal, spec.limits, 0.7, planner.arm.lower, planner.arm.upper)
+    needed = planner.dynamics.check(slower).peak_torque
+    weak = MotionPlanner(_with_torque_limits(spec, needed * 1.001 + 1e-3))
+
+    plan = weak.to_pose(spec.home, GOAL, down, speed=1.0)
+    assert plan.speed == pytest.approx(0.7)
+    assert plan.dynamics.within_limits
+    assert weak.dynamics.check(planner.to_joints(spec.home, q_goal, 1.0).trajectory).max_ratio > 1.0
+
+
+def test_a_tiny_torque_limit_is_refused(spec, down):
+    weak = MotionPlanner(_with_torque_limits(spec, np.full(spec.dof, 0.5)))
+    with pytest.raises(TorqueLimit) as info:
+        weak.to_pose(spec.home, GOAL, down, speed=1.0)
+    exc = info.value
+    assert exc.reason == "torque_limit"
+    assert exc.joint in spec.arm_joints and abs(exc.torque) > exc.limit == 0.5
+    assert exc.speed == pytest.approx(0.7**3)
+    assert exc.joint in str(exc) and "Nm" in str(exc)
+
+
+def test_pinocchio_tool_frame_matches_mujoco_tool_site(spec, planner):
+    checker = DynamicsChecker(spec)
+    full = mujoco.MjModel.from_xml_path(str(spec.mjcf_path))  # the robot with its gripper
+    data = mujoco.MjData(full)
+    site = full.site(spec.tool_site).id
+    arm_qpos = [full.jnt_qposadr[full.joint(name).id] for name in spec.arm_joints]
+    rng = np.random.default_rng(3)
+    worst = 0.0
+    for _ in range(50):
+        q = rng.uniform(planner.arm.lower, planner.arm.upper)
+        data.qpos[arm_qpos] = q
+        mujoco.mj_kinematics(full, data)
+        pos, rot = checker.tool_pose(q)
+        arm_pos, arm_rot = planner.arm.fk(q)
+        worst = max(
+            worst,
+            np.abs(pos - data.site_xpos[site]).max(),
+            np.abs(rot - data.site_xmat[site].reshape(3, 3)).max(),
+            np.abs(arm_pos - pos).max(),
+            np.abs(arm_rot - rot).max(),
+        )
+    assert worst < 1e-9, f"pinocchio and MuJoCo differ by {worst:.2e}"
+
+
+def test_gravity_torques_match_mujoco(spec, planner):
+    # At rest the torques are gravity's: MuJoCo's bias force of the same configuration.
+    checker = DynamicsChecker(spec)
+    full = mujoco.MjModel.from_xml_path(str(spec.mjcf_path))
+    data = mujoco.MjData(full)
+    arm_dof = [full.jnt_dofadr[full.joint(name).id] for name in spec.arm_joints]
+    arm_qpos = [full.jnt_qposadr[full.joint(name).id] for name in spec.arm_joints]
+    for q in (spec.home, np.zeros(spec.dof), planner.arm.lower + 0.2):
+        data.qpos[:] = 0.0
+        data.qpos[arm_qpos] = q
+        for name in spec.gripper_joints:
+            data.qpos[full.jnt_qposadr[full.joint(name).id]] = spec.gripper_open
+        mujoco.mj_forward(full, data)
+        tau = checker.torques(q[None], np.zeros((1, spec.dof)), np.zeros((1, spec.dof)))[0]
+        np.testing.assert_allclose(tau, data.qfrc_bias[arm_dof], atol=1e-9)

@@ -1,0 +1,547 @@
+"""The MuJoCo scenes: they load from anywhere, hold what other code relies on, and start at rest.
+
+Names and conventions are in scenes/SCENES.md. Headless and deterministic: physics only, no rendering.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+mujoco = pytest.importorskip("mujoco")
+
+SCENES_DIR = Path(__file__).resolve().parents[2] / "scenes"
+ROBOT_XML = SCENES_DIR / "robots" / "panda" / "panda.xml"
+SCENES = ["workcell_demo", "birdhouse", "lettered_blocks", "box_assembly", "coloured_balls", "jenga"]
+ARM_JOINTS = [f"joint{i}" for i in range(1, 8)]
+ARM_ACTUATORS = [f"actuator{i}" for i in range(1, 8)]
+CAMERAS = ["overview", "top", "head_camera"]
+
+EXPECTED_PARTS = {
+    "workcell_demo": ["block_red", "block_green", "block_blue"],
+    "birdhouse": [
+        "base",
+        "front_panel",
+        "back_panel",
+        "left_panel",
+        "right_panel",
+        "roof_left",
+        "roof_right",
+        "perch",
+    ],
+    "lettered_blocks": [
+        f"block_{c}" for c in ["R", "O1", "B", "O2", "T", "M", "A", "C", "E", "H", "I", "L", "N", "S", "U"]
+    ],
+    "box_assembly": ["base", "heater", "tray", "ring"],
+    "coloured_balls": [f"ball_{c}" for c in ["red", "green", "blue", "yellow", "purple"]],
+    "jenga": [f"jenga_{i}" for i in range(1, 13)],
+}
+EXPECTED_PLACES = {
+    "workcell_demo": ["place_a", "place_b"],
+    "birdhouse": ["place_assembly", "place_return"],
+    "lettered_blocks": ["place_primary", "place_secondary"],
+    "box_assembly": [
+        "place_box",
+        "place_heater",
+        "place_tray",
+        "place_ring",
+        "place_out_of_reach",
+        "place_person_side",
+    ],
+    "coloured_balls": [],
+    "jenga": ["place_tower", "place_aside"],
+}
+FAR_PLACES = {"place_out_of_reach"}  # deliberately out of the robot's reach
+
+
+def scene_path(name: str) -> Path:
+    return SCENES_DIR / f"{name}.xml"
+
+
+_MODELS: dict[str, object] = {}
+
+
+def load(name: str):
+    """The compiled scene (cached: MjModel is not modified by the tests)."""
+    if name not in _MODELS:
+        _MODELS[name] = mujoco.MjModel.from_xml_path(str(scene_path(name)))
+    return _MODELS[name]
+
+
+def parts_of(m) -> list[str]:
+    """The parts: bodies with a free joint, in model order."""
+    return [
+        m.body(m.jnt_bodyid[j]).name for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE
+    ]
+
+
+def site_names(m) -> list[str]:
+    return [m.site(i).name for i in range(m.nsite)]
+
+
+def robot_body_ids(m) -> set[int]:
+    root = m.body("link0").id
+    return {b for b in range(m.nbody) if m.body_rootid[b] == root}
+
+
+def part_geoms(m, part: str) -> list[int]:
+    """The colliding geoms of a part."""
+    b = m.body(part).id
+    return [
+        g for g in range(m.ngeom) if m.geom_bodyid[g] == b and (m.geom_contype[g] or m.geom_conaffinity[g])
+    ]
+
+
+def extent(m, d, geoms: list[int], axis: np.ndarray) -> tuple[float, float]:
+    """The interval the geoms cover along a world direction (from their axis-aligned boxes)."""
+    lo, hi = np.inf, -np.inf
+    for g in geoms:
+        centre_local, half = m.geom_aabb[g][:3], m.geom_aabb[g][3:]
+        rot = d.geom_xmat[g].reshape(3, 3)
+        centre = float(axis @ (d.geom_xpos[g] + rot @ centre_local))
+        radius = float(np.abs(axis @ rot) @ half)
+        lo, hi = min(lo, centre - radius), max(hi, centre + radius)
+    return lo, hi
+
+
+def home_state(m):
+    """Data at the robot's home pose, holding it, with everything else at qpos0.
+
+    Built by hand from qpos0 and the robot's own keyframe (panda.xml), not from the scene's key.
+    """
+    robot = mujoco.MjModel.from_xml_path(str(ROBOT_XML))
+    key = robot.key("home")
+    d = mujoco.MjData(m)
+    d.qpos[:] = m.qpos0
+    for j in range(robot.njnt):
+        d.qpos[m.joint(robot.joint(j).name).qposadr[0]] = key.qpos[robot.joint(j).qposadr[0]]
+    for a in range(robot.nu):
+        d.ctrl[m.actuator(robot.actuator(a).name).id] = key.ctrl[a]
+    mujoco.mj_forward(m, d)
+    return d
+
+
+def contacts(m, d) -> list[tuple[int, int, float]]:
+    return [
+        (int(d.contact[i].geom1), int(d.contact[i].geom2), float(d.contact[i].dist)) for i in range(d.ncon)
+    ]
+
+
+# --------------------------------------------------------------------------------------------- loading
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_scene_loads_by_absolute_path_from_another_directory(name, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    m = mujoco.MjModel.from_xml_path(str(scene_path(name)))
+    assert m.nbody > 1
+    assert m.opt.timestep == pytest.approx(0.002)
+    assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    assert m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+    assert m.opt.impratio == pytest.approx(10.0)
+    assert m.vis.global_.offwidth >= 640 and m.vis.global_.offheight >= 480
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_scene_includes_the_robot_and_workcell_files(name):
+    text = scene_path(name).read_text()
+    assert '<include file="robots/panda/panda.xml"/>' in text
+    assert '<include file="common/workcell.xml"/>' in text
+
+
+def test_every_scene_file_is_tested():
+    shipped = sorted(p.stem for p in SCENES_DIR.glob("*.xml"))
+    assert shipped == sorted(SCENES)
+
+
+def test_robot_file_still_loads_in_pinocchio():
+    pinocchio = pytest.importorskip("pinocchio")
+    model = pinocchio.buildModelFromMJCF(str(ROBOT_XML))
+    names = list(model.names)
+    for j in ARM_JOINTS:
+        assert j in names
+    assert model.nq == 9  # 7 arm joints + 2 fingers: nothing of the scenes leaked into the robot file
+    assert model.existFrame("tool")
+
+
+# ---------------------------------------------------------------------------------------- the workcell
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_scene_has_robot_person_head_and_cameras(name):
+    m = load(name)
+    for j in ARM_JOINTS:
+        assert m.joint(j).type[0] == mujoco.mjtJoint.mjJNT_HINGE
+    for a in ARM_ACTUATORS:
+        m.actuator(a)
+    m.site("tool")
+    assert m.body("link0").pos.tolist() == [0.0, 0.0, 0.0]
+
+    hand = m.body("person_hand")
+    assert m.body_mocapid[hand.id] >= 0
+    palm = m.geom("person_palm")
+    assert palm.contype[0] == 0 and palm.conaffinity[0] == 0
+    assert palm.bodyid[0] == hand.id
+    assert m.site("person_hand_site").bodyid[0] == hand.id
+    for g in ["person_torso", "person_head"]:
+        assert m.geom(g).contype[0] == 0 and m.geom(g).conaffinity[0] == 0
+    np.testing.assert_allclose(m.site("person_rest").pos, hand.pos)
+    m.site("handover_region")
+
+    for j, limit in [("head_pan", 2.6), ("head_tilt", 1.2)]:
+        joint = m.joint(j)
+        assert joint.type[0] == mujoco.mjtJoint.mjJNT_HINGE
+        np.testing.assert_allclose(joint.range, [-limit, limit])
+        act = m.actuator(j)
+        assert act.trnid[0] == joint.id
+        assert act.gainprm[0] > 0
+        np.testing.assert_allclose(act.ctrlrange, [-limit, limit])
+    np.testing.assert_allclose(m.joint("head_pan").axis, [0, 0, 1])
+    np.testing.assert_allclose(m.joint("head_tilt").axis, [0, 1, 0])
+    assert m.site("head_gaze").bodyid[0] == m.body("head_tilt").id
+    head_bodies = {m.body("head_pan").id, m.body("head_tilt").id}
+    for g in range(m.ngeom):
+        if m.geom_bodyid[g] in head_bodies:
+            assert m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0, m.geom(g).name
+    for c in CAMERAS:
+        m.camera(c)
+
+    table = m.geom("table")
+    assert table.contype[0] == 1 and table.conaffinity[0] == 1
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    _, hi = extent(m, d, [table.id], np.array([0.0, 0.0, 1.0]))
+    assert hi == pytest.approx(0.0, abs=1e-12)
+
+
+def test_workcell_coordinates():
+    m = load("workcell_demo")
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    np.testing.assert_allclose(d.site("person_rest").xpos, [1.0, 0.15, 0.05])
+    np.testing.assert_allclose(d.site("handover_region").xpos, [0.62, 0.0, 0.30])
+    assert np.linalg.norm(d.site("handover_region").xpos) < 0.8
+    np.testing.assert_allclose(m.geom("person_palm").size, [0.04, 0.05, 0.0125])
+    # the gaze axis and the head camera look the same way: +x of head_gaze, the camera's -z
+    gaze_axis = d.site("head_gaze").xmat.reshape(3, 3)[:, 0]
+    cam_axis = -d.cam("head_camera").xmat.reshape(3, 3)[:, 2]
+    np.testing.assert_allclose(gaze_axis, [1, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(cam_axis, gaze_axis, atol=1e-12)
+    np.testing.assert_allclose(d.site("head_gaze").xpos, [-0.15, 0.35, 0.61], atol=1e-12)
+
+
+def test_person_hand_can_be_moved():
+    m = load("workcell_demo")
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    np.testing.assert_allclose(d.site("person_hand_site").xpos, d.site("person_rest").xpos)
+    mocap = m.body_mocapid[m.body("person_hand").id]
+    target = d.site("handover_region").xpos - np.array([0.0, 0.0, 0.03])
+    d.mocap_pos[mocap] = target
+    mujoco.mj_forward(m, d)
+    np.testing.assert_allclose(d.site("person_hand_site").xpos, target)
+    np.testing.assert_allclose(d.geom("person_palm").xpos, target)
+
+
+def test_person_takes_a_part_with_its_weld():
+    """Activating person_grasp_<part> (relative pose set to the current one) carries the part."""
+    m = mujoco.MjModel.from_xml_path(str(scene_path("workcell_demo")))  # eq_data is written: a fresh copy
+    d = home_state(m)
+    part, hand = m.body("block_red").id, m.body("person_hand").id
+    mocap = m.body_mocapid[hand]
+    # bring the palm under the part (it passes through parts: contype 0), then weld
+    d.mocap_pos[mocap] = d.xpos[part] - np.array([0.0, 0.0, 0.03])
+    mujoco.mj_forward(m, d)
+    eq = m.equality("person_grasp_block_red").id
+    assert not d.eq_active[eq]
+    rel_pos = d.xmat[hand].reshape(3, 3).T @ (d.xpos[part] - d.xpos[hand])
+    hand_inv = np.zeros(4)
+    mujoco.mju_negQuat(hand_inv, d.xquat[hand])
+    rel_quat = np.zeros(4)
+    mujoco.mju_mulQuat(rel_quat, hand_inv, d.xquat[part])
+    m.eq_data[eq, 3:6] = rel_pos
+    m.eq_data[eq, 6:10] = rel_quat
+    d.eq_active[eq] = 1
+    start = d.xpos[part].copy()
+    lift = np.array([0.05, 0.0, 0.15])
+    for i in range(250):  # 0.5 s: the hand rises and moves toward the person
+        d.mocap_pos[mocap] = start - np.array([0.0, 0.0, 0.03]) + lift * min(1.0, (i + 1) / 200)
+        mujoco.mj_step(m, d)
+    assert np.linalg.norm(d.xpos[part] - (start + lift)) < 0.005
+
+
+def test_head_actuators_turn_the_gaze():
+    m = load("coloured_balls")
+    d = home_state(m)
+    target = d.site("ball_red_target").xpos.copy()
+    eye = d.site("head_gaze").xpos.copy()  # where the pan and tilt axes cross: the angles are exact
+    delta = target - eye
+    pan = np.arctan2(delta[1], delta[0])
+    tilt = np.arctan2(-delta[2], np.hypot(delta[0], delta[1]))  # positive tilt looks down
+    d.ctrl[m.actuator("head_pan").id] = pan
+    d.ctrl[m.actuator("head_tilt").id] = tilt
+    for _ in range(500):
+        mujoco.mj_step(m, d)
+    assert d.joint("head_pan").qpos[0] == pytest.approx(pan, abs=0.01)
+    assert d.joint("head_tilt").qpos[0] == pytest.approx(tilt, abs=0.01)
+    gaze = d.site("head_gaze").xmat.reshape(3, 3)[:, 0]
+    to_target = target - d.site("head_gaze").xpos
+    angle = np.arccos(np.clip(gaze @ to_target / np.linalg.norm(to_target), -1, 1))
+    assert angle < 0.015
+    np.testing.assert_allclose(d.site("head_gaze").xpos, eye, atol=1e-9)
+
+
+# ------------------------------------------------------------------------------------ parts and places
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_parts_and_places_are_the_documented_ones(name):
+    m = load(name)
+    assert parts_of(m) == EXPECTED_PARTS[name]
+    assert sorted(s for s in site_names(m) if s.startswith("place_")) == sorted(EXPECTED_PLACES[name])
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_parts_are_free_bodies_with_grasp_site_and_realistic_mass(name):
+    m = load(name)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    colours = []
+    for part in parts_of(m):
+        body = m.body(part)
+        assert m.joint(part).bodyid[0] == body.id, "the free joint is named after its part"
+        assert body.parentid[0] == 0, "parts are children of the world"
+        assert 0.01 <= body.mass[0] <= 0.5, (part, body.mass[0])
+        assert m.site(f"{part}_grasp").bodyid[0] == body.id
+        geoms = part_geoms(m, part)
+        assert geoms, part
+        for g in geoms:
+            assert m.geom_contype[g] == 1 and m.geom_conaffinity[g] == 1
+            assert m.geom_condim[g] in (3, 4)
+        colours.append(tuple(np.round(m.geom_rgba[geoms[0]], 3)))
+        assert m.equality(f"person_grasp_{part}").type[0] == mujoco.mjtEq.mjEQ_WELD
+    assert len(set(colours)) == len(colours), "every part has its own colour"
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_parts_start_in_reach_on_the_table_and_graspable(name):
+    m = load(name)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    up = np.array([0.0, 0.0, 1.0])
+    for part in parts_of(m):
+        geoms = part_geoms(m, part)
+        grasp = d.site(f"{part}_grasp")
+        x, y, z = grasp.xpos
+        assert 0.35 <= x <= 0.65 and abs(y) <= 0.35, (part, grasp.xpos)
+        bottom, top = extent(m, d, geoms, up)
+        if not part.startswith("ball_"):  # the balls rest on static cups
+            assert bottom == pytest.approx(0.0, abs=1e-9), (part, bottom)
+        assert bottom >= -1e-9
+        # top-down grasp: site z points down, closing direction (site y) horizontal
+        frame = grasp.xmat.reshape(3, 3)
+        np.testing.assert_allclose(frame[:, 2], [0, 0, -1], atol=1e-9)
+        assert abs(frame[2, 1]) < 1e-9
+        lo, hi = extent(m, d, geoms, frame[:, 1])
+        assert 0.01 <= hi - lo <= 0.05 + 1e-9, (part, hi - lo)
+        # the pads (±1.2 cm about the tool point) clear the table and overlap the part
+        assert z >= 0.015 - 1e-9 and z <= top, (part, z, top)
+        assert z - 0.012 >= bottom - 1e-9 or part.startswith("ball_")
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_grasp_and_place_sites_are_in_front_of_the_robot_within_reach(name):
+    m = load(name)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    base = d.body("link0").xpos
+    for s in site_names(m):
+        if not (s.endswith("_grasp") or s.startswith("place_") or s.endswith("_target")):
+            continue
+        p = d.site(s).xpos - base
+        if s in FAR_PLACES:
+            assert np.linalg.norm(p) > 0.9, s
+            continue
+        assert p[0] > 0.2, (s, p)
+        assert np.linalg.norm(p) <= 0.8, (s, np.linalg.norm(p))
+        if s.startswith("place_"):
+            assert m.site(s).group[0] == 4, s
+            assert abs(p[1]) <= 0.5 and -1e-9 <= p[2] <= 0.1, (s, p)
+
+
+def _top_down_ik(arm, data, pos, rot, q0, iters=300):
+    """Damped least squares to put the arm's tool frame at (pos, rot) within joint limits."""
+    tool = arm.site("tool").id
+    lo, hi = arm.jnt_range[:7, 0] + 0.02, arm.jnt_range[:7, 1] - 0.02
+    q = q0.copy()
+    quat, err_rot = np.zeros(4), np.zeros(3)
+    jp, jr = np.zeros((3, arm.nv)), np.zeros((3, arm.nv))
+    for _ in range(iters):
+        data.qpos[:] = q
+        mujoco.mj_kinematics(arm, data)
+        mujoco.mj_comPos(arm, data)
+        err_pos = pos - data.site_xpos[tool]
+        mujoco.mju_mat2Quat(quat, (rot @ data.site_xmat[tool].reshape(3, 3).T).flatten())
+        mujoco.mju_quat2Vel(err_rot, quat, 1.0)
+        if np.linalg.norm(err_pos) < 1e-4 and np.linalg.norm(err_rot) < 1e-3:
+            return q
+        mujoco.mj_jacSite(arm, data, jp, jr, tool)
+        jac = np.vstack([jp, jr])[:, :7]
+        err = np.concatenate([err_pos, err_rot])
+        q[:7] = np.clip(q[:7] + 0.5 * jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(6), err), lo, hi)
+    return None
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_every_grasp_is_reachable_top_down(name):
+    """The arm reaches every grasp frame (or its 180° twin) and a pre-grasp pose 12 cm above it."""
+    m = load(name)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    arm = mujoco.MjModel.from_xml_path(str(ROBOT_XML))
+    data = mujoco.MjData(arm)
+    home = arm.key("home").qpos.copy()
+    flip = np.diag([-1.0, -1.0, 1.0])
+    for part in parts_of(m):
+        site = d.site(f"{part}_grasp")
+        rot = site.xmat.reshape(3, 3)
+        ok = False
+        for r in (rot, rot @ flip):
+            above = _top_down_ik(arm, data, site.xpos + np.array([0.0, 0.0, 0.12]), r, home)
+            if above is not None and _top_down_ik(arm, data, site.xpos.copy(), r, above) is not None:
+                ok = True
+                break
+        assert ok, f"{part} at {site.xpos} is not reachable top-down"
+
+
+# the widest or smallest part of each scene: a top-down grasp at its grasp site lifts it
+PICK_CHECKS = [
+    ("workcell_demo", "block_red"),
+    ("birdhouse", "base"),
+    ("birdhouse", "perch"),
+    ("lettered_blocks", "block_U"),
+    ("box_assembly", "tray"),
+    ("box_assembly", "ring"),
+    ("coloured_balls", "ball_blue"),
+    ("jenga", "jenga_12"),
+]
+
+
+@pytest.mark.parametrize(("name", "part"), PICK_CHECKS)
+def test_a_top_down_grasp_at_the_grasp_site_lifts_the_part(name, part):
+    m = load(name)
+    d = home_state(m)
+    arm = mujoco.MjModel.from_xml_path(str(ROBOT_XML))
+    data = mujoco.MjData(arm)
+    site = d.site(f"{part}_grasp")
+    grasp, rot = site.xpos.copy(), site.xmat.reshape(3, 3).copy()
+    up = np.array([0.0, 0.0, 1.0])
+    above = _top_down_ik(arm, data, grasp + 0.1 * up, rot, arm.key("home").qpos.copy())
+    at = _top_down_ik(arm, data, grasp, rot, above)
+    lifted = _top_down_ik(arm, data, grasp + 0.12 * up, rot, at)
+    assert above is not None and at is not None and lifted is not None
+    arm_act = [m.actuator(a).id for a in ARM_ACTUATORS]
+    fingers = [m.actuator("finger_actuator1").id, m.actuator("finger_actuator2").id]
+    robot = robot_body_ids(m)
+
+    def move(q_goal, seconds, grip, settle=0.3):
+        q_start = d.ctrl[arm_act].copy()
+        n = round(seconds / m.opt.timestep)
+        for i in range(n + round(settle / m.opt.timestep)):
+            s = min(1.0, (i + 1) / max(n, 1))
+            d.ctrl[arm_act] = q_start + (3 * s**2 - 2 * s**3) * (q_goal[:7] - q_start)
+            d.ctrl[fingers] = grip
+            mujoco.mj_step(m, d)
+
+    move(above, 0.8, 0.04)
+    move(at, 0.6, 0.04)
+    for g1, g2, _ in contacts(m, d):  # the open fingers came down around the part, touching nothing
+        b1, b2 = m.geom_bodyid[g1], m.geom_bodyid[g2]
+        assert not ((b1 in robot) ^ (b2 in robot)), (m.geom(g1).name, m.geom(g2).name)
+    z0 = d.body(part).xpos[2]
+    move(at, 0.0, 0.0, settle=0.4)
+    move(lifted, 0.6, 0.0)
+    assert d.body(part).xpos[2] - z0 > 0.1, f"{part} was not lifted"
+    pads = {m.geom("left_pad").id, m.geom("right_pad").id}
+    held = {g for g1, g2, _ in contacts(m, d) for g in (g1, g2) if m.geom_bodyid[g] == m.body(part).id}
+    touching = {g2 if g1 in held else g1 for g1, g2, _ in contacts(m, d) if g1 in held or g2 in held}
+    assert pads <= touching, f"{part} is not between the pads"
+
+
+# ------------------------------------------------------------------------------------- physics at rest
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_scene_key_home_is_the_start_state(name):
+    """panda.xml's key 'home', padded by MuJoCo with qpos0: the parts at their start poses."""
+    m = load(name)
+    d = home_state(m)
+    key = m.key("home")
+    np.testing.assert_allclose(key.qpos, d.qpos)
+    np.testing.assert_allclose(key.ctrl, d.ctrl)
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_nothing_touches_at_start(name):
+    m = load(name)
+    d = home_state(m)
+    robot = robot_body_ids(m)
+    parts = {m.body(p).id for p in parts_of(m)}
+    for g1, g2, dist in contacts(m, d):
+        b1, b2 = m.geom_bodyid[g1], m.geom_bodyid[g2]
+        pair = (m.geom(g1).name, m.geom(g2).name)
+        assert dist >= -1e-5, f"initial penetration {pair}: {dist}"
+        assert not ({b1, b2} <= parts and b1 != b2), f"parts touch at start: {pair}"
+        if b1 in robot or b2 in robot:
+            other = b2 if b1 in robot else b1
+            assert other in robot, f"robot touches {pair} at home"
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_parts_stay_at_rest_while_the_robot_holds_home(name):
+    m = load(name)
+    d = home_state(m)
+    parts = parts_of(m)
+    start = {p: d.body(p).xpos.copy() for p in parts}
+    q_home = np.array([d.joint(j).qpos[0] for j in ARM_JOINTS])
+    for _ in range(round(1.0 / m.opt.timestep)):
+        mujoco.mj_step(m, d)
+    for p in parts:
+        moved = np.linalg.norm(d.body(p).xpos - start[p])
+        assert moved < 0.002, f"{p} moved {moved * 1000:.2f} mm"
+        assert np.linalg.norm(d.joint(p).qvel) < 0.01, p
+    q = np.array([d.joint(j).qpos[0] for j in ARM_JOINTS])
+    assert np.max(np.abs(q - q_home)) < 0.01
+    robot = robot_body_ids(m)
+    for g1, g2, _ in contacts(m, d):
+        b1, b2 = m.geom_bodyid[g1], m.geom_bodyid[g2]
+        if b1 in robot or b2 in robot:
+            assert b1 in robot and b2 in robot, f"robot touches {(m.geom(g1).name, m.geom(g2).name)}"
+
+
+def test_box_assembly_parts_stack_at_their_places():
+    """Fig. 5 of the eIRL paper: base in the box, then heater, tray and ring stacked on it."""
+    m = load("box_assembly")
+    d = home_state(m)
+    order = [
+        ("base", "place_box"),
+        ("heater", "place_heater"),
+        ("tray", "place_tray"),
+        ("ring", "place_ring"),
+    ]
+    target = {}
+    for part, place in order:
+        adr = m.joint(part).qposadr[0]
+        height = d.qpos[adr + 2]  # the part starts with its bottom on the table (z = 0)
+        d.qpos[adr : adr + 3] = d.site(place).xpos + np.array([0.0, 0.0, height])
+        target[part] = d.qpos[adr : adr + 3].copy()
+    mujoco.mj_forward(m, d)
+    for g1, g2, dist in contacts(m, d):
+        assert dist >= -1e-5, (m.geom(g1).name, m.geom(g2).name, dist)
+    for _ in range(500):
+        mujoco.mj_step(m, d)
+    for part, _ in order:
+        moved = np.linalg.norm(d.body(part).xpos - target[part])
+        assert moved < 0.002, f"{part} moved {moved * 1000:.2f} mm from its place"

@@ -1,0 +1,130 @@
+"""The skills, checked physically in MuJoCo: where the part is, where the arm is, what was measured."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from orchestrator import load_tree, load_tree_text, run
+from scenes.world import MujocoWorld
+
+pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
+
+
+@pytest.fixture(scope="module")
+def world():
+    return MujocoWorld("workcell_demo")
+
+
+def run_tree(text: str, world, **kwargs):
+    result = run(load_tree_text("version: 1\nscene: workcell_demo\n" + text), world=world, **kwargs)
+    # no joint ever leaves its position range, in any test episode
+    assert world.min_limit_margin >= 0.0, world.min_limit_margin
+    return result
+
+
+def skills_of(result, type_name: str) -> list[dict]:
+    return [s for s in result.episodes[0].record.get("skills", []) if s["type"] == type_name]
+
+
+def test_pick_lifts_the_part_at_least_10_cm_and_holds_it(world):
+    z0 = world.part_pos("block_red")[2]
+    result = run_tree("root:\n  pick: {part: block_red}\n", world)
+    assert result.ok, result.episodes[0].outcomes
+    assert world.in_gripper("block_red")
+    assert world.part_pos("block_red")[2] - z0 >= 0.10
+    assert skills_of(result, "pick")[0]["lift_m"] >= 0.10
+
+
+def test_the_main_job_hands_the_part_into_the_persons_hand(world):
+    result = run(load_tree("pick_and_handover"), world=world)
+    episode = result.episodes[0]
+    assert result.ok, (episode.outcomes, episode.error)
+    assert world.in_person_hand("block_red") and not world.in_gripper("block_red")
+    hand = world.body_pose("person_hand")[0]
+    assert np.linalg.norm(world.part_pos("block_red") - hand) < 0.08
+    (handover,) = skills_of(result, "handover")
+    assert handover["outcome"] == "SUCCESS" and handover["right_part"] is True
+    assert handover["peak_tool_speed"] > 0 and handover["waited_s"] > 0
+    assert 0 <= handover["release_distance_m"] < 0.05
+    assert episode.blackboard["experience"]["drop_off_distance"] == "middle"
+    assert world.min_limit_margin >= 0.0
+
+
+def test_place_puts_the_part_within_1_cm_of_its_place(world):
+    result = run_tree(
+        "root:\n  sequence:\n    - pick: {part: block_green}\n"
+        "    - place: {part: block_green, place: place_a}\n",
+        world,
+    )
+    assert result.ok, result.episodes[0].outcomes
+    assert world.on_place("block_green", "place_a", tolerance=0.01)
+    assert skills_of(result, "place")[0]["place_error_m"] <= 0.01
+
+
+def test_point_ray_passes_within_2_cm_of_the_target(world):
+    for style in ("certain", "uncertain"):
+        result = run_tree(f"root:\n  point: {{target: block_blue, style: {style}}}\n", world)
+        assert result.ok
+        (point,) = skills_of(result, "point")
+        assert point["ray_miss_m"] <= 0.02
+    uncertain = skills_of(result, "point")[0]["duration_s"]
+    certain = skills_of(run_tree("root:\n  point: {target: block_blue}\n", world), "point")[0]["duration_s"]
+    assert uncertain > certain  # the hesitation shows
+
+
+def test_gaze_points_the_head_within_3_degrees(world):
+    from skills.gaze import gaze_error_deg
+
+    for target in ("block_red", "person_hand", "place_b"):
+        result = run_tree(f"root:\n  gaze: {{target: {target}}}\n", world)
+        assert result.ok
+        assert (
+            gaze_error_deg(
+                world, world.frame(target)[0] if target != "block_red" else world.grasp_point(target)
+            )
+            <= 3.0
+        )
+
+
+def test_failure_reasons(world):
+    result = run_tree("root:\n  pick: {part: no_such_part}\n", world)
+    assert result.episodes[0].outcomes["pick"]["reasons"] == {"object_missing": 1}
+    result = run_tree("root:\n  move_to: {target: place_a, offset: [2.0, 0, 0]}\n", world)
+    assert result.episodes[0].outcomes["move_to"]["reasons"] == {"unreachable": 1}
+    result = run_tree("root:\n  place: {part: block_red, place: place_b}\n", world)  # nothing held
+    assert result.episodes[0].outcomes["place"]["reasons"] == {"object_missing": 1}
+    result = run_tree(
+        "root:\n  sequence:\n    - pick: {part: block_red}\n"
+        "    - handover: {part: block_red, max_wait_s: 0.2}\n",
+        world,
+    )
+    assert result.episodes[0].outcomes["handover"]["reasons"] == {"timeout": 1}
+
+
+def test_a_halted_skill_brakes_within_its_limits(world):
+    result = run_tree(
+        "root:\n  timeout:\n    seconds: 0.6\n    child: {move_to: {target: place_b, speed: 1.0}}\n", world
+    )
+    (move,) = skills_of(result, "move_to")
+    assert move["outcome"] == "HALTED" and "braked_at_s" in move
+    brake = world.trajectory
+    limits = world.robot.limits
+    dt = 0.001
+    samples = [brake.sample(t) for t in np.arange(0.0, brake.duration + dt, dt)]
+    qd = np.array([s[1] for s in samples])
+    qdd = np.array([s[2] for s in samples])
+    assert np.all(np.abs(qdd) <= limits.acceleration * 1.001)
+    jerk = np.diff(qdd, axis=0) / dt
+    assert np.all(np.abs(jerk) <= limits.jerk * 1.01)
+    assert np.allclose(qd[-1], 0.0, atol=1e-6)
+    # the brake starts from the commanded state: no jump in the commanded velocity
+    assert np.linalg.norm(qd[0]) > 0.05
+
+
+def test_kinematic_mode_runs_the_same_tree(tmp_path):
+    world = MujocoWorld("workcell_demo", physics="kinematic")
+    result = run(load_tree("pick_and_handover"), world=world)
+    assert result.ok, result.episodes[0].outcomes
+    assert world.in_person_hand("block_red")
+    assert world.min_limit_margin >= 0.0
