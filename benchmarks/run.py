@@ -44,6 +44,8 @@ def _lazy(module: str) -> Measure:
 #: Benchmark name -> measure function, run in this order. One line per benchmark.
 BENCHMARKS: dict[str, Measure] = {
     "tick_overhead": _lazy("tick_overhead"),
+    "motion": _lazy("motion"),
+    "episode": _lazy("episode"),
 }
 
 

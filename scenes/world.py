@@ -70,6 +70,13 @@ class _Hold:
         return self.q
 
 
+def _as_slice(index: np.ndarray) -> slice | np.ndarray:
+    """A slice for consecutive indices (cheaper to assign through), else the indices."""
+    if len(index) and np.all(np.diff(index) == 1):
+        return slice(int(index[0]), int(index[-1]) + 1)
+    return index
+
+
 def _pose(pos: np.ndarray, mat: np.ndarray) -> np.ndarray:
     T = np.eye(4)
     T[:3, :3] = mat.reshape(3, 3)
@@ -143,8 +150,11 @@ class MujocoWorld(World):
         }
         self._part_qpos = {p: m.jnt_qposadr[m.body_jntadr[bid]] for p, bid in self._part_bodies.items()}
         self._planner = None
+        self._site_ids: dict[str, int] = {}
+        self._body_ids: dict[str, int] = {}
         self.recorder: Any = None
         self.viewer: Any = None
+        self.tape: list | None = None
         self.reset(0)
 
     # -- set-up --------------------------------------------------------------------------------
@@ -163,6 +173,8 @@ class MujocoWorld(World):
         self.arm_qvel = np.array([m.jnt_dofadr[j] for j in joints])
         self.arm_act = np.array(actuators)
         self.grip_qpos = np.array([m.jnt_qposadr[j] for j in self.gripper_joints])
+        self._arm_ctrl = _as_slice(self.arm_act)  # basic slices index faster in the control loop
+        self._grip_ctrl_index = _as_slice(np.array(self.gripper_actuators))
         kp = m.actuator_gainprm[self.arm_act, 0]
         kv = -m.actuator_biasprm[self.arm_act, 2]
         self.kv_over_kp = kv / kp  # feed-forward of the reference velocity
@@ -178,6 +190,8 @@ class MujocoWorld(World):
                 parent = m.body_parentid[parent]
             if parent in self.arm_bodies:
                 self.arm_bodies.add(b)
+        self._arm_mask = np.zeros(m.nbody, dtype=bool)
+        self._arm_mask[list(self.arm_bodies)] = True
 
     @property
     def planner(self) -> Any:
@@ -199,8 +213,7 @@ class MujocoWorld(World):
             d.eq_active[eq] = 0
         self.rng = np.random.default_rng(seed)
         self.seed = seed
-        self.trajectory: Any = _Hold(self.robot.home.copy())
-        self.traj_t0 = 0.0
+        self.follow(_Hold(self.robot.home.copy()))
         self.gripper_command = self.robot.gripper_open
         self.grip_ctrl = self.robot.gripper_open
         self.attached: str | None = None  # kinematic mode: the part moving with the hand
@@ -227,13 +240,19 @@ class MujocoWorld(World):
         m, d = self.model, self.data
         if self.physics == "dynamic":
             grip_step = GRIPPER_SPEED * m.opt.timestep
+            ref, last = self._ref_ctrl, len(self._ref_ctrl) - 1
+            ctrl, arm, grip = d.ctrl, self._arm_ctrl, self._grip_ctrl_index
+            step = mujoco.mj_step
             for _ in range(self.substeps):
-                q, qd, _ = self.trajectory.sample(d.time - self.traj_t0)
-                d.ctrl[self.arm_act] = q + self.kv_over_kp * qd
-                # fingers close at a set speed: slamming them shut knocks thin parts away
-                self.grip_ctrl += float(np.clip(self.gripper_command - self.grip_ctrl, -grip_step, grip_step))
-                d.ctrl[self.gripper_actuators] = self.grip_ctrl
-                mujoco.mj_step(m, d)
+                ctrl[arm] = ref[min(self._ref_step, last)]
+                self._ref_step += 1
+                delta = self.gripper_command - self.grip_ctrl
+                if delta:  # fingers close at a set speed: slamming them shut knocks thin parts away
+                    self.grip_ctrl += max(-grip_step, min(grip_step, delta))
+                    ctrl[grip] = self.grip_ctrl
+                if self.tape is not None:  # what drives this step, to replay the physics alone (benchmarks)
+                    self.tape.append((ctrl.copy(), d.mocap_pos.copy(), d.eq_active.copy(), m.eq_data.copy()))
+                step(m, d)
         else:
             d.time += self.control_period_s
             q, qd, _ = self.trajectory.sample(d.time - self.traj_t0)
@@ -272,9 +291,24 @@ class MujocoWorld(World):
         return np.array(q, dtype=float), np.array(qd, dtype=float), np.array(qdd, dtype=float)
 
     def follow(self, trajectory: Any) -> None:
-        """Start following a joint trajectory (anything with ``duration`` and ``sample(t)``) now."""
+        """Start following a joint trajectory (anything with ``duration`` and ``sample(t)``) now.
+
+        The trajectory is sampled once here at every physics step (vectorised where it offers
+        ``sample_many``), so the control loop only looks commands up.
+        """
         self.trajectory = trajectory
         self.traj_t0 = float(self.data.time)
+        dt = self.model.opt.timestep
+        n = int(np.ceil(trajectory.duration / dt - 1e-9)) + 1
+        times = np.minimum(np.arange(n) * dt, trajectory.duration)
+        if hasattr(trajectory, "sample_many"):
+            q, qd, _ = trajectory.sample_many(times)
+        else:
+            samples = [trajectory.sample(float(t)) for t in times]
+            q, qd = np.array([x[0] for x in samples]), np.array([x[1] for x in samples])
+        # ctrl = q_ref + kv/kp * qd_ref makes the position actuators a PD tracker of the reference
+        self._ref_ctrl = np.atleast_2d(q) + self.kv_over_kp * np.atleast_2d(qd)
+        self._ref_step = 0
 
     def hold(self) -> None:
         """Hold the current commanded configuration."""
@@ -339,16 +373,28 @@ class MujocoWorld(World):
     def has_body(self, name: str) -> bool:
         return mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name) >= 0
 
+    def _site_id(self, name: str) -> int:
+        sid = self._site_ids.get(name)
+        if sid is None:
+            sid = self._site_ids[name] = self.model.site(name).id
+        return sid
+
+    def _body_id(self, name: str) -> int:
+        bid = self._body_ids.get(name)
+        if bid is None:
+            bid = self._body_ids[name] = self.model.body(name).id
+        return bid
+
     def site_pos(self, name: str) -> np.ndarray:
-        return self.data.site(name).xpos.copy()
+        return self.data.site_xpos[self._site_id(name)].copy()
 
     def site_pose(self, name: str) -> tuple[np.ndarray, np.ndarray]:
-        site = self.data.site(name)
-        return site.xpos.copy(), site.xmat.reshape(3, 3).copy()
+        sid = self._site_id(name)
+        return self.data.site_xpos[sid].copy(), self.data.site_xmat[sid].reshape(3, 3).copy()
 
     def body_pose(self, name: str) -> tuple[np.ndarray, np.ndarray]:
-        body = self.data.body(name)
-        return body.xpos.copy(), body.xmat.reshape(3, 3).copy()
+        bid = self._body_id(name)
+        return self.data.xpos[bid].copy(), self.data.xmat[bid].reshape(3, 3).copy()
 
     def part_pos(self, part: str) -> np.ndarray:
         return self.data.xpos[self._part_bodies[part]].copy()
@@ -373,15 +419,13 @@ class MujocoWorld(World):
     # -- what the physics says -----------------------------------------------------------------
     def part_contacts(self, part: str) -> set[int]:
         """Ids of the geoms touching the part."""
-        d, geoms = self.data, self._part_geoms[part]
-        out = set()
-        for i in range(d.ncon):
-            c = d.contact[i]
-            if c.geom1 in geoms:
-                out.add(int(c.geom2))
-            elif c.geom2 in geoms:
-                out.add(int(c.geom1))
-        return out
+        d = self.data
+        if d.ncon == 0:
+            return set()
+        g1, g2 = d.contact.geom1, d.contact.geom2
+        body = self._part_bodies[part]
+        b1, b2 = self.model.geom_bodyid[g1] == body, self.model.geom_bodyid[g2] == body
+        return {int(g) for g in g2[b1]} | {int(g) for g in g1[b2]}
 
     def in_gripper(self, part: str) -> bool:
         """The part is held between the finger pads (both pads touch it; kinematic: attached)."""
@@ -397,7 +441,7 @@ class MujocoWorld(World):
             return part in self.person_attached_rel
         if not self.data.eq_active[self._person_welds[part]]:
             return False
-        hand = self.data.xpos[self.model.body("person_hand").id]
+        hand = self.data.xpos[self._body_id("person_hand")]
         return float(np.linalg.norm(self.part_pos(part) - hand)) < 0.15
 
     def on_place(self, part: str, place: str, tolerance: float = 0.01) -> bool:
@@ -410,15 +454,14 @@ class MujocoWorld(World):
     def robot_collisions(self, allowed: set[str] = frozenset()) -> list[str]:
         """Names of the bodies the arm touches, other than the parts in ``allowed``."""
         m, d = self.model, self.data
+        if d.ncon == 0:
+            return []
+        b1 = m.geom_bodyid[d.contact.geom1]
+        b2 = m.geom_bodyid[d.contact.geom2]
+        arm1, arm2 = self._arm_mask[b1], self._arm_mask[b2]
+        others = np.concatenate([b2[arm1 & ~arm2], b1[arm2 & ~arm1]])
         allowed_bodies = {self._part_bodies[p] for p in allowed if p in self._part_bodies}
-        hits = []
-        for i in range(d.ncon):
-            c = d.contact[i]
-            b1, b2 = m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]
-            for mine, other in ((b1, b2), (b2, b1)):
-                if mine in self.arm_bodies and other not in self.arm_bodies and other not in allowed_bodies:
-                    hits.append(m.body(other).name or m.geom(c.geom2 if mine == b1 else c.geom1).name)
-        return hits
+        return [m.body(int(b)).name or f"body {int(b)}" for b in others if int(b) not in allowed_bodies]
 
     # -- the person ----------------------------------------------------------------------------
     def _offered(self) -> tuple[str | None, np.ndarray | None]:

@@ -83,7 +83,6 @@ class Handover(Skill):
         )
         self.carrying = None
         yield from self.grip(world.robot.gripper_open)
-        self.allowed_contacts = set()
         tool, rot = world.tool_pose()
         yield from self.move_line(tool + 0.15 * toward_robot + np.array([0.0, 0.0, 0.05]), rot)
         if not world.in_person_hand(part):

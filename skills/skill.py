@@ -72,8 +72,10 @@ class Skill(Node):
         self.reason = None
         self.started = self.now
         self.measurements: dict[str, Any] = {}
-        self.allowed_contacts: set[str] = set()
-        self.carrying: str | None = None  # a part that must stay in the gripper while moving
+        # a part already in the gripper may touch the fingers, and must stay there while moving
+        held = [p for p in self.world.parts if self.world.in_gripper(p)]
+        self.allowed_contacts: set[str] = set(held)
+        self.carrying: str | None = held[0] if held else None
         self._moving = False
         self._run = self.run()
 

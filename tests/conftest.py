@@ -2,6 +2,12 @@
 
 from __future__ import annotations
 
+import os
+
+# headless rendering for the video tests, chosen before any test module imports mujoco
+if not os.environ.get("DISPLAY"):
+    os.environ.setdefault("MUJOCO_GL", "egl")
+
 import textwrap
 from pathlib import Path
 

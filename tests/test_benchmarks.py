@@ -21,6 +21,18 @@ FIGURES = [
     "build_ms_yaml_100",
     "tick_us_yaml_logged_100",
     "log_events_per_tick_100",
+    "plan_latency_ms_median",
+    "plan_latency_ms_p90",
+    "ik_ms_median",
+    "trajectory_ms_median",
+    "dynamics_ms_median",
+    "episode_rtf",
+    "episode_rtf_physics_only",
+    "episode_overhead_ratio",
+    "episode_rtf_idle_physics",
+    "episode_rtf_kinematic",
+    "kinematic_speedup",
+    "episode_sim_time_s",
 ]
 
 

@@ -197,3 +197,75 @@ def test_ctrl_c_halts_the_tree_writes_the_report_and_exits_130(tmp_path):
     episode = json.loads(report.read_text())["episodes"][0]
     assert episode["stop_reason"] == "interrupted" and episode["status"] == "FAILURE"
     assert '"to":"HALTED"' in out  # the running repeat was halted
+
+
+def test_the_main_job_in_kinematic_mode_and_with_another_scene(capsys, tmp_path):
+    code, _, err = hrc(capsys, "run", "--physics", "kinematic", "--report", str(tmp_path / "r.json"))
+    assert code == 0, err
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert report["world"]["physics"] == "kinematic" and report["world"]["scene"] == "workcell_demo"
+    skills = [s["type"] for s in report["episodes"][0]["skills"]]
+    assert skills == ["gaze", "pick", "gaze", "handover", "go_home"]
+    code, _, err = hrc(capsys, "run", "--scene", "no_such_scene")
+    assert code == 2 and "cannot open scene 'no_such_scene'" in err and "shipped scenes:" in err
+
+
+def test_video_is_rendered_offscreen(capsys, tmp_path):
+    tree = tmp_path / "look.yaml"
+    tree.write_text("version: 1\nscene: workcell_demo\nroot:\n  gaze: {target: person_hand}\n")
+    video = tmp_path / "look.mp4"
+    code, _, err = hrc(capsys, "run", str(tree), "--video", str(video))
+    assert code == 0, err
+    # decoded in a process of its own, frame by frame (the reader has no length: nframes is inf)
+    probe = (
+        "import sys, imageio.v2 as io; fs = [f for f in io.get_reader(sys.argv[1], format='FFMPEG')];"
+        "print(len(fs), fs[0].shape[0], fs[0].shape[1], round(float(fs[-1].std()), 1))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", probe, str(video)], capture_output=True, text=True, check=True
+    )
+    frames, height, width, spread = out.stdout.split()
+    assert int(frames) >= 3 and (int(width), int(height)) == (640, 480)
+    assert float(spread) > 10  # a rendered scene, not a blank frame
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["run", "assembly_demo", "--video", "x.mp4"], "--video needs a scene"),
+        (["run", "--video", "x.avi"], "--video writes an mp4 file"),
+        (["run", "--physics", "wobbly"], "invalid choice: 'wobbly'"),
+    ],
+)
+def test_bad_world_options_exit_2(capsys, args, message):
+    code, _, err = hrc(capsys, *args)
+    assert code == 2 and message in err and "Traceback" not in err
+
+
+def test_viewer_without_a_display_says_so(capsys, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    code, _, err = hrc(capsys, "run", "--viewer")
+    assert code == 2 and "--viewer needs a display" in err
+
+
+def test_every_skill_is_listed_with_its_ports(capsys):
+    code, out, _ = hrc(capsys, "list", "--json")
+    assert code == 0
+    types = {t["name"]: t for t in json.loads(out)["node_types"]}
+    for skill in (
+        "move_to",
+        "go_home",
+        "open_gripper",
+        "close_gripper",
+        "pick",
+        "place",
+        "handover",
+        "point",
+        "gaze",
+    ):
+        assert skill in types, skill
+        assert {"speed", "reason"} <= {p["name"] for p in types[skill]["ports"]}
+    handover = {p["name"]: p for p in types["handover"]["ports"]}
+    assert handover["drop_off_distance"]["choices"] == ["close", "middle", "far"]
+    assert {"part", "delay_s", "requested", "max_wait_s", "experience"} <= set(handover)

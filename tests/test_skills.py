@@ -128,3 +128,62 @@ def test_kinematic_mode_runs_the_same_tree(tmp_path):
     assert result.ok, result.episodes[0].outcomes
     assert world.in_person_hand("block_red")
     assert world.min_limit_margin >= 0.0
+
+
+def nudge_registry():
+    from orchestrator import Input, Node, Registry, Status
+
+    class NudgePart(Node):
+        """Move a part by ``offset`` (m) once, ``at`` simulated seconds after it starts."""
+
+        type_name = "nudge_part"
+        ports = (Input("part", str), Input("offset", list), Input("at", float, 0.0))
+
+        def initialise(self):
+            self.due = self.now + self.input("at")
+
+        def update(self):
+            if self.now < self.due - 1e-9:
+                return Status.RUNNING
+            world, part = self.world, self.input("part")
+            adr = world._part_qpos[part]
+            world.data.qpos[adr : adr + 3] += self.input("offset")
+            dof = world.model.jnt_dofadr[world.model.body_jntadr[world._part_bodies[part]]]
+            world.data.qvel[dof : dof + 6] = 0
+            return Status.SUCCESS
+
+    registry = Registry.default().copy()
+    registry.register(NudgePart)
+    return registry
+
+
+def run_with_nudge(text: str, world):
+    registry = nudge_registry()
+    tree = load_tree_text("version: 1\nscene: workcell_demo\n" + text, registry=registry)
+    return run(tree, world=world, registry=registry)
+
+
+def test_grasp_missed_when_the_part_moved_away_during_the_approach(world):
+    result = run_with_nudge(
+        "root:\n  parallel:\n    - pick: {part: block_red}\n"
+        "    - nudge_part: {part: block_red, offset: [0.0, 0.15, 0.0], at: 1.0}\n",
+        world,
+    )
+    assert result.episodes[0].outcomes["pick"]["reasons"] == {"grasp_missed": 1}
+
+
+def test_grasp_lost_when_the_part_is_pulled_out_while_carrying(world):
+    result = run_with_nudge(
+        "root:\n  sequence:\n    - pick: {part: block_red}\n    - parallel:\n"
+        "        - move_to: {target: place_b, offset: [0, 0, 0.2]}\n"
+        "        - nudge_part: {part: block_red, offset: [0.0, 0.2, 0.0], at: 0.2}\n",
+        world,
+    )
+    assert result.episodes[0].outcomes["move_to"]["reasons"] == {"grasp_lost": 1}
+
+
+def test_collision_with_the_table_stops_the_arm(world):
+    result = run_tree("root:\n  move_to: {target: place_a, offset: [0, 0, 0.02]}\n", world)
+    assert result.ok  # just above the table is fine
+    result = run_tree("root:\n  move_to: {target: place_a, offset: [0, 0, -0.03]}\n", world)
+    assert result.episodes[0].outcomes["move_to"]["reasons"] == {"collision": 1}

@@ -17,10 +17,10 @@ from .orientation import as_rotation_matrix, rotation_angle, slerp
 from .path_motion import time_path
 from .trajectory import START_TOLERANCE, Trajectory, check_speed, check_within, plan_joint_motion
 
-#: Line length per waypoint at the first try, m.
-STEP = 0.005
+#: Line length per waypoint at the first try, m (the path is made denser if it strays from the line).
+STEP = 0.02
 #: Tool rotation per waypoint at the first try, rad.
-ROT_STEP = math.radians(3.0)
+ROT_STEP = math.radians(8.0)
 #: Times the waypoints are made twice as dense when the path strays from the line.
 MAX_REFINEMENTS = 4
 #: Path samples per waypoint interval for the deviation check.
@@ -93,8 +93,9 @@ def line_path(
         deviation = line_deviation(ik, path, p0, goal)
         if deviation <= max_deviation:
             q, _, _, _ = path.evaluate(np.linspace(0.0, 1.0, CHECK_SAMPLES * n + 1))
-            for qk in q:
-                check_within(qk, arm.lower, arm.upper, arm.spec.arm_joints, "path")
+            outside = np.flatnonzero(np.any((q < arm.lower) | (q > arm.upper), axis=1))
+            if outside.size:  # name the joint at the first sample that leaves its range
+                check_within(q[outside[0]], arm.lower, arm.upper, arm.spec.arm_joints, "path")
             return path
         n *= 2
     raise PlanningError(

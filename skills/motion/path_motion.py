@@ -48,11 +48,16 @@ class PathMotion(Trajectory):
     def timing(self, times: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """s, sd and sdd at ``times`` (clamped to [0, duration])."""
         ts = np.clip(np.asarray(times, dtype=float), 0.0, self.duration)
-        at_time = self._timing.at_time
-        profile = np.array([at_time(t) for t in ts.tolist()])[:, :, 0]
+        profile = self._timing.profiles[0][0]
+        if profile.brake.duration == 0.0 and profile.accel.duration == 0.0:
+            s, sd, sdd = _evaluate_phases(profile, ts)
+        else:  # a profile with a pre-phase: ruckig's own evaluation, one time at a time
+            at_time = self._timing.at_time
+            states = np.array([at_time(t) for t in ts.tolist()])[:, :, 0]
+            s, sd, sdd = states[:, 0], states[:, 1], states[:, 2]
         end = ts >= self.duration
-        profile[end] = (1.0, 0.0, 0.0)
-        return profile[:, 0], profile[:, 1], profile[:, 2]
+        s[end], sd[end], sdd[end] = 1.0, 0.0, 0.0
+        return s, sd, sdd
 
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         q, qd, qdd = self.sample_many([t])
@@ -62,6 +67,20 @@ class PathMotion(Trajectory):
         s, sd, sdd = self.timing(times)
         q, dq, ddq, _ = self.path.evaluate(s)
         return q, dq * sd[:, None], ddq * (sd**2)[:, None] + dq * sdd[:, None]
+
+
+def _evaluate_phases(profile: ruckig.Profile, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Evaluate ruckig's seven constant-jerk phases at many times at once (vectorised).
+
+    Each phase k starts at (p[k], v[k], a[k]) and has jerk j[k] for t[k] seconds, so within it
+    s = p + v dt + a dt^2/2 + j dt^3/6 — the same polynomial ruckig's ``at_time`` evaluates.
+    """
+    edges = np.concatenate([[0.0], np.cumsum(profile.t)])
+    k = np.clip(np.searchsorted(edges, ts, side="right") - 1, 0, len(profile.t) - 1)
+    dt = ts - edges[k]
+    j, a = np.asarray(profile.j)[k], np.asarray(profile.a)[k]
+    v, p = np.asarray(profile.v)[k], np.asarray(profile.p)[k]
+    return p + dt * (v + dt * (a / 2 + dt * j / 6)), v + dt * (a + dt * j / 2), a + dt * j
 
 
 def _profile(vs: float, as_: float, js: float) -> ruckig.Trajectory:

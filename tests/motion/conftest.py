@@ -1,8 +1,4 @@
-"""Shared fixtures of the motion tests: the Panda spec, its planner, and a finite-difference check.
-
-The motion stack needs mujoco, mink, ruckig and pinocchio; where they are not installed the
-motion tests are skipped (with that reason) rather than failing to import.
-"""
+"""Shared fixtures of the motion tests: the Panda spec, its planner, and a finite-difference check."""
 
 from __future__ import annotations
 
@@ -13,11 +9,6 @@ import numpy as np
 import pytest
 
 from scenes.robot import Limits, RobotSpec, load_robot_spec
-
-for _module in ("mujoco", "mink", "ruckig", "pinocchio"):
-    pytest.importorskip(
-        _module, reason=f"motion stack not installed ({_module}): pip install mujoco mink ruckig pin"
-    )
 
 if TYPE_CHECKING:
     from skills.motion import MotionPlanner, Trajectory

@@ -64,3 +64,18 @@ def test_a_line_to_where_the_tool_is_does_not_move(planner, above):
     plan = planner.line(above, pos, None, 1.0)
     assert plan.duration == 0.0
     np.testing.assert_allclose(plan.q_end, above, atol=1e-9)
+
+
+def test_the_vectorised_timing_equals_ruckigs_own(planner, down):
+    from skills.motion.path_motion import PathMotion
+
+    q0 = planner.spec.home
+    pos, _ = planner.arm.fk(q0)
+    plan = planner.line(q0, pos + np.array([0.0, 0.0, -0.08]), down, speed=0.7)
+    motion = plan.trajectory
+    assert isinstance(motion, PathMotion)
+    times = np.linspace(0.0, motion.duration, 257)
+    s, sd, sdd = motion.timing(times)
+    exact = np.array([motion._timing.at_time(t) for t in times])[:, :, 0]
+    assert np.allclose(s, exact[:, 0], atol=1e-12) and np.allclose(sd, exact[:, 1], atol=1e-10)
+    assert np.allclose(sdd, exact[:, 2], atol=1e-8)
