@@ -14,6 +14,7 @@ is carried by constraint forces, not teleported). Then the hand goes back to res
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -107,7 +108,7 @@ class PersonBody:
             else:
                 palm_target = offered_at - np.array([0.0, 0.0, p.palm_below])
                 hand = _toward(hand, palm_target, p.reach_speed * dt)
-                if float(np.linalg.norm(hand - palm_target)) <= p.grasp_distance:
+                if math.dist(hand, palm_target) <= p.grasp_distance:
                     event = ("take", offered_part)
                     self.holding = offered_part
                     self.state = "holding"
@@ -116,7 +117,7 @@ class PersonBody:
                         self.waited_s = now - self.expect_since
         elif self.state == "holding":
             hand = _toward(hand, rest, p.retract_speed * dt)
-            if float(np.linalg.norm(hand - rest)) < 1e-3:
+            if math.dist(hand, rest) < 1e-3:
                 self.state = "rest"
                 self.expected = None
                 self.offered_since = None
@@ -132,7 +133,7 @@ class PersonBody:
 
 def _toward(current: np.ndarray, target: np.ndarray, step: float) -> np.ndarray:
     delta = target - current
-    dist = float(np.linalg.norm(delta))
+    dist = math.dist(target, current)
     if dist <= step or dist == 0.0:
         return target.copy()
     return current + delta * (step / dist)

@@ -20,6 +20,7 @@ is not the point. Trees, skills and planning are the same in both modes.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -190,8 +191,7 @@ class MujocoWorld(World):
                 parent = m.body_parentid[parent]
             if parent in self.arm_bodies:
                 self.arm_bodies.add(b)
-        self._arm_mask = np.zeros(m.nbody, dtype=bool)
-        self._arm_mask[list(self.arm_bodies)] = True
+        self._arm_geom_mask = np.isin(m.geom_bodyid, list(self.arm_bodies))
 
     @property
     def planner(self) -> Any:
@@ -224,6 +224,7 @@ class MujocoWorld(World):
         if self.has_person:
             self.person_hand_mocap = m.body_mocapid[m.body("person_hand").id]
             d.mocap_pos[self.person_hand_mocap] = self.site_pos("person_rest")
+            self._region, self._rest = self.site_pos("handover_region"), self.site_pos("person_rest")
         mujoco.mj_forward(m, d)
         self.tool_speed = 0.0
         self._last_tool = d.site_xpos[self.tool_site].copy()
@@ -239,20 +240,26 @@ class MujocoWorld(World):
     def advance(self) -> None:
         m, d = self.model, self.data
         if self.physics == "dynamic":
-            grip_step = GRIPPER_SPEED * m.opt.timestep
-            ref, last = self._ref_ctrl, len(self._ref_ctrl) - 1
-            ctrl, arm, grip = d.ctrl, self._arm_ctrl, self._grip_ctrl_index
-            step = mujoco.mj_step
-            for _ in range(self.substeps):
-                ctrl[arm] = ref[min(self._ref_step, last)]
-                self._ref_step += 1
-                delta = self.gripper_command - self.grip_ctrl
-                if delta:  # fingers close at a set speed: slamming them shut knocks thin parts away
-                    self.grip_ctrl += max(-grip_step, min(grip_step, delta))
-                    ctrl[grip] = self.grip_ctrl
-                if self.tape is not None:  # what drives this step, to replay the physics alone (benchmarks)
-                    self.tape.append((ctrl.copy(), d.mocap_pos.copy(), d.eq_active.copy(), m.eq_data.copy()))
-                step(m, d)
+            ref, last, n = self._ref_ctrl, len(self._ref_ctrl) - 1, self.substeps
+            ctrl, arm = d.ctrl, self._arm_ctrl
+            delta = self.gripper_command - self.grip_ctrl
+            if delta:  # the fingers' command moves at a set speed: slamming them shut knocks thin parts away
+                grip_step = GRIPPER_SPEED * self.control_period_s
+                self.grip_ctrl += max(-grip_step, min(grip_step, delta))
+                ctrl[self._grip_ctrl_index] = self.grip_ctrl
+            if self._ref_step >= last and self.tape is None:  # holding still: one call for all steps
+                ctrl[arm] = ref[last]
+                self._ref_step += n
+                mujoco.mj_step(m, d, n)
+            else:
+                step = mujoco.mj_step
+                for _ in range(n):
+                    ctrl[arm] = ref[min(self._ref_step, last)]
+                    self._ref_step += 1
+                    if self.tape is not None:  # what drives this step, to replay the physics alone
+                        inputs = (ctrl.copy(), d.mocap_pos.copy(), d.eq_active.copy(), m.eq_data.copy())
+                        self.tape.append(inputs)
+                    step(m, d)
         else:
             d.time += self.control_period_s
             q, qd, _ = self.trajectory.sample(d.time - self.traj_t0)
@@ -273,11 +280,11 @@ class MujocoWorld(World):
     def _monitor(self) -> None:
         d = self.data
         tool = d.site_xpos[self.tool_site]
-        self.tool_speed = float(np.linalg.norm(tool - self._last_tool)) / self.control_period_s
+        self.tool_speed = math.dist(tool, self._last_tool) / self.control_period_s
         self._last_tool = tool.copy()
         self.peak_tool_speed = max(self.peak_tool_speed, self.tool_speed)
         q = d.qpos[self.arm_qpos]
-        margin = float(min(np.min(q - self.lower), np.min(self.upper - q)))
+        margin = float(np.minimum(q - self.lower, self.upper - q).min())
         self.min_limit_margin = min(self.min_limit_margin, margin)
 
     # -- the robot -----------------------------------------------------------------------------
@@ -403,6 +410,10 @@ class MujocoWorld(World):
         """Height of the part's origin above its support when it rests as at the start (m)."""
         return float(self.model.qpos0[self._part_qpos[part] + 2])
 
+    def person_hand_pos(self) -> np.ndarray:
+        """Where the person's palm is."""
+        return self.data.xpos[self._body_id("person_hand")].copy()
+
     def grasp_point(self, part: str) -> np.ndarray:
         """The part's ``<part>_grasp`` site, or its body origin."""
         name = f"{part}_grasp"
@@ -456,10 +467,13 @@ class MujocoWorld(World):
         m, d = self.model, self.data
         if d.ncon == 0:
             return []
-        b1 = m.geom_bodyid[d.contact.geom1]
-        b2 = m.geom_bodyid[d.contact.geom2]
-        arm1, arm2 = self._arm_mask[b1], self._arm_mask[b2]
-        others = np.concatenate([b2[arm1 & ~arm2], b1[arm2 & ~arm1]])
+        geoms = d.contact.geom  # (ncon, 2)
+        arm = self._arm_geom_mask[geoms]
+        mixed = arm[:, 0] != arm[:, 1]
+        if not mixed.any():  # the usual case: nothing touches the arm but itself
+            return []
+        pairs, arm = geoms[mixed], arm[mixed]
+        others = m.geom_bodyid[np.where(arm[:, 0], pairs[:, 1], pairs[:, 0])]
         allowed_bodies = {self._part_bodies[p] for p in allowed if p in self._part_bodies}
         return [m.body(int(b)).name or f"body {int(b)}" for b in others if int(b) not in allowed_bodies]
 
@@ -468,11 +482,10 @@ class MujocoWorld(World):
         """The part the robot holds out to the person, if it does."""
         if not self.has_person:
             return None, None
-        tool = self.data.site_xpos[self.tool_site]
-        near = (
-            float(np.linalg.norm(tool - self.site_pos("handover_region"))) <= self.person.params.offer_radius
-        )
-        if not near or self.tool_speed > self.person.params.offer_speed:
+        if self.tool_speed > self.person.params.offer_speed:
+            return None, None
+        near = math.dist(self.data.site_xpos[self.tool_site], self._region) <= self.person.params.offer_radius
+        if not near:
             return None, None
         for part in self.parts:
             if self.in_gripper(part) and not self.in_person_hand(part):
@@ -488,8 +501,8 @@ class MujocoWorld(World):
             d.time,
             self.control_period_s,
             d.mocap_pos[self.person_hand_mocap].copy(),
-            self.site_pos("handover_region"),
-            self.site_pos("person_rest"),
+            self._region,
+            self._rest,
             part,
             at,
         )

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from py_trees.common import Status
 
@@ -110,6 +112,6 @@ class Handover(Skill):
 
     def on_tick(self) -> None:
         world = self.world
-        tool = world.tool_pose()[0]
-        if float(np.linalg.norm(tool - world.body_pose("person_hand")[0])) <= NEAR_PERSON_M:
-            self.peak = max(self.peak, world.tool_speed)
+        if world.tool_speed > self.peak:
+            if math.dist(world.tool_pose()[0], world.person_hand_pos()) <= NEAR_PERSON_M:
+                self.peak = world.tool_speed

@@ -13,8 +13,9 @@ from scenes.robot import RobotSpec
 from .exceptions import ArmDefinitionError
 from .trajectory import Trajectory
 
-#: Sample period of the torque check, s.
-CHECK_DT = 0.004
+#: Sample period of the torque check, s: RNEA itself is cheap, the Python loop around it is not, so
+#: torques are checked every 8 ms (a peak shorter than that between two samples can be missed).
+CHECK_DT = 0.008
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,7 @@ from scenes.robot import Limits
 
 from .exceptions import PlanningError
 from .joint_path import CubicJointPath
-from .trajectory import Trajectory, check_speed
+from .trajectory import Trajectory, check_speed, evaluate_phases
 
 #: Time step of the limit check, s.
 CHECK_DT = 0.001
@@ -50,7 +50,7 @@ class PathMotion(Trajectory):
         ts = np.clip(np.asarray(times, dtype=float), 0.0, self.duration)
         profile = self._timing.profiles[0][0]
         if profile.brake.duration == 0.0 and profile.accel.duration == 0.0:
-            s, sd, sdd = _evaluate_phases(profile, ts)
+            s, sd, sdd = evaluate_phases(profile, ts)
         else:  # a profile with a pre-phase: ruckig's own evaluation, one time at a time
             at_time = self._timing.at_time
             states = np.array([at_time(t) for t in ts.tolist()])[:, :, 0]
@@ -67,20 +67,6 @@ class PathMotion(Trajectory):
         s, sd, sdd = self.timing(times)
         q, dq, ddq, _ = self.path.evaluate(s)
         return q, dq * sd[:, None], ddq * (sd**2)[:, None] + dq * sdd[:, None]
-
-
-def _evaluate_phases(profile: ruckig.Profile, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Evaluate ruckig's seven constant-jerk phases at many times at once (vectorised).
-
-    Each phase k starts at (p[k], v[k], a[k]) and has jerk j[k] for t[k] seconds, so within it
-    s = p + v dt + a dt^2/2 + j dt^3/6 — the same polynomial ruckig's ``at_time`` evaluates.
-    """
-    edges = np.concatenate([[0.0], np.cumsum(profile.t)])
-    k = np.clip(np.searchsorted(edges, ts, side="right") - 1, 0, len(profile.t) - 1)
-    dt = ts - edges[k]
-    j, a = np.asarray(profile.j)[k], np.asarray(profile.a)[k]
-    v, p = np.asarray(profile.v)[k], np.asarray(profile.p)[k]
-    return p + dt * (v + dt * (a / 2 + dt * j / 6)), v + dt * (a + dt * j / 2), a + dt * j
 
 
 def _profile(vs: float, as_: float, js: float) -> ruckig.Trajectory:

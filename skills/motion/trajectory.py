@@ -88,12 +88,32 @@ class JointMotion(Trajectory):
 
     def sample_many(self, times: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         ts = np.clip(np.asarray(times, dtype=float), 0.0, self.duration)
-        at_time = self._trajectory.at_time
-        out = np.array([at_time(t) for t in ts.tolist()])  # (n, 3, dof)
+        profiles = self._trajectory.profiles[0]
+        if all(p.brake.duration == 0.0 and p.accel.duration == 0.0 for p in profiles):
+            out = np.empty((len(ts), 3, self.dof))
+            for j, profile in enumerate(profiles):  # each joint's phases, at all times at once
+                out[:, 0, j], out[:, 1, j], out[:, 2, j] = evaluate_phases(profile, ts)
+        else:  # a profile with a pre-phase (a brake from a moving state): ruckig's own evaluation
+            at_time = self._trajectory.at_time
+            out = np.array([at_time(t) for t in ts.tolist()])  # (n, 3, dof)
         at_end = ts >= self.duration
         out[at_end, 0] = self._q_end
         out[at_end, 1:] = 0.0
         return out[:, 0], out[:, 1], out[:, 2]
+
+
+def evaluate_phases(profile: ruckig.Profile, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Evaluate ruckig's seven constant-jerk phases at many times at once (vectorised).
+
+    Each phase k starts at (p[k], v[k], a[k]) and has jerk j[k] for t[k] seconds, so within it
+    s = p + v dt + a dt^2/2 + j dt^3/6 — the same polynomial ruckig's ``at_time`` evaluates.
+    """
+    edges = np.concatenate([[0.0], np.cumsum(profile.t)])
+    k = np.clip(np.searchsorted(edges, ts, side="right") - 1, 0, len(profile.t) - 1)
+    dt = ts - edges[k]
+    j, a = np.asarray(profile.j)[k], np.asarray(profile.a)[k]
+    v, p = np.asarray(profile.v)[k], np.asarray(profile.p)[k]
+    return p + dt * (v + dt * (a / 2 + dt * j / 6)), v + dt * (a + dt * j / 2), a + dt * j
 
 
 def _names(joint_names: Sequence[str] | None, dof: int) -> Sequence[str]:

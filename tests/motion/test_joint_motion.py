@@ -103,3 +103,17 @@ def test_bad_inputs_are_clear_value_errors(planner, spec, change, message):
     args.update(change)
     with pytest.raises(ValueError, match=message):
         plan_joint_motion(args["q0"], args["q_goal"], spec.limits, args["speed"], arm.lower, arm.upper)
+
+
+def test_vectorised_sampling_equals_ruckigs_own(planner):
+    rng = np.random.default_rng(3)
+    lower, upper = planner.arm.lower, planner.arm.upper
+    for _ in range(5):
+        q0, q1 = (rng.uniform(lower + 0.2, upper - 0.2) for _ in range(2))
+        motion = planner.to_joints(q0, q1, speed=float(rng.uniform(0.2, 1.0))).trajectory
+        times = np.linspace(0.0, motion.duration, 301)
+        q, qd, qdd = motion.sample_many(times)
+        exact = np.array([motion._trajectory.at_time(t) for t in times])
+        assert np.allclose(q[:-1], exact[:-1, 0], atol=1e-10)
+        assert np.allclose(qd[:-1], exact[:-1, 1], atol=1e-9)
+        assert np.allclose(qdd[:-1], exact[:-1, 2], atol=1e-7)
