@@ -32,7 +32,7 @@ from .build import build_tree, episode_seed, new_context
 from .node import Context
 from .registry import Registry
 from .spec import TreeSpec
-from .world import MemoryWorld, World
+from .world import MemoryWorld, World, open_world
 
 REPORT_FORMAT = "hrc-report/1"
 DEFAULT_TIME_LIMIT_S = 600.0
@@ -311,7 +311,9 @@ class Runner:
         if tree.root is None:
             raise ValueError(f"{tree.file}: the tree has no 'root'")
         self.tree = tree
-        self.world = world or MemoryWorld()
+        if world is None:  # the tree's own scene, else a plain clock
+            world = open_world(tree.scene) if tree.scene else MemoryWorld()
+        self.world = world
         self.registry = registry or Registry.default()
         self.time_limit_s = float(time_limit_s)
         self.log = EventLog(log) if log is not None else None
@@ -412,7 +414,9 @@ def run(
     """Run ``tree`` headless and return what happened (see the module docstring).
 
     ``log`` is a path or an open text stream for the JSON-lines event log; ``blackboard``
-    overrides initial values of the file's ``blackboard:`` section.
+    overrides initial values of the file's ``blackboard:`` section. Without a ``world``, the run
+    happens in the tree's ``scene:`` (in MuJoCo, dynamic physics) or, for a tree without one, on a
+    :class:`~orchestrator.world.MemoryWorld` clock.
     """
     if isinstance(log, str | Path):
         with open(log, "w", encoding="utf-8") as stream:

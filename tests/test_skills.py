@@ -187,3 +187,16 @@ def test_collision_with_the_table_stops_the_arm(world):
     assert result.ok  # just above the table is fine
     result = run_tree("root:\n  move_to: {target: place_a, offset: [0, 0, -0.03]}\n", world)
     assert result.episodes[0].outcomes["move_to"]["reasons"] == {"collision": 1}
+
+
+def test_the_readme_example():
+    world = MujocoWorld("workcell_demo")
+    result = run(load_tree("pick_and_handover"), world=world, seed=1)
+    assert result.ok and world.in_person_hand("block_red")
+    handover = next(s for s in result.episodes[0].record["skills"] if s["type"] == "handover")
+    assert handover["right_part"] and handover["peak_tool_speed"] < 1.0
+
+
+def test_run_opens_the_trees_scene_by_itself():
+    result = run(load_tree("pick_and_handover"))
+    assert result.ok and result.world["world"] == "MujocoWorld" and result.world["scene"] == "workcell_demo"
