@@ -1,8 +1,9 @@
 """Real-time factors of the main job (pick_and_handover) against its physics alone.
 
-- ``episode_rtf``: simulated seconds per wall second of whole episodes of ``pick_and_handover`` in
-  the dynamic world (tree ticks, planning, control, the person, the physics), as the runner
-  reports them (``sim_time_s / wall_time_s``, summed over the episodes).
+- ``episode_rtf``: simulated seconds per wall second of a whole episode of ``pick_and_handover``
+  in the dynamic world (tree ticks, planning, control, the person, the physics), as the runner
+  reports it (``sim_time_s / wall_time_s``), the best of several runs of the same seeded
+  episode — the physics baseline below is a best-of too, so both discount the same noise.
 - ``episode_rtf_physics_only``: the same scene stepped for the same simulated time with
   ``mujoco.mj_step`` alone — no tree, no planning, no controller — replaying, step by step, the
   actuator commands, the person's hand and the welds recorded from an episode, so that the
@@ -17,6 +18,7 @@
 - ``episode_sim_time_s``: simulated length of one episode (the same in every run for a seed).
 
 The world is built once (as ``hrc run --episodes N`` does); the first episode is a warm-up.
+Every episode of a seed is the same episode, so the runs differ only in noise.
 """
 
 from __future__ import annotations
@@ -31,14 +33,17 @@ from scenes.world import MujocoWorld
 
 
 def _rtf(world: MujocoWorld, episodes: int) -> tuple[float, float]:
+    """The best real-time factor of ``episodes`` runs of the same episode (seed 0)."""
     tree = load_tree("pick_and_handover")
     run(tree, world=world, seed=0)  # warm-up: imports, first plans, caches
-    result = run(tree, world=world, episodes=episodes, seed=0)
-    if not result.ok:
-        raise RuntimeError(f"pick_and_handover failed in the benchmark: {result.report()['summary']}")
-    sim = sum(e.sim_time_s for e in result.episodes)
-    wall = sum(e.wall_time_s for e in result.episodes)
-    return sim / wall, result.episodes[0].sim_time_s
+    best = 0.0
+    for _ in range(episodes):
+        result = run(tree, world=world, seed=0)
+        if not result.ok:
+            raise RuntimeError(f"pick_and_handover failed in the benchmark: {result.report()['summary']}")
+        episode = result.episodes[0]
+        best = max(best, episode.sim_time_s / episode.wall_time_s)
+    return best, episode.sim_time_s
 
 
 def _replayed_physics(world: MujocoWorld, repeats: int) -> float:
@@ -85,13 +90,13 @@ def _physics_only(world: MujocoWorld, sim_time_s: float, repeats: int) -> float:
 
 
 def measure(quick: bool) -> dict[str, float]:
-    episodes, repeats = (2, 2) if quick else (6, 5)
+    episodes, repeats = (2, 2) if quick else (7, 5)
     gc.disable()
     try:
         dynamic = MujocoWorld("workcell_demo")
         rtf, sim_time = _rtf(dynamic, episodes)
         physics = _replayed_physics(dynamic, repeats)
-        idle = _physics_only(dynamic, sim_time * episodes, repeats)
+        idle = _physics_only(dynamic, sim_time, repeats)
         kinematic_rtf, _ = _rtf(MujocoWorld("workcell_demo", physics="kinematic"), episodes)
     finally:
         gc.enable()

@@ -156,6 +156,7 @@ class MujocoWorld(World):
         self.recorder: Any = None
         self.viewer: Any = None
         self.tape: list | None = None
+        self._scratch: mujoco.MjData | None = None
         self.reset(0)
 
     # -- set-up --------------------------------------------------------------------------------
@@ -409,6 +410,12 @@ class MujocoWorld(World):
     def rest_height(self, part: str) -> float:
         """Height of the part's origin above its support when it rests as at the start (m)."""
         return float(self.model.qpos0[self._part_qpos[part] + 2])
+
+    def scratch_data(self) -> mujoco.MjData:
+        """A second MjData of this model, for what-if kinematics that must not touch the simulation."""
+        if self._scratch is None:
+            self._scratch = mujoco.MjData(self.model)
+        return self._scratch
 
     def person_hand_pos(self) -> np.ndarray:
         """Where the person's palm is."""

@@ -19,7 +19,7 @@ def head_angles_towards(world, target: np.ndarray, iterations: int = 6) -> tuple
     angle between the gaze axis and the direction to the target.
     """
     m = world.model
-    scratch = mujoco.MjData(m)
+    scratch = world.scratch_data()
     scratch.qpos[:] = world.data.qpos
     pan_adr, tilt_adr = m.joint("head_pan").qposadr[0], m.joint("head_tilt").qposadr[0]
     site = m.site("head_gaze").id

@@ -18,7 +18,7 @@ from .path_motion import time_path
 from .trajectory import START_TOLERANCE, Trajectory, check_speed, check_within, plan_joint_motion
 
 #: Line length per waypoint at the first try, m (the path is made denser if it strays from the line).
-STEP = 0.02
+STEP = 0.05
 #: Tool rotation per waypoint at the first try, rad.
 ROT_STEP = math.radians(8.0)
 #: Times the waypoints are made twice as dense when the path strays from the line.
