@@ -28,7 +28,7 @@ class PersonParams:
     retract_speed: float = 0.30  # m/s, back to rest with the part
     reaction_time_s: float = 0.3  # from "the part is offered" to starting the reach
     grasp_distance: float = 0.02  # m, palm to grasp site when the part is taken
-    offer_radius: float = 0.15  # m, the tool this close to the handover region counts as offering
+    offer_radius: float = 0.25  # m, the tool this close to the handover region counts as offering
     offer_speed: float = 0.05  # m/s, the tool slower than this counts as holding the part out
     hold_time_s: float = 1.0  # how long the person holds a part at rest before putting it down
     palm_below: float = 0.03  # m, the palm comes this far under the part's grasp point

@@ -62,6 +62,8 @@ class VideoRecorder:
 
     def capture(self, world: Any) -> None:
         """Render a frame if the simulated time has reached the next frame's time."""
+        if world.time_s + 1e-9 < self.next_time - self.period:  # a new episode began at time zero
+            self.next_time = 0.0
         if world.time_s + 1e-9 < self.next_time:
             return
         self.renderer.update_scene(world.data, camera=self.camera)

@@ -175,6 +175,9 @@ class MujocoWorld(World):
         self.arm_qvel = np.array([m.jnt_dofadr[j] for j in joints])
         self.arm_act = np.array(actuators)
         self.grip_qpos = np.array([m.jnt_qposadr[j] for j in self.gripper_joints])
+        for a in self.gripper_actuators:  # the spec's finger force limit is the one that holds
+            m.actuator_forcelimited[a] = 1
+            m.actuator_forcerange[a] = (-spec.gripper_max_force, spec.gripper_max_force)
         self._arm_ctrl = _as_slice(self.arm_act)  # basic slices index faster in the control loop
         self._grip_ctrl_index = _as_slice(np.array(self.gripper_actuators))
         kp = m.actuator_gainprm[self.arm_act, 0]

@@ -11,6 +11,7 @@ class OpenGripper(Skill):
     """Open the gripper and wait until the fingers stop."""
 
     type_name = "open_gripper"
+    ports = (Skill.REASON,)
 
     def run(self) -> Run:
         yield from self.grip(self.world.robot.gripper_open)
@@ -21,6 +22,7 @@ class CloseGripper(Skill):
     """Close the gripper (on whatever is between the fingers) and wait until the fingers stop."""
 
     type_name = "close_gripper"
+    ports = (Skill.REASON,)
 
     def run(self) -> Run:
         yield from self.grip(self.world.robot.gripper_closed)

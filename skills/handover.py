@@ -72,12 +72,16 @@ class Handover(Skill):
         offer = region + np.array([0.0, 0.0, world.person.params.palm_below])
         offer = offer + DROP_OFF_DISTANCES[drop_off] * toward_robot
         yield from self.move_pose(offer + grasp_to_tool, rot)
-        waited_from = self.now
+        waited_from, lost_since = self.now, None
         while not world.in_person_hand(part):
             if self.now - waited_from >= self.input("max_wait_s") - 1e-9:
                 raise SkillFailed("timeout", f"nobody took '{part}' within {self.input('max_wait_s'):g} s")
-            if not world.in_gripper(part):
-                raise SkillFailed("grasp_lost", f"'{part}' fell before the person took it")
+            if world.in_gripper(part):
+                lost_since = None
+            else:  # contacts flicker now and then: lost means gone for 0.1 s, as while moving
+                lost_since = self.now if lost_since is None else lost_since
+                if self.now - lost_since >= 0.1 - 1e-9:
+                    raise SkillFailed("grasp_lost", f"'{part}' fell before the person took it")
             yield
         palm = world.body_pose("person_hand")[0]
         self.measurements["release_distance_m"] = round(

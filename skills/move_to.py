@@ -44,7 +44,11 @@ class MoveTo(Skill):
         except KeyError:
             raise SkillFailed("object_missing", f"nothing named '{target}' in the scene") from None
         offset = np.asarray(self.input("offset"), dtype=float)
-        rot = world.tool_pose()[1] if self.input("orientation") == "keep" else top_down(0.0)
+        rot = (
+            world.tool_pose()[1]
+            if self.input("orientation") == "keep"
+            else top_down(0.0, world.robot.approach_axis)
+        )
         self.measurements["target"] = target
         yield from self.move_pose(pos + offset, rot)
         return Status.SUCCESS

@@ -14,8 +14,9 @@ from .skill import Run, Skill, SkillFailed
 class Pick(Skill):
     """Pick a part: open, move above it, descend in a straight line, close, check, lift.
 
-    Fails with ``object_missing`` (no such part, or the person has it), ``unreachable``,
-    ``grasp_missed`` (the fingers closed on nothing) or ``grasp_lost`` (it slipped while lifting).
+    Fails with ``object_missing`` (no such part, or the person has it), ``gripper_full`` (another
+    part is held), ``unreachable``, ``grasp_missed`` (the fingers closed on nothing) or
+    ``grasp_lost`` (it slipped while lifting). A part already held is picked at once.
     """
 
     type_name = "pick"
@@ -38,11 +39,19 @@ class Pick(Skill):
         self.require_part(part)
         if world.in_person_hand(part):
             raise SkillFailed("object_missing", f"the person holds '{part}'")
+        if self.carrying == part:  # already in the gripper: nothing to do
+            self.output("holding", part)
+            return Status.SUCCESS
+        if self.carrying is not None:
+            raise SkillFailed(
+                "gripper_full", f"the gripper holds '{self.carrying}'; place or hand it over first"
+            )
         self.measurements["part"] = part
         self.allowed_contacts = {part}
         grasp = world.grasp_point(part)
         _, tool_rot = world.tool_pose()
-        rot = top_down(closing_yaw(world.body_pose(part)[1], tool_rot))
+        axis = world.robot.approach_axis
+        rot = top_down(closing_yaw(world.body_pose(part)[1], tool_rot, axis), axis)
         up = np.array([0.0, 0.0, 1.0])
         yield from self.grip(world.robot.gripper_open)
         yield from self.move_pose(grasp + self.input("approach") * up, rot)

@@ -43,9 +43,9 @@ class Point(Skill):
         if self.input("style") == "uncertain":
             tool, _ = world.tool_pose()
             halfway = tool + 0.5 * (pose - tool)
-            yield from self.move_pose(halfway, looking_along(target - halfway))
+            yield from self.move_pose(halfway, looking_along(target - halfway, world.robot.approach_axis))
             yield from self.wait(self.input("hesitation_s"))
-        yield from self.move_pose(pose, looking_along(target - pose))
+        yield from self.move_pose(pose, looking_along(target - pose, world.robot.approach_axis))
         yield from self.wait(0.1)
         tool, rot = world.tool_pose()
         self.measurements["ray_miss_m"] = round(ray_miss(tool, rot[:, world.robot.approach_axis], target), 4)

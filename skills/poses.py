@@ -10,26 +10,40 @@ from __future__ import annotations
 import numpy as np
 
 
-def top_down(yaw: float) -> np.ndarray:
-    """Approach axis (tool z) down, fingers closing along the horizontal direction ``yaw``."""
+def with_approach_axis(rot: np.ndarray, axis: int) -> np.ndarray:
+    """Re-label a rotation built with the approach along its z column for a tool whose approach
+    axis is ``axis`` (0, 1, 2 for x, y, z; the robot spec's ``approach_axis``).
+
+    The columns are permuted cyclically, so the result is still a rotation: the approach goes to
+    column ``axis``, the old x to the next column and the old y (the closing direction) to the one after.
+    """
+    out = np.empty((3, 3))
+    out[:, axis] = rot[:, 2]
+    out[:, (axis + 1) % 3] = rot[:, 0]
+    out[:, (axis + 2) % 3] = rot[:, 1]
+    return out
+
+
+def top_down(yaw: float, axis: int = 2) -> np.ndarray:
+    """Approach axis down, fingers closing along the horizontal direction ``yaw``."""
     y = np.array([np.cos(yaw), np.sin(yaw), 0.0])
     z = np.array([0.0, 0.0, -1.0])
     x = np.cross(y, z)
-    return np.column_stack([x, y, z])
+    return with_approach_axis(np.column_stack([x, y, z]), axis)
 
 
-def looking_along(direction: np.ndarray) -> np.ndarray:
-    """A rotation whose approach axis (tool z) points along ``direction``."""
+def looking_along(direction: np.ndarray, axis: int = 2) -> np.ndarray:
+    """A rotation whose approach axis points along ``direction``."""
     z = np.asarray(direction, dtype=float)
     z = z / np.linalg.norm(z)
     helper = np.array([0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
     x = np.cross(helper, z)
     x /= np.linalg.norm(x)
     y = np.cross(z, x)
-    return np.column_stack([x, y, z])
+    return with_approach_axis(np.column_stack([x, y, z]), axis)
 
 
-def closing_yaw(part_rot: np.ndarray, tool_rot: np.ndarray) -> float:
+def closing_yaw(part_rot: np.ndarray, tool_rot: np.ndarray, axis: int = 2) -> float:
     """The grasp yaw across a part's y axis, of the two symmetric ones the closer to the tool's now.
 
     Parts are grasped across their local y axis (their narrow side, by the scenes' convention);
@@ -37,7 +51,8 @@ def closing_yaw(part_rot: np.ndarray, tool_rot: np.ndarray) -> float:
     """
     y = part_rot[:, 1]
     yaw = float(np.arctan2(y[1], y[0])) if np.hypot(y[0], y[1]) > 1e-6 else 0.0
-    current = float(np.arctan2(tool_rot[1, 1], tool_rot[0, 1]))
+    closing = tool_rot[:, (axis + 2) % 3]
+    current = float(np.arctan2(closing[1], closing[0]))
     options = [yaw, yaw + np.pi]
     return min(options, key=lambda a: abs(np.angle(np.exp(1j * (a - current)))))
 

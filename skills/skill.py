@@ -55,10 +55,10 @@ DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
 class Skill(Node):
     """Base class of skills; subclasses implement :meth:`run`."""
 
-    ports = (
-        Input("speed", float, 0.5, "speed scale of the motions, in (0, 1]", minimum=0.01),
-        Output("reason", "the key that receives the failure reason (null on success)"),
-    )
+    #: The ports every skill has; skills that do not move the arm leave out ``speed``.
+    SPEED = Input("speed", float, 0.5, "speed scale of the motions, in (0, 1]", minimum=0.01)
+    REASON = Output("reason", "the key that receives the failure reason (null on success)")
+    ports = (SPEED, REASON)
 
     def setup(self, **kwargs: Any) -> None:
         world = self.context.world
@@ -70,6 +70,7 @@ class Skill(Node):
 
     def initialise(self) -> None:
         self.reason = None
+        self._recorded = False
         self.started = self.now
         self.measurements: dict[str, Any] = {}
         # a part already in the gripper may touch the fingers, and must stay there while moving
@@ -98,10 +99,13 @@ class Skill(Node):
         return status
 
     def terminate(self, new_status: Status) -> None:
+        if getattr(self, "_recorded", True):
+            return  # a finished run that a parent resets later is not halted a second time
         if new_status == Status.INVALID and self._moving and not self.world.motion_done():
             self._brake()
             self.measurements["braked_at_s"] = round(self.now, 6)
         self._moving = False
+        self._recorded = True
         self._record(new_status)
 
     def _record(self, status: Status) -> None:
@@ -156,18 +160,21 @@ class Skill(Node):
 
     def go(self, q_goal: np.ndarray, speed: float | None = None) -> Wait:
         """Move to a joint configuration."""
+        yield from self.settle()
         q0, _, _ = self.world.reference_state()
         plan = self.world.planner.to_joints(q0, np.asarray(q_goal, dtype=float), speed or self.speed)
         yield from self.follow(plan)
 
     def move_pose(self, pos: np.ndarray, rot: np.ndarray, speed: float | None = None) -> Wait:
         """Move the tool to a pose (inverse kinematics, then a joint motion)."""
+        yield from self.settle()
         q0, _, _ = self.world.reference_state()
         plan = self.world.planner.to_pose(q0, pos, rot, speed or self.speed)
         yield from self.follow(plan)
 
     def move_line(self, pos: np.ndarray, rot: np.ndarray, speed: float | None = None) -> Wait:
         """Move the tool along a straight line to a pose (approach and retreat)."""
+        yield from self.settle()
         q0, _, _ = self.world.reference_state()
         plan = self.world.planner.line(q0, pos, rot, speed or self.speed)
         yield from self.follow(plan)
@@ -183,6 +190,12 @@ class Skill(Node):
             if (self.now - start >= 0.1 and abs(current - last) < 2e-5) or self.now - start >= settle_s:
                 return
             last = current
+
+    def settle(self) -> Wait:
+        """Wait until the arm's current motion (e.g. a brake left by a halted skill) has ended,
+        so that the next motion starts from rest where the command is — never with a jump."""
+        while not self.world.motion_done():
+            yield
 
     def wait(self, seconds: float) -> Wait:
         """Wait in place for ``seconds`` of simulated time."""

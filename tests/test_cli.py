@@ -265,7 +265,10 @@ def test_every_skill_is_listed_with_its_ports(capsys):
         "gaze",
     ):
         assert skill in types, skill
-        assert {"speed", "reason"} <= {p["name"] for p in types[skill]["ports"]}
+        ports = {p["name"] for p in types[skill]["ports"]}
+        assert "reason" in ports and ("speed" in ports) == (
+            skill not in ("gaze", "open_gripper", "close_gripper")
+        )
     handover = {p["name"]: p for p in types["handover"]["ports"]}
     assert handover["drop_off_distance"]["choices"] == ["close", "middle", "far"]
     assert {"part", "delay_s", "requested", "max_wait_s", "experience"} <= set(handover)

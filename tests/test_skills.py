@@ -200,3 +200,38 @@ def test_the_readme_example():
 def test_run_opens_the_trees_scene_by_itself():
     result = run(load_tree("pick_and_handover"))
     assert result.ok and result.world["world"] == "MujocoWorld" and result.world["scene"] == "workcell_demo"
+
+
+@pytest.mark.parametrize("distance", ["close", "middle", "far"])
+def test_handover_at_every_drop_off_distance(world, distance):
+    result = run_tree(
+        f"root:\n  sequence:\n    - pick: {{part: block_blue}}\n"
+        f"    - handover: {{part: block_blue, drop_off_distance: {distance}}}\n",
+        world,
+    )
+    assert result.ok, result.episodes[0].outcomes
+    assert world.in_person_hand("block_blue")
+    (handover,) = skills_of(result, "handover")
+    assert handover["drop_off_distance"] == distance
+
+
+def test_a_skill_after_a_halted_one_starts_from_rest_and_each_run_is_recorded_once(world):
+    result = run_tree(
+        "root:\n  sequence:\n    - force_success:\n        child:\n          timeout:\n"
+        "            seconds: 0.4\n            child: {move_to: {target: place_b, speed: 1.0}}\n"
+        "    - go_home\n",
+        world,
+    )
+    assert result.ok
+    types = [(s["type"], s["outcome"]) for s in result.episodes[0].record["skills"]]
+    assert types == [("move_to", "HALTED"), ("go_home", "SUCCESS")]
+
+
+def test_pick_when_the_gripper_is_full(world):
+    result = run_tree(
+        "root:\n  sequence:\n    - pick: {part: block_red}\n    - pick: {part: block_red}\n"
+        "    - pick: {part: block_green}\n",
+        world,
+    )
+    outcomes = result.episodes[0].outcomes["pick"]
+    assert outcomes["SUCCESS"] == 2 and outcomes["reasons"] == {"gripper_full": 1}

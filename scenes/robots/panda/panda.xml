@@ -17,7 +17,7 @@
       <geom type="capsule" contype="2" conaffinity="1" group="2" rgba="0.92 0.92 0.95 1" density="0"/>
       <default class="panda_finger">
         <joint type="slide" axis="0 1 0" range="0 0.04" armature="0.01" damping="2"/>
-        <!-- grasps that hold: see docs/motion-stack notes -->
+        <!-- the contact settings that make grasps hold (elliptic cones and impratio are in the scenes) -->
         <geom type="box" condim="4" friction="1.5 0.02 0.002" solref="0.01 1" solimp="0.95 0.99 0.001"
               priority="1" contype="1" conaffinity="1" rgba="0.25 0.25 0.25 1"/>
       </default>
