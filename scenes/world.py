@@ -157,6 +157,8 @@ class MujocoWorld(World):
         self.viewer: Any = None
         self.tape: list | None = None
         self._scratch: mujoco.MjData | None = None
+        self._pinched: set[int] = set()
+        self._pinched_at = -1.0
         self.reset(0)
 
     # -- set-up --------------------------------------------------------------------------------
@@ -230,6 +232,7 @@ class MujocoWorld(World):
             d.mocap_pos[self.person_hand_mocap] = self.site_pos("person_rest")
             self._region, self._rest = self.site_pos("handover_region"), self.site_pos("person_rest")
         mujoco.mj_forward(m, d)
+        self._pinched_at = -1.0
         self.tool_speed = 0.0
         self._last_tool = d.site_xpos[self.tool_site].copy()
         self.min_limit_margin = float("inf")  # worst distance of an arm joint to its limit, rad
@@ -452,7 +455,24 @@ class MujocoWorld(World):
         """The part is held between the finger pads (both pads touch it; kinematic: attached)."""
         if self.physics == "kinematic":
             return self.attached == part
-        return self.pad_geoms <= self.part_contacts(part)
+        return self._part_bodies[part] in self._pinched_bodies()
+
+    def _pinched_bodies(self) -> set[int]:
+        """Bodies that every finger pad touches now (computed once per physics state)."""
+        d = self.data
+        if self._pinched_at == d.time:
+            return self._pinched
+        pinched: set[int] | None = None
+        if d.ncon:
+            geoms = d.contact.geom
+            bodies = self.model.geom_bodyid[geoms]
+            for pad in self.pad_geoms:
+                touching = set(bodies[geoms[:, 1] == pad, 0].tolist()) | set(
+                    bodies[geoms[:, 0] == pad, 1].tolist()
+                )
+                pinched = touching if pinched is None else pinched & touching
+        self._pinched, self._pinched_at = pinched or set(), d.time
+        return self._pinched
 
     def in_person_hand(self, part: str) -> bool:
         """The person holds the part (welded to the palm, and the palm is at it)."""
@@ -506,6 +526,10 @@ class MujocoWorld(World):
         if not self.has_person:
             return
         d = self.data
+        person = self.person
+        if person.state == "rest" and person.holding is None and person.rest_since is None:
+            if np.array_equal(d.mocap_pos[self.person_hand_mocap], self._rest):
+                return  # at rest with nothing to do: nothing moves
         part, at = self._offered()
         hand, event = self.person.step(
             d.time,

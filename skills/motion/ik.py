@@ -83,7 +83,7 @@ class IKSolver:
         orientation_cost: float = 1.0,
         posture_cost: float = 1e-3,
         lm_damping: float = 1.0,
-        dt: float = 0.1,
+        dt: float = 0.2,
         limit_margin: float = 0.005,
         max_iters: int = 600,
         patience: int = 10,
