@@ -24,7 +24,7 @@ from py_trees.common import Status
 
 from .blackboard import Blackboard
 from .node import Const, Context, Ref
-from .ports import REQUIRED, parse_key, parse_ref
+from .ports import REQUIRED, KeyMap, parse_key, parse_ref
 from .registry import BuildArgs, Registry
 from .spec import NodeSpec, SubtreeDef, TreeSpec
 from .world import World
@@ -76,6 +76,12 @@ class _Builder:
             keys: dict[str, str | None] = {}
             for port in node_type.ports:
                 value = spec.params.get(port.name, port.default)
+                if port.type is KeyMap:  # names to absolute keys, read when the node runs
+                    mapping = value or {}
+                    inputs[port.name] = Const(
+                        {k: scope.resolve(parse_key(v) or "") for k, v in mapping.items()}
+                    )
+                    continue
                 if port.names_key:
                     key = parse_key(value) if isinstance(value, str) else None
                     keys[port.name] = scope.resolve(key) if key else None

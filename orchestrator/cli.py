@@ -21,6 +21,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from policies.store import PolicyStateError
+
 from . import __version__
 from .errors import OrchestratorError, TreeError, UsageError
 from .registry import Registry
@@ -135,6 +137,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--video", metavar="FILE.mp4", help="render the run offscreen to an mp4 video")
     p.add_argument("--viewer", action="store_true", help="watch the run in MuJoCo's viewer (needs a display)")
+    p.add_argument(
+        "--profile-dir",
+        metavar="DIR",
+        help="load the policies' learned states from DIR/<policy>.npz and save them there after each episode",
+    )
     p.add_argument("--quiet", action="store_true", help="print only the summary line")
 
     p = sub.add_parser("validate", help="check tree files without running them")
@@ -234,8 +241,12 @@ def cmd_run(args: argparse.Namespace) -> int:
             log=log_stream,
             blackboard=overrides,
             on_episode=on_episode,
+            profile_dir=args.profile_dir,
         )
-        result = runner.run(args.episodes, args.seed)
+        try:
+            result = runner.run(args.episodes, args.seed)
+        except PolicyStateError as exc:
+            raise UsageError(str(exc)) from None
     finally:
         if log_stream is not None:
             log_stream.close()
@@ -279,13 +290,17 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 
 def cmd_list(args: argparse.Namespace) -> int:
+    from policies.registry import policy_kinds, problems
+
     registry = Registry.default()
+    kinds = policy_kinds()
     if args.json:
-        print(
-            json.dumps(
-                {"node_types": [t.describe() for t in registry], "problems": registry.problems}, indent=2
-            )
-        )
+        listing = {
+            "node_types": [t.describe() for t in registry],
+            "policy_kinds": [kinds[k].describe() for k in sorted(kinds)],
+            "problems": registry.problems + problems,
+        }
+        print(json.dumps(listing, indent=2))
         return EXIT_OK
     for node_type in registry:
         origin = "" if node_type.source == "builtin" else f"  [{node_type.source}]"
@@ -296,6 +311,12 @@ def cmd_list(args: argparse.Namespace) -> int:
             default = "" if port.required else f" = {port.default!r}"
             arrow = "->" if port.direction == "out" else "<-"
             print(f"    {arrow} {port.name}: {port.type_name}{default}  {port.doc}".rstrip())
+    print("\npolicy kinds:")
+    for kind in sorted(kinds):
+        info = kinds[kind].describe()
+        print(f"{kind}\n    {info['doc']}")
+        for param in info["params"]:
+            print(f"    {param['name']}: {param['type']} = {param['default']!r}  {param['doc']}".rstrip())
     print(f"\nshipped trees: {', '.join(shipped_trees()) or 'none'}")
     for problem in registry.problems:
         print(f"warning: {problem}", file=sys.stderr)

@@ -65,6 +65,7 @@ class Context:
     episode: int = 0
     emit: Callable[[dict[str, Any]], None] = lambda event: None
     record: dict[str, Any] = field(default_factory=dict)
+    policies: dict[str, Any] = field(default_factory=dict)  # name -> PolicySlot, for the whole run
 
     def now(self) -> float:
         """Simulated time of the world, in seconds."""

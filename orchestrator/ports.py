@@ -34,6 +34,10 @@ class Key(str):
     """Port type of a port whose value names a blackboard key (``count`` or ``{count}``)."""
 
 
+class KeyMap(dict):
+    """Port type of a mapping from names to blackboard keys (``{emotion: "{emotion}"}``), read as a whole."""
+
+
 KEY_PATTERN = r"[A-Za-z_][A-Za-z0-9_.]*"
 _KEY = re.compile(KEY_PATTERN)
 _REF = re.compile(r"\{(.*)\}")
@@ -47,6 +51,7 @@ TYPE_NAMES: dict[Any, str] = {
     dict: "mapping",
     object: "any",
     Key: "key",
+    KeyMap: "key mapping",
 }
 
 
@@ -137,6 +142,8 @@ def type_matches(expected: Any, value: Any) -> bool:
         return isinstance(value, int) and not isinstance(value, bool)
     if expected is Key:
         return isinstance(value, str)
+    if expected is KeyMap:
+        return isinstance(value, dict) and all(isinstance(v, str) and parse_key(v) for v in value.values())
     return isinstance(value, expected)
 
 

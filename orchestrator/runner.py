@@ -30,6 +30,7 @@ from py_trees.common import Status
 
 from .build import build_tree, episode_seed, new_context
 from .node import Context
+from .policyset import build_policies, episode_summary, load_profile, save_profile
 from .registry import Registry
 from .spec import TreeSpec
 from .world import MemoryWorld, World, open_world
@@ -305,6 +306,7 @@ class Runner:
         log: IO[str] | None = None,
         blackboard: dict[str, Any] | None = None,
         on_episode: Callable[[EpisodeResult], None] | None = None,
+        profile_dir: str | Path | None = None,
     ):
         if not time_limit_s > 0:
             raise ValueError(f"time_limit_s must be > 0, got {time_limit_s!r}")
@@ -319,6 +321,8 @@ class Runner:
         self.log = EventLog(log) if log is not None else None
         self.blackboard = blackboard or {}
         self.on_episode = on_episode
+        self.profile_dir = Path(profile_dir) if profile_dir is not None else None
+        self.policies: dict[str, Any] = {}
 
     def run(self, episodes: int = 1, seed: int = 0) -> RunResult:
         """Run ``episodes`` episodes; episode k always gets the same seed for a given ``seed``."""
@@ -326,10 +330,15 @@ class Runner:
             raise ValueError(f"episodes must be >= 1, got {episodes!r}")
         results: list[EpisodeResult] = []
         interrupted = False
+        self.policies = build_policies(self.tree, seed)
+        if self.profile_dir is not None:
+            load_profile(self.policies, self.profile_dir)  # a bad file stops the run before it starts
         try:
             for index in range(episodes):
                 result = self.run_episode(index, seed)
                 results.append(result)
+                if self.profile_dir is not None and self.policies:
+                    save_profile(self.policies, self.profile_dir)
                 if self.on_episode is not None:
                     self.on_episode(result)
                 if result.stop_reason == "interrupted":
@@ -346,6 +355,8 @@ class Runner:
         world = self.world
         world.reset(eseed)
         context = new_context(world, self.tree, seed, index, self.blackboard)
+        context.policies = self.policies
+        before = {n: (s.decisions, len(s.rewards)) for n, s in self.policies.items()}
         episode: _Episode | None = None
         stop_reason, error = "finished", None
         try:
@@ -377,6 +388,8 @@ class Runner:
                 episode.halt()
             except Exception as exc:  # a terminate() that raises must not hide the first error
                 error = (error + "; " if error else "") + f"while halting: {type(exc).__name__}: {exc}"
+        if self.policies:
+            context.record["policies"] = episode_summary(self.policies, before)
         status = "SUCCESS" if episode is not None and episode.root.status is _SUCCESS else "FAILURE"
         ticks = episode.tick_index if episode is not None else 0
         result = EpisodeResult(

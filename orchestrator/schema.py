@@ -183,6 +183,7 @@ def _sections() -> dict[str, dict[str, Any]]:
                 {"type": "null"},
             ],
         },
+        "policies": _policies_schema(),
         "subtrees": {
             "description": "subtrees defined once and instantiated by name",
             "type": ["object", "null"],
@@ -316,3 +317,19 @@ def tree_schema(registry: Registry | None = None) -> dict[str, Any]:
 def schema_json(registry: Registry | None = None) -> str:
     """:func:`tree_schema` as indented JSON, ready to save as ``hrc-tree.schema.json``."""
     return json.dumps(tree_schema(registry), indent=2, ensure_ascii=False)
+
+
+def _policies_schema() -> dict[str, Any]:
+    """The ``policies:`` section: each policy a mapping with its kind and that kind's parameters."""
+    from policies.registry import policy_kinds
+
+    kinds = policy_kinds()
+    return {
+        "description": "policy instances that choose nodes ask: name -> {kind, parameters}",
+        "type": ["object", "null"],
+        "additionalProperties": {
+            "type": "object",
+            "required": ["kind"],
+            "properties": {"kind": {"enum": sorted(kinds), "description": "the policy kind (hrc list)"}},
+        },
+    }

@@ -72,6 +72,18 @@ class SubtreeDef:
 
 
 @dataclass
+class PolicySpec:
+    """A policy instance declared under ``policies:``: its kind and parameters."""
+
+    name: str
+    kind: str
+    loc: Location
+    kind_loc: Location
+    params: dict[str, Any] = field(default_factory=dict)
+    param_locs: dict[str, Location] = field(default_factory=dict)
+
+
+@dataclass
 class TreeSpec:
     """A whole tree file, with the subtrees of the files it includes."""
 
@@ -85,6 +97,7 @@ class TreeSpec:
     blackboard: dict[str, Any] = field(default_factory=dict)
     blackboard_locs: dict[str, Location] = field(default_factory=dict)
     subtrees: dict[str, SubtreeDef] = field(default_factory=dict)
+    policies: dict[str, PolicySpec] = field(default_factory=dict)
     includes: list[str] = field(default_factory=list)  # every file included, directly or not
     extra_keys: tuple[str, ...] = ()  # keys the caller promised to provide (`--set`, the API)
 

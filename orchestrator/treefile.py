@@ -19,7 +19,7 @@ from typing import Any
 from .errors import Diagnostic, Location, TreeError, did_you_mean
 from .ports import KEY_PATTERN, REQUIRED, TYPE_NAMES, parse_key, type_matches
 from .source import YMap, YSeq, load_yaml_file, load_yaml_text, location_of
-from .spec import SUPPORTED_VERSIONS, NodeSpec, SubtreeDef, SubtreePort, TreeSpec
+from .spec import SUPPORTED_VERSIONS, NodeSpec, PolicySpec, SubtreeDef, SubtreePort, TreeSpec
 
 TOP_LEVEL_KEYS = (
     "version",
@@ -30,6 +30,7 @@ TOP_LEVEL_KEYS = (
     "blackboard",
     "include",
     "subtrees",
+    "policies",
     "root",
 )
 _NODE_KEYS = ("name", "children", "child")
@@ -124,6 +125,7 @@ class _Reader:
         self.read_blackboard(doc, spec)
         self.read_includes(doc, spec, base, stack)
         self.read_subtrees(doc, spec)
+        self.read_policies(doc, spec)
         if "root" in doc:
             spec.root = self.node(doc["root"], doc.where("root"))
         return spec
@@ -201,6 +203,27 @@ class _Reader:
             )
             return
         spec.subtrees[subtree.name] = subtree
+
+    # -- policies --------------------------------------------------------------------------
+    def read_policies(self, doc: YMap, spec: TreeSpec) -> None:
+        policies = doc.get("policies")
+        if policies is None:
+            return
+        if not isinstance(policies, YMap):
+            self.error(doc.where("policies"), "'policies' must be a mapping of name: {kind: ..., parameters}")
+            return
+        for name, body in policies.items():
+            loc = policies.key_locs[name]
+            if not isinstance(name, str) or parse_key(name) != name:
+                self.error(loc, f"bad policy name {name!r}", "use letters, digits, '_' and '.'")
+                continue
+            if not isinstance(body, YMap) or not isinstance(body.get("kind"), str):
+                self.error(policies.where(name), f"policy '{name}' needs a 'kind', e.g. {{kind: erao, ...}}")
+                continue
+            params = {k: v for k, v in body.items() if k != "kind"}
+            spec.policies[name] = PolicySpec(
+                name, body["kind"], loc, body.where("kind"), params, {k: body.where(k) for k in params}
+            )
 
     # -- subtrees --------------------------------------------------------------------------
     def read_subtrees(self, doc: YMap, spec: TreeSpec) -> None:

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .errors import Diagnostic, Location, did_you_mean
-from .ports import Port, describe, parse_key, parse_ref, type_matches
+from .ports import KeyMap, Port, describe, parse_key, parse_ref, type_matches
 from .registry import NodeType, Registry
 from .spec import NodeSpec, SubtreeDef, TreeSpec
 
@@ -65,6 +65,8 @@ class _Validator:
         for name, subtree in tree.subtrees.items():
             if name in self.registry:
                 self.error(subtree.loc, f"subtree '{name}' has the name of a node type", "rename the subtree")
+        if tree.policies:
+            self.policies()
         scopes: dict[str | None, _Scope] = {}
         for name, subtree in tree.subtrees.items():
             scope = _Scope(f"subtree '{name}'", set(subtree.ports))
@@ -151,10 +153,60 @@ class _Validator:
                 f"'{spec.type}' is missing port '{port.name}' ({port.type_name})",
                 f"{port.name}: {port.doc}" if port.doc else None,
             )
+        if node_type.name == "choose":
+            self.choose(spec)
         if node_type.check is not None:
             for pname, problem in node_type.check(spec.params, len(spec.children)):
                 loc = spec.param_locs.get(pname, spec.loc)
                 self.error(loc, f"bad value {describe(spec.params.get(pname))} for port '{pname}'", problem)
+
+    def choose(self, spec: NodeSpec) -> None:
+        """A ``choose`` names a declared policy, and its branches are told apart by their names."""
+        name = spec.params.get("policy")
+        if isinstance(name, str) and name not in self.tree.policies:
+            hint = did_you_mean(name, list(self.tree.policies)) or "declare it under 'policies:'"
+            self.error(spec.param_locs["policy"], f"no policy '{name}' is declared", hint)
+        seen: dict[str, Location] = {}
+        for child in spec.children:
+            if child.label in seen:
+                self.error(
+                    child.loc,
+                    f"two branches of 'choose' are both called '{child.label}'",
+                    "the branch names are the options the policy chooses among: give each a 'name'",
+                )
+            seen[child.label] = child.loc
+
+    def policies(self) -> None:
+        from policies.registry import policy_kinds
+
+        kinds = policy_kinds()
+        for policy in self.tree.policies.values():
+            cls = kinds.get(policy.kind)
+            if cls is None:
+                hint = did_you_mean(policy.kind, list(kinds)) or "installed kinds: " + ", ".join(
+                    sorted(kinds)
+                )
+                self.error(policy.kind_loc, f"unknown policy kind '{policy.kind}'", hint)
+                continue
+            declared = {p.name: p for p in cls.params}
+            for pname, value in policy.params.items():
+                param = declared.get(pname)
+                if param is None:
+                    hint = (
+                        did_you_mean(pname, list(declared))
+                        or f"'{policy.kind}' has: {', '.join(declared) or 'none'}"
+                    )
+                    self.error(
+                        policy.param_locs[pname],
+                        f"unknown parameter '{pname}' of policy kind '{policy.kind}'",
+                        hint,
+                    )
+                    continue
+                problem = param.check(value)
+                if problem:
+                    self.error(
+                        policy.param_locs[pname], f"bad value {describe(value)} for '{pname}'", problem
+                    )
 
     def apply_shorthand(self, spec: NodeSpec, node_type: NodeType) -> bool:
         assert spec.shorthand is not None
@@ -175,6 +227,21 @@ class _Validator:
         return True
 
     def port_value(self, spec: NodeSpec, port: Port, value: Any, loc: Location, scope: _Scope) -> None:
+        if port.type is KeyMap:
+            keys = value.values() if isinstance(value, dict) else None
+            parsed = (
+                [parse_key(v) if isinstance(v, str) else None for v in keys] if keys is not None else [None]
+            )
+            if not isinstance(value, dict) or None in parsed:
+                self.error(
+                    loc,
+                    f"port '{port.name}' of '{spec.type}' maps names to blackboard keys; "
+                    f"got {describe(value)}",
+                    'write it like {emotion: "{emotion}"}',
+                )
+                return
+            scope.reads.extend((key, loc) for key in parsed)
+            return
         if port.names_key:
             key = parse_key(value) if isinstance(value, str) else None
             if key is None:

@@ -1,0 +1,144 @@
+"""Where learning meets the tree: ``choose`` lets a policy pick a branch, ``reward`` tells it how
+that went.
+
+::
+
+    policies:
+      adjust: {kind: erao, layer: high}
+    root:
+      sequence:
+        - choose:
+            policy: adjust
+            observe: {emotion: "{emotion}"}       # the observation, read from blackboard keys
+            children:                              # the options: the branches, by name
+              - sequence: {name: speed, children: [...]}
+              - sequence: {name: drop_off, children: [...]}
+        - reward: {value: "{reward}"}              # to every decision awaiting one
+
+Nested ``choose`` nodes express a hierarchy: a ``reward`` delivers the same signal to the pending
+decision of each policy, and each learner turns it into its own update (ERAO's higher layer
+weights it by its choice balance). Decisions and rewards go to the event log; the report counts
+them per policy and episode.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import py_trees
+from py_trees.common import Status
+
+from ..node import Context, Node, PortError
+from ..ports import Input, KeyMap, Output
+from ..registry import BuildArgs, builtin, builtin_factory
+
+
+def _observe(context: Context, keys: dict[str, str]) -> dict:
+    data = context.blackboard.data
+    return {name: data.get(key) for name, key in keys.items()}
+
+
+class Choose(py_trees.composites.Composite):
+    """Ask a policy which child to run (by the children's names), then run only that child."""
+
+    def __init__(self, name: str, children: list, context: Context, policy: str, observe: dict, decision):
+        super().__init__(name, children)
+        self.context = context
+        self.policy_name = policy
+        self.observe = observe
+        self.decision_key = decision
+        self.options = tuple(child.name for child in children)
+        self.chosen: py_trees.behaviour.Behaviour | None = None
+        self.reason: str | None = None
+
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        if self.status != Status.RUNNING:
+            slot = self.context.policies.get(self.policy_name)
+            if slot is None:
+                raise PortError(f"{self.path}: no policy '{self.policy_name}' in this run")
+            observation = _observe(self.context, self.observe)
+            decision = slot.policy.act(observation, self.options)
+            if decision.option not in self.options:
+                raise PortError(f"{self.path}: policy '{self.policy_name}' chose {decision.option!r}")
+            slot.pending, slot.pending_path = decision, self.path
+            slot.decisions += 1
+            self.context.emit(
+                {"event": "decision", "policy": self.policy_name, "path": self.path, **decision.describe()}
+            )
+            if self.decision_key is not None:
+                self.context.blackboard.data[self.decision_key] = decision.option
+            self.chosen = self.children[self.options.index(decision.option)]
+            self.current_child = self.chosen
+            self.feedback_message = f"{self.policy_name} chose {decision.option}"
+        assert self.chosen is not None
+        yield from self.chosen.tick()
+        status = self.chosen.status
+        if status != Status.RUNNING:
+            self.stop(status)
+        self.status = status
+        yield self
+
+
+@builtin_factory(
+    "choose",
+    "composite",
+    (
+        Input("policy", str, doc="the policy that chooses (declared under 'policies:')", static=True),
+        Input(
+            "observe", KeyMap, {}, "the observation: names mapped to the blackboard keys they are read from"
+        ),
+        Output("decision", "the key that receives the name of the chosen branch"),
+    ),
+    "Let a policy choose which child branch runs (the options are the children's names).",
+)
+def _choose(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+    return Choose(
+        args.name,
+        args.children,
+        args.context,
+        args.literal("policy"),
+        args.literal("observe"),
+        args.keys["decision"],
+    )
+
+
+@builtin
+class Reward(Node):
+    """Deliver a reward to the decisions awaiting one (of ``policies``, or of every policy)."""
+
+    type_name = "reward"
+    ports = (
+        Input("value", float, doc="the reward (a number or a {key})"),
+        Input(
+            "policies", list, [], "the policies to reward (empty: every policy with a decision awaiting one)"
+        ),
+        Input("observe", KeyMap, {}, "the observation after the decision (names to keys), for the update"),
+    )
+
+    def update(self) -> Status:
+        reward = float(self.input("value"))
+        names = self.input("policies") or list(self.context.policies)
+        next_observation = _observe(self.context, self.input("observe")) if self.input("observe") else None
+        delivered = []
+        for name in names:
+            slot = self.context.policies.get(name)
+            if slot is None:
+                raise PortError(f"{self.path}: no policy '{name}' in this run")
+            if slot.pending is None:
+                continue
+            info = slot.policy.learn(slot.pending, reward, next_observation)
+            slot.rewards.append(reward)
+            self.context.emit(
+                {
+                    "event": "reward",
+                    "policy": name,
+                    "decision_path": slot.pending_path,
+                    "option": slot.pending.option,
+                    "reward": reward,
+                    **(info or {}),
+                }
+            )
+            slot.pending = None
+            delivered.append(name)
+        self.feedback_message = f"reward {reward:g} to {', '.join(delivered) or 'no pending decision'}"
+        return Status.SUCCESS
