@@ -25,6 +25,7 @@ from policies.store import PolicyStateError
 
 from . import __version__
 from .errors import OrchestratorError, TreeError, UsageError
+from .participant import open_participant
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
 from .source import load_yaml_text
@@ -138,6 +139,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--video", metavar="FILE.mp4", help="render the run offscreen to an mp4 video")
     p.add_argument("--viewer", action="store_true", help="watch the run in MuJoCo's viewer (needs a display)")
     p.add_argument(
+        "--participant",
+        metavar="NAME_OR_FILE",
+        help="the participant: a shipped profile (cautious, impatient, indifferent), a profile file, "
+        "or 'interactive' for a person at the terminal (default: the tree's 'participant:')",
+    )
+    p.add_argument(
         "--profile-dir",
         metavar="DIR",
         help="load the policies' learned states from DIR/<policy>.npz and save them there after each episode",
@@ -242,6 +249,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             blackboard=overrides,
             on_episode=on_episode,
             profile_dir=args.profile_dir,
+            participant=open_participant(args.participant) if args.participant else None,
         )
         try:
             result = runner.run(args.episodes, args.seed)

@@ -66,6 +66,7 @@ class Context:
     emit: Callable[[dict[str, Any]], None] = lambda event: None
     record: dict[str, Any] = field(default_factory=dict)
     policies: dict[str, Any] = field(default_factory=dict)  # name -> PolicySlot, for the whole run
+    participant: Any = None  # the run's Participant, if any
 
     def now(self) -> float:
         """Simulated time of the world, in seconds."""

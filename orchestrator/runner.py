@@ -30,6 +30,7 @@ from py_trees.common import Status
 
 from .build import build_tree, episode_seed, new_context
 from .node import Context
+from .participant import open_participant
 from .policyset import build_policies, episode_summary, load_profile, save_profile
 from .registry import Registry
 from .spec import TreeSpec
@@ -307,6 +308,7 @@ class Runner:
         blackboard: dict[str, Any] | None = None,
         on_episode: Callable[[EpisodeResult], None] | None = None,
         profile_dir: str | Path | None = None,
+        participant: Any = None,
     ):
         if not time_limit_s > 0:
             raise ValueError(f"time_limit_s must be > 0, got {time_limit_s!r}")
@@ -323,6 +325,11 @@ class Runner:
         self.on_episode = on_episode
         self.profile_dir = Path(profile_dir) if profile_dir is not None else None
         self.policies: dict[str, Any] = {}
+        if participant is None and tree.participant:  # the tree's own participant profile
+            participant = open_participant(tree.participant)
+        self.participant = participant
+        if participant is not None and hasattr(self.world, "set_participant"):
+            self.world.set_participant(participant)  # e.g. how fast the simulated hand moves
 
     def run(self, episodes: int = 1, seed: int = 0) -> RunResult:
         """Run ``episodes`` episodes; episode k always gets the same seed for a given ``seed``."""
@@ -346,7 +353,10 @@ class Runner:
                     break
         finally:
             self.world.close()
-        return RunResult(self.tree, seed, results, self.world.describe(), self.time_limit_s, interrupted)
+        world = self.world.describe()
+        if self.participant is not None:
+            world = {**world, **self.participant.describe()}
+        return RunResult(self.tree, seed, results, world, self.time_limit_s, interrupted)
 
     def run_episode(self, index: int, seed: int) -> EpisodeResult:
         """Run episode ``index`` of a run seeded with ``seed``."""
@@ -356,6 +366,9 @@ class Runner:
         world.reset(eseed)
         context = new_context(world, self.tree, seed, index, self.blackboard)
         context.policies = self.policies
+        context.participant = self.participant
+        if self.participant is not None:
+            self.participant.reset(eseed)
         before = {n: (s.decisions, len(s.rewards)) for n, s in self.policies.items()}
         episode: _Episode | None = None
         stop_reason, error = "finished", None

@@ -19,22 +19,24 @@ layers first, then the high layer on top of them (:func:`pretrain`)::
     speed.learn(how, r, {"emotion": "neutral"})             # Eq. 2
     high.learn(kind, r, {"emotion": "neutral"})             # Eqs. 5, 4, then 2
 
-Where the paper leaves a choice open, the reading taken is written beside the line:
+Where the paper leaves a choice open, this file reads it as follows (and says so at the line):
 
 - Eq. 1: happiness and neutral earn +R, the negative emotions (anger, disgust, fear, sadness)
-  -R, surprise 0 — the paper aims at "promoting neutral or positive emotional states" and
-  measures satisfaction "by increased neutral and happy responses"; surprise is neither.
-- Eq. 2: a' is the best action in s' (the paper calls it Q-learning); no next emotion is a
-  terminal update.
-- Eq. 3: epsilon is the probability of exploring, as the text says; the equation's printed
-  conditions (random when epsilon < x) would explore with probability 1 - epsilon and make a decaying epsilon
-  explore more and more, so they are read as swapped. The decay, which the paper does not give,
-  is multiplicative per update with a floor.
-- Eq. 5: alpha is the layer's learning rate; the counts are those before the current choice (the
-  table "from the previous training iteration"), per emotion, and the weight is recomputed
-  after every update; with no choices yet in an emotion the weight is 1.
-- alpha, gamma, epsilon and R have no values in the paper; the defaults below are the textbook
-  ones (alpha 0.1, gamma 0.9, epsilon from 1 down to 0.05, R 1).
+  -R, surprise 0. The paper aims at "promoting neutral or positive emotional states" and
+  measures satisfaction "by increased neutral and happy responses"; surprise is neither. The
+  paper's R[s, a] may differ per pair but no values are given: one R per layer.
+- Eq. 2: a' is the best action in s' (the paper calls it Q-learning, and the next action is not
+  known when the reward arrives); no next emotion means a terminal update (target r).
+- Eq. 3: epsilon is the probability of exploring, as the text says. The printed conditions
+  (random when epsilon < x) would explore with probability 1 - epsilon, so that a decaying
+  epsilon explored more and more; they are read as swapped. The decay is not given: it is
+  multiplicative, once per update, down to a floor.
+- Eq. 5: alpha is the layer's learning rate (the paper: "alpha represents the learning rate"); the
+  counts are this emotion's row before the current choice is counted (the table "from the
+  previous training iteration"), and the weight is recomputed at every update; with no choice
+  yet in an emotion there is nothing to balance and the weight is 1.
+- alpha, gamma, epsilon and R have no values in the paper; the defaults are textbook ones
+  (alpha 0.1, gamma 0.9, epsilon from 1 by x0.99 per update down to 0.05, R 1).
 """
 
 from __future__ import annotations
@@ -96,32 +98,12 @@ class EraoLayer(Policy):
             "Eqs. 4-5; 'low' picks the sub-action and learns from the reward as given",
             choices=("high", "low"),
         ),
-        Param(
-            "alpha", float, 0.1, "learning rate alpha of Eq. 2, also the alpha of Eq. 5's weight", minimum=0.0
-        ),
-        Param("gamma", float, 0.9, "discount gamma of Eq. 2 on the next emotion's best value", minimum=0.0),
-        Param(
-            "epsilon_start",
-            float,
-            1.0,
-            "Eq. 3: probability epsilon of a random option before any update",
-            minimum=0.0,
-        ),
-        Param(
-            "epsilon_decay",
-            float,
-            0.99,
-            "Eq. 3: epsilon is multiplied by this after every update",
-            minimum=0.0,
-        ),
+        Param("alpha", float, 0.1, "learning rate of Eq. 2, also the alpha of Eq. 5's weight", minimum=0.0),
+        Param("gamma", float, 0.9, "discount of Eq. 2 on the next emotion's best value", minimum=0.0),
+        Param("epsilon_start", float, 1.0, "Eq. 3: the chance of a random option at first", minimum=0.0),
+        Param("epsilon_decay", float, 0.99, "Eq. 3: epsilon is multiplied by this per update", minimum=0.0),
         Param("epsilon_min", float, 0.05, "Eq. 3: epsilon never decays below this", minimum=0.0),
-        Param(
-            "reward",
-            float,
-            1.0,
-            "R of Eq. 1: +R for a pleasant next emotion, -R for a negative one",
-            minimum=0.0,
-        ),
+        Param("reward", float, 1.0, "R of Eq. 1: +R pleasant next emotion, -R negative one", minimum=0.0),
     )
 
     def __init__(self, rng: np.random.Generator | None = None, **config: Any):
@@ -158,9 +140,8 @@ class EraoLayer(Policy):
         if explored:
             a = int(self.rng.integers(len(self.options)))  # Eq. 3: random(A)
         else:
-            a = int(
-                self.rng.choice(np.flatnonzero(row == row.max()))
-            )  # Eq. 3: argmax Q[s, A], ties at random
+            best = np.flatnonzero(row == row.max())  # Eq. 3: argmax Q[s, A] ...
+            a = int(self.rng.choice(best))  # ... with ties broken at random
         return Decision(
             option=self.options[a],
             options=self.options,
@@ -210,15 +191,16 @@ class EraoLayer(Policy):
         return {"td_error": float(td_error), "reward": r, **out}
 
     def state(self) -> dict[str, Any]:
-        n = 0 if self.options is None else len(self.options)
+        if self.options is None:  # nothing chosen yet: an empty table
+            options, q, choices = [], np.zeros((len(EMOTIONS), 0)), np.zeros((len(EMOTIONS), 0), np.int64)
+        else:
+            options, q, choices = list(self.options), self.q.copy(), self.choices.copy()
         return {
             "layer": self.config["layer"],
             "emotions": list(EMOTIONS),
-            "options": [] if self.options is None else list(self.options),
-            "q": np.zeros((len(EMOTIONS), n)) if self.q is None else self.q.copy(),
-            "choices": np.zeros((len(EMOTIONS), n), dtype=np.int64)
-            if self.choices is None
-            else self.choices.copy(),
+            "options": options,
+            "q": q,
+            "choices": choices,
             "steps": self.steps,
             "epsilon": self.epsilon,  # for reading only; load() recomputes it from steps
         }

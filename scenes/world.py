@@ -576,6 +576,12 @@ class MujocoWorld(World):
             return
         self.data.eq_active[self._person_welds[part]] = 0
 
+    def set_participant(self, participant: Any) -> None:
+        """Move the person's hand as the participant's profile says (reach speed, reaction time)."""
+        body = getattr(getattr(participant, "profile", None), "body", None)
+        if body is not None:
+            self.person.params = body
+
     # -- kinematic mode ------------------------------------------------------------------------
     def _attach_kinematic(self) -> None:
         d = self.data

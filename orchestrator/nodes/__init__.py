@@ -3,4 +3,4 @@
 Importing this package registers them in :data:`orchestrator.registry.BUILTINS`.
 """
 
-from . import blackboard_nodes, composites, decorators, learning, leaves  # noqa: F401
+from . import blackboard_nodes, composites, decorators, learning, leaves, participant_nodes  # noqa: F401

@@ -104,11 +104,17 @@ def _choose(args: BuildArgs) -> py_trees.behaviour.Behaviour:
 
 @builtin
 class Reward(Node):
-    """Deliver a reward to the decisions awaiting one (of ``policies``, or of every policy)."""
+    """Deliver a reward to the decisions awaiting one (of ``policies``, or of every policy).
+
+    The reward is ``value``, or the entry of ``table`` for the current ``signal`` (a participant's
+    emotion, say): ``reward: {signal: "{emotion}", table: {happiness: 1, neutral: 0, anger: -1}}``.
+    """
 
     type_name = "reward"
     ports = (
-        Input("value", float, doc="the reward (a number or a {key})"),
+        Input("value", float, 0.0, "the reward (a number or a {key}); unused when 'signal' is given"),
+        Input("signal", object, None, "a signal to turn into the reward through 'table' (e.g. an emotion)"),
+        Input("table", dict, {}, "reward of each value of 'signal', e.g. {happiness: 1, anger: -1}"),
         Input(
             "policies", list, [], "the policies to reward (empty: every policy with a decision awaiting one)"
         ),
@@ -116,7 +122,14 @@ class Reward(Node):
     )
 
     def update(self) -> Status:
-        reward = float(self.input("value"))
+        signal = self.input("signal")
+        if signal is not None:
+            table = self.input("table")
+            if signal not in table:
+                raise PortError(f"{self.path}: the table has no reward for signal {signal!r}")
+            reward = float(table[signal])
+        else:
+            reward = float(self.input("value"))
         names = self.input("policies") or list(self.context.policies)
         next_observation = _observe(self.context, self.input("observe")) if self.input("observe") else None
         delivered = []

@@ -1,0 +1,67 @@
+"""Nodes that reach the participant: they ask for a part, and they react to what the robot did.
+
+::
+
+    - request_part: {parts: "{remaining}", part: requested}      # who asks for what next
+    - react: {experience: "{experience}", emotion: emotion}        # how the handover felt
+
+The run's participant is a simulated model from a profile (``--participant cautious``) or a real
+person at the terminal (``--participant interactive``); see :mod:`orchestrator.participant`.
+"""
+
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from ..node import Node, PortError
+from ..ports import REQUIRED, Input, Key, Output, Port
+from ..registry import builtin
+
+
+def _participant(node: Node):
+    person = node.context.participant
+    if person is None:
+        raise PortError(f"{node.path}: '{node.type_name}' needs a participant (hrc run --participant NAME)")
+    return person
+
+
+@builtin
+class RequestPart(Node):
+    """The participant asks for the next part, among ``parts``; fails (``no_request``) when they want none."""
+
+    type_name = "request_part"
+    ports = (
+        Input("parts", list, doc="the parts they may ask for (a list or a {key})"),
+        Port("part", Key, REQUIRED, "the key that receives the requested part", "out"),
+    )
+
+    def update(self) -> Status:
+        part = _participant(self).request(list(self.input("parts")))
+        if part is None:
+            return self.fail("no_request", "the participant asks for nothing more")
+        self.output("part", part)
+        self.context.emit({"event": "participant", "action": "request", "part": part})
+        self.feedback_message = f"asks for {part}"
+        return Status.SUCCESS
+
+
+@builtin
+class React(Node):
+    """The participant reacts to what the robot did (a handover's measured ``experience``) with an emotion."""
+
+    type_name = "react"
+    ports = (
+        Input("experience", dict, doc="what the robot did, as measured (a handover's experience output)"),
+        Output("emotion", "the key that receives the emotion"),
+    )
+
+    def update(self) -> Status:
+        experience = self.input("experience")
+        emotion = _participant(self).react(experience)
+        self.output("emotion", emotion)
+        self.context.emit(
+            {"event": "participant", "action": "react", "emotion": emotion, "experience": experience}
+        )
+        self.context.record.setdefault("emotions", []).append(emotion)
+        self.feedback_message = f"feels {emotion}"
+        return Status.SUCCESS

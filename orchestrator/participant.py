@@ -1,0 +1,139 @@
+"""The participant interface: what the robot can observe of a person and the questions it can ask.
+
+A participant is either simulated — a model with its parameters in a profile file, reacting to
+what the robot measurably did — or a real person at the terminal (:class:`InteractiveParticipant`).
+Trees reach it through participant nodes (``request_part``, ``react``); the run has one::
+
+    hrc run trees/birdhouse_handover.yaml --participant cautious      # a shipped profile
+    hrc run trees/birdhouse_handover.yaml --participant my_profile.yaml
+    hrc run trees/birdhouse_handover.yaml --participant interactive   # you, at the terminal
+
+Simulated models register through the ``hrc_orchestrator.participants`` entry-point group under
+the name a profile's ``model:`` gives.
+"""
+
+from __future__ import annotations
+
+import abc
+import sys
+from collections.abc import Callable, Mapping, Sequence
+from importlib import metadata
+from pathlib import Path
+from typing import Any, TextIO
+
+from .errors import Diagnostic, Location, OrchestratorError, TreeError
+from .source import YMap, load_yaml_file
+
+PARTICIPANTS_ENTRY_POINT_GROUP = "hrc_orchestrator.participants"
+
+#: The seven emotions the ERAO paper recognises, in its order.
+EMOTIONS = ("anger", "disgust", "fear", "happiness", "neutral", "sadness", "surprise")
+
+
+class ParticipantError(OrchestratorError):
+    """A participant could not be made (unknown profile or model, bad profile file)."""
+
+
+class Participant(abc.ABC):
+    """What a tree can observe of, and ask, a person."""
+
+    name: str = "participant"
+
+    def reset(self, seed: int) -> None:  # noqa: B027 - a real person needs no reset
+        """A new episode begins; all the episode's randomness derives from ``seed``."""
+
+    @abc.abstractmethod
+    def request(self, parts: Sequence[str]) -> str | None:
+        """The part the person asks for next (by voice in the paper), among ``parts``; None: none."""
+
+    @abc.abstractmethod
+    def react(self, experience: Mapping[str, Any]) -> str:
+        """The person's emotion (one of :data:`EMOTIONS`) after what the robot did, as measured."""
+
+    def accept(self, part: str, requested: str | None) -> bool:
+        """Whether the person accepts ``part`` when they asked for ``requested``."""
+        return requested is None or part == requested
+
+    def describe(self) -> dict[str, Any]:
+        return {"participant": self.name, "model": type(self).__name__}
+
+
+class InteractiveParticipant(Participant):
+    """A real person at the terminal: they type which part they want and how they feel."""
+
+    name = "interactive"
+
+    def __init__(self, stdin: TextIO | None = None, stdout: TextIO | None = None):
+        self.stdin = stdin or sys.stdin
+        self.stdout = stdout or sys.stdout
+
+    def _ask(self, question: str, options: Sequence[str]) -> str:
+        while True:
+            self.stdout.write(question + "\n")
+            for i, option in enumerate(options, 1):
+                self.stdout.write(f"  {i}. {option}\n")
+            self.stdout.write("> ")
+            self.stdout.flush()
+            line = self.stdin.readline()
+            if line == "":
+                raise ParticipantError("the interactive participant closed the input")
+            answer = line.strip()
+            if answer.isdigit() and 1 <= int(answer) <= len(options):
+                return options[int(answer) - 1]
+            if answer in options:
+                return answer
+            self.stdout.write(f"please type a number from 1 to {len(options)}, or a name from the list\n")
+
+    def request(self, parts: Sequence[str]) -> str | None:
+        if not parts:
+            return None
+        return self._ask("Which part do you want next?", list(parts))
+
+    def react(self, experience: Mapping[str, Any]) -> str:
+        shown = ", ".join(f"{k} {v}" for k, v in experience.items() if v is not None)
+        return self._ask(f"The robot handed over a part ({shown}). How do you feel?", list(EMOTIONS))
+
+
+def _models() -> dict[str, Callable[..., Participant]]:
+    return {e.name: e for e in metadata.entry_points(group=PARTICIPANTS_ENTRY_POINT_GROUP)}
+
+
+def profiles_dir() -> Path:
+    """The folder of the shipped participant profiles (``scenes/profiles``)."""
+    from scenes.participants import PROFILES_DIR  # the simulated participants' own data
+
+    return PROFILES_DIR
+
+
+def shipped_profiles() -> list[str]:
+    return sorted(p.stem for p in profiles_dir().glob("*.yaml"))
+
+
+def open_participant(name_or_file: str) -> Participant:
+    """``interactive``, a shipped profile by name, or a profile file; its ``model:`` picks the model."""
+    if name_or_file == "interactive":
+        return InteractiveParticipant()
+    path = Path(name_or_file)
+    if not (path.suffix in (".yaml", ".yml") or path.exists()):
+        path = profiles_dir() / f"{name_or_file}.yaml"
+    if not path.is_file():
+        known = ", ".join(shipped_profiles()) or "none"
+        raise ParticipantError(
+            f"participant '{name_or_file}' not found (shipped profiles: {known}; or 'interactive')"
+        )
+    doc = load_yaml_file(path)
+    if not isinstance(doc, YMap) or not isinstance(doc.get("model"), str):
+        raise TreeError([Diagnostic(Location(str(path), 1, 1), "a participant profile needs 'model: NAME'")])
+    models = _models()
+    model = doc["model"]
+    if model not in models:
+        raise TreeError(
+            [
+                Diagnostic(
+                    doc.where("model"),
+                    f"unknown participant model '{model}'",
+                    "installed models: " + (", ".join(sorted(models)) or "none"),
+                )
+            ]
+        )
+    return models[model].load().from_profile(doc, str(path))

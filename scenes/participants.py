@@ -1,0 +1,167 @@
+"""Simulated participants: principled models of a person, with their parameters in profile files.
+
+:class:`EraoParticipant` is the person of the ERAO birdhouse task: they ask for parts one at a
+time and, after each handover, feel one of the seven emotions according to what the robot
+*measurably* did — its peak tool speed near them, how far they had to reach for the part, how
+long they waited, whether it was the part they asked for — compared with their own preferences
+and tolerances. The model and its equations are written down in ``docs/participants.md``::
+
+    person = open_participant("cautious")         # scenes/profiles/cautious.yaml
+    person.reset(seed=3)
+    person.request(["base", "roof_left"])          # 'base'
+    person.react({"peak_tool_speed": 0.9, "release_distance_m": 0.04, "waited_s": 2.0,
+                  "right_part": True})             # e.g. 'fear': too fast for them
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from orchestrator.errors import Diagnostic, TreeError
+from orchestrator.participant import EMOTIONS, Participant
+from orchestrator.source import YMap
+
+from .person import PersonParams
+
+#: The shipped profiles (``--participant cautious`` is ``PROFILES_DIR / "cautious.yaml"``).
+PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
+
+#: The four kinds of discomfort the model tells apart, each felt as an emotion of the profile's.
+DISCOMFORTS = ("speed", "reach", "wait", "part")
+
+
+@dataclass(frozen=True)
+class EraoProfile:
+    """A person's preferences and tolerances (see docs/participants.md for each symbol)."""
+
+    name: str
+    comfort_speed: float  # v_c, m/s: tool speeds near them up to this are comfortable
+    speed_tolerance: float  # sigma_v, m/s
+    preferred_reach: float  # r*, m: how far from their palm they like to take a part
+    reach_tolerance: float  # sigma_r, m
+    patience_s: float  # T_p, s: waiting up to this is fine
+    wait_tolerance_s: float  # sigma_T, s
+    wrong_part: float  # D_part when handed a part they did not ask for
+    noise: float  # sigma_n: day-to-day variability of their reactions
+    happy_below: float  # theta_h
+    negative_above: float  # theta_n
+    emotions: dict[str, str] = field(default_factory=dict)  # discomfort -> emotion it is felt as
+    order: tuple[str, ...] = ()  # the order in which they ask for parts (empty: as offered)
+    body: PersonParams = field(default_factory=PersonParams)
+
+
+_NUMBERS = (
+    "comfort_speed",
+    "speed_tolerance",
+    "preferred_reach",
+    "reach_tolerance",
+    "patience_s",
+    "wait_tolerance_s",
+    "wrong_part",
+    "noise",
+    "happy_below",
+    "negative_above",
+)
+
+
+def read_profile(doc: YMap, file: str) -> EraoProfile:
+    """Check and read an ERAO profile; raises TreeError naming the file, line and bad value."""
+    problems: list[Diagnostic] = []
+    values: dict[str, Any] = {}
+    prefs = doc.get("preferences")
+    if not isinstance(prefs, YMap):
+        raise TreeError(
+            [Diagnostic(doc.where("preferences"), "an erao profile needs a 'preferences' mapping")]
+        )
+    for key in _NUMBERS:
+        value = prefs.get(key)
+        if not isinstance(value, int | float) or isinstance(value, bool) or value < 0:
+            problems.append(Diagnostic(prefs.where(key), f"'{key}' must be a number >= 0, got {value!r}"))
+        values[key] = float(value) if isinstance(value, int | float) else 0.0
+    for key in ("speed_tolerance", "reach_tolerance", "wait_tolerance_s"):
+        if values[key] == 0.0:
+            problems.append(Diagnostic(prefs.where(key), f"'{key}' must be > 0"))
+    emotions = doc.get("emotions") or {}
+    for discomfort in DISCOMFORTS:
+        if emotions.get(discomfort) not in EMOTIONS:
+            where = emotions.where(discomfort) if isinstance(emotions, YMap) else doc.loc
+            problems.append(
+                Diagnostic(
+                    where,
+                    f"emotions.{discomfort} must be one of {', '.join(EMOTIONS)}, got "
+                    f"{emotions.get(discomfort)!r}",
+                )
+            )
+    body_doc = doc.get("body") or {}
+    body_keys = ("reach_speed", "retract_speed", "reaction_time_s")
+    body = PersonParams(**{k: float(body_doc[k]) for k in body_keys if k in body_doc})
+    order = tuple(doc.get("order") or ())
+    if problems:
+        raise TreeError(problems)
+    return EraoProfile(
+        name=str(doc.get("name") or file), emotions=dict(emotions), order=order, body=body, **values
+    )
+
+
+class EraoParticipant(Participant):
+    """A person who feels the robot's handovers: see the module docstring and docs/participants.md."""
+
+    def __init__(self, profile: EraoProfile):
+        self.profile = profile
+        self.name = profile.name
+        self.rng = np.random.default_rng(0)
+        self.last_emotion = "neutral"
+
+    @classmethod
+    def from_profile(cls, doc: YMap, file: str) -> EraoParticipant:
+        return cls(read_profile(doc, file))
+
+    def reset(self, seed: int) -> None:
+        self.rng = np.random.default_rng(np.random.SeedSequence([seed, 11]))
+        self.last_emotion = "neutral"
+
+    def request(self, parts: Sequence[str]) -> str | None:
+        remaining = list(parts)
+        if not remaining:
+            return None
+        for part in self.profile.order:
+            if part in remaining:
+                return part
+        return remaining[0]
+
+    def discomfort(self, experience: Mapping[str, Any]) -> dict[str, float]:
+        """The four discomfort terms of a handover (docs/participants.md, Eq. P1-P4)."""
+        p = self.profile
+        speed = float(experience.get("peak_tool_speed") or 0.0)
+        reach = float(experience.get("release_distance_m") or 0.0)
+        waited = float(experience.get("waited_s") or 0.0)
+        right = experience.get("right_part", True)
+        return {
+            "speed": max(0.0, speed - p.comfort_speed) / p.speed_tolerance,  # Eq. P1
+            "reach": abs(reach - p.preferred_reach) / p.reach_tolerance,  # Eq. P2
+            "wait": max(0.0, waited - p.patience_s) / p.wait_tolerance_s,  # Eq. P3
+            "part": 0.0 if right else p.wrong_part,  # Eq. P4
+        }
+
+    def react(self, experience: Mapping[str, Any]) -> str:
+        p = self.profile
+        terms = self.discomfort(experience)
+        total = sum(terms.values()) + float(self.rng.normal(0.0, p.noise))  # Eq. P5
+        if total < p.happy_below:  # Eq. P6
+            emotion = "happiness"
+        elif total < p.negative_above:
+            emotion = "neutral"
+        elif max(terms.values()) == 0.0:  # only a bad day: nothing the robot did
+            emotion = "neutral"
+        else:  # the strongest discomfort is what they feel (Eq. P7)
+            emotion = p.emotions[max(DISCOMFORTS, key=lambda k: terms[k])]
+        self.last_emotion = emotion
+        return emotion
+
+    def describe(self) -> dict[str, Any]:
+        return {"participant": self.name, "model": "erao"}

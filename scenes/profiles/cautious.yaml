@@ -1,0 +1,17 @@
+# A cautious person: wary of a fast robot near them, likes the part brought right to their hand,
+# patient. Too fast a robot frightens them; a wrong part surprises them.
+model: erao
+name: cautious
+preferences:
+  comfort_speed: 0.25        # m/s: faster than this near them is uncomfortable
+  speed_tolerance: 0.15      # m/s
+  preferred_reach: 0.03      # m: they take the part at their palm
+  reach_tolerance: 0.05      # m
+  patience_s: 8.0            # s
+  wait_tolerance_s: 4.0      # s
+  wrong_part: 1.5
+  noise: 0.15
+  happy_below: 0.4
+  negative_above: 1.0
+emotions: {speed: fear, reach: disgust, wait: sadness, part: surprise}
+body: {reach_speed: 0.25, reaction_time_s: 0.5}

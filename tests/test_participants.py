@@ -1,0 +1,154 @@
+"""Simulated participants react to what the robot measurably did; a person can take their place."""
+
+from __future__ import annotations
+
+import io
+import textwrap
+
+import pytest
+
+from orchestrator import TreeError, load_tree_text, run
+from orchestrator.participant import EMOTIONS, InteractiveParticipant, ParticipantError, open_participant
+from scenes.participants import EraoParticipant
+
+PROFILE = """\
+model: erao
+name: tester
+preferences:
+  comfort_speed: 0.25
+  speed_tolerance: 0.15
+  preferred_reach: 0.03
+  reach_tolerance: 0.05
+  patience_s: 8.0
+  wait_tolerance_s: 4.0
+  wrong_part: 1.5
+  noise: 0.0
+  happy_below: 0.4
+  negative_above: 1.0
+emotions: {speed: fear, reach: disgust, wait: sadness, part: surprise}
+order: [roof_left, base]
+"""
+
+
+@pytest.fixture
+def tester(tmp_path) -> EraoParticipant:
+    path = tmp_path / "tester.yaml"
+    path.write_text(PROFILE)
+    person = open_participant(str(path))
+    assert isinstance(person, EraoParticipant)
+    person.reset(0)
+    return person
+
+
+def test_discomfort_terms_by_hand(tester):
+    # P1: (0.55 - 0.25) / 0.15 = 2.0; P2: |0.08 - 0.03| / 0.05 = 1.0; P3: (10 - 8) / 4 = 0.5; P4: 1.5
+    terms = tester.discomfort(
+        {"peak_tool_speed": 0.55, "release_distance_m": 0.08, "waited_s": 10.0, "right_part": False}
+    )
+    assert terms == pytest.approx({"speed": 2.0, "reach": 1.0, "wait": 0.5, "part": 1.5})
+
+
+def test_emotions_follow_the_thresholds_and_the_strongest_discomfort(tester):
+    calm = {"peak_tool_speed": 0.2, "release_distance_m": 0.03, "waited_s": 3.0, "right_part": True}
+    assert tester.react(calm) == "happiness"  # P6: total 0 < 0.4
+    # reach 0.06 m: |0.06 - 0.03| / 0.05 = 0.6, between the thresholds 0.4 and 1.0: neutral
+    assert tester.react({**calm, "release_distance_m": 0.06}) == "neutral"
+    assert tester.react({**calm, "peak_tool_speed": 0.55}) == "fear"  # speed 2.0 dominates (P7)
+    assert tester.react({**calm, "right_part": False}) == "surprise"  # part 1.5
+    assert tester.react({**calm, "waited_s": 14.0}) == "sadness"  # wait (14 - 8) / 4 = 1.5
+
+
+def test_noise_comes_from_the_seed(tmp_path):
+    path = tmp_path / "noisy.yaml"
+    path.write_text(PROFILE.replace("noise: 0.0", "noise: 0.6"))
+    experience = {"peak_tool_speed": 0.3, "release_distance_m": 0.05, "waited_s": 8.0, "right_part": True}
+
+    def feelings(seed: int) -> list[str]:
+        person = open_participant(str(path))
+        person.reset(seed)
+        return [person.react(experience) for _ in range(30)]
+
+    assert feelings(1) == feelings(1) and feelings(1) != feelings(2)
+    assert set(feelings(1)) <= set(EMOTIONS)
+
+
+def test_requests_follow_the_profiles_order(tester):
+    assert tester.request(["base", "perch", "roof_left"]) == "roof_left"
+    assert tester.request(["perch", "base"]) == "base"
+    assert tester.request(["perch"]) == "perch" and tester.request([]) is None
+
+
+def test_the_shipped_profiles_differ():
+    fast = {"peak_tool_speed": 0.7, "release_distance_m": 0.04, "waited_s": 2.0, "right_part": True}
+    slow = {"peak_tool_speed": 0.15, "release_distance_m": 0.04, "waited_s": 9.0, "right_part": True}
+    felt = {}
+    for name in ("cautious", "impatient", "indifferent"):
+        person = open_participant(name)
+        person.reset(0)
+        felt[name] = (person.react(fast), person.react(slow))
+    assert felt["cautious"][0] == "fear"  # 0.7 m/s near them is far too fast
+    assert felt["impatient"][1] == "anger"  # 9 s of waiting
+    assert felt["indifferent"] == ("happiness", "happiness") or "neutral" in felt["indifferent"]
+
+
+def test_a_bad_profile_names_the_line(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(
+        PROFILE.replace("comfort_speed: 0.25", "comfort_speed: fast").replace("speed: fear", "speed: glee")
+    )
+    with pytest.raises(TreeError) as info:
+        open_participant(str(path))
+    text = str(info.value)
+    assert f"{path}:4:18: error: 'comfort_speed' must be a number >= 0, got 'fast'" in text
+    assert "emotions.speed must be one of anger, disgust" in text
+    with pytest.raises(ParticipantError, match="participant 'nobody' not found"):
+        open_participant("nobody")
+
+
+def test_interactive_participant_reads_the_terminal():
+    out = io.StringIO()
+    person = InteractiveParticipant(stdin=io.StringIO("9\nroof\n2\nhappiness\n"), stdout=out)
+    assert person.request(["base", "roof"]) == "roof"  # 9 is refused, then the name is taken
+    assert person.request(["base", "roof"]) == "roof"
+    assert person.react({"peak_tool_speed": 0.4}) == "happiness"
+    assert "please type a number from 1 to 2" in out.getvalue() and "How do you feel?" in out.getvalue()
+
+
+def test_a_tree_asks_the_participant_and_rewards_their_emotion(tmp_path):
+    tree = load_tree_text(
+        textwrap.dedent(
+            """\
+            version: 1
+            participant: cautious
+            blackboard: {parts: [base, perch], fast: {peak_tool_speed: 0.9, waited_s: 1.0, right_part: true}}
+            policies:
+              speed: {kind: fixed, option: slow}
+            root:
+              sequence:
+                - request_part: {parts: "{parts}", part: wanted}
+                - choose:
+                    policy: speed
+                    children:
+                      - set: {name: slow, key: how, value: slow}
+                      - set: {name: quick, key: how, value: quick}
+                - react: {experience: "{fast}", emotion: felt}
+                - reward:
+                    signal: "{felt}"
+                    table: {anger: -1, disgust: -1, fear: -1, sadness: -1, surprise: 0,
+                            neutral: 0.5, happiness: 1}
+            """
+        )
+    )
+    result = run(tree)
+    episode = result.episodes[0]
+    assert result.ok and episode.blackboard["wanted"] == "base" and episode.blackboard["felt"] == "fear"
+    assert episode.record["emotions"] == ["fear"]
+    assert episode.record["policies"]["speed"]["reward_sum"] == -1.0
+    assert result.world["participant"] == "cautious"
+
+
+def test_unknown_participant_on_the_command_line(capsys):
+    from orchestrator.cli import main
+
+    assert main(["run", "assembly_demo", "--participant", "nobody"]) == 2
+    assert "participant 'nobody' not found" in capsys.readouterr().err
