@@ -38,8 +38,9 @@ class PersonBody:
     """The state machine of the hand: rest → expecting → reaching → holding → rest.
 
     ``step`` returns the hand's new position and an event for the world to carry out:
-    ``("take", part)`` (weld the part to the palm) or ``("put_down", part)`` (release it: the
-    person puts it on the table by their side, and the hand is free for the next part).
+    ``("take", part)`` (weld the part to the palm), ``("put_down", part)`` (release it: the
+    person puts it on the table by their side, and the hand is free for the next part) or
+    ``("reject", part)`` (it is not the part they asked for: they do not take it).
     """
 
     def __init__(self, params: PersonParams | None = None):
@@ -55,17 +56,20 @@ class PersonBody:
         self.took_at: float | None = None
         self.waited_s: float | None = None
         self.rest_since: float | None = None
+        self.rejected: str | None = None  # the last part they refused
+        self.wanting = False  # they want a part: they come to the region as soon as their hand is free
 
     def expect(self, part: str | None, now: float) -> None:
         """The person wants a part (None: any part) and brings the hand to the handover region."""
         self.expected = part
-        if self.state == "rest":
-            self.state = "expecting"
-            self.expect_since = now
+        self.rejected = None
+        self.wanting = True
+        self.expect_since = now
 
     def relax(self) -> None:
         """The person stops expecting: the hand goes back to rest (keeping what it holds)."""
         self.expected = None
+        self.wanting = False
         if self.state in ("expecting", "reaching"):
             self.state = "rest"
         self.offered_since = None
@@ -87,16 +91,23 @@ class PersonBody:
         """
         p = self.params
         event = None
-        if self.holding is not None and self.state == "expecting":
-            event = ("put_down", self.holding)  # a free hand for the next part
-            self.holding = None
+        if self.wanting and self.state == "rest":
+            if self.holding is not None:
+                event = ("put_down", self.holding)  # a free hand for the next part
+                self.holding = None
+            self.state = "expecting"
         if self.state == "expecting":
             target = region
             if offered_part is not None:
                 if self.offered_since is None:
                     self.offered_since = now
                 if now - self.offered_since >= p.reaction_time_s - 1e-9:
-                    self.state = "reaching"
+                    if self.expected is not None and offered_part != self.expected:
+                        if self.rejected != offered_part:  # not the part they asked for: they refuse it
+                            self.rejected = offered_part
+                            event = ("reject", offered_part)
+                    else:
+                        self.state = "reaching"
             else:
                 self.offered_since = None
             hand = _toward(hand, target, p.reach_speed * dt)
@@ -110,6 +121,7 @@ class PersonBody:
                 hand = _toward(hand, palm_target, p.reach_speed * dt)
                 if math.dist(hand, palm_target) <= p.grasp_distance:
                     event = ("take", offered_part)
+                    self.wanting = False
                     self.holding = offered_part
                     self.state = "holding"
                     self.took_at = now

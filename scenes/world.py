@@ -226,6 +226,7 @@ class MujocoWorld(World):
         self.attached_rel: np.ndarray | None = None
         self.person_attached_rel: dict[str, np.ndarray] = {}
         self.person.reset()
+        self.offering: str | None = None
         mujoco.mj_kinematics(m, d)  # site positions, before they are read below
         if self.has_person:
             self.person_hand_mocap = m.body_mocapid[m.body("person_hand").id]
@@ -508,18 +509,26 @@ class MujocoWorld(World):
         return [m.body(int(b)).name or f"body {int(b)}" for b in others if int(b) not in allowed_bodies]
 
     # -- the person ----------------------------------------------------------------------------
+    def offer(self, part: str | None) -> None:
+        """The robot presents ``part`` to the person (None: it presents nothing any more).
+
+        The person reaches only for a part that is presented, held in the gripper near the
+        handover region and nearly still — a robot passing by with a part is not offering it.
+        """
+        self.offering = part
+
     def _offered(self) -> tuple[str | None, np.ndarray | None]:
         """The part the robot holds out to the person, if it does."""
-        if not self.has_person:
+        if not self.has_person or self.offering is None:
             return None, None
         if self.tool_speed > self.person.params.offer_speed:
             return None, None
         near = math.dist(self.data.site_xpos[self.tool_site], self._region) <= self.person.params.offer_radius
         if not near:
             return None, None
-        for part in self.parts:
-            if self.in_gripper(part) and not self.in_person_hand(part):
-                return part, self.grasp_point(part)
+        part = self.offering
+        if self.in_gripper(part) and not self.in_person_hand(part):
+            return part, self.grasp_point(part)
         return None, None
 
     def _step_person(self) -> None:
@@ -527,7 +536,12 @@ class MujocoWorld(World):
             return
         d = self.data
         person = self.person
-        if person.state == "rest" and person.holding is None and person.rest_since is None:
+        if (
+            person.state == "rest"
+            and not person.wanting
+            and person.holding is None
+            and person.rest_since is None
+        ):
             if np.array_equal(d.mocap_pos[self.person_hand_mocap], self._rest):
                 return  # at rest with nothing to do: nothing moves
         part, at = self._offered()
@@ -546,7 +560,7 @@ class MujocoWorld(World):
         kind, which = event
         if kind == "take":
             self._person_take(which)
-        else:
+        elif kind == "put_down":
             self._person_put_down(which)
         self.events.append({"event": "person", "action": kind, "part": which})
 

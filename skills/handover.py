@@ -9,6 +9,8 @@ from py_trees.common import Status
 
 from orchestrator import Input, Output
 
+from .motion import Unreachable
+from .poses import rotation_about
 from .skill import Run, Skill, SkillFailed
 
 #: How far short of the person's waiting hand the part is offered (m): the person reaches the rest.
@@ -24,7 +26,9 @@ class Handover(Skill):
     region, stopping ``drop_off_distance`` short of the person's waiting hand (``close``,
     ``middle``, ``far``), holds it there until the person has taken it — the part welded to
     their palm — and only then opens and retreats. Fails with ``object_missing`` (nothing held),
-    ``timeout`` (nobody took it within ``max_wait_s``), ``grasp_lost`` or ``unreachable``.
+    ``rejected`` (the person refuses a part other than ``requested``; the part stays in the
+    gripper and ``experience`` says ``right_part: false``), ``timeout`` (nobody took it within
+    ``max_wait_s``), ``grasp_lost`` or ``unreachable``.
 
     It records what the person experienced — ``peak_tool_speed`` near them (m/s),
     ``release_distance_m`` (their palm to the part at release), ``waited_s`` (from when they
@@ -71,9 +75,29 @@ class Handover(Skill):
         toward_robot /= np.linalg.norm(toward_robot)
         offer = region + np.array([0.0, 0.0, world.person.params.palm_below])
         offer = offer + DROP_OFF_DISTANCES[drop_off] * toward_robot
-        yield from self.move_pose(offer + grasp_to_tool, rot)
+        try:
+            yield from self.move_pose(offer + grasp_to_tool, rot)
+        except Unreachable:  # the gripper is symmetric: offer it turned half a turn about its axis
+            axis = rot[:, world.robot.approach_axis]
+            turned = rotation_about(axis, np.pi) @ rot
+            yield from self.move_pose(offer + grasp_to_tool, turned)
         waited_from, lost_since = self.now, None
+        world.offer(part)
         while not world.in_person_hand(part):
+            if world.person.rejected == part:  # the person refuses a part they did not ask for
+                self.measurements.update(right_part=False, waited_s=round(self.now - self.started, 4))
+                self.output(
+                    "experience",
+                    {
+                        "peak_tool_speed": round(self.peak, 4),
+                        "release_distance_m": None,
+                        "waited_s": self.measurements["waited_s"],
+                        "right_part": False,
+                        "drop_off_distance": drop_off,
+                        "speed": self.speed,
+                    },
+                )
+                raise SkillFailed("rejected", f"the person refused '{part}': they asked for '{requested}'")
             if self.now - waited_from >= self.input("max_wait_s") - 1e-9:
                 raise SkillFailed("timeout", f"nobody took '{part}' within {self.input('max_wait_s'):g} s")
             if world.in_gripper(part):
@@ -83,6 +107,7 @@ class Handover(Skill):
                 if self.now - lost_since >= 0.1 - 1e-9:
                     raise SkillFailed("grasp_lost", f"'{part}' fell before the person took it")
             yield
+        world.offer(None)
         palm = world.body_pose("person_hand")[0]
         self.measurements["release_distance_m"] = round(
             float(np.linalg.norm(world.grasp_point(part) - palm)), 4
@@ -113,6 +138,12 @@ class Handover(Skill):
             },
         )
         return Status.SUCCESS
+
+    def terminate(self, new_status) -> None:
+        self.world.offer(None)
+        if new_status.name != "SUCCESS" and self.reason != "rejected" and self.world.has_person:
+            self.world.person.relax()  # nothing is coming: the person stops waiting for it
+        super().terminate(new_status)
 
     def on_tick(self) -> None:
         world = self.world

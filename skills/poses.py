@@ -57,6 +57,13 @@ def closing_yaw(part_rot: np.ndarray, tool_rot: np.ndarray, axis: int = 2) -> fl
     return min(options, key=lambda a: abs(np.angle(np.exp(1j * (a - current)))))
 
 
+def rotation_about(axis: np.ndarray, angle: float) -> np.ndarray:
+    """The rotation by ``angle`` about the unit vector ``axis`` (Rodrigues' formula)."""
+    k = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * (K @ K)
+
+
 def ray_miss(origin: np.ndarray, direction: np.ndarray, target: np.ndarray) -> float:
     """Distance from ``target`` to the ray from ``origin`` along ``direction`` (m)."""
     d = np.asarray(direction, dtype=float) / np.linalg.norm(direction)

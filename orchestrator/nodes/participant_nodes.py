@@ -32,14 +32,20 @@ class RequestPart(Node):
     type_name = "request_part"
     ports = (
         Input("parts", list, doc="the parts they may ask for (a list or a {key})"),
+        Input("done", list, [], "parts already handed over, which they do not ask for again"),
         Port("part", Key, REQUIRED, "the key that receives the requested part", "out"),
+        Output("other", "the key that receives another remaining part (a wrong one to fetch)"),
     )
 
     def update(self) -> Status:
-        part = _participant(self).request(list(self.input("parts")))
+        done = set(self.input("done") or [])
+        remaining = [p for p in self.input("parts") if p not in done]
+        part = _participant(self).request(remaining)
         if part is None:
             return self.fail("no_request", "the participant asks for nothing more")
         self.output("part", part)
+        others = [p for p in remaining if p != part] or [p for p in self.input("parts") if p != part]
+        self.output("other", others[0] if others else None)
         self.context.emit({"event": "participant", "action": "request", "part": part})
         self.feedback_message = f"asks for {part}"
         return Status.SUCCESS

@@ -1,0 +1,123 @@
+# ERAO (paper 000): the robot hands birdhouse parts to a person and adapts how it moves to their
+# emotions. hrc run birdhouse_handover --participant impatient --physics kinematic --episodes 3
+version: 1
+name: birdhouse_handover
+description: >
+  The person asks for the birdhouse parts one at a time. For each request, nested choose nodes
+  — ERAO's two layers of Q-tables over the person's emotion — pick the adjustment type and then
+  its sub-action, which sets the handover's speed, drop-off distance or delay before moving, or
+  makes the robot fetch the wrong part; the person refuses a wrong part, so the robot puts it
+  back and fetches the right one. The person's next emotion, from what the handover measurably
+  did, is the reward of both layers (the paper's Eq. 1).
+scene: birdhouse
+participant: cautious
+
+blackboard:
+  parts: [base, front_panel, back_panel, left_panel, right_panel, roof_left, roof_right, perch]
+  done: []
+  emotion: neutral          # the person's emotion, the state of both layers
+  speed: 0.5                # the handover's speed scale (movement_speed)
+  drop_off: middle          # drop_off_distance
+  delay: 0.0                # reaction_time, s
+  fetch: null               # the part the robot fetches (success_rate: the right one or another)
+
+policies:
+  adjustment: {kind: erao, layer: high}
+  movement_speed: {kind: erao}
+  drop_off_distance: {kind: erao}
+  reaction_time: {kind: erao}
+  success_rate: {kind: erao}
+
+subtrees:
+  give:
+    doc: Pick a part and hand it over as the adjustment says.
+    ports:
+      part: {type: string}
+      requested: {type: string}
+      speed: {type: number}
+      drop_off: {type: string}
+      delay: {type: number}
+      experience: {direction: out}
+    root:
+      sequence:
+        - pick: {part: "{part}", speed: 0.6}
+        - handover:
+            part: "{part}"
+            requested: "{requested}"
+            speed: "{speed}"
+            drop_off_distance: "{drop_off}"
+            delay_s: "{delay}"
+            experience: experience
+
+root:
+  repeat:
+    times: 8
+    child:
+      sequence:
+        name: one_part
+        children:
+          - request_part: {parts: "{parts}", done: "{done}", part: wanted, other: other}
+          - set: {key: fetch, value: "{wanted}"}
+          - choose:
+              policy: adjustment
+              observe: {emotion: "{emotion}"}
+              children:
+                - choose:
+                    name: movement_speed
+                    policy: movement_speed
+                    observe: {emotion: "{emotion}"}
+                    children:
+                      - set: {name: stop, key: speed, value: 0.15}
+                      - set: {name: slow, key: speed, value: 0.3}
+                      - set: {name: default, key: speed, value: 0.6}
+                - choose:
+                    name: drop_off_distance
+                    policy: drop_off_distance
+                    observe: {emotion: "{emotion}"}
+                    children:
+                      - set: {name: close, key: drop_off, value: close}
+                      - set: {name: middle, key: drop_off, value: middle}
+                      - set: {name: far, key: drop_off, value: far}
+                - choose:
+                    name: reaction_time
+                    policy: reaction_time
+                    observe: {emotion: "{emotion}"}
+                    children:
+                      - set: {name: no_delay, key: delay, value: 0.0}
+                      - set: {name: slight_delay, key: delay, value: 1.0}
+                      - set: {name: heavy_delay, key: delay, value: 3.0}
+                - choose:
+                    name: success_rate
+                    policy: success_rate
+                    observe: {emotion: "{emotion}"}
+                    children:
+                      - set: {name: correct, key: fetch, value: "{wanted}"}
+                      - set: {name: incorrect, key: fetch, value: "{other}"}
+          - selector:
+              name: deliver
+              children:
+                - give:
+                    part: "{fetch}"
+                    requested: "{wanted}"
+                    speed: "{speed}"
+                    drop_off: "{drop_off}"
+                    delay: "{delay}"
+                    experience: experience
+                - sequence:
+                    name: fetch_the_right_part       # the person refused the wrong one
+                    children:
+                      - place: {part: "{fetch}", place: place_return, speed: 0.6}
+                      - give:
+                          part: "{wanted}"
+                          requested: "{wanted}"
+                          speed: "{speed}"
+                          drop_off: "{drop_off}"
+                          delay: "{delay}"
+                          experience: recovered
+          - react: {experience: "{experience}", emotion: emotion}
+          - reward:
+              signal: "{emotion}"
+              observe: {emotion: "{emotion}"}
+              # Eq. 1 of the paper as policies.erao.emotion_reward maps it (R = 1)
+              table: {happiness: 1, neutral: 1, surprise: 0, anger: -1, disgust: -1, fear: -1, sadness: -1}
+          - append: {key: done, value: "{wanted}"}
