@@ -118,3 +118,25 @@ def test_a_broken_plugin_is_reported_and_does_not_break_the_others(tmp_path):
     assert out.returncode == 0
     assert "plug-in node type 'ghost' from broken-plugin" in out.stderr and "No module named" in out.stderr
     assert "sequence (composite)" in out.stdout
+
+
+def test_a_learner_from_the_plugin_runs_in_a_tree_unchanged(plugin_site, tmp_path):
+    tree = tmp_path / "learn.yaml"
+    tree.write_text(
+        "version: 1\nname: learn\nblackboard: {score: -1.0}\npolicies:\n  pick: {kind: alternate, start: 1}\n"
+        "root:\n  sequence:\n    - choose:\n        policy: pick\n        decision: chosen\n"
+        "        children:\n"
+        "          - always_success: {name: a}\n          - always_success: {name: b}\n"
+        '    - reward: {value: "{score}"}\n'
+    )
+    out = hrc(
+        ["run", str(tree), "--episodes", "3", "--report", "r.json", "--profile-dir", "prof"],
+        plugin_site,
+        tmp_path,
+    )
+    assert out.returncode == 0, out.stdout + out.stderr
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert [e["policies"]["pick"]["decisions"] for e in report["episodes"]] == [1, 1, 1]
+    assert (tmp_path / "prof" / "pick.npz").exists()
+    listing = json.loads(hrc(["list", "--json"], plugin_site, tmp_path).stdout)
+    assert "alternate" in {k["kind"] for k in listing["policy_kinds"]}

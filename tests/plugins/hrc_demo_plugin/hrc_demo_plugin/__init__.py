@@ -1,6 +1,7 @@
-"""A node type shipped in its own package and found through the ``hrc_orchestrator.nodes`` entry point."""
+"""A node type and a learner shipped in their own package, found through the entry-point groups."""
 
 from orchestrator import Input, Node, Output, Status
+from policies.policy import Decision, Param, Policy
 
 
 class Beep(Node):
@@ -22,3 +23,28 @@ class Beep(Node):
             return Status.RUNNING
         self.output("count", self.beeps)
         return Status.SUCCESS
+
+
+class Alternate(Policy):
+    """Alternate between the options; a positive reward makes it stay on the current one."""
+
+    kind = "alternate"
+    params = (Param("start", int, 0, "index of the first option"),)
+
+    def __init__(self, rng=None, **config):
+        super().__init__(rng, **config)
+        self.index = self.config["start"]
+
+    def act(self, observation, options):
+        return Decision(options[self.index % len(options)], tuple(options), dict(observation))
+
+    def learn(self, decision, reward, next_observation=None):
+        if reward <= 0:
+            self.index += 1
+        return {"index": self.index}
+
+    def state(self):
+        return {"index": self.index}
+
+    def load(self, state):
+        self.index = int(state["index"])
