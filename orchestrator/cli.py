@@ -8,6 +8,7 @@
     hrc show trees/assembly_demo.yaml --format btcpp > demo.xml    # open it in Groot2
     hrc list --json
     hrc schema --out hrc-tree.schema.json
+    hrc experiment erao --out results/erao --quick    # a paper's protocol: figures.json + PNGs
 
 Exit codes: 0 success; 1 an episode failed; 2 invalid input or usage; 130 interrupted (Ctrl-C).
 """
@@ -164,6 +165,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("schema", help="print the JSON Schema of tree files (for editors)")
     p.add_argument("--out", metavar="FILE", help="write to FILE instead of the terminal")
+
+    p = sub.add_parser("experiment", help="run a paper's protocol headless; write figures.json and PNG plots")
+    p.add_argument("name", help="the experiment (see orchestrator.experiments.EXPERIMENTS), e.g. erao")
+    p.add_argument("--out", metavar="DIR", required=True, help="the folder for figures.json and the plots")
+    p.add_argument("--quick", action="store_true", help="a reduced run (under two minutes, for CI)")
+    p.add_argument("--seed", type=_int, default=0, help="seed of the experiment (default 0)")
     return parser
 
 
@@ -338,12 +345,56 @@ def cmd_schema(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _progress_bar(stage: str, fraction: float) -> None:
+    """One line on stderr, redrawn in place: ``[#######-------------]  35% pre-training``."""
+    width = 30
+    filled = round(width * max(0.0, min(1.0, fraction)))
+    line = f"[{'#' * filled}{'-' * (width - filled)}] {fraction * 100:3.0f}% {stage}"
+    sys.stderr.write("\r" + line.ljust(72))
+    sys.stderr.flush()
+
+
+def cmd_experiment(args: argparse.Namespace) -> int:
+    from .experiments import EXPERIMENTS, run_experiment
+
+    if args.name not in EXPERIMENTS:
+        raise UsageError(f"unknown experiment '{args.name}' (experiments: {', '.join(sorted(EXPERIMENTS))})")
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {args.out} is a file, not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"cannot create {args.out}: {exc.strerror}") from None
+    try:
+        figures = run_experiment(args.name, out, quick=args.quick, seed=args.seed, progress=_progress_bar)
+    finally:
+        sys.stderr.write("\n")
+    print(f"{args.name} ({'quick' if args.quick else 'full'}, seed {args.seed}): figures in {out}")
+    for key in (
+        "pretrain_final_avg_reward",
+        "negative_rate_erao",
+        "negative_rate_default",
+        "preference_match_rate",
+    ):
+        if key in figures:
+            value = figures[key]
+            print(f"  {key}: {value:.3f}" if isinstance(value, int | float) else f"  {key}: {value}")
+    if "negative_rate_reduction" in figures:
+        reduction, target = figures["negative_rate_reduction"], figures.get("target_reduction")
+        shown = "n/a" if reduction is None else f"{reduction * 100:.0f} %"
+        verdict = "met" if figures.get("target_met") else "not met"
+        print(f"  negative emotions reduced by {shown} (target {target * 100:.0f} %: {verdict})")
+    return EXIT_OK
+
+
 COMMANDS = {
     "run": cmd_run,
     "validate": cmd_validate,
     "show": cmd_show,
     "list": cmd_list,
     "schema": cmd_schema,
+    "experiment": cmd_experiment,
 }
 
 

@@ -9,7 +9,7 @@ and tolerances. The model and its equations are written down in ``docs/participa
     person = open_participant("cautious")         # scenes/profiles/cautious.yaml
     person.reset(seed=3)
     person.request(["base", "roof_left"])          # 'base'
-    person.react({"peak_tool_speed": 0.9, "release_distance_m": 0.04, "waited_s": 2.0,
+    person.react({"peak_tool_speed": 0.9, "reach_m": 0.04, "waited_s": 2.0,
                   "right_part": True})             # e.g. 'fear': too fast for them
 """
 
@@ -138,7 +138,7 @@ class EraoParticipant(Participant):
         """The four discomfort terms of a handover (docs/participants.md, Eq. P1-P4)."""
         p = self.profile
         speed = float(experience.get("peak_tool_speed") or 0.0)
-        reach = float(experience.get("release_distance_m") or 0.0)
+        reach = float(experience.get("reach_m") or 0.0)
         waited = float(experience.get("waited_s") or 0.0)
         right = experience.get("right_part", True)
         return {

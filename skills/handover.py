@@ -31,7 +31,8 @@ class Handover(Skill):
     ``max_wait_s``), ``grasp_lost`` or ``unreachable``.
 
     It records what the person experienced — ``peak_tool_speed`` near them (m/s),
-    ``release_distance_m`` (their palm to the part at release), ``waited_s`` (from when they
+    ``release_distance_m`` (their palm to the part at release), ``reach_m`` (how far they had to
+    reach, from where their hand waited to under the part), ``waited_s`` (from when they
     expected a part until they had it) and ``right_part`` — in the report's ``skills`` list,
     the event log, and the ``experience`` output.
     """
@@ -82,6 +83,9 @@ class Handover(Skill):
             turned = rotation_about(axis, np.pi) @ rot
             yield from self.move_pose(offer + grasp_to_tool, turned)
         waited_from, lost_since = self.now, None
+        # how far the person has to reach: from where their hand waits to under the part
+        under_part = world.grasp_point(part) - np.array([0.0, 0.0, world.person.params.palm_below])
+        self.measurements["reach_m"] = round(float(np.linalg.norm(under_part - region)), 4)
         world.offer(part)
         while not world.in_person_hand(part):
             if world.person.rejected == part:  # the person refuses a part they did not ask for
@@ -91,6 +95,7 @@ class Handover(Skill):
                     {
                         "peak_tool_speed": round(self.peak, 4),
                         "release_distance_m": None,
+                        "reach_m": self.measurements["reach_m"],
                         "waited_s": self.measurements["waited_s"],
                         "right_part": False,
                         "drop_off_distance": drop_off,
@@ -130,6 +135,7 @@ class Handover(Skill):
                 for k in (
                     "peak_tool_speed",
                     "release_distance_m",
+                    "reach_m",
                     "waited_s",
                     "right_part",
                     "drop_off_distance",

@@ -43,16 +43,16 @@ def tester(tmp_path) -> EraoParticipant:
 def test_discomfort_terms_by_hand(tester):
     # P1: (0.55 - 0.25) / 0.15 = 2.0; P2: |0.08 - 0.03| / 0.05 = 1.0; P3: (10 - 8) / 4 = 0.5; P4: 1.5
     terms = tester.discomfort(
-        {"peak_tool_speed": 0.55, "release_distance_m": 0.08, "waited_s": 10.0, "right_part": False}
+        {"peak_tool_speed": 0.55, "reach_m": 0.08, "waited_s": 10.0, "right_part": False}
     )
     assert terms == pytest.approx({"speed": 2.0, "reach": 1.0, "wait": 0.5, "part": 1.5})
 
 
 def test_emotions_follow_the_thresholds_and_the_strongest_discomfort(tester):
-    calm = {"peak_tool_speed": 0.2, "release_distance_m": 0.03, "waited_s": 3.0, "right_part": True}
+    calm = {"peak_tool_speed": 0.2, "reach_m": 0.03, "waited_s": 3.0, "right_part": True}
     assert tester.react(calm) == "happiness"  # P6: total 0 < 0.4
     # reach 0.06 m: |0.06 - 0.03| / 0.05 = 0.6, between the thresholds 0.4 and 1.0: neutral
-    assert tester.react({**calm, "release_distance_m": 0.06}) == "neutral"
+    assert tester.react({**calm, "reach_m": 0.06}) == "neutral"
     assert tester.react({**calm, "peak_tool_speed": 0.55}) == "fear"  # speed 2.0 dominates (P7)
     assert tester.react({**calm, "right_part": False}) == "surprise"  # part 1.5
     assert tester.react({**calm, "waited_s": 14.0}) == "sadness"  # wait (14 - 8) / 4 = 1.5
@@ -61,7 +61,7 @@ def test_emotions_follow_the_thresholds_and_the_strongest_discomfort(tester):
 def test_noise_comes_from_the_seed(tmp_path):
     path = tmp_path / "noisy.yaml"
     path.write_text(PROFILE.replace("noise: 0.0", "noise: 0.6"))
-    experience = {"peak_tool_speed": 0.3, "release_distance_m": 0.05, "waited_s": 8.0, "right_part": True}
+    experience = {"peak_tool_speed": 0.3, "reach_m": 0.05, "waited_s": 8.0, "right_part": True}
 
     def feelings(seed: int) -> list[str]:
         person = open_participant(str(path))
@@ -79,8 +79,8 @@ def test_requests_follow_the_profiles_order(tester):
 
 
 def test_the_shipped_profiles_differ():
-    fast = {"peak_tool_speed": 0.7, "release_distance_m": 0.04, "waited_s": 2.0, "right_part": True}
-    slow = {"peak_tool_speed": 0.15, "release_distance_m": 0.04, "waited_s": 9.0, "right_part": True}
+    fast = {"peak_tool_speed": 0.7, "reach_m": 0.04, "waited_s": 2.0, "right_part": True}
+    slow = {"peak_tool_speed": 0.15, "reach_m": 0.04, "waited_s": 9.0, "right_part": True}
     felt = {}
     for name in ("cautious", "impatient", "indifferent"):
         person = open_participant(name)

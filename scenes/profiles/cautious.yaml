@@ -5,7 +5,7 @@ name: cautious
 preferences:
   comfort_speed: 0.25        # m/s: faster than this near them is uncomfortable
   speed_tolerance: 0.15      # m/s
-  preferred_reach: 0.03      # m: they take the part at their palm
+  preferred_reach: 0.0       # m: they want the part brought to their waiting hand
   reach_tolerance: 0.05      # m
   patience_s: 8.0            # s
   wait_tolerance_s: 4.0      # s

@@ -5,7 +5,7 @@ name: impatient
 preferences:
   comfort_speed: 0.9
   speed_tolerance: 0.3
-  preferred_reach: 0.15      # m: they would rather reach out than wait for the robot
+  preferred_reach: 0.15      # m: they would rather reach out for it than wait for the robot
   reach_tolerance: 0.08
   patience_s: 2.5
   wait_tolerance_s: 1.0
