@@ -119,10 +119,11 @@ class Handover(Skill):
         )
         self.carrying = None
         yield from self.grip(world.robot.gripper_open)
-        tool, rot = world.tool_pose()
-        yield from self.move_line(tool + 0.15 * toward_robot + np.array([0.0, 0.0, 0.05]), rot)
+        # judged at the release: during a slow retreat the person may already have put it down
         if not world.in_person_hand(part):
             raise SkillFailed("grasp_lost", f"the person does not hold '{part}' after the release")
+        tool, rot = world.tool_pose()
+        yield from self.move_line(tool + 0.15 * toward_robot + np.array([0.0, 0.0, 0.05]), rot)
         self.measurements.update(
             peak_tool_speed=round(self.peak, 4),
             waited_s=round(world.person.waited_s, 4) if world.person.waited_s is not None else None,
