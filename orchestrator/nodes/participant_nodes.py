@@ -34,7 +34,7 @@ class RequestPart(Node):
         Input("parts", list, doc="the parts they may ask for (a list or a {key})"),
         Input("done", list, [], "parts already handed over, which they do not ask for again"),
         Port("part", Key, REQUIRED, "the key that receives the requested part", "out"),
-        Output("other", "the key that receives another remaining part (a wrong one to fetch)"),
+        Output("other", "the key that receives another part still to hand over (the requested one if none)"),
     )
 
     def update(self) -> Status:
@@ -44,8 +44,9 @@ class RequestPart(Node):
         if part is None:
             return self.fail("no_request", "the participant asks for nothing more")
         self.output("part", part)
-        others = [p for p in remaining if p != part] or [p for p in self.input("parts") if p != part]
-        self.output("other", others[0] if others else None)
+        # a wrong part to fetch must be one still on the table; with none left, it is the right one
+        others = [p for p in remaining if p != part]
+        self.output("other", others[0] if others else part)
         self.context.emit({"event": "participant", "action": "request", "part": part})
         self.feedback_message = f"asks for {part}"
         return Status.SUCCESS
