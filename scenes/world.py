@@ -146,9 +146,6 @@ class MujocoWorld(World):
         self.person = PersonBody(person)
         self._person_welds = {p: m.equality(f"person_grasp_{p}").id for p in self.parts} if has_person else {}
         self._part_bodies = {p: m.body(p).id for p in self.parts}
-        self._part_geoms = {
-            p: {g for g in range(m.ngeom) if m.geom_bodyid[g] == bid} for p, bid in self._part_bodies.items()
-        }
         self._part_qpos = {p: m.jnt_qposadr[m.body_jntadr[bid]] for p, bid in self._part_bodies.items()}
         self._planner = None
         self._site_ids: dict[str, int] = {}
@@ -237,7 +234,6 @@ class MujocoWorld(World):
         self.tool_speed = 0.0
         self._last_tool = d.site_xpos[self.tool_site].copy()
         self.min_limit_margin = float("inf")  # worst distance of an arm joint to its limit, rad
-        self.peak_tool_speed = 0.0
         self.events: list[dict[str, Any]] = []
 
     # -- the clock -----------------------------------------------------------------------------
@@ -290,7 +286,6 @@ class MujocoWorld(World):
         tool = d.site_xpos[self.tool_site]
         self.tool_speed = math.dist(tool, self._last_tool) / self.control_period_s
         self._last_tool = tool.copy()
-        self.peak_tool_speed = max(self.peak_tool_speed, self.tool_speed)
         q = d.qpos[self.arm_qpos]
         margin = float(np.minimum(q - self.lower, self.upper - q).min())
         self.min_limit_margin = min(self.min_limit_margin, margin)
