@@ -30,7 +30,7 @@ report's counts of failure reasons.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -41,6 +41,8 @@ from py_trees.common import Status
 from .blackboard import Blackboard, MissingKey
 from .errors import OrchestratorError
 from .ports import Port, describe, type_matches
+
+_STATUSES = frozenset(Status)
 
 if TYPE_CHECKING:
     from .world import World
@@ -182,6 +184,19 @@ class Node(py_trees.behaviour.Behaviour):
         self.reason = reason
         self.feedback_message = message or reason
         return Status.FAILURE
+
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        """py_trees' leaf tick (initialise if not running, update, stop when done), without its
+        per-tick debug-message formatting and list of statuses: a leaf ticks every control period."""
+        if self.status is not Status.RUNNING:
+            self.initialise()
+        new_status = self.update()
+        if new_status not in _STATUSES:
+            raise TypeError(f"{self.path}: update() returned {new_status!r}, not a Status")
+        if new_status is not Status.RUNNING:
+            self.stop(new_status)
+        self.status = new_status
+        yield self
 
     def initialise(self) -> None:
         """Called each time the node starts (its status was not RUNNING)."""

@@ -178,6 +178,7 @@ class MujocoWorld(World):
             m.actuator_forcelimited[a] = 1
             m.actuator_forcerange[a] = (-spec.gripper_max_force, spec.gripper_max_force)
         self._arm_ctrl = _as_slice(self.arm_act)  # basic slices index faster in the control loop
+        self._arm_qpos = _as_slice(self.arm_qpos)
         self._grip_ctrl_index = _as_slice(np.array(self.gripper_actuators))
         kp = m.actuator_gainprm[self.arm_act, 0]
         kv = -m.actuator_biasprm[self.arm_act, 2]
@@ -233,7 +234,8 @@ class MujocoWorld(World):
         self._pinched_at = -1.0
         self.tool_speed = 0.0
         self._last_tool = d.site_xpos[self.tool_site].copy()
-        self.min_limit_margin = float("inf")  # worst distance of an arm joint to its limit, rad
+        q = d.qpos[self._arm_qpos]
+        self._q_low, self._q_high = q.copy(), q.copy()  # the range each arm joint has visited
         self.events: list[dict[str, Any]] = []
 
     # -- the clock -----------------------------------------------------------------------------
@@ -255,15 +257,24 @@ class MujocoWorld(World):
                 ctrl[arm] = ref[last]
                 self._ref_step += n
                 mujoco.mj_step(m, d, n)
+            elif self.tape is None:
+                step, first = mujoco.mj_step, self._ref_step
+                rows = ref[first : first + n]  # the reference at each physics step
+                for row in rows:
+                    ctrl[arm] = row
+                    step(m, d)
+                rest = n - len(rows)  # steps past the trajectory's end hold its last point
+                if rest > 0:
+                    ctrl[arm] = ref[last]
+                    step(m, d, rest)
+                self._ref_step = first + n
             else:
-                step = mujoco.mj_step
                 for _ in range(n):
                     ctrl[arm] = ref[min(self._ref_step, last)]
                     self._ref_step += 1
-                    if self.tape is not None:  # what drives this step, to replay the physics alone
-                        inputs = (ctrl.copy(), d.mocap_pos.copy(), d.eq_active.copy(), m.eq_data.copy())
-                        self.tape.append(inputs)
-                    step(m, d)
+                    # what drives this step, to replay the physics alone
+                    self.tape.append((ctrl.copy(), d.mocap_pos.copy(), d.eq_active.copy(), m.eq_data.copy()))
+                    mujoco.mj_step(m, d)
         else:
             d.time += self.control_period_s
             q, qd, _ = self.trajectory.sample(d.time - self.traj_t0)
@@ -286,9 +297,14 @@ class MujocoWorld(World):
         tool = d.site_xpos[self.tool_site]
         self.tool_speed = math.dist(tool, self._last_tool) / self.control_period_s
         self._last_tool = tool.copy()
-        q = d.qpos[self.arm_qpos]
-        margin = float(np.minimum(q - self.lower, self.upper - q).min())
-        self.min_limit_margin = min(self.min_limit_margin, margin)
+        q = d.qpos[self._arm_qpos]
+        np.minimum(self._q_low, q, out=self._q_low)
+        np.maximum(self._q_high, q, out=self._q_high)
+
+    @property
+    def min_limit_margin(self) -> float:
+        """The worst distance in rad of an arm joint to its position limit since the reset."""
+        return float(np.minimum(self._q_low - self.lower, self.upper - self._q_high).min())
 
     # -- the robot -----------------------------------------------------------------------------
     def robot_q(self) -> np.ndarray:

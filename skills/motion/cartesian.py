@@ -18,7 +18,7 @@ from .path_motion import time_path
 from .trajectory import START_TOLERANCE, Trajectory, check_speed, check_within, plan_joint_motion
 
 #: Line length per waypoint at the first try, m (the path is made denser if it strays from the line).
-STEP = 0.05
+STEP = 0.1
 #: Tool rotation per waypoint at the first try, rad.
 ROT_STEP = math.radians(8.0)
 #: Times the waypoints are made twice as dense when the path strays from the line.
@@ -81,10 +81,10 @@ def line_path(
         for k in range(1, n + 1):
             point = p0 + s[k] * (goal - p0)
             rot = slerp(r0, r1, s[k])
+            # warm start: the waypoints are evenly spaced, so the last step repeated is nearly there
+            guess = waypoints[-1] if k == 1 else 2.0 * waypoints[-1] - waypoints[-2]
             try:
-                result = ik.solve(
-                    point, rot, waypoints[-1], pos_tol, rot_tol, posture=waypoints[-1], restarts=0
-                )
+                result = ik.solve(point, rot, guess, pos_tol, rot_tol, posture=waypoints[-1], restarts=0)
             except Unreachable as exc:
                 where = f"the line at {s[k]:.0%} of the way, {point.round(4).tolist()}"
                 raise Unreachable(exc.pos_error, exc.rot_error, exc.iterations, where) from None
