@@ -3,7 +3,8 @@
 - ``episode_rtf``: simulated seconds per wall second of a whole episode of ``pick_and_handover``
   in the dynamic world (tree ticks, planning, control, the person, the physics), as the runner
   reports it (``sim_time_s / wall_time_s``), the best of several runs of the same seeded
-  episode — the physics baseline below is a best-of too, so both discount the same noise.
+  episode — the physics baseline below is a best-of too, measured in alternation with the
+  episodes, so both discount the same noise.
 - ``episode_rtf_physics_only``: the same scene stepped for the same simulated time with
   ``mujoco.mj_step`` alone — no tree, no planning, no controller — replaying, step by step, the
   actuator commands, the person's hand and the welds recorded from an episode, so that the
@@ -32,45 +33,64 @@ from orchestrator import load_tree, run
 from scenes.world import MujocoWorld
 
 
+def _episode_rtf(world: MujocoWorld) -> tuple[float, float]:
+    """Real-time factor and simulated length of one run of the seeded episode (seed 0)."""
+    result = run(load_tree("pick_and_handover"), world=world, seed=0)
+    if not result.ok:
+        raise RuntimeError(f"pick_and_handover failed in the benchmark: {result.report()['summary']}")
+    episode = result.episodes[0]
+    return episode.sim_time_s / episode.wall_time_s, episode.sim_time_s
+
+
 def _rtf(world: MujocoWorld, episodes: int) -> tuple[float, float]:
     """The best real-time factor of ``episodes`` runs of the same episode (seed 0)."""
-    tree = load_tree("pick_and_handover")
-    run(tree, world=world, seed=0)  # warm-up: imports, first plans, caches
-    best = 0.0
-    for _ in range(episodes):
-        result = run(tree, world=world, seed=0)
-        if not result.ok:
-            raise RuntimeError(f"pick_and_handover failed in the benchmark: {result.report()['summary']}")
-        episode = result.episodes[0]
-        best = max(best, episode.sim_time_s / episode.wall_time_s)
-    return best, episode.sim_time_s
+    _episode_rtf(world)  # warm-up: imports, first plans, caches
+    runs = [_episode_rtf(world) for _ in range(episodes)]
+    return max(r for r, _ in runs), runs[-1][1]
 
 
-def _replayed_physics(world: MujocoWorld, repeats: int) -> float:
-    """Real-time factor of mj_step alone, driven by the inputs recorded from one episode."""
-    tree = load_tree("pick_and_handover")
+def _record_tape(world: MujocoWorld) -> list[tuple]:
+    """The inputs of every physics step of one episode."""
     world.tape = []
-    run(tree, world=world, seed=0)
+    run(load_tree("pick_and_handover"), world=world, seed=0)
     tape, world.tape = world.tape, None
+    return tape
+
+
+def _replay(world: MujocoWorld, tape: list[tuple], d: mujoco.MjData) -> float:
+    """Real-time factor of mj_step alone, driven by the recorded inputs from the episode's start."""
     m = world.model
-    d = mujoco.MjData(m)
     eq_data = m.eq_data.copy()
-    best = float("inf")
-    for _ in range(repeats):
-        world.reset(0)  # the episode's start state, copied into a fresh MjData
-        d.qpos[:], d.qvel[:], d.mocap_pos[:] = world.data.qpos, world.data.qvel, world.data.mocap_pos
-        d.time = 0.0
-        mujoco.mj_forward(m, d)
-        total = 0
-        for ctrl, mocap, active, data in tape:
-            d.ctrl[:], d.mocap_pos[:], d.eq_active[:] = ctrl, mocap, active
-            m.eq_data[:] = data
-            start = time.perf_counter_ns()
-            mujoco.mj_step(m, d)
-            total += time.perf_counter_ns() - start
-        best = min(best, total * 1e-9)
+    world.reset(0)  # the episode's start state, copied into a fresh MjData
+    d.qpos[:], d.qvel[:], d.mocap_pos[:] = world.data.qpos, world.data.qvel, world.data.mocap_pos
+    d.time = 0.0
+    mujoco.mj_forward(m, d)
+    total = 0
+    for ctrl, mocap, active, data in tape:
+        d.ctrl[:], d.mocap_pos[:], d.eq_active[:] = ctrl, mocap, active
+        m.eq_data[:] = data
+        start = time.perf_counter_ns()
+        mujoco.mj_step(m, d)
+        total += time.perf_counter_ns() - start
     m.eq_data[:] = eq_data
-    return len(tape) * m.opt.timestep / best
+    return len(tape) * m.opt.timestep / (total * 1e-9)
+
+
+def _episode_and_physics(world: MujocoWorld, rounds: int) -> tuple[float, float, float]:
+    """Best episode and best replayed-physics real-time factors, measured in alternation (an
+    episode, then its physics, and again) so that a slower or faster stretch of the machine
+    affects both alike; and the episode's simulated length."""
+    tape = _record_tape(world)
+    d = mujoco.MjData(world.model)
+    _episode_rtf(world)  # warm-up: imports, first plans, caches
+    _replay(world, tape, d)
+    best_episode = best_physics = 0.0
+    sim_time = 0.0
+    for _ in range(rounds):
+        rtf, sim_time = _episode_rtf(world)
+        best_episode = max(best_episode, rtf)
+        best_physics = max(best_physics, _replay(world, tape, d))
+    return best_episode, best_physics, sim_time
 
 
 def _physics_only(world: MujocoWorld, sim_time_s: float, repeats: int) -> float:
@@ -90,12 +110,11 @@ def _physics_only(world: MujocoWorld, sim_time_s: float, repeats: int) -> float:
 
 
 def measure(quick: bool) -> dict[str, float]:
-    episodes, repeats = (2, 2) if quick else (7, 5)
+    episodes, repeats = (2, 2) if quick else (15, 5)
     gc.disable()
     try:
         dynamic = MujocoWorld("workcell_demo")
-        rtf, sim_time = _rtf(dynamic, episodes)
-        physics = _replayed_physics(dynamic, repeats)
+        rtf, physics, sim_time = _episode_and_physics(dynamic, episodes)
         idle = _physics_only(dynamic, sim_time, repeats)
         kinematic_rtf, _ = _rtf(MujocoWorld("workcell_demo", physics="kinematic"), episodes)
     finally:
