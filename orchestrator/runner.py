@@ -4,7 +4,9 @@ The runner builds the tree afresh for every episode, ticks it once per control p
 the world advance between ticks, until the root finishes or the simulated-time limit is reached.
 On that limit, on Ctrl-C or on an error in a node, it halts the tree so that every running
 node's ``terminate`` runs. A run is deterministic for a seed: the same events and the same report
-(but for the wall-clock fields ``wall_time_s`` and ``rtf``).
+(but for the wall-clock fields ``wall_time_s`` and ``rtf``). Every episode starts from the
+file's ``blackboard:`` values, except the keys the file lists under ``carry:``, which start
+where the episode before left them (the robot keeps its settings from one assembly to the next).
 
 In a user's own test::
 
@@ -17,6 +19,7 @@ In a user's own test::
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import time
@@ -337,6 +340,7 @@ class Runner:
             raise ValueError(f"episodes must be >= 1, got {episodes!r}")
         results: list[EpisodeResult] = []
         interrupted = False
+        self.carried: dict[str, Any] = {}  # the tree's `carry:` keys, as the last episode left them
         self.policies = build_policies(self.tree, seed)
         if self.profile_dir is not None:
             load_profile(self.policies, self.profile_dir)  # a bad file stops the run before it starts
@@ -364,7 +368,8 @@ class Runner:
         wall_start = time.perf_counter()
         world = self.world
         world.reset(eseed)
-        context = new_context(world, self.tree, seed, index, self.blackboard)
+        carried = getattr(self, "carried", {})
+        context = new_context(world, self.tree, seed, index, {**self.blackboard, **carried})
         context.policies = self.policies
         context.participant = self.participant
         if self.participant is not None:
@@ -403,6 +408,8 @@ class Runner:
                 error = (error + "; " if error else "") + f"while halting: {type(exc).__name__}: {exc}"
         if self.policies:
             context.record["policies"] = episode_summary(self.policies, before)
+        data = context.blackboard.data
+        self.carried = {k: copy.deepcopy(data[k]) for k in self.tree.carry if k in data}
         status = "SUCCESS" if episode is not None and episode.root.status is _SUCCESS else "FAILURE"
         ticks = episode.tick_index if episode is not None else 0
         result = EpisodeResult(

@@ -175,6 +175,12 @@ def _sections() -> dict[str, dict[str, Any]]:
             "type": ["object", "null"],
             "propertyNames": {"pattern": _KEY_NAME},
         },
+        "carry": {
+            "description": "blackboard keys whose value at the end of an episode starts the next one",
+            "type": ["array", "null"],
+            "items": {"type": "string", "pattern": _KEY_NAME},
+            "uniqueItems": True,
+        },
         "include": {
             "description": "files whose subtrees this file uses, relative to it",
             "anyOf": [

@@ -96,6 +96,7 @@ class TreeSpec:
     participant: str | None = None
     blackboard: dict[str, Any] = field(default_factory=dict)
     blackboard_locs: dict[str, Location] = field(default_factory=dict)
+    carry: list[str] = field(default_factory=list)  # keys whose end value starts the next episode
     subtrees: dict[str, SubtreeDef] = field(default_factory=dict)
     policies: dict[str, PolicySpec] = field(default_factory=dict)
     includes: list[str] = field(default_factory=list)  # every file included, directly or not

@@ -28,6 +28,7 @@ TOP_LEVEL_KEYS = (
     "scene",
     "participant",
     "blackboard",
+    "carry",
     "include",
     "subtrees",
     "policies",
@@ -123,6 +124,7 @@ class _Reader:
             participant=self.string(doc, "participant"),
         )
         self.read_blackboard(doc, spec)
+        self.read_carry(doc, spec)
         self.read_includes(doc, spec, base, stack)
         self.read_subtrees(doc, spec)
         self.read_policies(doc, spec)
@@ -156,6 +158,28 @@ class _Reader:
                 continue
             spec.blackboard[key] = value
             spec.blackboard_locs[key] = board.key_locs[key]
+
+    def read_carry(self, doc: YMap, spec: TreeSpec) -> None:
+        """``carry: [key, ...]``: blackboard keys whose value at the end of an episode is their
+        initial value in the next episode of the same run (e.g. the robot's current settings)."""
+        items = doc.get("carry")
+        if items is None:
+            return
+        if not isinstance(items, YSeq):
+            self.error(doc.where("carry"), "'carry' must be a list of blackboard keys, e.g. [speed, delay]")
+            return
+        for i, key in enumerate(items):
+            if not isinstance(key, str) or key not in spec.blackboard:
+                self.error(
+                    items.where(i),
+                    f"carry names {key!r}, which is not a key of this file's 'blackboard:' section",
+                    did_you_mean(str(key), spec.blackboard)
+                    or "a carried key needs an initial value for the first episode: add it to 'blackboard:'",
+                )
+            elif key in spec.carry:
+                self.error(items.where(i), f"carry names {key!r} twice")
+            else:
+                spec.carry.append(key)
 
     def read_includes(self, doc: YMap, spec: TreeSpec, base: Path, stack: list[str]) -> None:
         if "include" not in doc or doc["include"] is None:

@@ -28,11 +28,17 @@ def test_quick_run_succeeds_and_writes_the_figures(quick_run):
     assert figures["mode"] == "quick"
     assert set(figures["profiles"]) == {"cautious", "impatient", "indifferent"}
     assert len(figures["curves"]["low_running"]) == figures["pretrain_episodes"]
+    for profile in figures["profiles"].values():  # a negative share per birdhouse, for both policies
+        for policy in ("erao", "default"):
+            curve = profile[policy]["negative_rate_per_episode"]
+            assert len(curve) == figures["episodes_per_profile"]
+            assert all(0.0 <= v <= 1.0 for v in curve)
+        assert [x["seed"] for x in profile["sessions"]] == figures["seeds"] == [0]
 
 
 def test_quick_run_writes_png_plots(quick_run):
     _, out = quick_run
-    names = ["pretrain.png"] + [
+    names = ["pretrain.png", "negative_rate.png"] + [
         f"q_{p}_{m}min.png" for p in ("cautious", "impatient", "indifferent") for m in (15, 30)
     ]
     for name in names:

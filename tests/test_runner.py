@@ -5,9 +5,10 @@ from __future__ import annotations
 import io
 import json
 
+import pytest
 from probe import registry_with_probe
 
-from orchestrator import MemoryWorld, load_tree, load_tree_text, run
+from orchestrator import MemoryWorld, TreeError, load_tree, load_tree_text, run
 
 REG = registry_with_probe()
 
@@ -169,3 +170,36 @@ def test_a_bad_argument_is_refused_up_front():
         run(load("always_success"), episodes=0)
     with pytest.raises(ValueError, match="time_limit_s must be > 0"):
         run(load("always_success"), time_limit_s=0)
+
+
+CARRIED = """version: 1
+name: t
+blackboard:
+  seen: []
+  count: []
+carry: [seen]
+root:
+  sequence:
+    - append: {key: seen, value: x}
+    - append: {key: count, value: x}
+"""
+
+
+def test_carried_keys_start_where_the_last_episode_left_them():
+    result = run(load_tree_text(CARRIED), episodes=3, seed=0)
+    assert [e.blackboard["seen"] for e in result.episodes] == [["x"], ["x", "x"], ["x", "x", "x"]]
+    assert [e.blackboard["count"] for e in result.episodes] == [["x"]] * 3  # not carried: reset
+    again = run(load_tree_text(CARRIED), episodes=3, seed=0)  # a new run starts afresh
+    assert again.episodes[0].blackboard["seen"] == ["x"]
+
+
+def test_carry_names_only_keys_of_the_blackboard_section():
+    text = CARRIED.replace("carry: [seen]", "carry: [sen, count, count]")
+    with pytest.raises(TreeError) as info:
+        load_tree_text(text, file="c.yaml")
+    found = [str(d) for d in info.value.diagnostics]
+    assert found[0].startswith("c.yaml:6:9: error: carry names 'sen', which is not a key")
+    assert "did you mean 'seen'?" in found[0]
+    assert found[1].startswith("c.yaml:6:21: error: carry names 'count' twice")
+    with pytest.raises(TreeError, match="'carry' must be a list"):
+        load_tree_text(CARRIED.replace("carry: [seen]", "carry: seen"))

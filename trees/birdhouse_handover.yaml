@@ -21,6 +21,10 @@ blackboard:
   delay: 0.0                # reaction_time, s
   fetch: null               # the part the robot fetches (success_rate: the right one or another)
 
+# One birdhouse is one episode. The robot keeps its handover settings, and the person their
+# mood, from one birdhouse to the next of a run: an adjustment lasts until ERAO changes it.
+carry: [emotion, speed, drop_off, delay]
+
 policies:
   adjustment: {kind: erao, layer: high}
   movement_speed: {kind: erao}

@@ -10,20 +10,25 @@
    zero): the running average settles there; the high layer's (weighted by Eqs. 4-5) just above.
    ``pretrain.png`` has the two panels; the states are saved as ``<policy>.npz`` under the names of
    the tree's policies (``adjustment`` is the high layer).
-2. **Personalisation** with each shipped profile (cautious, impatient, indifferent): the
-   pre-trained states are copied into ``profiles/<profile>/`` and the tree runs there episode by
-   episode (one episode = one birdhouse = about 15 minutes of assembly in the paper; 8 handovers).
-   After episode 1 (~15 min) and 2 (~30 min) the high layer's Q-table (emotions x adjustment
-   types) is drawn as a heatmap like Fig. 6: ``q_<profile>_15min.png``, ``q_<profile>_30min.png``.
-   Quick runs 3 episodes in all, full 6.
+2. **Personalisation** with each shipped profile (cautious, impatient, indifferent), in sessions
+   seeded ``seed``, ``seed + 1``, ... (quick 1, full 3): the pre-trained states are copied into
+   ``profiles/<profile>/seed_<S>/`` and the tree runs there episode by episode (one episode = one
+   birdhouse = about 15 minutes of assembly in the paper; 8 handovers; the tree carries the
+   handover settings and the emotion from one birdhouse to the next). After episode 1 (~15 min)
+   and 2 (~30 min) the high layer's Q-table (emotions x adjustment types) of the first session is
+   drawn as a heatmap like Fig. 6: ``q_<profile>_15min.png``, ``q_<profile>_30min.png``. Quick
+   runs 3 episodes per session, full 20 (with 6, ERAO had not yet learned the cautious person's
+   two adjustments: the per-birdhouse curve, ``negative_rate.png``, shows where it does).
 3. **Against a non-adaptive default** on the same seeds: the same tree with every policy
    ``kind: fixed`` (adjustment movement_speed; movement_speed default, drop_off_distance middle,
    reaction_time no_delay, success_rate correct). The measure is the rate of negative emotions
-   (anger, disgust, fear, sadness) over the last 20 handovers of each profile's run, per profile
-   and pooled; the target is a reduction of at least 30 % with ERAO. Nothing is tuned to meet it.
+   (anger, disgust, fear, sadness) over the last 20 handovers of each session, pooled over
+   profiles and seeds; the target is a reduction of at least 30 % with ERAO. The learners'
+   parameters are the textbook defaults of policies/erao.py, not tuned to meet it.
 4. **Preference match**: for each profile and each emotion the robot acted in at least 3 times
    during the run, ERAO's greedy choice (argmax of the high layer's row, then argmax of that
-   type's low layer's row; ties go to the first option) is compared with what the profile prefers.
+   type's low layer's row; ties go to the first option) is compared with what the profile
+   prefers, in every session.
 
 What a profile "prefers" is read off the participant model (scenes/participants.py,
 docs/participants.md), whose four discomfort terms are each felt as one emotion of the profile's
@@ -49,6 +54,7 @@ about 25 % in the kinematic world). This is a rule table, not a measurement of e
 from __future__ import annotations
 
 import dataclasses
+import math
 import shutil
 import time
 from collections import Counter
@@ -83,8 +89,8 @@ TARGET_REDUCTION = 0.30
 MIN_VISITS = 3
 EPISODE_MINUTES = 15  # one birdhouse in the paper
 SETTINGS = {
-    "quick": {"pretrain_episodes": 300, "episodes": 3},
-    "full": {"pretrain_episodes": 2000, "episodes": 6},
+    "quick": {"pretrain_episodes": 300, "episodes": 3, "seeds": 1},
+    "full": {"pretrain_episodes": 2000, "episodes": 20, "seeds": 3},
 }
 
 
@@ -93,10 +99,11 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
     wall_start = time.perf_counter()
     settings = SETTINGS["quick" if quick else "full"]
     episodes = settings["episodes"]
+    seeds = [seed + k for k in range(settings["seeds"])]
     tree = load_tree(TREE)
     options, values = _tree_choices(tree)
     types = options[HIGH]
-    total_units = 2 + 2 * len(PROFILES) * episodes
+    total_units = 2 + 2 * len(PROFILES) * len(seeds) * episodes
     done = [0]
 
     def step(stage: str) -> None:
@@ -133,46 +140,63 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
     )
     per_profile: dict[str, Any] = {}
     for profile in PROFILES:
-        folder = out / "profiles" / profile
-        folder.mkdir(parents=True, exist_ok=True)
-        for file in pretrained.glob("*.npz"):
-            shutil.copyfile(file, folder / file.name)
-        snapshots: dict[int, np.ndarray] = {}
+        sessions = []
+        for s in seeds:
+            # every session starts from the pre-trained tables: a new person meets the robot
+            folder = out / "profiles" / profile / f"seed_{s}"
+            folder.mkdir(parents=True, exist_ok=True)
+            for file in pretrained.glob("*.npz"):
+                shutil.copyfile(file, folder / file.name)
+            snapshots: dict[int, np.ndarray] = {}
 
-        def on_erao(result: Any, runner_ref: list, profile: str = profile, snaps: dict = snapshots) -> None:
-            snaps[result.episode + 1] = runner_ref[0].policies[HIGH].policy.q.copy()
-            step(f"{profile}: ERAO")
+            def on_erao(result: Any, ref: list, profile: str = profile, snaps: dict = snapshots) -> None:
+                snaps[result.episode + 1] = ref[0].policies[HIGH].policy.q.copy()
+                step(f"{profile}: ERAO")
 
-        runner, erao = _run(tree, profile, episodes, seed, folder, on_erao)
-        default = _run(
-            default_tree, profile, episodes, seed, None, lambda r, _, p=profile: step(f"{p}: default")
-        )[1]
+            runner, erao = _run(tree, profile, episodes, s, folder, on_erao)
+            default = _run(
+                default_tree, profile, episodes, s, None, lambda r, _, p=profile: step(f"{p}: default")
+            )[1]
+            sessions.append(
+                {
+                    "seed": s,
+                    "erao": _emotion_stats(erao),
+                    "default": _emotion_stats(default),
+                    "q_high": {f"{n * EPISODE_MINUTES}min": snapshots[n].tolist() for n in (1, 2)},
+                    "q_high_final": runner.policies[HIGH].policy.q.tolist(),
+                    "preferences": _preference_match(
+                        runner, erao, open_participant(profile), options, values
+                    ),
+                }
+            )
         files = []
-        for n in (1, 2):
+        for n in (1, 2):  # the heatmaps of the first session, as the paper shows one person's
             png = out / f"q_{profile}_{n * EPISODE_MINUTES}min.png"
-            _plot_q(png, snapshots[n], types, f"{profile}: high layer after ~{n * EPISODE_MINUTES} min")
+            q = np.array(sessions[0]["q_high"][f"{n * EPISODE_MINUTES}min"])
+            _plot_q(png, q, types, f"{profile}: high layer after ~{n * EPISODE_MINUTES} min")
             files.append(png.name)
         per_profile[profile] = {
-            "erao": _emotion_stats(erao),
-            "default": _emotion_stats(default),
-            "q_high": {f"{n * EPISODE_MINUTES}min": snapshots[n].tolist() for n in (1, 2)},
-            "q_high_final": runner.policies[HIGH].policy.q.tolist(),
-            "preferences": _preference_match(runner, erao, open_participant(profile), options, values),
+            "erao": _pooled([x["erao"] for x in sessions]),
+            "default": _pooled([x["default"] for x in sessions]),
+            "sessions": sessions,
             "figures": files,
         }
+    _plot_negative_rates(out / "negative_rate.png", per_profile)
 
     # 4. The figures.
     neg_erao = sum(p["erao"]["negative_last"] for p in per_profile.values())
     neg_default = sum(p["default"]["negative_last"] for p in per_profile.values())
     n_last = sum(p["erao"]["handovers_last"] for p in per_profile.values())
-    rate_erao, rate_default = neg_erao / n_last, neg_default / n_last
+    n_last_default = sum(p["default"]["handovers_last"] for p in per_profile.values())
+    rate_erao, rate_default = neg_erao / n_last, neg_default / n_last_default
     reduction = None if rate_default == 0 else (rate_default - rate_erao) / rate_default
-    judged = [e for p in per_profile.values() for e in p["preferences"]]
+    judged = [e for p in per_profile.values() for x in p["sessions"] for e in x["preferences"]]
     match = sum(e["preferred"] for e in judged) / len(judged) if judged else 0.0
     figures = {
         "experiment": "erao",
         "mode": "quick" if quick else "full",
         "seed": seed,
+        "seeds": seeds,
         "pretrain_episodes": settings["pretrain_episodes"],
         "episodes_per_profile": episodes,
         "pretrain_final_avg_reward": curves["low_running"][-1],
@@ -188,12 +212,35 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
         "preference_judged": len(judged),
         "profiles": per_profile,
         "curves": curves,
-        "figures": ["pretrain.png"] + [f for p in per_profile.values() for f in p["figures"]],
+        "figures": ["pretrain.png", "negative_rate.png"]
+        + [f for p in per_profile.values() for f in p["figures"]],
     }
     figures["wall_time_s"] = round(time.perf_counter() - wall_start, 3)
     write_json_atomic(out / "figures.json", figures)
     step("figures")
     return figures
+
+
+def _pooled(stats: list[dict[str, Any]]) -> dict[str, Any]:
+    """The sessions' emotion statistics added up (rates recomputed from the sums)."""
+    last = sum(x["handovers_last"] for x in stats)
+    negative = sum(x["negative_last"] for x in stats)
+    counts: Counter[str] = Counter()
+    for x in stats:
+        counts.update(x["counts"])
+    per_episode = np.array([x["negative_per_episode"] for x in stats], dtype=float)
+    handovers = np.array([x["handovers_per_episode"] for x in stats], dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        curve = per_episode.sum(axis=0) / handovers.sum(axis=0)
+    return {
+        "handovers": sum(x["handovers"] for x in stats),
+        "handovers_last": last,
+        "negative_last": negative,
+        "negative_rate": negative / last if last else 0.0,
+        "counts": dict(counts),
+        "negative_rate_per_episode": [None if math.isnan(v) else float(v) for v in curve],
+        "episodes_succeeded": sum(x["episodes_succeeded"] for x in stats),
+    }
 
 
 def _tree_choices(tree: TreeSpec) -> tuple[dict[str, list[str]], dict[str, dict[str, Any]]]:
@@ -236,7 +283,8 @@ def _run(
 
 
 def _emotion_stats(result: RunResult) -> dict[str, Any]:
-    emotions = [e for ep in result.episodes for e in ep.record.get("emotions", [])]
+    per_episode = [ep.record.get("emotions", []) for ep in result.episodes]
+    emotions = [e for episode in per_episode for e in episode]
     last = emotions[-LAST_HANDOVERS:]
     negative = sum(e in NEGATIVE for e in last)
     return {
@@ -245,6 +293,8 @@ def _emotion_stats(result: RunResult) -> dict[str, Any]:
         "negative_last": negative,
         "negative_rate": negative / len(last) if last else 0.0,
         "counts": dict(Counter(emotions)),
+        "handovers_per_episode": [len(e) for e in per_episode],
+        "negative_per_episode": [sum(x in NEGATIVE for x in e) for e in per_episode],
         "episodes_succeeded": sum(ep.ok for ep in result.episodes),
         # why episodes ended early (a failed pick or place ends the birdhouse): node type -> reasons
         "failure_reasons": {
@@ -327,6 +377,17 @@ def _plot_pretrain(path: Path, curves: dict[str, list[float]]) -> None:
         ax.plot(x, curves[f"{phase}_running"], color="C0", lw=1.8, label="running average")
         ax.axhline(curves[f"{phase}_running"][-1], color="C1", ls="--", lw=1, label="settles at")
         ax.set(title=f"Pre-training, {title}", xlabel="episode", ylabel="average reward", ylim=(-1.1, 1.1))
+        ax.legend(loc="upper right", fontsize=8)
+    fig.savefig(path)
+
+
+def _plot_negative_rates(path: Path, per_profile: dict[str, Any]) -> None:
+    fig, axes = _figure(4 * len(per_profile), 3.6, len(per_profile))
+    for ax, (profile, stats) in zip(np.atleast_1d(axes), per_profile.items(), strict=True):
+        for policy, color in (("erao", "C0"), ("default", "C3")):
+            curve = [np.nan if v is None else v for v in stats[policy]["negative_rate_per_episode"]]
+            ax.plot(np.arange(1, len(curve) + 1), curve, marker="o", ms=3, color=color, label=policy)
+        ax.set(title=profile, xlabel="birdhouse", ylabel="negative emotions per handover", ylim=(-0.05, 1.05))
         ax.legend(loc="upper right", fontsize=8)
     fig.savefig(path)
 
