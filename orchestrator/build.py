@@ -161,4 +161,13 @@ def build_tree(
     if tree.root is None:
         raise ValueError(f"{tree.file}: the tree has no 'root' (a file of subtrees can only be included)")
     registry = registry or Registry.default()
-    return _Builder(tree, registry, context).node(tree.root, _Scope("", {}), "/" + tree.root.label)
+    builder = _Builder(tree, registry, context)
+    context.knowledge = tree.knowledge
+
+    def build_node(node_type: str, params: dict[str, Any], path: str, name: str | None = None):
+        """A node built while the episode runs (a handling action), with literal ports only."""
+        spec = NodeSpec(node_type, tree.root.loc, name=name, params=dict(params))
+        return builder.node(spec, _Scope("", {}), path)
+
+    context.build_node = build_node
+    return builder.node(tree.root, _Scope("", {}), "/" + tree.root.label)

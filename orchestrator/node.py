@@ -69,6 +69,8 @@ class Context:
     record: dict[str, Any] = field(default_factory=dict)
     policies: dict[str, Any] = field(default_factory=dict)  # name -> PolicySlot, for the whole run
     participant: Any = None  # the run's Participant, if any
+    knowledge: Any = None  # the tree's Knowledge (<Agent, Property, Target> relations and places)
+    build_node: Callable[..., Any] | None = None  # builds a node while the episode runs (recover)
 
     def now(self) -> float:
         """Simulated time of the world, in seconds."""

@@ -2,7 +2,8 @@
 
 A participant is either simulated — a model with its parameters in a profile file, reacting to
 what the robot measurably did — or a real person at the terminal (:class:`InteractiveParticipant`).
-Trees reach it through participant nodes (``request_part``, ``react``); the run has one::
+Trees reach it through participant nodes (``request_part``, ``react``) and the ``recover`` node
+(``choose`` a handling action, ``judge`` it: like or dislike); the run has one::
 
     hrc run trees/birdhouse_handover.yaml --participant cautious      # a shipped profile
     hrc run trees/birdhouse_handover.yaml --participant my_profile.yaml
@@ -14,7 +15,6 @@ the name a profile's ``model:`` gives.
 
 from __future__ import annotations
 
-import abc
 import sys
 from collections.abc import Callable, Mapping, Sequence
 from importlib import metadata
@@ -34,21 +34,38 @@ class ParticipantError(OrchestratorError):
     """A participant could not be made (unknown profile or model, bad profile file)."""
 
 
-class Participant(abc.ABC):
+class Participant:
     """What a tree can observe of, and ask, a person."""
 
     name: str = "participant"
 
-    def reset(self, seed: int) -> None:  # noqa: B027 - a real person needs no reset
+    def reset(self, seed: int) -> None:
         """A new episode begins; all the episode's randomness derives from ``seed``."""
 
-    @abc.abstractmethod
     def request(self, parts: Sequence[str]) -> str | None:
         """The part the person asks for next (by voice in the paper), among ``parts``; None: none."""
+        raise ParticipantError(f"participant model {type(self).__name__} does not ask for parts")
 
-    @abc.abstractmethod
     def react(self, experience: Mapping[str, Any]) -> str:
         """The person's emotion (one of :data:`EMOTIONS`) after what the robot did, as measured."""
+        raise ParticipantError(f"participant model {type(self).__name__} does not report emotions")
+
+    def choose(self, situation: Mapping[str, Any], options: Sequence[str]) -> str:
+        """The option the person selects among ``options`` (the eIRL paper's interaction cards).
+
+        ``situation`` says what happened, e.g. ``{"step": "heater", "deviation": "unreachable",
+        "state": ["base"]}``.
+        """
+        raise ParticipantError(f"participant model {type(self).__name__} cannot choose among options")
+
+    def judge(self, situation: Mapping[str, Any], done: str) -> bool:
+        """Whether the person likes (True) or dislikes (False) what the robot did, ``done``."""
+        raise ParticipantError(f"participant model {type(self).__name__} cannot like or dislike")
+
+    def response_time_s(self, question: str) -> float:
+        """Simulated seconds the person takes to answer ``question`` ("choose", "judge", ...); the
+        robot waits that long. A real person answers on the wall clock: 0."""
+        return 0.0
 
     def accept(self, part: str, requested: str | None) -> bool:
         """Whether the person accepts ``part`` when they asked for ``requested``."""
@@ -92,6 +109,22 @@ class InteractiveParticipant(Participant):
     def react(self, experience: Mapping[str, Any]) -> str:
         shown = ", ".join(f"{k} {v}" for k, v in experience.items() if v is not None)
         return self._ask(f"The robot handed over a part ({shown}). How do you feel?", list(EMOTIONS))
+
+    def choose(self, situation: Mapping[str, Any], options: Sequence[str]) -> str:
+        what = situation.get("deviation", "a problem")
+        step = situation.get("step", "this step")
+        done = ", ".join(situation.get("state") or []) or "nothing yet"
+        self.stdout.write(f"\n=== Deviation at step '{step}': {what} (done so far: {done}) ===\n")
+        cards = [f"[ {option} ]  Execute" for option in options]
+        picked = self._ask("What should the robot do? Pick a card:", cards)
+        return options[cards.index(picked)]
+
+    def judge(self, situation: Mapping[str, Any], done: str) -> bool:
+        step = situation.get("step", "the step")
+        answer = self._ask(
+            f"The robot handled the deviation at '{step}' by: {done}. Did you like it?", ["like", "dislike"]
+        )
+        return answer == "like"
 
 
 def _models() -> dict[str, Callable[..., Participant]]:

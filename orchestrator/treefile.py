@@ -19,7 +19,17 @@ from typing import Any
 from .errors import Diagnostic, Location, TreeError, did_you_mean
 from .ports import KEY_PATTERN, REQUIRED, TYPE_NAMES, parse_key, type_matches
 from .source import YMap, YSeq, load_yaml_file, load_yaml_text, location_of
-from .spec import SUPPORTED_VERSIONS, NodeSpec, PolicySpec, SubtreeDef, SubtreePort, TreeSpec
+from .spec import (
+    AGENTS,
+    SUPPORTED_VERSIONS,
+    Knowledge,
+    NodeSpec,
+    PolicySpec,
+    Relation,
+    SubtreeDef,
+    SubtreePort,
+    TreeSpec,
+)
 
 TOP_LEVEL_KEYS = (
     "version",
@@ -29,6 +39,7 @@ TOP_LEVEL_KEYS = (
     "participant",
     "blackboard",
     "carry",
+    "knowledge",
     "include",
     "subtrees",
     "policies",
@@ -125,6 +136,7 @@ class _Reader:
         )
         self.read_blackboard(doc, spec)
         self.read_carry(doc, spec)
+        self.read_knowledge(doc, spec)
         self.read_includes(doc, spec, base, stack)
         self.read_subtrees(doc, spec)
         self.read_policies(doc, spec)
@@ -180,6 +192,75 @@ class _Reader:
                 self.error(items.where(i), f"carry names {key!r} twice")
             else:
                 spec.carry.append(key)
+
+    def read_knowledge(self, doc: YMap, spec: TreeSpec) -> None:
+        """``knowledge: {relations: [[agent, property, target], ...], places: {target: place}}``."""
+        body = doc.get("knowledge")
+        if body is None:
+            return
+        example = "e.g. {relations: [[robot, pick_place, heater]], places: {heater: place_heater}}"
+        if not isinstance(body, YMap):
+            self.error(
+                doc.where("knowledge"), "'knowledge' must be a mapping with 'relations' and 'places'", example
+            )
+            return
+        for key in body:
+            if key not in ("relations", "places"):
+                self.error(
+                    body.key_locs[key], f"unknown key '{key}' in 'knowledge'", "expected relations, places"
+                )
+        knowledge = Knowledge(loc=doc.where("knowledge"))
+        relations = body.get("relations")
+        if not isinstance(relations, YSeq) or not relations:
+            self.error(
+                body.where("relations"),
+                "'knowledge.relations' must be a list of [agent, property, target]",
+                example,
+            )
+            relations = YSeq()
+        for i, item in enumerate(relations):
+            loc = relations.where(i)
+            if not (
+                isinstance(item, list) and len(item) == 3 and all(isinstance(x, str) and x for x in item)
+            ):
+                self.error(
+                    loc,
+                    f"a relation is [agent, property, target], got {item!r}",
+                    "e.g. [robot, pick_place, heater]",
+                )
+                continue
+            agent, prop, target = item
+            if agent not in AGENTS:
+                self.error(
+                    loc,
+                    f"unknown agent {agent!r}",
+                    did_you_mean(agent, AGENTS) or "agents are robot and person",
+                )
+                continue
+            if knowledge.relation(target) is not None:
+                self.error(loc, f"target {target!r} has a relation already", "one step per target")
+                continue
+            knowledge.relations.append(Relation(agent, prop, target, loc))
+        places = body.get("places") or {}
+        if not isinstance(places, YMap):
+            self.error(body.where("places"), "'knowledge.places' must map each target to its place", example)
+            places = YMap()
+        for target, place in places.items():
+            if not isinstance(place, str) or knowledge.relation(str(target)) is None:
+                hint = did_you_mean(str(target), [r.target for r in knowledge.relations])
+                self.error(
+                    places.where(target), f"place of {target!r}: {place!r} is not the place of a target", hint
+                )
+                continue
+            knowledge.places[str(target)] = place
+        for relation in knowledge.relations:
+            if relation.target not in knowledge.places:
+                self.error(
+                    relation.loc,
+                    f"no place for target {relation.target!r}",
+                    "add it under 'knowledge.places'",
+                )
+        spec.knowledge = knowledge
 
     def read_includes(self, doc: YMap, spec: TreeSpec, base: Path, stack: list[str]) -> None:
         if "include" not in doc or doc["include"] is None:

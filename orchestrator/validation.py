@@ -67,6 +67,8 @@ class _Validator:
                 self.error(subtree.loc, f"subtree '{name}' has the name of a node type", "rename the subtree")
         if tree.policies:
             self.policies()
+        if tree.knowledge.relations:
+            self.knowledge()
         scopes: dict[str | None, _Scope] = {}
         for name, subtree in tree.subtrees.items():
             scope = _Scope(f"subtree '{name}'", set(subtree.ports))
@@ -155,6 +157,8 @@ class _Validator:
             )
         if node_type.name == "choose":
             self.choose(spec)
+        if node_type.name == "recover":
+            self.recover(spec)
         if node_type.check is not None:
             for pname, problem in node_type.check(spec.params, len(spec.children)):
                 loc = spec.param_locs.get(pname, spec.loc)
@@ -175,6 +179,51 @@ class _Validator:
                     "the branch names are the options the policy chooses among: give each a 'name'",
                 )
             seen[child.label] = child.loc
+
+    def knowledge(self) -> None:
+        """Each robot relation's property is a node type or subtree that takes ``part`` and ``place``
+        (the recover node runs it for another target as a handling action)."""
+        for relation in self.tree.knowledge.relations:
+            if relation.agent != "robot":
+                continue
+            prop = relation.property
+            subtree = self.tree.subtrees.get(prop)
+            node_type = self.registry.get(prop)
+            if subtree is None and node_type is None:
+                candidates = [*self.tree.subtrees, *self.registry.names()]
+                hint = did_you_mean(prop, candidates) or "define a subtree with ports 'part' and 'place'"
+                self.error(relation.loc, f"property '{prop}' is neither a subtree nor a node type", hint)
+                continue
+            ports = set(subtree.ports) if subtree is not None else {p.name for p in node_type.ports}
+            missing = [p for p in ("part", "place") if p not in ports]
+            if missing:
+                self.error(
+                    relation.loc,
+                    f"property '{prop}' has no port {' or '.join(repr(m) for m in missing)}",
+                    "the robot does a relation by running it with part: TARGET, place: its place",
+                )
+
+    def recover(self, spec: NodeSpec) -> None:
+        """A ``recover`` names a declared policy and a robot step of the task's knowledge."""
+        name = spec.params.get("policy")
+        if isinstance(name, str) and name not in self.tree.policies:
+            hint = did_you_mean(name, list(self.tree.policies)) or "declare it under 'policies:'"
+            self.error(spec.param_locs["policy"], f"no policy '{name}' is declared", hint)
+        step = spec.params.get("step")
+        if isinstance(step, str):
+            relation = self.tree.knowledge.relation(step)
+            targets = [r.target for r in self.tree.knowledge.relations if r.agent == "robot"]
+            if relation is None or relation.agent != "robot":
+                hint = did_you_mean(step, targets) or (
+                    "the robot's steps: " + ", ".join(targets)
+                    if targets
+                    else "declare the task's 'knowledge:'"
+                )
+                self.error(
+                    spec.param_locs.get("step", spec.loc),
+                    f"'{step}' is not a robot step of the task's knowledge",
+                    hint,
+                )
 
     def policies(self) -> None:
         from policies.registry import policy_kinds

@@ -3,4 +3,12 @@
 Importing this package registers them in :data:`orchestrator.registry.BUILTINS`.
 """
 
-from . import blackboard_nodes, composites, decorators, learning, leaves, participant_nodes  # noqa: F401
+from . import (  # noqa: F401
+    blackboard_nodes,
+    composites,
+    decorators,
+    learning,
+    leaves,
+    participant_nodes,
+    recovery,
+)

@@ -1,0 +1,320 @@
+"""``recover``: a step of the task that handles its deviations the way the user taught (eIRL).
+
+The eIRL paper (papers/002, Fig. 3) assumes the task's optimal sequence is known; when a step of
+it fails with a *deviation*, the robot proposes the handling actions feasible now, asks the user
+which one when it does not know yet, executes it, and learns from the user's like or dislike::
+
+    knowledge:
+      relations:                          # <Agent, Property, Target>, in the optimal order
+        - [person, pick_place, base]
+        - [robot, pick_place, heater]
+        - [robot, pick_place, tray]
+      places: {base: place_box, heater: place_heater, tray: place_tray}
+    policies:
+      deviations: {kind: eirl}
+    root:
+      sequence:
+        - recover:
+            step: heater
+            policy: deviations
+            child: {pick_place: {part: heater, place: place_heater}}
+
+How one run of the node goes (the line numbers are Fig. 3's):
+
+- The step is done already (its target rests on its place): SUCCESS at once (the known state).
+- Otherwise the child runs (line 5). SUCCESS with the target on its place: SUCCESS. A failure
+  whose reason is not a deviation (``deviations`` port) is the node's failure.
+- A deviation (line 10): the proposals, from the knowledge and the world now, are ``retry``;
+  ``<property> <target>`` for every other robot relation whose target is not on its place yet,
+  is present and within the robot's reach; and ``giveup`` (home, the task ends). The policy
+  looks up the deviation Q-vector of (state, step, deviation) (lines 11-13); with only zeros
+  the participant chooses (line 15), otherwise the best action is taken (line 17).
+- The action runs; ``retry`` runs the child again, ``<property> <target>`` the file's subtree
+  (or node type) of that property with ``part`` and ``place``, ``giveup`` the ``home`` node. If
+  it fails or does not reach its expected state (line 18), it is dropped from the proposals and
+  the node proposes again (line 14).
+- The participant likes or dislikes what was done (line 19); the policy updates the vector
+  (lines 20-28). Then: after ``retry`` the step is done: SUCCESS; after ``giveup``: FAILURE with
+  reason ``gave_up``; after another step, the child runs again from the new known state.
+
+Every deviation goes to the event log (``deviation``, ``decision``, ``handling``, ``reward``) and
+to the report's ``deviations`` list: step, deviation, state, the action, whether the user was
+asked, liked or not, and the handling time in simulated seconds (from the deviation to the end
+of the liked or disliked handling, including the questions).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Generator, Iterator
+from typing import Any
+
+import py_trees
+from py_trees.common import Status
+
+from ..node import Context, PortError
+from ..ports import Input, Output
+from ..registry import BuildArgs, builtin_factory
+
+#: Failure reasons of the skills that are deviations of the task (not bugs of the tree).
+DEVIATIONS = ["unreachable", "object_missing", "grasp_missed", "grasp_lost"]
+RETRY, GIVE_UP = "retry", "giveup"
+_TICK = object()  # the script waits for the next tick
+
+
+def failure_reason(behaviour: py_trees.behaviour.Behaviour) -> str | None:
+    """The reason of the innermost failed node under ``behaviour`` (a skill's reason)."""
+    found = None
+    for node in behaviour.iterate():  # depth first: children before their parents
+        if node.status == Status.FAILURE and getattr(node, "reason", None):
+            found = found or node.reason
+    return found
+
+
+class Recover(py_trees.composites.Composite):
+    """Run a step of the task; handle its deviations as eIRL does (see the module docstring)."""
+
+    def __init__(
+        self,
+        name: str,
+        child: py_trees.behaviour.Behaviour,
+        context: Context,
+        step: str,
+        policy: str,
+        deviations: list[str],
+        home: str,
+        handling_key: str | None,
+    ):
+        super().__init__(name, [child])
+        self.context = context
+        self.step_name = step
+        self.policy_name = policy
+        self.deviations = list(deviations)
+        self.home = home
+        self.handling_key = handling_key
+        self.reason: str | None = None
+        self._handlers: dict[str, py_trees.behaviour.Behaviour] = {}
+        self._script: Generator[Any, Any, Status] | None = None
+        self._active: Any = None
+
+    # -- ticking the script ---------------------------------------------------------------------
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        if self.status != Status.RUNNING:
+            self.reason = None
+            self._script = self._run()
+            self._active = self._resume(None)  # the first send(None) starts the script
+        elif self._active is _TICK:  # the script waited for this tick
+            self._active = self._resume(None)
+        while True:
+            active = self._active
+            if isinstance(active, Status):  # the script has finished
+                self.stop(active)
+                yield self
+                return
+            if active is _TICK:
+                self.status = Status.RUNNING
+                yield self
+                return
+            self.current_child = active
+            yield from active.tick()
+            if active.status == Status.RUNNING:
+                self.status = Status.RUNNING
+                yield self
+                return
+            self._active = self._resume(active.status)
+
+    def _resume(self, value: Any) -> Any:
+        try:
+            return self._script.send(value)
+        except StopIteration as done:
+            return done.value
+
+    def stop(self, new_status: Status = Status.INVALID) -> None:
+        for handler in self._handlers.values():
+            if handler.status == Status.RUNNING:
+                handler.stop(Status.INVALID)
+        if new_status == Status.INVALID and self._script is not None:
+            self._script.close()
+        super().stop(new_status)
+
+    # -- the world, as the task's knowledge sees it ---------------------------------------------
+    @property
+    def world(self) -> Any:
+        return self.context.world
+
+    def _place(self, target: str) -> str:
+        return self.context.knowledge.places[target]
+
+    def done(self, target: str) -> bool:
+        """The relation of ``target`` is satisfied: the target rests on its place."""
+        return bool(self.world.on_place(target, self._place(target)))
+
+    def state(self) -> list[str]:
+        """The known state s_t: the targets of the relations done, in the task's order."""
+        return [r.target for r in self.context.knowledge.relations if self.done(r.target)]
+
+    def propose(self, excluded: set[str]) -> list[str]:
+        """Line 10: the handling actions feasible now (see the module docstring)."""
+        world = self.world
+        present = getattr(world, "part_present", lambda part: True)
+        reachable = getattr(world, "can_reach", lambda part: True)
+        options = [RETRY]
+        for r in self.context.knowledge.relations:
+            if r.agent != "robot" or r.target == self.step_name or self.done(r.target):
+                continue
+            if present(r.target) and reachable(r.target):
+                options.append(f"{r.property} {r.target}")
+        options.append(GIVE_UP)
+        return [o for o in options if o not in excluded]
+
+    def _handler(self, option: str) -> py_trees.behaviour.Behaviour:
+        """The node that does a handling action (built once per episode, on first use)."""
+        if option == RETRY:
+            return self.children[0]
+        if option not in self._handlers:
+            build = self.context.build_node
+            if option == GIVE_UP:
+                node = build(self.home, {}, f"{self.path}/{GIVE_UP}", name=GIVE_UP)
+            else:
+                prop, target = option.split(" ", 1)
+                params = {"part": target, "place": self._place(target)}
+                node = build(prop, params, f"{self.path}/{option}", name=option)
+            node.parent = self
+            self._handlers[option] = node
+        return self._handlers[option]
+
+    # -- the script (a generator: yields a node to run, or _TICK; gets the node's status back) --
+    def _wait(self, seconds: float) -> Generator[Any, Any, None]:
+        until = self.context.world.time_s + seconds
+        while self.context.world.time_s < until - 1e-9:
+            yield _TICK
+
+    def _run(self) -> Generator[Any, Any, Status]:
+        step = self.step_name
+        if self.done(step):
+            return Status.SUCCESS
+        while True:
+            status = yield self.children[0]
+            if status == Status.SUCCESS and self.done(step):
+                return Status.SUCCESS
+            reason = failure_reason(self.children[0]) if status == Status.FAILURE else "not_on_place"
+            if reason not in self.deviations:
+                self.reason = reason or "failed"
+                self.feedback_message = f"step '{step}' failed: {self.reason}"
+                return Status.FAILURE
+            outcome = yield from self._handle(reason)
+            if outcome == GIVE_UP:
+                self.reason = "gave_up"
+                self.feedback_message = f"gave up at step '{step}'"
+                return Status.FAILURE
+            if outcome == RETRY:
+                return Status.SUCCESS
+            if outcome is None:  # nothing could handle it (even going home failed)
+                self.reason = "unhandled"
+                return Status.FAILURE
+            # another step was done: the child runs again from the new known state
+
+    def _handle(self, deviation: str) -> Generator[Any, Any, str | None]:
+        context, world = self.context, self.world
+        slot = context.policies.get(self.policy_name)
+        if slot is None:
+            raise PortError(f"{self.path}: no policy '{self.policy_name}' in this run")
+        policy, person = slot.policy, context.participant
+        start = world.time_s
+        observation = {"state": self.state(), "step": self.step_name, "deviation": deviation}
+        context.emit({"event": "deviation", "path": self.path, **observation})
+        excluded: set[str] = set()
+        asked = 0
+        while True:
+            options = self.propose(excluded)
+            if not options:
+                return None
+            decision = policy.act(observation, options)  # lines 11-17
+            if decision.info.get("ask") and getattr(policy, "asks", False):
+                if person is None:
+                    raise PortError(
+                        f"{self.path}: policy '{self.policy_name}' asks, but the run has no participant"
+                    )
+                asked += 1
+                yield from self._wait(person.response_time_s("choose"))
+                situation = {**observation, "options": list(options)}
+                decision = policy.told(decision, person.choose(situation, options))  # line 15
+            slot.decisions += 1
+            context.emit(
+                {"event": "decision", "policy": self.policy_name, "path": self.path, **decision.describe()}
+            )
+            option = decision.option
+            if self.handling_key is not None:
+                context.blackboard.data[self.handling_key] = option
+            status = yield self._handler(option)
+            reached = status == Status.SUCCESS and (
+                option == GIVE_UP or self.done(step_of(option, self.step_name))
+            )
+            context.emit({"event": "handling", "path": self.path, "action": option, "reached": reached})
+            if not reached:  # line 18: unsuccessful: propose again
+                excluded.add(option)
+                continue
+            yield from self._wait(person.response_time_s("judge") if person is not None else 0.0)
+            situation = {**observation, "options": list(decision.options)}
+            liked = bool(person.judge(situation, option)) if person is not None else False  # line 19
+            reward = policy.feedback_reward(liked)  # lines 23-28
+            result = policy.learn(decision, reward, {"state": self.state(), "step": self.step_name})
+            slot.rewards.append(reward)
+            context.emit(
+                {
+                    "event": "reward",
+                    "policy": self.policy_name,
+                    "path": self.path,
+                    "reward": reward,
+                    "liked": liked,
+                }
+            )
+            entry = {
+                "path": self.path,
+                "step": self.step_name,
+                "deviation": deviation,
+                "state": observation["state"],
+                "options": list(decision.options),
+                "action": option,
+                "asked": asked,
+                "liked": liked,
+                "failed_actions": sorted(excluded),
+                "t_start": round(start, 6),
+                "handling_time_s": round(world.time_s - start, 6),
+                "vector": result.get("vector"),
+            }
+            context.record.setdefault("deviations", []).append(entry)
+            if option in (RETRY, GIVE_UP):
+                return option
+            return "other"
+
+
+def step_of(option: str, step: str) -> str:
+    """The target whose relation the handling action satisfies (``retry``: the step's own)."""
+    return step if option == RETRY else option.split(" ", 1)[1]
+
+
+@builtin_factory(
+    "recover",
+    "decorator",
+    (
+        Input("step", str, doc="the target of this step's relation in the task's 'knowledge:'", static=True),
+        Input("policy", str, doc="the deviation-handling policy (e.g. kind: eirl)", static=True),
+        Input(
+            "deviations", list, DEVIATIONS, "the failure reasons that are deviations to handle", static=True
+        ),
+        Input("home", str, "go_home", "the node type that gives up: the robot goes home", static=True),
+        Output("handling", "the key that receives the handling action taken"),
+    ),
+    "Run a step of the task; on a deviation propose handling actions, ask or use what the user taught.",
+)
+def _recover(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+    return Recover(
+        args.name,
+        args.children[0],
+        args.context,
+        args.literal("step"),
+        args.literal("policy"),
+        args.literal("deviations"),
+        args.literal("home"),
+        args.keys["handling"],
+    )

@@ -1,0 +1,206 @@
+"""The ``recover`` node walks eIRL's algorithm (papers/002, Fig. 3) on a world of plain facts:
+first occurrence, learned, unsuccessful handling, like, dislike and re-teaching — with the exact
+vector values, the questions asked and the simulated handling time."""
+
+from __future__ import annotations
+
+import pytest
+
+from orchestrator import Input, MemoryWorld, Node, Registry, Status, TreeError, load_tree_text
+from orchestrator.participant import Participant
+from orchestrator.runner import Runner
+
+
+class TableWorld(MemoryWorld):
+    """Parts that are on their places or not; ``blocked[part]`` lists the reasons of the next
+    attempts to place the part that fail."""
+
+    def __init__(self, blocked: dict[str, list[str]] | None = None):
+        super().__init__()
+        self.initial = {k: list(v) for k, v in (blocked or {}).items()}
+
+    def reset(self, seed: int) -> None:
+        super().reset(seed)
+        self.placed = {"base"}
+        self.blocked = {k: list(v) for k, v in self.initial.items()}
+        self.home = False
+
+    def on_place(self, part: str, place: str) -> bool:
+        return part in self.placed
+
+    def part_present(self, part: str) -> bool:
+        return True
+
+    def can_reach(self, part: str) -> bool:
+        return True
+
+
+class FakePickPlace(Node):
+    type_name = "fake_pick_place"
+    ports = (Input("part", str), Input("place", str))
+
+    def initialise(self) -> None:
+        self.left = 2
+
+    def update(self) -> Status:
+        self.left -= 1
+        if self.left > 0:
+            return Status.RUNNING
+        reasons = self.world.blocked.get(self.input("part"), [])
+        if reasons:
+            return self.fail(reasons.pop(0))
+        self.world.placed.add(self.input("part"))
+        return Status.SUCCESS
+
+
+class FakeHome(Node):
+    type_name = "fake_home"
+
+    def update(self) -> Status:
+        self.world.home = True
+        return Status.SUCCESS
+
+
+class Teacher(Participant):
+    """Chooses and judges from scripts (one answer per question, in order)."""
+
+    name = "teacher"
+
+    def __init__(self, choices: list[str], likes: list[bool]):
+        self.choices, self.likes = list(choices), list(likes)
+        self.questions: list[tuple[dict, list[str]]] = []
+
+    def choose(self, situation, options):
+        self.questions.append((dict(situation), list(options)))
+        return self.choices.pop(0)
+
+    def judge(self, situation, done):
+        return self.likes.pop(0)
+
+    def response_time_s(self, question: str) -> float:
+        return {"choose": 2.0, "judge": 0.5}[question]
+
+
+REG = Registry.default().copy()
+REG.register(FakePickPlace)
+REG.register(FakeHome)
+
+TREE = """version: 1
+name: boxes
+knowledge:
+  relations:
+    - [person, fake_pick_place, base]
+    - [robot, fake_pick_place, heater]
+    - [robot, fake_pick_place, tray]
+    - [robot, fake_pick_place, ring]
+  places: {base: place_box, heater: place_heater, tray: place_tray, ring: place_ring}
+policies:
+  deviations: {kind: eirl, r_max: 2.0}
+root:
+  sequence:
+    - recover:
+        step: heater
+        policy: deviations
+        home: fake_home
+        child: {fake_pick_place: {part: heater, place: place_heater}}
+    - recover:
+        step: tray
+        policy: deviations
+        home: fake_home
+        child: {fake_pick_place: {part: tray, place: place_tray}}
+    - recover:
+        step: ring
+        policy: deviations
+        home: fake_home
+        child: {fake_pick_place: {part: ring, place: place_ring}}
+"""
+ALL = ["retry", "fake_pick_place tray", "fake_pick_place ring", "giveup"]
+
+
+def run(world: TableWorld, teacher: Teacher, episodes: int = 1):
+    runner = Runner(load_tree_text(TREE, registry=REG), world=world, registry=REG, participant=teacher)
+    result = runner.run(episodes, seed=0)
+    return result, runner.policies["deviations"].policy
+
+
+def test_first_occurrence_asks_the_user_and_a_liked_retry_is_learned():
+    teacher = Teacher(["retry"], [True])
+    result, policy = run(TableWorld({"heater": ["grasp_missed"]}), teacher)
+    assert result.ok
+    seen = {"state": ["base"], "step": "heater", "deviation": "grasp_missed", "options": ALL}
+    assert teacher.questions == [(seen, ALL)]
+    assert policy.vectors["base|heater"]["grasp_missed"] == {**dict.fromkeys(ALL, 0.0), "retry": 2.0}
+    (entry,) = result.episodes[0].record["deviations"]
+    assert entry["action"] == "retry" and entry["asked"] == 1 and entry["liked"] is True
+    # 2 s to choose, the retry (2 ticks of 0.02 s), 0.5 s to judge
+    assert entry["handling_time_s"] == pytest.approx(2.0 + 0.04 + 0.5, abs=0.021)
+
+
+def test_once_taught_the_deviation_is_handled_without_a_question():
+    teacher = Teacher(["fake_pick_place ring"], [True, True])
+    result, _ = run(TableWorld({"heater": ["unreachable"]}), teacher, episodes=2)
+    assert result.ok
+    first, second = (e.record["deviations"][0] for e in result.episodes)
+    assert first["asked"] == 1 and second["asked"] == 0
+    assert second["action"] == "fake_pick_place ring" and second["liked"]
+    assert len(teacher.questions) == 1
+    assert second["handling_time_s"] < first["handling_time_s"]
+
+
+def test_an_unsuccessful_handling_is_dropped_and_the_user_asked_again():
+    teacher = Teacher(["retry", "fake_pick_place tray"], [True])
+    result, policy = run(TableWorld({"heater": ["grasp_missed", "grasp_lost"]}), teacher)
+    assert result.ok  # the tray first, then the heater again, then the ring; the tray step is done
+    assert [q[1] for q in teacher.questions] == [ALL, [o for o in ALL if o != "retry"]]
+    (entry,) = result.episodes[0].record["deviations"]
+    assert entry["failed_actions"] == ["retry"] and entry["action"] == "fake_pick_place tray"
+    assert policy.vectors["base|heater"]["grasp_missed"] == {
+        **dict.fromkeys(ALL, 0.0),
+        "fake_pick_place tray": 2.0,
+    }
+
+
+def test_a_dislike_zeroes_the_vector_and_the_user_teaches_another_action():
+    teacher = Teacher(["retry", "giveup"], [True, False, True])
+    world = TableWorld({"heater": ["grasp_missed"]})
+    result, policy = run(world, teacher, episodes=3)
+    actions = [e.record["deviations"][0]["action"] for e in result.episodes]
+    asked = [e.record["deviations"][0]["asked"] for e in result.episodes]
+    assert actions == ["retry", "retry", "giveup"] and asked == [1, 0, 1]
+    assert policy.vectors["base|heater"]["grasp_missed"] == {**dict.fromkeys(ALL, 0.0), "giveup": 2.0}
+    last = result.episodes[2]
+    assert last.status == "FAILURE" and last.outcomes["recover"]["reasons"] == {"gave_up": 1}
+    assert world.home
+    assert policy.q_star["base|heater"] == 2.0  # the optimal sequence's value never changes
+
+
+def test_a_failure_that_is_not_a_deviation_is_the_steps_failure():
+    teacher = Teacher([], [])
+    result, _ = run(TableWorld({"heater": ["torque_limit"]}), teacher)
+    assert not result.ok and teacher.questions == []
+    assert result.episodes[0].outcomes["recover"]["reasons"] == {"torque_limit": 1}
+
+
+def test_recover_needs_a_robot_step_and_a_declared_policy():
+    with pytest.raises(TreeError) as info:
+        load_tree_text(
+            TREE.replace("step: tray", "step: base").replace(
+                "policy: deviations\n        home: fake_home\n        child: {fake_pick_place: {part: ring",
+                "policy: deviatons\n        home: fake_home\n        child: {fake_pick_place: {part: ring",
+            ),
+            registry=REG,
+        )
+    text = "\n".join(str(d) for d in info.value.diagnostics)
+    assert "'base' is not a robot step of the task's knowledge" in text
+    assert "no policy 'deviatons' is declared" in text and "did you mean 'deviations'?" in text
+
+
+def test_knowledge_errors_name_the_line():
+    bad = TREE.replace("[robot, fake_pick_place, ring]", "[robbot, fake_pick_place, ring]").replace(
+        "tray: place_tray,", "tray: place_tray, lid: x,"
+    )
+    with pytest.raises(TreeError) as info:
+        load_tree_text(bad, file="k.yaml", registry=REG)
+    text = "\n".join(str(d) for d in info.value.diagnostics)
+    assert "k.yaml:8:7: error: unknown agent 'robbot'" in text and "did you mean 'robot'?" in text
+    assert "place of 'lid'" in text
