@@ -1,9 +1,10 @@
 <!--
   eIRL (paper 002, learning to handle deviations from user preferences): heater, tray, ring
   and base are placed into a box. Fig. 5: step 1 the user puts the base in (heavy, only the
-  user can do it), then the robot puts the heater, the tray and the ring, stacked in that
-  order on the base. place_out_of_reach is where a deviation moves a part the robot cannot
-  reach; place_person_side is where the person puts down a part they hand over.
+  user can do it), then the robot puts the heater, the tray and the ring in, in that order,
+  each on its own spot of the box floor (so a deviation handling action can change the
+  order). place_out_of_reach is where a deviation moves a part the robot cannot reach;
+  place_person_side is where the person puts down a part they hand over.
 
   Names and conventions: scenes/SCENES.md. Parts: base, heater, tray, ring.
 -->
@@ -12,12 +13,18 @@
   <include file="common/workcell.xml"/>
 
   <worldbody>
-    <!-- the box: open at the top, inside 14 x 12 cm, floor top at z = 0.01, walls to z = 0.05 -->
-    <geom name="box_bottom" class="fixture" type="box" size="0.08 0.07 0.005" pos="0.47 -0.24 0.005" rgba="0.55 0.42 0.3 1"/>
-    <geom name="box_wall_near" class="fixture" type="box" size="0.005 0.07 0.02" pos="0.395 -0.24 0.03" rgba="0.6 0.47 0.34 1"/>
-    <geom name="box_wall_far" class="fixture" type="box" size="0.005 0.07 0.02" pos="0.545 -0.24 0.03" rgba="0.6 0.47 0.34 1"/>
-    <geom name="box_wall_left" class="fixture" type="box" size="0.07 0.005 0.02" pos="0.47 -0.175 0.03" rgba="0.6 0.47 0.34 1"/>
-    <geom name="box_wall_right" class="fixture" type="box" size="0.07 0.005 0.02" pos="0.47 -0.305 0.03" rgba="0.6 0.47 0.34 1"/>
+    <!-- the box: open at the top, inside 27 x 24 cm (x in [0.34, 0.61], y in [-0.36, -0.12]),
+         floor top at z = 0.01, walls 1 cm thick up to z = 0.05. Each part has its own spot on
+         the floor (a 2 x 2 grid, rows x = 0.41 and 0.54, columns y = -0.19 and -0.29), so the
+         steps can be done in any order: a part is at least 5 cm from its neighbours across the
+         fingers' closing direction (y) and 3.5 cm along x, and the open fingers (4-5.2 cm either
+         side of a part's centre along y, +-1 cm along x) keep 1.8 cm from the walls and 2.3 cm
+         from a neighbour -->
+    <geom name="box_bottom" class="fixture" type="box" size="0.145 0.13 0.005" pos="0.475 -0.24 0.005" rgba="0.55 0.42 0.3 1"/>
+    <geom name="box_wall_near" class="fixture" type="box" size="0.005 0.13 0.02" pos="0.335 -0.24 0.03" rgba="0.6 0.47 0.34 1"/>
+    <geom name="box_wall_far" class="fixture" type="box" size="0.005 0.13 0.02" pos="0.615 -0.24 0.03" rgba="0.6 0.47 0.34 1"/>
+    <geom name="box_wall_left" class="fixture" type="box" size="0.135 0.005 0.02" pos="0.475 -0.115 0.03" rgba="0.6 0.47 0.34 1"/>
+    <geom name="box_wall_right" class="fixture" type="box" size="0.135 0.005 0.02" pos="0.475 -0.365 0.03" rgba="0.6 0.47 0.34 1"/>
 
     <!-- base: heavy metal plate (only the user places it) -->
     <body name="base" pos="0.44 0.06 0.0125">
@@ -46,14 +53,15 @@
       <site name="ring_grasp" class="grasp" pos="0 0 0.005" quat="0 1 0 0"/>
     </body>
 
-    <!-- inside the box, on its floor: the base goes here (step 1) -->
-    <site name="place_box" class="place" pos="0.47 -0.24 0.01"/>
-    <!-- on the base (step 2) -->
-    <site name="place_heater" class="place" pos="0.47 -0.24 0.035"/>
-    <!-- on the heater (step 3) -->
-    <site name="place_tray" class="place" pos="0.47 -0.24 0.065"/>
-    <!-- on the tray (step 4) -->
-    <site name="place_ring" class="place" pos="0.47 -0.24 0.085"/>
+    <!-- the parts' spots on the box floor (z = 0.01: a placed part's bottom rests there) -->
+    <!-- the base (step 1, the person): far row, on the person's side -->
+    <site name="place_box" class="place" pos="0.54 -0.19 0.01"/>
+    <!-- the heater (step 2): far row, beside the base -->
+    <site name="place_heater" class="place" pos="0.54 -0.29 0.01"/>
+    <!-- the tray (step 3): near row, in front of the heater -->
+    <site name="place_tray" class="place" pos="0.41 -0.29 0.01"/>
+    <!-- the ring (step 4): near row, in front of the base -->
+    <site name="place_ring" class="place" pos="0.41 -0.19 0.01"/>
     <!-- out of the robot's reach (deviation: object out of reach) -->
     <site name="place_out_of_reach" class="place" pos="1.05 -0.25 0"/>
     <!-- where the person puts down a part they hand over (reachable) -->

@@ -521,27 +521,88 @@ def test_parts_stay_at_rest_while_the_robot_holds_home(name):
             assert b1 in robot and b2 in robot, f"robot touches {(m.geom(g1).name, m.geom(g2).name)}"
 
 
-def test_box_assembly_parts_stack_at_their_places():
-    """Fig. 5 of the eIRL paper: base in the box, then heater, tray and ring stacked on it."""
-    m = load("box_assembly")
+BOX_SPOTS = [
+    ("base", "place_box"),
+    ("heater", "place_heater"),
+    ("tray", "place_tray"),
+    ("ring", "place_ring"),
+]
+
+
+def box_assembled(m):
+    """Home state with each part of the box assembly resting on its own spot of the box floor."""
     d = home_state(m)
-    order = [
-        ("base", "place_box"),
-        ("heater", "place_heater"),
-        ("tray", "place_tray"),
-        ("ring", "place_ring"),
-    ]
-    target = {}
-    for part, place in order:
+    for part, place in BOX_SPOTS:
         adr = m.joint(part).qposadr[0]
         height = d.qpos[adr + 2]  # the part starts with its bottom on the table (z = 0)
         d.qpos[adr : adr + 3] = d.site(place).xpos + np.array([0.0, 0.0, height])
-        target[part] = d.qpos[adr : adr + 3].copy()
     mujoco.mj_forward(m, d)
+    return d
+
+
+def test_box_assembly_spots_are_on_the_box_floor_and_apart():
+    """Fig. 5 of the eIRL paper, in any order: each part has its own spot on the box floor."""
+    m = load("box_assembly")
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    up = np.array([0.0, 0.0, 1.0])
+    _, floor = extent(m, d, [m.geom("box_bottom").id], up)
+    _, wall_top = extent(m, d, [m.geom("box_wall_near").id], up)
+    assert floor == pytest.approx(0.01) and wall_top == pytest.approx(0.05)
+    spots = {place: d.site(place).xpos.copy() for _, place in BOX_SPOTS}
+    for place, pos in spots.items():
+        assert pos[2] == pytest.approx(floor, abs=1e-9), place  # a placed part's bottom rests there
+        for other, q in spots.items():
+            if other != place:
+                assert np.linalg.norm(pos[:2] - q[:2]) >= 0.099, (place, other)
+
+
+def test_box_assembly_parts_rest_on_their_spots():
+    m = load("box_assembly")
+    d = box_assembled(m)
+    parts = {m.body(p).id for p, _ in BOX_SPOTS}
+    target = {p: d.body(p).xpos.copy() for p, _ in BOX_SPOTS}
     for g1, g2, dist in contacts(m, d):
         assert dist >= -1e-5, (m.geom(g1).name, m.geom(g2).name, dist)
+        assert not {m.geom_bodyid[g1], m.geom_bodyid[g2]} <= parts, (m.geom(g1).name, m.geom(g2).name)
     for _ in range(500):
         mujoco.mj_step(m, d)
-    for part, _ in order:
+    for part, _ in BOX_SPOTS:
         moved = np.linalg.norm(d.body(part).xpos - target[part])
         assert moved < 0.002, f"{part} moved {moved * 1000:.2f} mm from its place"
+
+
+@pytest.mark.parametrize(("part", "place"), BOX_SPOTS)
+def test_open_fingers_releasing_a_part_clear_its_neighbours_and_the_walls(part, place):
+    """With every other part on its spot, the open gripper at the release pose (the part's bottom
+    2 mm above its spot, as ``place`` sets it down) keeps 1 cm from the parts and the walls and
+    3 mm from the box floor: the steps can be done in any order."""
+    m = load("box_assembly")
+    d = box_assembled(m)
+    arm = mujoco.MjModel.from_xml_path(str(ROBOT_XML))
+    data = mujoco.MjData(arm)
+    site = d.site(f"{part}_grasp")
+    release = site.xpos + np.array([0.0, 0.0, 0.002])
+    rot = site.xmat.reshape(3, 3).copy()
+    above = _top_down_ik(arm, data, release + np.array([0.0, 0.0, 0.1]), rot, arm.key("home").qpos.copy())
+    assert above is not None
+    q = _top_down_ik(arm, data, release, rot, above)
+    assert q is not None, f"{part} cannot be released at {place}"
+    for j in range(arm.njnt):
+        d.qpos[m.joint(arm.joint(j).name).qposadr[0]] = q[arm.joint(j).qposadr[0]]
+    for finger in ("finger_joint1", "finger_joint2"):
+        d.qpos[m.joint(finger).qposadr[0]] = 0.04  # wide open
+    mujoco.mj_forward(m, d)
+    robot = robot_body_ids(m)
+    held = m.body(part).id
+    colliding = [g for g in range(m.ngeom) if m.geom_contype[g] or m.geom_conaffinity[g]]
+    robot_geoms = [g for g in colliding if m.geom_bodyid[g] in robot]
+    others = [g for g in colliding if m.geom_bodyid[g] not in robot and m.geom_bodyid[g] != held]
+    for g in robot_geoms:
+        for o in others:
+            name = m.geom(o).name
+            if name == "table":
+                continue
+            clearance = 0.003 if name == "box_bottom" else 0.01
+            dist = mujoco.mj_geomDistance(m, d, g, o, 0.05, None)
+            assert dist >= clearance, (m.geom(g).name, name, dist)
