@@ -16,6 +16,11 @@ actuators into a PD tracker), and moves the person's hand. ::
 In ``physics="kinematic"`` mode the arm follows its trajectories exactly and grasped parts move
 rigidly with the hand, without contact dynamics — for long learning runs where contact physics
 is not the point. Trees, skills and planning are the same in both modes.
+
+Deviations are injected into the world itself, so that the skills find the failures with their
+own checks: ``displace`` (a part moved, e.g. out of reach), ``take_away`` (the part leaves the
+workspace, see ``part_present``) and ``make_slip`` (the next grasp slips); ``person_pick_place``
+has the person's hand put a part on a place. ``reset`` undoes all of them.
 """
 
 from __future__ import annotations
@@ -30,12 +35,16 @@ import numpy as np
 
 from orchestrator.world import World
 
-from .person import PersonBody, PersonParams
+from .person import PersonBody, PersonParams, PlaceTask
 from .robot import RobotSpec, load_robot_spec, position_limits
 
 SCENES_DIR = Path(__file__).resolve().parent
 PHYSICS_MODES = ("dynamic", "kinematic")
 GRIPPER_SPEED = 0.1  # m/s of each finger's commanded position
+SLIP_FRICTION = (1e-4, 1e-6, 1e-6)  # a slippery part's sliding, torsional and rolling friction
+SLIP_PRIORITY = 10  # above the finger pads' contact priority, so that the part's friction counts
+GRASP_RADIUS = 0.025  # m, a part whose grasp point is this close to the tool is the one grasped
+STORAGE_X, STORAGE_Y0, STORAGE_DY = 1.75, -0.45, 0.15  # where taken parts lie on the floor (m)
 
 
 class SceneError(ValueError):
@@ -147,6 +156,14 @@ class MujocoWorld(World):
         self._person_welds = {p: m.equality(f"person_grasp_{p}").id for p in self.parts} if has_person else {}
         self._part_bodies = {p: m.body(p).id for p in self.parts}
         self._part_qpos = {p: m.jnt_qposadr[m.body_jntadr[bid]] for p, bid in self._part_bodies.items()}
+        self._part_dofs = {p: m.jnt_dofadr[m.body_jntadr[bid]] for p, bid in self._part_bodies.items()}
+        colliding = (m.geom_contype != 0) | (m.geom_conaffinity != 0)
+        self._part_geoms = {
+            p: np.flatnonzero((m.geom_bodyid == bid) & colliding) for p, bid in self._part_bodies.items()
+        }
+        self._friction0 = m.geom_friction.copy()  # make_slip changes these until the gripper opens
+        self._priority0 = m.geom_priority.copy()
+        self._workspace = self._table_bounds()
         self._planner = None
         self._site_ids: dict[str, int] = {}
         self._body_ids: dict[str, int] = {}
@@ -224,7 +241,11 @@ class MujocoWorld(World):
         self.attached_rel: np.ndarray | None = None
         self.person_attached_rel: dict[str, np.ndarray] = {}
         self.person.reset()
+        self.person_task: PlaceTask | None = None
         self.offering: str | None = None
+        m.geom_friction[:] = self._friction0  # deviations of the last episode are undone
+        m.geom_priority[:] = self._priority0
+        self._slips: dict[str, str] = {}  # part -> "armed" (the next grasp slips) or "slipping"
         mujoco.mj_kinematics(m, d)  # site positions, before they are read below
         if self.has_person:
             self.person_hand_mocap = m.body_mocapid[m.body("person_hand").id]
@@ -355,8 +376,11 @@ class MujocoWorld(World):
     def set_gripper(self, opening: float) -> None:
         """Command the finger joints (``robot.gripper_open`` to open, ``gripper_closed`` to close)."""
         self.gripper_command = float(opening)
+        closing = opening <= self.robot.gripper_closed + 1e-9
+        if self._slips and self.physics == "dynamic":
+            self._slip_on_grip(closing)
         if self.physics == "kinematic":
-            if opening <= self.robot.gripper_closed + 1e-9:
+            if closing:
                 self._attach_kinematic()
             else:
                 self.attached = None
@@ -546,6 +570,9 @@ class MujocoWorld(World):
         if not self.has_person:
             return
         d = self.data
+        if self.person_task is not None:  # one thing at a time: a handover waits for the task
+            self._step_person_task()
+            return
         person = self.person
         if (
             person.state == "rest"
@@ -556,7 +583,7 @@ class MujocoWorld(World):
             if np.array_equal(d.mocap_pos[self.person_hand_mocap], self._rest):
                 return  # at rest with nothing to do: nothing moves
         part, at = self._offered()
-        hand, event = self.person.step(
+        hand, event = person.step(
             d.time,
             self.control_period_s,
             d.mocap_pos[self.person_hand_mocap].copy(),
@@ -580,6 +607,14 @@ class MujocoWorld(World):
         hand = m.body("person_hand").id
         T_hand = _pose(d.xpos[hand], d.xmat[hand])
         T_part = _pose(d.xpos[self._part_bodies[part]], d.xmat[self._part_bodies[part]])
+        self._weld_to_hand(part, T_hand, T_part)
+
+    def _weld_to_hand(self, part: str, T_hand: np.ndarray, T_part: np.ndarray | None = None) -> None:
+        """The part moves with the person's hand (at ``T_hand``) from now on, where it is now."""
+        m, d = self.model, self.data
+        if T_part is None:
+            bid = self._part_bodies[part]
+            T_part = _pose(d.xpos[bid], d.xmat[bid])
         rel = np.linalg.inv(T_hand) @ T_part
         if self.physics == "kinematic":
             self.person_attached_rel[part] = rel
@@ -607,17 +642,224 @@ class MujocoWorld(World):
         if body is not None:
             self.person.params = body
 
+    def person_pick_place(self, part: str, place: str) -> None:
+        """The person puts ``part`` onto ``place`` with their hand (e.g. the heavy base into the box).
+
+        Starts a scripted motion of the hand (:class:`scenes.person.PlaceTask`) that runs on the
+        world's clock: the palm comes onto the part's top, takes it (the weld ``person_grasp_<part>``
+        as in a handover; kinematic mode: the part moves with the hand), lifts and carries it
+        above the place, lowers it until its bottom is 2 mm above the place, lets go (it settles
+        on the place, as the robot's ``place`` sets parts down) and goes back to rest, at the
+        person's reach speed (``PersonParams``). :meth:`person_busy` is True until the hand is
+        back at rest. While the task runs, the handover behaviour waits: a part the person is
+        asked for is fetched after it. Raises ``ValueError`` if the part or place is unknown, the
+        part is held by the robot or the person, or the hand is busy (a task or a handover).
+        """
+        self._require_part(part)
+        if not self.has_person:
+            raise ValueError(f"{self.scene_path.name} has no person")
+        if not self.has_site(place):
+            raise ValueError(f"no place '{place}' in the scene (places: {', '.join(self.places)})")
+        person = self.person
+        if self.person_task is not None or person.state != "rest" or person.holding is not None:
+            raise ValueError(f"the person's hand is busy; cannot pick and place '{part}' now")
+        if self.in_gripper(part) or self.in_person_hand(part):
+            raise ValueError(f"'{part}' is held; the person takes only a part that lies somewhere")
+        m = self.model
+        palm = (
+            m.geom("person_palm").size[2]
+            if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "person_palm") >= 0
+            else 0.0
+        )
+        body = self.part_pos(part)
+        take_at = np.array([body[0], body[1], self._part_top(part) + palm])
+        put_body = self.site_pos(place) + np.array([0.0, 0.0, self.rest_height(part) + 0.002])
+        put_at = put_body + (take_at - body)  # the part keeps its place in the hand
+        self.person_task = PlaceTask(part, take_at, put_at, self._rest, person.params, place=place)
+        self.events.append({"event": "person", "action": "pick_place", "part": part, "place": place})
+
+    def person_busy(self) -> bool:
+        """The person's hand is still doing a :meth:`person_pick_place` task."""
+        return self.person_task is not None
+
+    def _step_person_task(self) -> None:
+        task, d = self.person_task, self.data
+        assert task is not None
+        hand, event = task.step(self.control_period_s, d.mocap_pos[self.person_hand_mocap].copy())
+        d.mocap_pos[self.person_hand_mocap] = hand
+        if event == "take":
+            self._weld_to_hand(task.part, _pose(hand, self._mocap_mat()))
+        elif event == "place":
+            self._person_release(task.part, task.place)
+        if event is not None:
+            entry = {"event": "person", "action": event, "part": task.part}
+            if event == "place":
+                entry["place"] = task.place
+            self.events.append(entry)
+        if task.done:
+            self.person_task = None
+
+    def _mocap_mat(self) -> np.ndarray:
+        mat = np.zeros(9)
+        mujoco.mju_quat2Mat(mat, self.data.mocap_quat[self.person_hand_mocap])
+        return mat.reshape(3, 3)
+
+    def _person_release(self, part: str, place: str | None) -> None:
+        """The person lets go of a part above a place: it settles there."""
+        if self.physics == "kinematic":  # no gravity: the part is set on the place
+            rel = self.person_attached_rel.pop(part, None)
+            if rel is not None:
+                T = _pose(self.data.mocap_pos[self.person_hand_mocap], self._mocap_mat()) @ rel
+                self._set_part_pose(part, T)
+                if place is not None:
+                    adr = self._part_qpos[part]
+                    self.data.qpos[adr + 2] = self.site_pos(place)[2] + self.rest_height(part)
+            return
+        self.data.eq_active[self._person_welds[part]] = 0
+
+    def _part_top(self, part: str) -> float:
+        """The height of the part's highest point (from its colliding geoms' bounding boxes)."""
+        m, d = self.model, self.data
+        top = -np.inf
+        for g in self._part_geoms[part]:
+            rot = d.geom_xmat[g].reshape(3, 3)
+            centre = d.geom_xpos[g] + rot @ m.geom_aabb[g][:3]
+            top = max(top, float(centre[2] + np.abs(rot[2]) @ m.geom_aabb[g][3:]))
+        return top if np.isfinite(top) else float(self.part_pos(part)[2])
+
+    # -- deviations ----------------------------------------------------------------------------
+    def displace(self, part: str, place: str) -> None:
+        """Move a resting part at once onto a place (e.g. ``place_out_of_reach``), at rest.
+
+        The part keeps its orientation; its origin goes to the place's height plus its rest
+        height, so that it rests on the place as it rested on the table at the start. Adds a
+        ``deviation`` event of kind ``out_of_reach`` (to ``place_out_of_reach``) or ``displaced``.
+        Raises ``ValueError`` for an unknown part or place, or a part that someone holds.
+        """
+        self._require_loose(part)
+        if not self.has_site(place):
+            raise ValueError(f"no place '{place}' in the scene (places: {', '.join(self.places)})")
+        to = self.site_pos(place) + np.array([0.0, 0.0, self.rest_height(part)])
+        self._teleport(part, to)
+        kind = "out_of_reach" if place == "place_out_of_reach" else "displaced"
+        self.events.append({"event": "deviation", "kind": kind, "part": part, "place": place})
+
+    def take_away(self, part: str) -> None:
+        """The part leaves the workspace: someone takes it away (a resting part only).
+
+        It is put down on the floor behind the person (x = 1.75 m, each part at its own y, so
+        that taken parts do not touch), where it rests under gravity like any part: nothing
+        needs to hold it, and :meth:`part_present` is False for it. ``reset`` brings it back.
+        Adds a ``deviation`` event of kind ``taken``. Raises ``ValueError`` for an unknown part
+        or a part that someone holds.
+        """
+        self._require_loose(part)
+        m = self.model
+        floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
+        if floor < 0:
+            raise SceneError(
+                f"{self.scene_path.name}: take_away puts parts on the geom 'floor', which is missing"
+            )
+        y = STORAGE_Y0 + STORAGE_DY * self.parts.index(part)
+        self._teleport(part, np.array([STORAGE_X, y, m.geom_pos[floor][2] + self.rest_height(part)]))
+        self.events.append({"event": "deviation", "kind": "taken", "part": part})
+
+    def part_present(self, part: str) -> bool:
+        """The part is in the workspace: held by the robot or the person, or on (or above) the table.
+
+        False for a part taken away (or fallen off the table). In a scene without a geom
+        ``table``, every part is present.
+        """
+        if self.in_gripper(part) or self.in_person_hand(part):
+            return True
+        if self._workspace is None:
+            return True
+        (x0, y0), (x1, y1), top = self._workspace
+        x, y, z = self.part_pos(part)
+        return bool(x0 <= x <= x1 and y0 <= y <= y1 and z >= top - 0.02)
+
+    def make_slip(self, part: str) -> None:
+        """The next grasp of the part slips (once); a later grasp holds again.
+
+        Dynamic mode, physically: when the fingers next close on the part (the tool within
+        2.5 cm of its grasp point), its colliding geoms get a near-zero friction, with a
+        contact priority above the finger pads' so that it is the part's friction that counts;
+        the fingers squeeze it but cannot hold it up, so ``pick`` finds ``grasp_missed`` or
+        ``grasp_lost`` itself. The friction is restored when the gripper is next commanded open.
+        Kinematic mode: the next attach of the part is refused, so the fingers close on nothing
+        (``grasp_missed``). Adds a ``deviation`` event of kind ``slip``.
+        """
+        self._require_part(part)
+        if self._slips.get(part) == "slipping":  # a grasp slipping now: the next one slips again
+            self._slip_on_grip(closing=False)
+        self._slips[part] = "armed"
+        self.events.append({"event": "deviation", "kind": "slip", "part": part})
+
+    def _slip_on_grip(self, closing: bool) -> None:
+        m = self.model
+        tool = self.data.site_xpos[self.tool_site]
+        for part, state in list(self._slips.items()):
+            geoms = self._part_geoms[part]
+            if closing and state == "armed":
+                if float(np.linalg.norm(self.grasp_point(part) - tool)) < GRASP_RADIUS:
+                    m.geom_friction[geoms] = SLIP_FRICTION
+                    m.geom_priority[geoms] = SLIP_PRIORITY
+                    self._slips[part] = "slipping"
+            elif not closing and state == "slipping":
+                m.geom_friction[geoms] = self._friction0[geoms]
+                m.geom_priority[geoms] = self._priority0[geoms]
+                del self._slips[part]
+
+    def _require_part(self, part: str) -> None:
+        if part not in self._part_bodies:
+            raise ValueError(f"no part '{part}' in the scene (parts: {', '.join(self.parts)})")
+
+    def _require_loose(self, part: str) -> None:
+        self._require_part(part)
+        if self.in_gripper(part) or self.in_person_hand(part):
+            raise ValueError(f"'{part}' is held; only a part that lies somewhere can be moved")
+        if self.person_task is not None and self.person_task.part == part:
+            raise ValueError(f"the person is placing '{part}'")
+
+    def _teleport(self, part: str, pos: np.ndarray) -> None:
+        """Put a part's origin at ``pos``, keeping its orientation, at rest."""
+        m, d = self.model, self.data
+        adr, dof = self._part_qpos[part], self._part_dofs[part]
+        d.qpos[adr : adr + 3] = pos
+        d.qvel[dof : dof + 6] = 0.0
+        if self.physics == "dynamic":
+            mujoco.mj_forward(m, d)  # contacts and positions of the new state, for what is asked next
+        else:
+            mujoco.mj_kinematics(m, d)
+        self._pinched_at = -1.0
+
+    def _table_bounds(self) -> tuple[tuple[float, float], tuple[float, float], float] | None:
+        """The table's footprint (x and y ranges) and top height, from the geom ``table``."""
+        m = self.model
+        g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "table")
+        if g < 0:
+            return None
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, m.geom_quat[g])
+        rot = rot.reshape(3, 3)  # a static geom of the world body: its frame is its pos and quat
+        centre = m.geom_pos[g] + rot @ m.geom_aabb[g][:3]
+        half = np.abs(rot) @ m.geom_aabb[g][3:]
+        lo, hi = centre - half, centre + half
+        return (float(lo[0]), float(lo[1])), (float(hi[0]), float(hi[1])), float(hi[2])
+
     # -- kinematic mode ------------------------------------------------------------------------
     def _attach_kinematic(self) -> None:
         d = self.data
         tool = d.site_xpos[self.tool_site]
-        best, best_dist = None, 0.025  # a part whose grasp point is between the fingers
+        best, best_dist = None, GRASP_RADIUS  # a part whose grasp point is between the fingers
         for part in self.parts:
             if part in self.person_attached_rel:
                 continue
             dist = float(np.linalg.norm(self.grasp_point(part) - tool))
             if dist < best_dist:
                 best, best_dist = part, dist
+        if best is not None and self._slips.pop(best, None) is not None:
+            best = None  # make_slip: this grasp slips, the fingers close on nothing
         self.attached = best
         if best is not None:
             T_hand = _pose(d.xpos[self.hand_body], d.xmat[self.hand_body])

@@ -14,7 +14,8 @@ from .skill import Run, Skill, SkillFailed
 class Pick(Skill):
     """Pick a part: open, move above it, descend in a straight line, close, check, lift.
 
-    Fails with ``object_missing`` (no such part, or the person has it), ``gripper_full`` (another
+    Fails with ``object_missing`` (no such part, the person has it, or it is not in the workspace
+    any more: taken away, before the arm moves or while it approaches), ``gripper_full`` (another
     part is held), ``unreachable``, ``grasp_missed`` (the fingers closed on nothing) or
     ``grasp_lost`` (it slipped while lifting). A part already held is picked at once.
     """
@@ -39,6 +40,7 @@ class Pick(Skill):
         self.require_part(part)
         if world.in_person_hand(part):
             raise SkillFailed("object_missing", f"the person holds '{part}'")
+        self.require_present(part)
         if self.carrying == part:  # already in the gripper: nothing to do
             self.output("holding", part)
             return Status.SUCCESS
@@ -56,6 +58,7 @@ class Pick(Skill):
         yield from self.grip(world.robot.gripper_open)
         yield from self.move_pose(grasp + self.input("approach") * up, rot)
         yield from self.move_line(grasp, rot, speed=min(self.speed, 0.4))
+        self.require_present(part)
         start_z = world.part_pos(part)[2]
         yield from self.grip(world.robot.gripper_closed)
         if not world.in_gripper(part):
@@ -65,3 +68,11 @@ class Pick(Skill):
         self.measurements["lift_m"] = round(float(world.part_pos(part)[2] - start_z), 4)
         self.output("holding", part)
         return Status.SUCCESS
+
+    def require_present(self, part: str) -> None:
+        """Fail with ``object_missing`` if the world says the part has left the workspace."""
+        present = getattr(self.world, "part_present", None)
+        if present is not None and not present(part):
+            raise SkillFailed(
+                "object_missing", f"'{part}' is not in the workspace any more (someone took it away)"
+            )
