@@ -719,12 +719,7 @@ class MujocoWorld(World):
 
     def _part_top(self, part: str) -> float:
         """The height of the part's highest point (from its colliding geoms' bounding boxes)."""
-        m, d = self.model, self.data
-        top = -np.inf
-        for g in self._part_geoms[part]:
-            rot = d.geom_xmat[g].reshape(3, 3)
-            centre = d.geom_xpos[g] + rot @ m.geom_aabb[g][:3]
-            top = max(top, float(centre[2] + np.abs(rot[2]) @ m.geom_aabb[g][3:]))
+        top = float(self._part_box(part)[1][2])
         return top if np.isfinite(top) else float(self.part_pos(part)[2])
 
     # -- deviations ----------------------------------------------------------------------------
@@ -732,14 +727,16 @@ class MujocoWorld(World):
         """Move a resting part at once onto a place (e.g. ``place_out_of_reach``), at rest.
 
         The part keeps its orientation; its origin goes to the place's height plus its rest
-        height, so that it rests on the place as it rested on the table at the start. Adds a
-        ``deviation`` event of kind ``out_of_reach`` (to ``place_out_of_reach``) or ``displaced``.
-        Raises ``ValueError`` for an unknown part or place, or a part that someone holds.
+        height, so that it rests on the place as it rested on the table at the start. If another
+        part already lies there (two parts moved out of reach), it goes beside it instead, along
+        y, where its footprint keeps 1 cm from every other part. Adds a ``deviation`` event of
+        kind ``out_of_reach`` (to ``place_out_of_reach``) or ``displaced``. Raises ``ValueError``
+        for an unknown part or place, or a part that someone holds.
         """
         self._require_loose(part)
         if not self.has_site(place):
             raise ValueError(f"no place '{place}' in the scene (places: {', '.join(self.places)})")
-        to = self.site_pos(place) + np.array([0.0, 0.0, self.rest_height(part)])
+        to = self._free_spot(part, self.site_pos(place) + np.array([0.0, 0.0, self.rest_height(part)]))
         self._teleport(part, to)
         kind = "out_of_reach" if place == "place_out_of_reach" else "displaced"
         self.events.append({"event": "deviation", "kind": kind, "part": part, "place": place})
@@ -820,6 +817,32 @@ class MujocoWorld(World):
             raise ValueError(f"'{part}' is held; only a part that lies somewhere can be moved")
         if self.person_task is not None and self.person_task.part == part:
             raise ValueError(f"the person is placing '{part}'")
+
+    def _part_box(self, part: str) -> tuple[np.ndarray, np.ndarray]:
+        """The world-aligned bounding box (low and high corners) of the part's colliding geoms."""
+        m, d = self.model, self.data
+        lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+        for g in self._part_geoms[part]:
+            rot = d.geom_xmat[g].reshape(3, 3)
+            centre = d.geom_xpos[g] + rot @ m.geom_aabb[g][:3]
+            half = np.abs(rot) @ m.geom_aabb[g][3:]
+            lo, hi = np.minimum(lo, centre - half), np.maximum(hi, centre + half)
+        return lo, hi
+
+    def _free_spot(self, part: str, pos: np.ndarray, clearance: float = 0.01) -> np.ndarray:
+        """``pos`` for the part's origin, or the nearest spot beside it along y (±1, ±2, ... part
+        widths) where the part's footprint keeps ``clearance`` from every other part's."""
+        lo, hi = self._part_box(part)
+        origin = self.part_pos(part)
+        lo, hi = lo - origin, hi - origin  # the footprint about the origin, orientation kept
+        others = [self._part_box(p) for p in self.parts if p != part]
+        step = float(hi[1] - lo[1]) + 2 * clearance
+        for k in range(13):
+            candidate = pos + np.array([0.0, step * ((k + 1) // 2) * (1 if k % 2 else -1), 0.0])
+            a_lo, a_hi = candidate + lo - clearance, candidate + hi + clearance
+            if not any(np.all(a_lo[:2] < o_hi[:2]) and np.all(o_lo[:2] < a_hi[:2]) for o_lo, o_hi in others):
+                return candidate
+        return pos
 
     def _teleport(self, part: str, pos: np.ndarray) -> None:
         """Put a part's origin at ``pos``, keeping its orientation, at rest."""

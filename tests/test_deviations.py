@@ -151,6 +151,21 @@ def test_a_part_moved_out_of_reach_makes_pick_fail_unreachable(physics):
     ]
 
 
+def test_parts_moved_to_the_same_place_lie_side_by_side():
+    world = MujocoWorld("box_assembly", physics="dynamic")
+    for part in ("heater", "tray", "ring"):
+        world.displace(part, "place_out_of_reach")
+    for _ in range(50):
+        world.advance()
+    assert world.on_place("heater", "place_out_of_reach")  # the first one is on the place
+    bodies = {world._part_bodies[p] for p in ("heater", "tray", "ring")}
+    for part in ("heater", "tray", "ring"):
+        assert world.part_pos(part)[2] == pytest.approx(world.rest_height(part), abs=1e-3), part
+        assert at_rest(world, part) and upright(world, part)
+        assert not {int(world.model.geom_bodyid[g]) for g in world.part_contacts(part)} & bodies, part
+        assert np.linalg.norm(world.part_pos(part)) > 1.0  # still out of the robot's reach
+
+
 @pytest.mark.parametrize("physics", PHYSICS)
 def test_a_part_taken_away_is_missing_and_pick_fails_before_moving(physics):
     world = MujocoWorld("box_assembly", physics=physics)
