@@ -371,12 +371,13 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     finally:
         sys.stderr.write("\n")
     print(f"{args.name} ({'quick' if args.quick else 'full'}, seed {args.seed}): figures in {out}")
-    for key in (
+    headline = figures.get("headline") or (
         "pretrain_final_avg_reward",
         "negative_rate_erao",
         "negative_rate_default",
         "preference_match_rate",
-    ):
+    )
+    for key in headline:
         if key in figures:
             value = figures[key]
             print(f"  {key}: {value:.3f}" if isinstance(value, int | float) else f"  {key}: {value}")

@@ -171,38 +171,52 @@ class DeviationQ(Policy):
 
 
 class ExploreHandling(DeviationQ):
-    """The baseline of Fig. 6a: no questions; the proposed actions are tried in turn, one per
-    occurrence of a deviation, until the user likes one (then that one is kept, as eIRL would)."""
+    """The baseline of Fig. 6a: no questions. As a learner without the user's guidance must, it
+    tries every proposed handling action once, in turn, one per occurrence of the deviation (an
+    action that fails counts as tried); then it keeps the best one the user liked."""
 
     kind = "eirl_explore"
     asks = False
 
     def __init__(self, rng: Any = None, **config: Any):
         super().__init__(rng, **config)
-        self.tried: dict[str, dict[str, list[str]]] = {}  # pair -> deviation -> actions disliked
+        self.tried: dict[str, dict[str, list[str]]] = {}  # pair -> deviation -> actions tried
+
+    def _tried(self, observation: Mapping[str, Any]) -> list[str]:
+        pair, deviation = deviation_key(observation)
+        return self.tried.setdefault(pair, {}).setdefault(deviation, [])
+
+    def untried(self, observation: Mapping[str, Any], options: Sequence[str]) -> list[str]:
+        """The proposed actions not tried yet for this deviation."""
+        tried = self._tried(observation)
+        return [o for o in options if o not in tried]
 
     def act(self, observation: Mapping[str, Any], options: Sequence[str]) -> Decision:
         vector = self.vector(observation, options)
         values = {o: vector[o] for o in options}
+        untried = self.untried(observation, options)
+        if untried:  # exploring: the next one in turn
+            return Decision(untried[0], tuple(options), dict(observation), values, True, {"ask": False})
         best = max(values.values())
-        if best > 0.0:  # a liked action: keep it
-            choice = next(o for o in options if values[o] == best)
-            return Decision(choice, tuple(options), dict(observation), values, info={"ask": False})
-        pair, deviation = deviation_key(observation)
-        tried = self.tried.get(pair, {}).get(deviation, [])
-        untried = [o for o in options if o not in tried]
-        choice = untried[0] if untried else options[0]  # the next one in turn (all tried: start over)
-        return Decision(choice, tuple(options), dict(observation), values, True, {"ask": False})
+        choice = next(o for o in options if values[o] == best)  # all tried: the best liked (or first)
+        return Decision(choice, tuple(options), dict(observation), values, False, {"ask": False})
+
+    def failed(self, decision: Decision) -> None:
+        """The handling action did not reach its expected state: it counts as tried."""
+        tried = self._tried(decision.observation)
+        if decision.option not in tried:
+            tried.append(decision.option)
 
     def learn(
         self, decision: Decision, reward: float, next_observation: Mapping[str, Any] | None = None
     ) -> dict[str, Any]:
+        vector = self.vector(decision.observation, decision.options)
+        before = dict(vector)
         out = super().learn(decision, reward, next_observation)
-        if not out["liked"]:
-            pair, deviation = deviation_key(decision.observation)
-            tried = self.tried.setdefault(pair, {}).setdefault(deviation, [])
-            if decision.option not in tried:
-                tried.append(decision.option)
+        if not out["liked"]:  # a dislike of one action must not erase what another earned
+            vector.update({a: v for a, v in before.items() if a != decision.option})
+        self.failed(decision)  # tried
+        out["vector"] = dict(vector)
         return out
 
     def state(self) -> dict[str, Any]:
@@ -214,6 +228,5 @@ class ExploreHandling(DeviationQ):
         if not isinstance(tried, Mapping):
             raise PolicyError("eirl_explore state: 'tried' must be a mapping")
         self.tried = {
-            str(p): {str(d): [str(a) for a in actions] for d, actions in by.items()}
-            for p, by in tried.items()
+            str(p): {str(d): [str(a) for a in done] for d, done in by.items()} for p, by in tried.items()
         }

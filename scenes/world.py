@@ -761,6 +761,22 @@ class MujocoWorld(World):
         self._teleport(part, np.array([STORAGE_X, y, m.geom_pos[floor][2] + self.rest_height(part)]))
         self.events.append({"event": "deviation", "kind": "taken", "part": part})
 
+    def can_reach(self, part: str, approach: float = 0.10) -> bool:
+        """Whether the robot could pick ``part`` now: IK finds the tool pointing down at the part's
+        grasp point and ``approach`` above it (the pick skill's two poses), from the arm's pose."""
+        from skills.motion import MotionError  # the world's planner is the skills' own
+        from skills.poses import top_down
+
+        planner = self.planner
+        grasp = self.grasp_point(part)
+        rot = top_down(0.0, self.robot.approach_axis)
+        try:
+            for height in (approach, 0.0):
+                planner.ik.solve(grasp + np.array([0.0, 0.0, height]), rot, self.robot_q())
+        except MotionError:
+            return False
+        return True
+
     def part_present(self, part: str) -> bool:
         """The part is in the workspace: held by the robot or the person, or on (or above) the table.
 

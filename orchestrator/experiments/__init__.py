@@ -16,7 +16,10 @@ from pathlib import Path
 from typing import Any
 
 #: Experiment name -> "module:function" (imported lazily).
-EXPERIMENTS: dict[str, str] = {"erao": "orchestrator.experiments.erao:run"}
+EXPERIMENTS: dict[str, str] = {
+    "erao": "orchestrator.experiments.erao:run",
+    "eirl": "orchestrator.experiments.eirl:run",
+}
 
 Progress = Callable[[str, float], None]
 

@@ -223,7 +223,7 @@ class Recover(py_trees.composites.Composite):
         observation = {"state": self.state(), "step": self.step_name, "deviation": deviation}
         context.emit({"event": "deviation", "path": self.path, **observation})
         excluded: set[str] = set()
-        asked = 0
+        asked, asked_first, first = 0, False, True
         while True:
             options = self.propose(excluded)
             if not options:
@@ -235,6 +235,7 @@ class Recover(py_trees.composites.Composite):
                         f"{self.path}: policy '{self.policy_name}' asks, but the run has no participant"
                     )
                 asked += 1
+                asked_first = asked_first or first
                 yield from self._wait(person.response_time_s("choose"))
                 situation = {**observation, "options": list(options)}
                 decision = policy.told(decision, person.choose(situation, options))  # line 15
@@ -250,8 +251,11 @@ class Recover(py_trees.composites.Composite):
                 option == GIVE_UP or self.done(step_of(option, self.step_name))
             )
             context.emit({"event": "handling", "path": self.path, "action": option, "reached": reached})
+            first = False
             if not reached:  # line 18: unsuccessful: propose again
                 excluded.add(option)
+                if hasattr(policy, "failed"):
+                    policy.failed(decision)
                 continue
             yield from self._wait(person.response_time_s("judge") if person is not None else 0.0)
             situation = {**observation, "options": list(decision.options)}
@@ -276,6 +280,8 @@ class Recover(py_trees.composites.Composite):
                 "options": list(decision.options),
                 "action": option,
                 "asked": asked,
+                "asked_first": asked_first,  # asked before any handling was tried (line 15)
+                "explored": decision.explored,
                 "liked": liked,
                 "failed_actions": sorted(excluded),
                 "t_start": round(start, 6),

@@ -88,16 +88,27 @@ def test_vectors_are_per_state_step_and_deviation():
     assert handler.act(later, ACTIONS).info["ask"] is True
 
 
-def test_exploration_tries_the_actions_in_turn_without_asking():
+def test_exploration_tries_every_action_in_turn_without_asking_then_keeps_the_liked_one():
     explorer = ExploreHandling()
     tried = []
-    for liked_action in ("pick_place ring",) * 3:
+    for _ in ACTIONS:
         decision = explorer.act(SEEN, ACTIONS)
-        assert decision.info["ask"] is False
+        assert decision.info["ask"] is False and decision.explored
         tried.append(decision.option)
-        explorer.learn(decision, explorer.feedback_reward(decision.option == liked_action))
-    assert tried == ["retry", "pick_place tray", "pick_place ring"]
-    assert explorer.act(SEEN, ACTIONS).option == "pick_place ring"  # liked: kept
+        explorer.learn(decision, explorer.feedback_reward(decision.option == "pick_place ring"))
+    assert tried == ACTIONS
+    assert explorer.vectors["base|heater"]["grasp_missed"] == {
+        **dict.fromkeys(ACTIONS, 0.0),
+        "pick_place ring": 1.0,
+    }
+    kept = explorer.act(SEEN, ACTIONS)
+    assert kept.option == "pick_place ring" and not kept.explored and explorer.untried(SEEN, ACTIONS) == []
+
+
+def test_an_action_that_failed_counts_as_tried_by_the_explorer():
+    explorer = ExploreHandling()
+    explorer.failed(explorer.act(SEEN, ACTIONS))  # retry did not reach its state
+    assert explorer.act(SEEN, ACTIONS).option == "pick_place tray"
 
 
 def test_state_survives_a_save_and_load(tmp_path):

@@ -1,0 +1,97 @@
+"""Task nodes of the world around the robot: deviations that happen to the parts, and a step the
+person does while the robot watches.
+
+``deviate`` injects the eIRL paper's deviations physically and reproducibly (seeded by the
+episode): a part moved out of the robot's reach, a part taken away, a grasp made to slip. It does
+not make anything fail by itself: the skills fail later, with their own reasons (``unreachable``,
+``object_missing``, ``grasp_missed`` / ``grasp_lost``)::
+
+    - deviate: {parts: [heater, tray, ring], chance: 0.3}           # each part, 30 %, any kind
+    - deviate: {parts: [heater], plan: {heater: out_of_reach}}       # exactly this one
+
+``person_place`` is a step only the person can do (the heavy base): the person's hand takes the
+part and puts it on its place; the node succeeds when the world shows it there::
+
+    - person_place: {part: base, place: place_box}
+"""
+
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from orchestrator import Input, Node, Output
+
+#: The kinds of deviation ``deviate`` can inject, and the skill failure each leads to.
+KINDS = {"out_of_reach": "unreachable", "taken": "object_missing", "slip": "grasp_missed or grasp_lost"}
+
+
+class Deviate(Node):
+    """Inject deviations into parts: each of ``parts`` gets one with probability ``chance`` (a kind
+    drawn from ``kinds``), or the kind ``plan`` names for it."""
+
+    type_name = "deviate"
+    ports = (
+        Input("parts", list, doc="the parts that may be affected"),
+        Input("chance", float, 0.0, "probability that a part gets a deviation", minimum=0.0),
+        Input("kinds", list, list(KINDS), "the kinds to draw from: " + ", ".join(KINDS)),
+        Input("plan", dict, {}, "forced deviations: part -> kind (overrides chance)"),
+        Input("far_place", str, "place_out_of_reach", "where an out-of-reach part is moved"),
+        Output("injected", "the key that receives {part: kind} of what was injected"),
+    )
+
+    def update(self) -> Status:
+        world = self.world
+        chance, kinds, plan = float(self.input("chance")), list(self.input("kinds")), dict(self.input("plan"))
+        for kind in [*kinds, *plan.values()]:
+            if kind not in KINDS:
+                return self.fail("bad_kind", f"unknown deviation kind {kind!r}; kinds: {', '.join(KINDS)}")
+        if not 0.0 <= chance <= 1.0:
+            return self.fail("bad_chance", f"chance must be between 0 and 1, got {chance}")
+        injected: dict[str, str] = {}
+        for part in self.input("parts"):
+            draw = self.rng.random()  # a draw for every part: a plan leaves the others' draws alone
+            kind = plan.get(part)
+            if kind is None and kinds and draw < chance:
+                kind = kinds[int(self.rng.integers(len(kinds)))]
+            if kind is None:
+                continue
+            if kind == "out_of_reach":
+                world.displace(part, self.input("far_place"))
+            elif kind == "taken":
+                world.take_away(part)
+            else:
+                world.make_slip(part)
+            injected[part] = kind
+        self.context.record.setdefault("injected", []).append(injected)
+        self.output("injected", injected)
+        self.feedback_message = ", ".join(f"{p}: {k}" for p, k in injected.items()) or "none"
+        return Status.SUCCESS
+
+
+class PersonPlace(Node):
+    """The person takes ``part`` and puts it on ``place``; the robot waits, watching the world."""
+
+    type_name = "person_place"
+    ports = (
+        Input("part", str, doc="the part the person places"),
+        Input("place", str, doc="where it goes"),
+        Input("timeout_s", float, 60.0, "how long to wait for it (simulated s)", minimum=0.0),
+    )
+
+    def initialise(self) -> None:
+        self.started = self.now
+        self.asked = False
+
+    def update(self) -> Status:
+        world, part, place = self.world, self.input("part"), self.input("place")
+        if not self.asked:
+            self.asked = True
+            if world.on_place(part, place):
+                return Status.SUCCESS
+            world.person_pick_place(part, place)
+            return Status.RUNNING
+        if not world.person_busy() and world.on_place(part, place):
+            return Status.SUCCESS
+        if self.now - self.started >= self.input("timeout_s"):
+            return self.fail("timeout", f"the person did not put '{part}' on '{place}'")
+        return Status.RUNNING

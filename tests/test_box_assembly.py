@@ -1,0 +1,95 @@
+"""The eIRL box assembly tree (papers/002, Fig. 5) in MuJoCo: the person places the base, the
+robot the other parts; deviations injected physically are handled as the user teaches."""
+
+from __future__ import annotations
+
+import io
+
+import pytest
+
+from orchestrator import load_tree
+from orchestrator.participant import InteractiveParticipant, open_participant
+from orchestrator.runner import Runner
+from scenes.world import MujocoWorld
+
+PLACES = {"base": "place_box", "heater": "place_heater", "tray": "place_tray", "ring": "place_ring"}
+
+
+def run(plan: dict, participant="alex", physics="kinematic", episodes=1, profile_dir=None, seed=0):
+    world = MujocoWorld("box_assembly", physics=physics)
+    person = open_participant(participant) if isinstance(participant, str) else participant
+    runner = Runner(
+        load_tree("box_assembly"),
+        world=world,
+        participant=person,
+        profile_dir=profile_dir,
+        blackboard={"deviation_plan": plan},
+    )
+    return runner.run(episodes, seed), world, runner
+
+
+def test_without_deviations_every_part_ends_on_its_place_with_physics():
+    result, world, _ = run({}, physics="dynamic")
+    assert result.ok, result.episodes[0].outcomes
+    for part, place in PLACES.items():
+        assert world.on_place(part, place), part
+    assert "deviations" not in result.episodes[0].record
+    assert world.min_limit_margin >= 0.0
+
+
+def test_a_slipping_grasp_is_handled_as_the_user_chooses_with_physics():
+    result, world, runner = run({"heater": "slip"}, physics="dynamic")
+    assert result.ok
+    (entry,) = result.episodes[0].record["deviations"]
+    assert entry["deviation"] in ("grasp_missed", "grasp_lost")  # the skill's own reason
+    assert entry["step"] == "heater" and entry["state"] == ["base"]
+    assert entry["action"] == "retry" and entry["asked"] == 1 and entry["liked"]  # alex retries
+    assert world.on_place("heater", "place_heater")
+    vector = runner.policies["deviations"].policy.vectors["base|heater"][entry["deviation"]]
+    assert vector == {"retry": 1.0, "pick_place tray": 0.0, "pick_place ring": 0.0, "giveup": 0.0}
+
+
+def test_a_part_out_of_reach_the_user_moves_on_then_gives_up():
+    result, world, _ = run({"heater": "out_of_reach"})
+    episode = result.episodes[0]
+    assert episode.status == "FAILURE" and episode.outcomes["recover"]["reasons"] == {"gave_up": 1}
+    first, second = episode.record["deviations"]
+    assert first["deviation"] == "unreachable" and first["action"] == "pick_place tray"
+    assert second["state"] == ["base", "tray"] and second["action"] == "giveup"
+    assert world.on_place("tray", "place_tray") and not world.on_place("heater", "place_heater")
+
+
+def test_the_taught_vectors_are_saved_per_user_and_reloaded(tmp_path):
+    run({"tray": "taken"}, participant="blair", profile_dir=tmp_path / "blair")
+    assert (tmp_path / "blair" / "deviations.npz").is_file()
+    result, _, _ = run({"tray": "taken"}, participant="blair", profile_dir=tmp_path / "blair", seed=1)
+    first, then = result.episodes[0].record["deviations"]  # the ring instead; then, still missing: give up
+    assert first["asked"] == 0 and first["action"] == "pick_place ring" and first["liked"]
+    assert then["state"] == ["base", "heater", "ring"] and then["asked"] == 0 and then["action"] == "giveup"
+
+
+def test_interactively_the_cards_are_shown_and_the_person_likes_or_dislikes():
+    answers = io.StringIO("2\n1\n")  # the second card (pick_place tray), then like
+    shown = io.StringIO()
+    result, world, _ = run({"heater": "slip"}, participant=InteractiveParticipant(answers, shown))
+    text = shown.getvalue()
+    assert "Deviation at step 'heater': grasp_missed" in text
+    assert "1. [ retry ]  Execute" in text and "2. [ pick_place tray ]  Execute" in text
+    assert "Did you like it?" in text
+    (entry,) = result.episodes[0].record["deviations"]
+    assert entry["action"] == "pick_place tray" and entry["liked"]
+    assert world.on_place("tray", "place_tray") and world.on_place("heater", "place_heater")
+
+
+@pytest.mark.parametrize("kind, reason", [("taken", "object_missing"), ("out_of_reach", "unreachable")])
+def test_random_deviations_are_seeded_and_come_from_the_skills(kind, reason):
+    world = MujocoWorld("box_assembly", physics="kinematic")
+    tree = load_tree("box_assembly")
+    blackboard = {"deviation_chance": 1.0, "deviation_kinds": [kind]}
+    results = [
+        Runner(tree, world=world, participant=open_participant("casey"), blackboard=blackboard).run(1, 4)
+        for _ in range(2)
+    ]
+    first, again = (r.episodes[0].record for r in results)
+    assert first["injected"] == again["injected"] == [{"heater": kind, "tray": kind, "ring": kind}]
+    assert first["deviations"][0]["deviation"] == reason and first["deviations"][0]["action"] == "giveup"
