@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
-from orchestrator import Input, Node, Output
+from orchestrator import Input, Node, Output, PortError
 
 #: The kinds of deviation ``deviate`` can inject, and the skill failure each leads to.
 KINDS = {"out_of_reach": "unreachable", "taken": "object_missing", "slip": "grasp_missed or grasp_lost"}
@@ -44,9 +44,16 @@ class Deviate(Node):
         chance, kinds, plan = float(self.input("chance")), list(self.input("kinds")), dict(self.input("plan"))
         for kind in [*kinds, *plan.values()]:
             if kind not in KINDS:
-                return self.fail("bad_kind", f"unknown deviation kind {kind!r}; kinds: {', '.join(KINDS)}")
+                raise PortError(
+                    f"{self.path}: unknown deviation kind {kind!r}; the kinds are {', '.join(KINDS)}"
+                )
         if not 0.0 <= chance <= 1.0:
-            return self.fail("bad_chance", f"chance must be between 0 and 1, got {chance}")
+            raise PortError(f"{self.path}: 'chance' must be between 0 and 1, got {chance}")
+        unknown = [p for p in plan if p not in world.parts]
+        if unknown:
+            raise PortError(
+                f"{self.path}: 'plan' names {unknown}, not parts of the scene ({', '.join(world.parts)})"
+            )
         injected: dict[str, str] = {}
         for part in self.input("parts"):
             draw = self.rng.random()  # a draw for every part: a plan leaves the others' draws alone

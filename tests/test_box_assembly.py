@@ -93,3 +93,20 @@ def test_random_deviations_are_seeded_and_come_from_the_skills(kind, reason):
     first, again = (r.episodes[0].record for r in results)
     assert first["injected"] == again["injected"] == [{"heater": kind, "tray": kind, "ring": kind}]
     assert first["deviations"][0]["deviation"] == reason and first["deviations"][0]["action"] == "giveup"
+
+
+@pytest.mark.parametrize(
+    "blackboard, message",
+    [
+        ({"deviation_plan": {"heater": "explode"}}, "unknown deviation kind 'explode'"),
+        ({"deviation_plan": {"heatr": "slip"}}, "'plan' names ['heatr'], not parts of the scene"),
+        ({"deviation_chance": 1.5}, "'chance' must be between 0 and 1, got 1.5"),
+    ],
+)
+def test_bad_deviation_settings_are_clear_errors(blackboard, message):
+    world = MujocoWorld("box_assembly", physics="kinematic")
+    runner = Runner(
+        load_tree("box_assembly"), world=world, participant=open_participant("alex"), blackboard=blackboard
+    )
+    episode = runner.run(1, 0).episodes[0]
+    assert episode.stop_reason == "error" and message in episode.error
