@@ -13,7 +13,7 @@ import json
 import numpy as np
 import pytest
 
-from orchestrator import Input, Node, Registry, Status, load_tree_text, run
+from orchestrator import Registry, load_tree_text, run
 from scenes.person import PersonParams, PlaceTask
 from scenes.world import MujocoWorld
 
@@ -23,41 +23,9 @@ PHYSICS = ["kinematic", "dynamic"]
 SPOTS = {"base": "place_box", "heater": "place_heater", "tray": "place_tray", "ring": "place_ring"}
 
 
-class Inject(Node):
-    """Test node: one deviation through the world's API, at once."""
-
-    type_name = "test_inject"
-    ports = (Input("kind", str), Input("part", str), Input("place", str, "place_out_of_reach"))
-
-    def update(self) -> Status:
-        world, kind, part = self.world, self.input("kind"), self.input("part")
-        if kind == "out_of_reach":
-            world.displace(part, self.input("place"))
-        elif kind == "taken":
-            world.take_away(part)
-        else:
-            world.make_slip(part)
-        return Status.SUCCESS
-
-
-class PersonPuts(Node):
-    """Test node: the person picks and places a part; succeeds when their hand is done."""
-
-    type_name = "test_person_puts"
-    ports = (Input("part", str), Input("place", str))
-
-    def initialise(self) -> None:
-        self.world.person_pick_place(self.input("part"), self.input("place"))
-
-    def update(self) -> Status:
-        return Status.RUNNING if self.world.person_busy() else Status.SUCCESS
-
-
 def registry() -> Registry:
-    reg = Registry.default().copy()
-    reg.register(Inject)
-    reg.register(PersonPuts)
-    return reg
+    """The default registry: ``deviate`` and ``person_place`` are the skills' own task nodes."""
+    return Registry.default()
 
 
 def run_box(root: str, world: MujocoWorld) -> tuple:
@@ -115,7 +83,7 @@ def test_fig5_the_person_puts_the_base_in_then_the_robot_the_other_parts():
     """The paper's optimal policy in dynamic physics: nothing is knocked, every part ends on its spot."""
     world = MujocoWorld("box_assembly", physics="dynamic")
     root = pick_and_place("heater", "tray", "ring").replace(
-        "  sequence:\n", "  sequence:\n    - test_person_puts: {part: base, place: place_box}\n", 1
+        "  sequence:\n", "  sequence:\n    - person_place: {part: base, place: place_box}\n", 1
     )
     result, events = run_box(root, world)
     assert result.ok, result.episodes[0].outcomes
@@ -134,7 +102,7 @@ def test_a_part_moved_out_of_reach_makes_pick_fail_unreachable(physics):
     world = MujocoWorld("box_assembly", physics=physics)
     quat0 = world.body_pose("tray")[1]
     result, events = run_box(
-        "  sequence:\n    - test_inject: {kind: out_of_reach, part: tray}\n"
+        "  sequence:\n    - deviate: {parts: [tray], plan: {tray: out_of_reach}}\n"
         "    - force_success:\n        child: {pick: {part: tray}}\n    - wait: {seconds: 0.5}\n",
         world,
     )
@@ -171,7 +139,7 @@ def test_a_part_taken_away_is_missing_and_pick_fails_before_moving(physics):
     world = MujocoWorld("box_assembly", physics=physics)
     home_tool = world.tool_pose()[0]
     result, events = run_box(
-        "  sequence:\n    - test_inject: {kind: taken, part: ring}\n    - wait: {seconds: 1.0}\n"
+        "  sequence:\n    - deviate: {parts: [ring], plan: {ring: taken}}\n    - wait: {seconds: 1.0}\n"
         "    - force_success:\n        child: {pick: {part: ring}}\n    - pick: {part: heater}\n",
         world,
     )
@@ -202,7 +170,7 @@ def test_a_slipping_grasp_fails_once_and_the_retry_lifts_the_part(physics):
     world = MujocoWorld("box_assembly", physics=physics)
     z0 = world.part_pos("heater")[2]
     result, events = run_box(
-        "  sequence:\n    - test_inject: {kind: slip, part: heater}\n"
+        "  sequence:\n    - deviate: {parts: [heater], plan: {heater: slip}}\n"
         "    - force_success:\n        child: {pick: {part: heater}}\n    - pick: {part: heater}\n",
         world,
     )
@@ -294,7 +262,7 @@ def test_the_person_puts_the_base_on_its_spot_and_comes_back_to_rest(physics):
 def test_a_handover_after_the_persons_placing_still_works():
     world = MujocoWorld("box_assembly", physics="kinematic")
     result, _ = run_box(
-        "  sequence:\n    - test_person_puts: {part: base, place: place_box}\n"
+        "  sequence:\n    - person_place: {part: base, place: place_box}\n"
         "    - pick: {part: heater}\n    - handover: {part: heater}\n",
         world,
     )
