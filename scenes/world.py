@@ -449,6 +449,11 @@ class MujocoWorld(World):
     def part_pos(self, part: str) -> np.ndarray:
         return self.data.xpos[self._part_bodies[part]].copy()
 
+    def start_pos(self, part: str) -> np.ndarray:
+        """Where the part's origin rests at the start of an episode (the scene's pose of it)."""
+        adr = self._part_qpos[part]
+        return self.model.qpos0[adr : adr + 3].copy()
+
     def rest_height(self, part: str) -> float:
         """Height of the part's origin above its support when it rests as at the start (m)."""
         return float(self.model.qpos0[self._part_qpos[part] + 2])

@@ -9,9 +9,13 @@ from orchestrator import Input
 
 from .skill import Run, Skill, SkillFailed
 
+#: The place that puts a part back where it was at the start of the episode.
+START = "start"
+
 
 class Place(Skill):
-    """Place the held part on a place (a ``place_*`` site): above it, down a straight line, release.
+    """Place the held part on a place (a ``place_*`` site, or ``start``: back where it was at the
+    start of the episode): above it, down a straight line, release.
 
     The part is set down so that it rests on the place as it rested on the table at the start.
     Fails with ``object_missing`` (the part is not in the gripper), ``unreachable``,
@@ -23,7 +27,7 @@ class Place(Skill):
     ports = (
         *Skill.ports,
         Input("part", str, doc="the held part to place"),
-        Input("place", str, doc="the place: a site of the scene, e.g. place_a"),
+        Input("place", str, doc="the place: a site of the scene, e.g. place_a; 'start': where the part was"),
         Input("approach", float, 0.10, "height of the straight-line descent (m)", minimum=0.0),
         Input("tolerance", float, 0.01, "how far from the place the part may come to rest (m)", minimum=0.0),
     )
@@ -31,7 +35,7 @@ class Place(Skill):
     def run(self) -> Run:
         world, part, place = self.world, self.input("part"), self.input("place")
         self.require_part(part)
-        if not world.has_site(place):
+        if place != START and not world.has_site(place):
             raise SkillFailed(
                 "object_missing", f"no place '{place}' in the scene (places: {', '.join(world.places)})"
             )
@@ -42,7 +46,12 @@ class Place(Skill):
         self.carrying = part
         tool, rot = world.tool_pose()
         body = world.part_pos(part)
-        goal_body = world.site_pos(place) + np.array([0.0, 0.0, world.rest_height(part) + 0.002])
+        if place == START:  # back where it was: that spot is free, the part was picked from it
+            spot = world.start_pos(part)
+            goal_body = spot + np.array([0.0, 0.0, 0.002])
+        else:
+            spot = world.site_pos(place)
+            goal_body = spot + np.array([0.0, 0.0, world.rest_height(part) + 0.002])
         goal_tool = goal_body + (tool - body)
         up = np.array([0.0, 0.0, self.input("approach")])
         yield from self.move_pose(goal_tool + up, rot)
@@ -51,7 +60,7 @@ class Place(Skill):
         yield from self.grip(world.robot.gripper_open)
         yield from self.move_line(goal_tool + up, rot, speed=min(self.speed, 0.4))
         yield from self.wait(0.2)  # let the part settle before judging where it rests
-        error = float(np.linalg.norm(world.part_pos(part)[:2] - world.site_pos(place)[:2]))
+        error = float(np.linalg.norm(world.part_pos(part)[:2] - spot[:2]))
         self.measurements["place_error_m"] = round(error, 4)
         if error > self.input("tolerance"):
             raise SkillFailed("misplaced", f"'{part}' rests {error * 100:.1f} cm from {place}")

@@ -50,7 +50,7 @@ def test_a_wrong_part_is_refused_and_the_right_one_fetched(kinematic_run):
     assert rejected, "the seeded run fetches a wrong part at least once"
     for refusal in rejected:
         assert refusal["part"] != refusal["requested"] and refusal["right_part"] is False
-    returns = [s for s in skills if s["type"] == "place" and s["place"] == "place_return"]
+    returns = [s for s in skills if s["type"] == "place" and s["place"] == "start"]
     assert len(returns) == len(rejected)
 
 

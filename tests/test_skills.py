@@ -62,6 +62,18 @@ def test_place_puts_the_part_within_1_cm_of_its_place(world):
     assert skills_of(result, "place")[0]["place_error_m"] <= 0.01
 
 
+def test_place_start_puts_the_part_back_where_it_was(world):
+    result = run_tree(
+        "root:\n  sequence:\n    - pick: {part: block_green}\n    - place: {part: block_green, place: place_a}\n"
+        "    - pick: {part: block_green}\n    - place: {part: block_green, place: start}\n",
+        world,
+    )
+    assert result.ok, result.episodes[0].outcomes
+    back = world.part_pos("block_green")
+    assert np.linalg.norm(back[:2] - world.start_pos("block_green")[:2]) <= 0.01
+    assert skills_of(result, "place")[1]["place"] == "start"
+
+
 def test_point_ray_passes_within_2_cm_of_the_target(world):
     for style in ("certain", "uncertain"):
         result = run_tree(f"root:\n  point: {{target: block_blue, style: {style}}}\n", world)

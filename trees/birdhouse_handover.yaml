@@ -7,7 +7,7 @@ description: >
   — ERAO's two layers of Q-tables over the person's emotion — pick the adjustment type and then
   its sub-action, which sets the handover's speed, drop-off distance or delay before moving, or
   makes the robot fetch the wrong part; the person refuses a wrong part, so the robot puts it
-  back and fetches the right one. The person's next emotion, from what the handover measurably
+  back where it was and fetches the right one. The person's next emotion, from what the handover measurably
   did, is the reward of both layers (the paper's Eq. 1).
 scene: birdhouse
 participant: cautious
@@ -110,7 +110,7 @@ root:
                 - sequence:
                     name: fetch_the_right_part       # the person refused the wrong one
                     children:
-                      - place: {part: "{fetch}", place: place_return, speed: 0.6}
+                      - place: {part: "{fetch}", place: start, speed: 0.6}   # back where it was
                       - give:
                           part: "{wanted}"
                           requested: "{wanted}"
