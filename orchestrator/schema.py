@@ -175,6 +175,27 @@ def _sections() -> dict[str, dict[str, Any]]:
             "type": ["object", "null"],
             "propertyNames": {"pattern": _KEY_NAME},
         },
+        "knowledge": {
+            "description": "the task's <Agent, Property, Target> relations, in the optimal order, and places",
+            "type": "object",
+            "properties": {
+                "relations": {
+                    "type": "array",
+                    "items": {
+                        "type": "array",
+                        "items": [  # draft-07 tuple form: agent, property, target
+                            {"enum": ["robot", "person"]},
+                            {"type": "string", "minLength": 1},
+                            {"type": "string", "minLength": 1},
+                        ],
+                        "minItems": 3,
+                        "maxItems": 3,
+                    },
+                },
+                "places": {"type": "object", "additionalProperties": {"type": "string"}},
+            },
+            "additionalProperties": False,
+        },
         "carry": {
             "description": "blackboard keys whose value at the end of an episode starts the next one",
             "type": ["array", "null"],

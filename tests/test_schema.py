@@ -200,3 +200,12 @@ def test_plugin_types_are_in_the_schema():
     # without the plug-in, `beep` can only be a subtree instance, and any ports go
     builtins_only = jsonschema.Draft7Validator(tree_schema())
     assert builtins_only.is_valid({"version": 1, "root": {"beep": {"loud": True}}})
+
+
+def test_the_knowledge_section_takes_agent_property_target_triples(validator):
+    base = {"version": 1, "root": "always_success"}
+    good = {"relations": [["robot", "pick_place", "heater"]], "places": {"heater": "place_heater"}}
+    assert validator.is_valid({**base, "knowledge": good})
+    assert not validator.is_valid({**base, "knowledge": {"relations": [["robbot", "pick_place", "heater"]]}})
+    assert not validator.is_valid({**base, "knowledge": {"relations": [["robot", "pick_place"]]}})
+    assert not validator.is_valid({**base, "knowledge": {"relation": []}})
