@@ -64,7 +64,8 @@ def test_place_puts_the_part_within_1_cm_of_its_place(world):
 
 def test_place_start_puts_the_part_back_where_it_was(world):
     result = run_tree(
-        "root:\n  sequence:\n    - pick: {part: block_green}\n    - place: {part: block_green, place: place_a}\n"
+        "root:\n  sequence:\n    - pick: {part: block_green}\n"
+        "    - place: {part: block_green, place: place_a}\n"
         "    - pick: {part: block_green}\n    - place: {part: block_green, place: start}\n",
         world,
     )
