@@ -167,7 +167,10 @@ def build_tree(
     def build_node(node_type: str, params: dict[str, Any], path: str, name: str | None = None):
         """A node built while the episode runs (a handling action), with literal ports only."""
         spec = NodeSpec(node_type, tree.root.loc, name=name, params=dict(params))
-        return builder.node(spec, _Scope("", {}), path)
+        node = builder.node(spec, _Scope("", {}), path)
+        if context.watch is not None:  # the runner keeps the books of it too
+            context.watch(node)
+        return node
 
     context.build_node = build_node
     return builder.node(tree.root, _Scope("", {}), "/" + tree.root.label)

@@ -71,6 +71,7 @@ class Context:
     participant: Any = None  # the run's Participant, if any
     knowledge: Any = None  # the tree's Knowledge (<Agent, Property, Target> relations and places)
     build_node: Callable[..., Any] | None = None  # builds a node while the episode runs (recover)
+    watch: Callable[[Any], None] | None = None  # the runner's bookkeeping of such a node
 
     def now(self) -> float:
         """Simulated time of the world, in seconds."""

@@ -198,6 +198,11 @@ class _Episode:
         self.tick_index = 0
         self.counts: dict[str, list[int]] = {}
         self.reasons: dict[str, dict[str, int]] = {}
+        self.watch(root)
+        context.watch = self.watch  # nodes built while the episode runs (recover's handlers)
+
+    def watch(self, root: py_trees.behaviour.Behaviour) -> None:
+        """Keep the books of ``root`` and the nodes under it."""
         for node in root.iterate():
             node.stop = self._watch_stop(node, node.stop)
 

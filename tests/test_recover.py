@@ -204,3 +204,16 @@ def test_knowledge_errors_name_the_line():
     text = "\n".join(str(d) for d in info.value.diagnostics)
     assert "k.yaml:8:7: error: unknown agent 'robbot'" in text and "did you mean 'robot'?" in text
     assert "place of 'lid'" in text
+
+
+def test_a_recover_halted_while_handling_stops_its_handler_cleanly():
+    teacher = Teacher(["fake_pick_place ring"], [True])
+    world = TableWorld({"heater": ["grasp_missed"]})
+    runner = Runner(
+        load_tree_text(TREE, registry=REG), world=world, registry=REG, participant=teacher, time_limit_s=2.02
+    )  # during the handling of the ring, after the 2 s question
+    episode = runner.run(1, seed=0).episodes[0]
+    assert episode.stop_reason == "time_limit" and episode.error is None
+    assert episode.outcomes["recover"]["halted"] == 1
+    assert episode.outcomes["fake_pick_place"]["halted"] == 1  # the handler, stopped
+    assert "deviations" not in episode.record  # no feedback: the handling never finished
