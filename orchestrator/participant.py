@@ -75,6 +75,28 @@ class Participant:
         return {"participant": self.name, "model": type(self).__name__}
 
 
+#: What the participant nodes ask of a participant: node type -> the methods it calls.
+NEEDS: dict[str, tuple[str, ...]] = {
+    "request_part": ("request",),
+    "react": ("react",),
+    "recover": ("choose", "judge"),
+}
+
+
+def check_participant(participant: Participant, node_types: set[str]) -> None:
+    """Raise :class:`ParticipantError` when a tree with ``node_types`` needs what ``participant``
+    cannot do (its model does not implement the method), before anything runs."""
+    cls = type(participant)
+    for node_type in sorted(node_types):
+        missing = [m for m in NEEDS.get(node_type, ()) if getattr(cls, m) is getattr(Participant, m)]
+        if missing:
+            raise ParticipantError(
+                f"participant '{participant.name}' ({cls.__name__}) cannot {' or '.join(missing)}, which the "
+                f"tree's '{node_type}' nodes need; pick a participant of a model that does "
+                f"(shipped profiles: {', '.join(shipped_profiles())}; or 'interactive')"
+            )
+
+
 class InteractiveParticipant(Participant):
     """A real person at the terminal: they type which part they want and how they feel."""
 

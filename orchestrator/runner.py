@@ -33,7 +33,7 @@ from py_trees.common import Status
 
 from .build import build_tree, episode_seed, new_context
 from .node import Context
-from .participant import open_participant
+from .participant import check_participant, open_participant
 from .policyset import build_policies, episode_summary, load_profile, save_profile
 from .registry import Registry
 from .spec import TreeSpec
@@ -287,6 +287,12 @@ class _Episode:
         }
 
 
+def tree_node_types(tree: TreeSpec) -> set[str]:
+    """The node types a tree uses, in its root and its subtrees."""
+    roots = [tree.root, *(sub.root for sub in tree.subtrees.values())]
+    return {node.type for root in roots if root is not None for node in root.walk()}
+
+
 def _node_in_traceback(exc: BaseException) -> str | None:
     """The path of the innermost tree node on the traceback of ``exc``."""
     found = None
@@ -336,6 +342,8 @@ class Runner:
         if participant is None and tree.participant:  # the tree's own participant profile
             participant = open_participant(tree.participant)
         self.participant = participant
+        if participant is not None:  # a model that cannot answer what the tree asks: say so now
+            check_participant(participant, tree_node_types(tree))
         if participant is not None and hasattr(self.world, "set_participant"):
             self.world.set_participant(participant)  # e.g. how fast the simulated hand moves
 

@@ -63,3 +63,13 @@ def test_a_bad_profile_names_the_file_line_and_value():
         "bad.yaml:3:15: error: 'mistake_rate' must be a number between 0 and 1.0, got 2"
     )
     assert found[1].startswith("bad.yaml:5:11: error: handling.heater must be a list of handling actions")
+
+
+def test_a_participant_that_cannot_answer_what_the_tree_asks_is_a_usage_error(capsys):
+    from orchestrator.cli import main
+
+    assert main(["run", "box_assembly", "--participant", "cautious", "--physics", "kinematic"]) == 2
+    err = capsys.readouterr().err
+    assert "participant 'cautious' (EraoParticipant) cannot choose or judge" in err and "'recover'" in err
+    assert main(["run", "birdhouse_handover", "--participant", "alex", "--physics", "kinematic"]) == 2
+    assert "cannot react" in capsys.readouterr().err
