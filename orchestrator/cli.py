@@ -8,7 +8,7 @@
     hrc show trees/assembly_demo.yaml --format btcpp > demo.xml    # open it in Groot2
     hrc list --json
     hrc schema --out hrc-tree.schema.json
-    hrc experiment erao --out results/erao --quick    # a paper's protocol: figures.json + PNGs
+    hrc experiment erao --out results/erao --quick    # a paper's protocol: figures.json + PNGs (erao, eirl)
 
 Exit codes: 0 success; 1 an episode failed; 2 invalid input or usage; 130 interrupted (Ctrl-C).
 """
@@ -142,7 +142,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--participant",
         metavar="NAME_OR_FILE",
-        help="the participant: a shipped profile (cautious, impatient, indifferent), a profile file, "
+        help="the participant: a shipped profile (ERAO: cautious, impatient, indifferent; eIRL: alex, blair, "
+        "casey, devon, emery), a profile file, "
         "or 'interactive' for a person at the terminal (default: the tree's 'participant:')",
     )
     p.add_argument(
@@ -167,7 +168,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="FILE", help="write to FILE instead of the terminal")
 
     p = sub.add_parser("experiment", help="run a paper's protocol headless; write figures.json and PNG plots")
-    p.add_argument("name", help="the experiment (see orchestrator.experiments.EXPERIMENTS), e.g. erao")
+    p.add_argument("name", help="the experiment: erao or eirl (see orchestrator.experiments.EXPERIMENTS)")
     p.add_argument("--out", metavar="DIR", required=True, help="the folder for figures.json and the plots")
     p.add_argument("--quick", action="store_true", help="a reduced run (under two minutes, for CI)")
     p.add_argument("--seed", type=_int, default=0, help="seed of the experiment (default 0)")
@@ -380,7 +381,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     for key in headline:
         if key in figures:
             value = figures[key]
-            print(f"  {key}: {value:.3f}" if isinstance(value, int | float) else f"  {key}: {value}")
+            print(f"  {key}: {value:.3f}" if isinstance(value, float) else f"  {key}: {value}")
     if "negative_rate_reduction" in figures:
         reduction, target = figures["negative_rate_reduction"], figures.get("target_reduction")
         shown = "n/a" if reduction is None else f"{reduction * 100:.0f} %"
