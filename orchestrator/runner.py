@@ -339,6 +339,7 @@ class Runner:
         self.on_episode = on_episode
         self.profile_dir = Path(profile_dir) if profile_dir is not None else None
         self.policies: dict[str, Any] = {}
+        self.carried: dict[str, Any] = {}  # the tree's `carry:` keys, as the last episode left them
         if participant is None and tree.participant:  # the tree's own participant profile
             participant = open_participant(tree.participant)
         self.participant = participant
@@ -353,7 +354,7 @@ class Runner:
             raise ValueError(f"episodes must be >= 1, got {episodes!r}")
         results: list[EpisodeResult] = []
         interrupted = False
-        self.carried: dict[str, Any] = {}  # the tree's `carry:` keys, as the last episode left them
+        self.carried = {}  # a run starts from the file's values
         self.policies = build_policies(self.tree, seed)
         if self.profile_dir is not None:
             load_profile(self.policies, self.profile_dir)  # a bad file stops the run before it starts
@@ -381,8 +382,7 @@ class Runner:
         wall_start = time.perf_counter()
         world = self.world
         world.reset(eseed)
-        carried = getattr(self, "carried", {})
-        context = new_context(world, self.tree, seed, index, {**self.blackboard, **carried})
+        context = new_context(world, self.tree, seed, index, {**self.blackboard, **self.carried})
         context.policies = self.policies
         context.participant = self.participant
         if self.participant is not None:

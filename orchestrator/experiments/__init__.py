@@ -35,3 +35,12 @@ def run_experiment(
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     return run(out, quick, seed, progress or (lambda stage, fraction: None))
+
+
+def figure(width: float, height: float, ncols: int = 1) -> tuple[Any, Any]:
+    """A matplotlib figure and its axes for an experiment's plot (no pyplot: no global state and
+    no display needed)."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
+    return fig, fig.subplots(1, ncols)

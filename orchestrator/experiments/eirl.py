@@ -41,6 +41,7 @@ from typing import Any
 
 import numpy as np
 
+from orchestrator.experiments import figure
 from orchestrator.participant import open_participant
 from orchestrator.runner import Runner, write_json_atomic
 from orchestrator.spec import TreeSpec
@@ -264,16 +265,9 @@ def _figures(quick: bool, seed: int, settings: dict, teaching: dict, times: list
     }
 
 
-def _figure(width: float, height: float, ncols: int = 1) -> tuple[Any, Any]:
-    from matplotlib.figure import Figure  # no pyplot: no global state, no display needed
-
-    fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
-    return fig, fig.subplots(1, ncols)
-
-
 def _plot_profiles(path: Path, teaching: dict[str, Any]) -> None:
     users = list(teaching)
-    fig, ax = _figure(2.6 * len(users) + 1, 3.4)
+    fig, ax = figure(2.6 * len(users) + 1, 3.4)
     ax.axis("off")
     cells = [
         [
@@ -298,7 +292,7 @@ def _plot_profiles(path: Path, teaching: dict[str, Any]) -> None:
 
 
 def _plot_times(path: Path, by_step: dict[str, dict[str, float]]) -> None:
-    fig, ax = _figure(6, 3.8)
+    fig, ax = figure(6, 3.8)
     x = np.arange(len(STEPS))
     ax.bar(x - 0.2, [by_step[s]["assisted"] for s in STEPS], 0.4, label="with the user's help (eIRL)")
     ax.bar(x + 0.2, [by_step[s]["exploration"] for s in STEPS], 0.4, label="exploring in turn")
@@ -309,7 +303,7 @@ def _plot_times(path: Path, by_step: dict[str, dict[str, float]]) -> None:
 
 
 def _plot_queries(path: Path, by_occurrence: dict[int, int]) -> None:
-    fig, ax = _figure(5, 3.4)
+    fig, ax = figure(5, 3.4)
     n = sorted(by_occurrence)
     ax.bar(n, [by_occurrence[k] for k in n])
     ax.set(xlabel="occurrence of the deviation", ylabel="questions asked", title="Questions per occurrence")

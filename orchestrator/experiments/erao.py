@@ -64,6 +64,7 @@ from typing import Any
 
 import numpy as np
 
+from orchestrator.experiments import figure
 from orchestrator.participant import open_participant
 from orchestrator.runner import Runner, RunResult, merge_outcomes, write_json_atomic
 from orchestrator.spec import PolicySpec, TreeSpec
@@ -362,15 +363,8 @@ def _preference_match(
     return out
 
 
-def _figure(width: float, height: float, ncols: int = 1) -> tuple[Any, Any]:
-    from matplotlib.figure import Figure  # no pyplot: no global state, no display needed
-
-    fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
-    return fig, fig.subplots(1, ncols)
-
-
 def _plot_pretrain(path: Path, curves: dict[str, list[float]]) -> None:
-    fig, axes = _figure(10, 3.8, 2)
+    fig, axes = figure(10, 3.8, 2)
     for ax, phase, title in zip(axes, ("low", "high"), ("(a) lower layers", "(b) higher layer"), strict=True):
         x = np.arange(1, len(curves[phase]) + 1)
         ax.plot(x, curves[phase], color="0.8", lw=0.6, label="episode reward")
@@ -382,7 +376,7 @@ def _plot_pretrain(path: Path, curves: dict[str, list[float]]) -> None:
 
 
 def _plot_negative_rates(path: Path, per_profile: dict[str, Any]) -> None:
-    fig, axes = _figure(4 * len(per_profile), 3.6, len(per_profile))
+    fig, axes = figure(4 * len(per_profile), 3.6, len(per_profile))
     for ax, (profile, stats) in zip(np.atleast_1d(axes), per_profile.items(), strict=True):
         for policy, color in (("erao", "C0"), ("default", "C3")):
             curve = [np.nan if v is None else v for v in stats[policy]["negative_rate_per_episode"]]
@@ -393,7 +387,7 @@ def _plot_negative_rates(path: Path, per_profile: dict[str, Any]) -> None:
 
 
 def _plot_q(path: Path, q: np.ndarray, types: list[str], title: str) -> None:
-    fig, ax = _figure(6.5, 5)
+    fig, ax = figure(6.5, 5)
     limit = max(float(np.abs(q).max()), 1e-6)
     image = ax.imshow(q, cmap="RdYlGn", vmin=-limit, vmax=limit, aspect="auto")
     ax.set_xticks(range(len(types)), [t.replace("_", "\n") for t in types], fontsize=8)
