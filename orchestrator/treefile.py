@@ -241,8 +241,10 @@ class _Reader:
                 self.error(loc, f"target {target!r} has a relation already", "one step per target")
                 continue
             knowledge.relations.append(Relation(agent, prop, target, loc))
-        places = body.get("places") or {}
-        if not isinstance(places, YMap):
+        places = body.get("places")
+        if places is None:  # every target is then reported without a place, below
+            places = YMap()
+        elif not isinstance(places, YMap):
             self.error(body.where("places"), "'knowledge.places' must map each target to its place", example)
             places = YMap()
         for target, place in places.items():

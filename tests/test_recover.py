@@ -217,3 +217,14 @@ def test_a_recover_halted_while_handling_stops_its_handler_cleanly():
     assert episode.outcomes["recover"]["halted"] == 1
     assert episode.outcomes["fake_pick_place"]["halted"] == 1  # the handler, stopped
     assert "deviations" not in episode.record  # no feedback: the handling never finished
+
+
+def test_knowledge_without_places_names_each_target_without_one():
+    text = TREE.replace(
+        "  places: {base: place_box, heater: place_heater, tray: place_tray, ring: place_ring}\n", ""
+    )
+    with pytest.raises(TreeError) as info:
+        load_tree_text(text, file="k.yaml", registry=REG)
+    found = [str(d) for d in info.value.diagnostics]
+    assert sum("no place for target" in d for d in found) == 4
+    assert not any("must map each target" in d for d in found)
