@@ -29,8 +29,8 @@ import time
 
 import mujoco
 
-from orchestrator import load_tree, run
-from scenes.world import MujocoWorld
+from hrc.orchestrator import load_tree, run
+from hrc.scenes.world import MujocoWorld
 
 
 def _episode_rtf(world: MujocoWorld) -> tuple[float, float]:

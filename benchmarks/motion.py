@@ -17,8 +17,8 @@ import time
 
 import numpy as np
 
-from scenes.robot import load_robot_spec
-from skills.motion import MotionPlanner, Unreachable
+from hrc.scenes.robot import load_robot_spec
+from hrc.skills.motion import MotionPlanner, Unreachable
 
 #: (plans timed, warm-up plans)
 _QUICK = (40, 3)

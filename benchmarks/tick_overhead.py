@@ -32,11 +32,11 @@ import py_trees
 import yaml
 from py_trees.common import Status
 
-from orchestrator.build import build_tree, new_context
-from orchestrator.runner import EventLog, _Episode
-from orchestrator.spec import TreeSpec
-from orchestrator.treefile import load_tree_text
-from orchestrator.world import MemoryWorld
+from hrc.orchestrator.build import build_tree, new_context
+from hrc.orchestrator.runner import EventLog, _Episode
+from hrc.orchestrator.spec import TreeSpec
+from hrc.orchestrator.treefile import load_tree_text
+from hrc.orchestrator.world import MemoryWorld
 
 SIZES = (10, 100, 1000)
 MAIN_SIZE = 100  # the size whose ratio is `tick_overhead_ratio`

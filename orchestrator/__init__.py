@@ -2,7 +2,7 @@
 
 The Python API in a few lines::
 
-    from orchestrator import load_tree, run
+    from hrc import load_tree, run
 
     tree = load_tree("trees/assembly_demo.yaml")    # validates; raises TreeError
     result = run(tree, episodes=3, seed=1)          # headless, on the simulated clock
@@ -13,8 +13,9 @@ Node types subclass :class:`Node`; worlds implement :class:`World`.
 
 from py_trees.common import Status
 
+from hrc.errors import Diagnostic, HrcError, InputError, Location, TreeError
+
 from .blackboard import Blackboard
-from .errors import Diagnostic, Location, OrchestratorError, TreeError
 from .node import Context, Node, PortError
 from .ports import REQUIRED, Input, Key, Output, Port
 from .registry import NodeType, Registry
@@ -31,13 +32,14 @@ __all__ = [
     "Context",
     "Diagnostic",
     "EpisodeResult",
+    "HrcError",
     "Input",
+    "InputError",
     "Key",
     "Location",
     "MemoryWorld",
     "Node",
     "NodeType",
-    "OrchestratorError",
     "Output",
     "Port",
     "PortError",

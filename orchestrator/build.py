@@ -1,4 +1,4 @@
-"""Turning a validated :class:`~orchestrator.spec.TreeSpec` into a py_trees tree.
+"""Turning a validated :class:`~hrc.orchestrator.spec.TreeSpec` into a py_trees tree.
 
 All the work of the YAML layer happens here, once per episode: ports become constants or
 blackboard keys resolved to their absolute names, subtrees are expanded with their key

@@ -1,4 +1,4 @@
-"""The ``hrc`` command line (also ``python -m orchestrator``).
+"""The ``hrc`` command line (also ``python -m hrc``).
 
 ::
 
@@ -22,10 +22,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from policies.store import PolicyStateError
+from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError
+from hrc.policies.store import PolicyStateError
 
 from . import __version__
-from .errors import OrchestratorError, TreeError, UsageError
 from .participant import open_participant
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
@@ -175,7 +175,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _print_diagnostics(exc: TreeError) -> None:
+def _print_diagnostics(exc: LocatedError) -> None:
     for diagnostic in exc.diagnostics:
         print(diagnostic, file=sys.stderr)
     n = len(exc.diagnostics)
@@ -226,7 +226,7 @@ def _world_for(tree: Any, args: argparse.Namespace) -> Any:
             world.record_video(args.video)
         if args.viewer:
             world.open_viewer()
-    except ValueError as exc:  # the world says why it cannot record or show
+    except HrcError as exc:  # the world says why it cannot record or show
         world.close()
         raise UsageError(str(exc)) from None
     return world
@@ -306,7 +306,7 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 
 def cmd_list(args: argparse.Namespace) -> int:
-    from policies.registry import policy_kinds, problems
+    from hrc.policies.registry import policy_kinds, problems
 
     registry = Registry.default()
     kinds = policy_kinds()
@@ -409,12 +409,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INVALID
     try:
         return COMMANDS[args.command](args)
-    except TreeError as exc:
+    except LocatedError as exc:
         _print_diagnostics(exc)
         return EXIT_INVALID
-    except (UsageError, OrchestratorError) as exc:
+    except InputError as exc:
         print(f"hrc: error: {exc}", file=sys.stderr)
         return EXIT_INVALID
+    except HrcError as exc:  # a failure that is not bad input (none is expected to get here)
+        print(f"hrc: error: {exc}", file=sys.stderr)
+        return EXIT_FAILED
     except KeyboardInterrupt:
         print("hrc: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

@@ -1,13 +1,13 @@
 """Exporting a validated tree: a text drawing, a Graphviz graph, BehaviorTree.CPP v4 XML.
 
-Each exporter takes a :class:`~orchestrator.spec.TreeSpec` as returned by
-:func:`~orchestrator.treefile.load_tree` (validated: every node type is registered or is a
+Each exporter takes a :class:`~hrc.orchestrator.spec.TreeSpec` as returned by
+:func:`~hrc.orchestrator.treefile.load_tree` (validated: every node type is registered or is a
 subtree, shorthands are normalised into ``params``) and returns text::
 
     from pathlib import Path
 
-    from orchestrator import load_tree
-    from orchestrator.export import to_btcpp, to_dot, to_text
+    from hrc.orchestrator import load_tree
+    from hrc.orchestrator.export import to_btcpp, to_dot, to_text
 
     tree = load_tree("trees/assembly_demo.yaml")
     print(to_text(tree))                                        # for a terminal

@@ -5,7 +5,7 @@ A node type is a py_trees behaviour with declared ports. Subclass :class:`Node`,
 starts, ``update`` each tick — never blocking — and ``terminate`` on success, failure or
 preemption)::
 
-    from orchestrator import Input, Node, Output, Status
+    from hrc.orchestrator import Input, Node, Output, Status
 
     class CountDown(Node):
         \"\"\"Run for ``ticks`` ticks, then succeed and write how long it took.\"\"\"
@@ -38,8 +38,9 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
+from hrc.errors import HrcError
+
 from .blackboard import Blackboard, MissingKey
-from .errors import OrchestratorError
 from .ports import Port, describe, type_matches
 
 _STATUSES = frozenset(Status)
@@ -48,7 +49,7 @@ if TYPE_CHECKING:
     from .world import World
 
 
-class PortError(OrchestratorError):
+class PortError(HrcError):
     """A port's value could not be read at run time (missing key, wrong type)."""
 
 

@@ -21,7 +21,8 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any, TextIO
 
-from .errors import Diagnostic, Location, OrchestratorError, TreeError
+from hrc.errors import Diagnostic, Location, ParticipantError, TreeError
+
 from .source import YMap, load_yaml_file
 
 PARTICIPANTS_ENTRY_POINT_GROUP = "hrc_orchestrator.participants"
@@ -29,9 +30,6 @@ PARTICIPANTS_ENTRY_POINT_GROUP = "hrc_orchestrator.participants"
 #: The seven emotions the ERAO paper recognises, in its order.
 EMOTIONS = ("anger", "disgust", "fear", "happiness", "neutral", "sadness", "surprise")
 
-
-class ParticipantError(OrchestratorError):
-    """A participant could not be made (unknown profile or model, bad profile file)."""
 
 
 class Participant:
@@ -155,7 +153,7 @@ def _models() -> dict[str, Callable[..., Participant]]:
 
 def profiles_dir() -> Path:
     """The folder of the shipped participant profiles (``scenes/profiles``)."""
-    from scenes.participants import PROFILES_DIR  # the simulated participants' own data
+    from hrc.scenes.participants import PROFILES_DIR  # the simulated participants' own data
 
     return PROFILES_DIR
 

@@ -13,9 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from policies.policy import Decision, Policy
-from policies.registry import policy_kinds
-from policies.store import load_state, save_state
+from hrc.policies.policy import Decision, Policy
+from hrc.policies.registry import policy_kinds
+from hrc.policies.store import load_state, save_state
 
 from .spec import TreeSpec
 

@@ -6,7 +6,7 @@ Built-in node types register here; third-party packages add theirs through the e
     [project.entry-points."hrc_orchestrator.nodes"]
     beep = "my_package.nodes:Beep"
 
-The entry point's value is a :class:`~orchestrator.node.Node` subclass (registered under its
+The entry point's value is a :class:`~hrc.orchestrator.node.Node` subclass (registered under its
 ``type_name``) or a :class:`NodeType`. ``hrc list`` shows every registered type with its ports.
 
 >>> reg = Registry.default()
@@ -24,7 +24,8 @@ from typing import Any
 
 import py_trees
 
-from .errors import RegistryError
+from hrc.errors import RegistryError
+
 from .ports import Port
 
 ENTRY_POINT_GROUP = "hrc_orchestrator.nodes"
@@ -70,7 +71,7 @@ class NodeType:
 
     @classmethod
     def from_class(cls, node_class: type, source: str = "builtin") -> NodeType:
-        """Make a NodeType from a :class:`~orchestrator.node.Node` subclass."""
+        """Make a NodeType from a :class:`~hrc.orchestrator.node.Node` subclass."""
         name = getattr(node_class, "type_name", "")
         if not name:
             raise RegistryError(f"{node_class.__qualname__} has no type_name")

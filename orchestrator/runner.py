@@ -10,7 +10,7 @@ where the episode before left them (the robot keeps its settings from one assemb
 
 In a user's own test::
 
-    from orchestrator import load_tree, run
+    from hrc.orchestrator import load_tree, run
 
     result = run(load_tree("trees/assembly_demo.yaml"), episodes=2, seed=7)
     assert result.ok
@@ -462,7 +462,7 @@ def run(
     ``log`` is a path or an open text stream for the JSON-lines event log; ``blackboard``
     overrides initial values of the file's ``blackboard:`` section. Without a ``world``, the run
     happens in the tree's ``scene:`` (in MuJoCo, dynamic physics) or, for a tree without one, on a
-    :class:`~orchestrator.world.MemoryWorld` clock.
+    :class:`~hrc.orchestrator.world.MemoryWorld` clock.
     """
     if isinstance(log, str | Path):
         with open(log, "w", encoding="utf-8") as stream:

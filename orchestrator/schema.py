@@ -5,7 +5,7 @@ other editors) completes node types and their ports, shows their docs on hover a
 unknown ports, missing children and literals of the wrong type as you type::
 
     from pathlib import Path
-    from orchestrator.schema import schema_json
+    from hrc.orchestrator.schema import schema_json
 
     Path("hrc-tree.schema.json").write_text(schema_json())   # built-ins and installed plug-ins
 
@@ -14,7 +14,7 @@ then point the editor at it, from the first line of a tree file::
     # yaml-language-server: $schema=../hrc-tree.schema.json
 
 The schema checks what can be seen in one file without running anything; loading the tree
-(:func:`~orchestrator.treefile.load_tree`) remains the full check: keys read but never written,
+(:func:`~hrc.orchestrator.treefile.load_tree`) remains the full check: keys read but never written,
 the ports of subtree instances, a ``parallel``'s ``success`` against its number of children.
 """
 
@@ -348,7 +348,7 @@ def schema_json(registry: Registry | None = None) -> str:
 
 def _policies_schema() -> dict[str, Any]:
     """The ``policies:`` section: each policy a mapping with its kind and that kind's parameters."""
-    from policies.registry import policy_kinds
+    from hrc.policies.registry import policy_kinds
 
     kinds = policy_kinds()
     return {

@@ -1,6 +1,6 @@
 """The parsed form of a tree file: what the YAML says, with where it says it.
 
-A :class:`TreeSpec` is produced by :func:`orchestrator.treefile.load_tree` (which also
+A :class:`TreeSpec` is produced by :func:`hrc.orchestrator.treefile.load_tree` (which also
 validates it) and consumed by the builder, the exporters and the runner. Specs are plain data:
 building a tree for an episode never changes them.
 """
@@ -11,7 +11,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .errors import Location
+from hrc.errors import Location
+
 from .ports import REQUIRED
 
 SUPPORTED_VERSIONS = (1,)

@@ -1,10 +1,10 @@
-"""Reading tree files (format version 1) into :class:`~orchestrator.spec.TreeSpec`.
+"""Reading tree files (format version 1) into :class:`~hrc.orchestrator.spec.TreeSpec`.
 
 :func:`load_tree` reads a file and the files it includes, then validates the whole tree
-against the node registry (:mod:`orchestrator.validation`). Every problem found is collected
-and raised together as one :class:`~orchestrator.errors.TreeError`::
+against the node registry (:mod:`hrc.orchestrator.validation`). Every problem found is collected
+and raised together as one :class:`~hrc.orchestrator.errors.TreeError`::
 
-    from orchestrator import load_tree
+    from hrc.orchestrator import load_tree
     tree = load_tree("trees/assembly_demo.yaml")   # raises TreeError listing every problem
 
 The format is documented in ``docs/tree-format.md``.
@@ -16,7 +16,8 @@ import os
 from pathlib import Path
 from typing import Any
 
-from .errors import Diagnostic, Location, TreeError, did_you_mean
+from hrc.errors import Diagnostic, Location, TreeError, did_you_mean
+
 from .ports import KEY_PATTERN, REQUIRED, TYPE_NAMES, parse_key, type_matches
 from .source import YMap, YSeq, load_yaml_file, load_yaml_text, location_of
 from .spec import (
@@ -52,10 +53,8 @@ _TYPES_BY_NAME = {name: t for t, name in TYPE_NAMES.items() if name != "key"}
 
 
 def builtin_trees_dir() -> Path:
-    """The folder of the trees shipped with the package (``trees/`` of the repository)."""
-    here = Path(__file__).resolve().parent
-    installed = here / "trees"
-    return installed if installed.is_dir() else here.parent / "trees"
+    """The folder of the trees shipped with the package (``trees/`` of the repository, ``hrc.trees``)."""
+    return Path(__file__).resolve().parent.parent / "trees"
 
 
 def find_tree(name_or_path: str) -> Path:
@@ -532,7 +531,7 @@ def _checked(spec: TreeSpec | None, diagnostics: list[Diagnostic], registry: Any
 
 
 def load_tree(path: str | Path, registry: Any = None, blackboard_keys: Any = ()) -> TreeSpec:
-    """Read and validate a tree file; raises :class:`~orchestrator.errors.TreeError` listing all problems.
+    """Read and validate a tree file; raises :class:`~hrc.orchestrator.errors.TreeError` listing all problems.
 
     ``path`` may also be the name of a shipped tree. ``blackboard_keys`` names keys the caller
     will provide (``hrc run --set``, ``run(blackboard=...)``) so that reading them is not an error.

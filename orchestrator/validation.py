@@ -12,7 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import Diagnostic, Location, did_you_mean
+from hrc.errors import Diagnostic, Location, did_you_mean
+
 from .ports import KeyMap, Port, describe, parse_key, parse_ref, type_matches
 from .registry import NodeType, Registry
 from .spec import NodeSpec, SubtreeDef, TreeSpec
@@ -226,7 +227,7 @@ class _Validator:
                 )
 
     def policies(self) -> None:
-        from policies.registry import policy_kinds
+        from hrc.policies.registry import policy_kinds
 
         kinds = policy_kinds()
         for policy in self.tree.policies.values():

@@ -17,6 +17,8 @@ from __future__ import annotations
 import abc
 from typing import Any
 
+from hrc.errors import InputError, WorldError
+
 
 class World(abc.ABC):
     """What the runner needs of a world."""
@@ -77,9 +79,6 @@ class MemoryWorld(World):
 WORLDS_ENTRY_POINT_GROUP = "hrc_orchestrator.worlds"
 
 
-class WorldError(ValueError):
-    """A world could not be opened (unknown kind, missing scene, bad option)."""
-
 
 def open_world(scene: str, kind: str = "mujoco", **options: Any) -> World:
     """Open the world of ``kind`` on ``scene``, through the ``hrc_orchestrator.worlds`` entry points.
@@ -97,5 +96,5 @@ def open_world(scene: str, kind: str = "mujoco", **options: Any) -> World:
     factory = found[kind].load()
     try:
         return factory(scene, **options)
-    except (ValueError, KeyError, OSError) as exc:
+    except (InputError, ValueError, KeyError, OSError) as exc:
         raise WorldError(str(exc)) from None

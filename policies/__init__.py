@@ -1,7 +1,7 @@
 """Policies: the learners (and baselines) that ``choose`` nodes ask which branch runs.
 
-One module per learner; :mod:`policies.policy` is the interface, :mod:`policies.store` the
-persistence, :mod:`policies.registry` the kinds by name (entry-point group
+One module per learner; :mod:`hrc.policies.policy` is the interface, :mod:`hrc.policies.store` the
+persistence, :mod:`hrc.policies.registry` the kinds by name (entry-point group
 ``hrc_orchestrator.policies``). Nothing here knows MuJoCo or the skills.
 """
 

@@ -33,7 +33,7 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from policies.policy import Decision, Param, Policy, PolicyError
+from hrc.policies.policy import Decision, Param, Policy, PolicyError
 
 
 def deviation_key(observation: Mapping[str, Any]) -> tuple[str, str]:

@@ -47,7 +47,7 @@ from typing import Any
 
 import numpy as np
 
-from policies.policy import Decision, Param, Policy, PolicyError
+from hrc.policies.policy import Decision, Param, Policy, PolicyError
 
 # The states, in the paper's order (Sec. V-A): the emotions the recogniser reports.
 EMOTIONS: tuple[str, ...] = ("anger", "disgust", "fear", "happiness", "neutral", "sadness", "surprise")

@@ -28,9 +28,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-
-class PolicyError(ValueError):
-    """A policy was declared or used wrongly (unknown kind, bad parameter, unknown option)."""
+from hrc.errors import PolicyError
 
 
 @dataclass(frozen=True)

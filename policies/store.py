@@ -21,14 +21,13 @@ from typing import Any
 
 import numpy as np
 
+from hrc.errors import PolicyStateError
+
 from .policy import Policy
 
 FORMAT = "hrc-policy-state"
 FORMAT_VERSION = 1
 
-
-class PolicyStateError(ValueError):
-    """A saved policy state cannot be used (the message names the file and why)."""
 
 
 def _encode(state: dict[str, Any]) -> dict[str, np.ndarray]:

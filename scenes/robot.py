@@ -19,14 +19,11 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator.errors import Diagnostic, Location, TreeError
-from orchestrator.source import YMap, load_yaml_file
+from hrc.errors import Diagnostic, Location, RobotSpecError, TreeError
+from hrc.orchestrator.source import YMap, load_yaml_file
 
 ROBOTS_DIR = Path(__file__).resolve().parent / "robots"
 
-
-class RobotSpecError(TreeError):
-    """A robot spec file is invalid (the diagnostics name file, line and the bad value)."""
 
 
 @dataclass(frozen=True)

@@ -32,9 +32,9 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator.errors import Diagnostic, TreeError
-from orchestrator.participant import Participant
-from orchestrator.source import YMap
+from hrc.errors import Diagnostic, TreeError
+from hrc.orchestrator.participant import Participant
+from hrc.orchestrator.source import YMap
 
 
 @dataclass(frozen=True)

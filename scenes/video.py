@@ -17,9 +17,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-
-class VideoError(RuntimeError):
-    """Video or viewer cannot be had here (the message says why and what to install)."""
+from hrc.errors import VideoError
 
 
 class VideoRecorder:

@@ -1,7 +1,7 @@
 """The MuJoCo world: a scene, the robot's trajectory controller, the person's hand, and what
 the physics says about parts.
 
-Implements :class:`orchestrator.world.World`. Every control period it steps physics (e.g. 10
+Implements :class:`hrc.orchestrator.world.World`. Every control period it steps physics (e.g. 10
 steps of 2 ms) while the robot's position actuators track the active joint trajectory (the
 reference velocity is fed forward, ``ctrl = q_ref + kv/kp · qd_ref``, which turns the position
 actuators into a PD tracker), and moves the person's hand. ::
@@ -33,7 +33,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from orchestrator.world import World
+from hrc.errors import SceneError
+from hrc.orchestrator.world import World
 
 from .person import PersonBody, PersonParams, PlaceTask
 from .robot import RobotSpec, load_robot_spec, position_limits
@@ -46,9 +47,6 @@ SLIP_PRIORITY = 10  # above the finger pads' contact priority, so that the part'
 GRASP_RADIUS = 0.025  # m, a part whose grasp point is this close to the tool is the one grasped
 STORAGE_X, STORAGE_Y0, STORAGE_DY = 1.75, -0.45, 0.15  # where taken parts lie on the floor (m)
 
-
-class SceneError(ValueError):
-    """A scene could not be loaded or lacks what the world needs (named in the message)."""
 
 
 def find_scene(name_or_path: str | Path) -> Path:
@@ -218,7 +216,7 @@ class MujocoWorld(World):
     def planner(self) -> Any:
         """The motion planner of this world's robot (built on first use)."""
         if self._planner is None:
-            from skills.motion import MotionPlanner  # the planner lives with the skills
+            from hrc.skills.motion import MotionPlanner  # the planner lives with the skills
 
             self._planner = MotionPlanner(self.robot)
         return self._planner
@@ -650,7 +648,7 @@ class MujocoWorld(World):
     def person_pick_place(self, part: str, place: str) -> None:
         """The person puts ``part`` onto ``place`` with their hand (e.g. the heavy base into the box).
 
-        Starts a scripted motion of the hand (:class:`scenes.person.PlaceTask`) that runs on the
+        Starts a scripted motion of the hand (:class:`hrc.scenes.person.PlaceTask`) that runs on the
         world's clock: the palm comes onto the part's top, takes it (the weld ``person_grasp_<part>``
         as in a handover; kinematic mode: the part moves with the hand), lifts and carries it
         above the place, lowers it until its bottom is 2 mm above the place, lets go (it settles
@@ -769,8 +767,8 @@ class MujocoWorld(World):
     def can_reach(self, part: str, approach: float = 0.10) -> bool:
         """Whether the robot could pick ``part`` now: IK finds the tool pointing down at the part's
         grasp point and ``approach`` above it (the pick skill's two poses), from the arm's pose."""
-        from skills.motion import MotionError  # the world's planner is the skills' own
-        from skills.poses import top_down
+        from hrc.skills.motion import MotionError  # the world's planner is the skills' own
+        from hrc.skills.poses import top_down
 
         planner = self.planner
         grasp = self.grasp_point(part)

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 from py_trees.common import Status
 
-from orchestrator import Input
+from hrc.orchestrator import Input
 
 from .skill import Run, Skill, SkillFailed
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from py_trees.common import Status
 
-from orchestrator import Input, Output
+from hrc.orchestrator import Input, Output
 
 from .motion import Unreachable
 from .poses import rotation_about

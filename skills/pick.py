@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from py_trees.common import Status
 
-from orchestrator import Input, Output
+from hrc.orchestrator import Input, Output
 
 from .poses import closing_yaw, top_down
 from .skill import Run, Skill, SkillFailed

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from py_trees.common import Status
 
-from orchestrator import Input
+from hrc.orchestrator import Input
 
 from .poses import looking_along, ray_miss
 from .skill import Run, Skill, SkillFailed

@@ -13,7 +13,7 @@ it ``yield``s while it waits for the world (each ``yield`` is one tick) and retu
                 yield from self.go(self.world.robot.home)
             return Status.SUCCESS     # or: raise SkillFailed("timeout", "nobody waved back")
 
-Planning failures (:mod:`skills.motion` exceptions) become FAILURE with their reason
+Planning failures (:mod:`hrc.skills.motion` exceptions) become FAILURE with their reason
 (``unreachable``, ``torque_limit``); ``raise SkillFailed(reason, message)`` anywhere in ``run``
 fails with the others (``grasp_missed``, ``grasp_lost``, ``object_missing``, ``timeout``,
 ``collision``). A skill that
@@ -31,7 +31,8 @@ from typing import Any
 import numpy as np
 from py_trees.common import Status
 
-from orchestrator import Input, Node, Output, PortError
+from hrc.errors import HrcError
+from hrc.orchestrator import Input, Node, Output, PortError
 
 from .motion import MotionError
 
@@ -39,7 +40,7 @@ Run = Generator[None, None, Status]
 Wait = Generator[None, None, None]
 
 
-class SkillFailed(Exception):
+class SkillFailed(HrcError):
     """Raised inside a skill's ``run`` to fail with a reason: ``raise SkillFailed("grasp_lost", "...")``."""
 
     def __init__(self, reason: str, message: str = ""):

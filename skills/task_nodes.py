@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
-from orchestrator import Input, Node, Output, PortError
+from hrc.orchestrator import Input, Node, Output, PortError
 
 #: The kinds of deviation ``deviate`` can inject, and the skill failure each leads to.
 KINDS = {"out_of_reach": "unreachable", "taken": "object_missing", "slip": "grasp_missed or grasp_lost"}

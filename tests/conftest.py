@@ -2,18 +2,19 @@
 
 from __future__ import annotations
 
-import os
-
-# headless rendering for the video tests, chosen before any test module imports mujoco
-if not os.environ.get("DISPLAY"):
-    os.environ.setdefault("MUJOCO_GL", "egl")
-
+import sys
 import textwrap
 from pathlib import Path
 
-import pytest
+REPO = Path(__file__).resolve().parents[1]
+# The suite tests the installed package `hrc`. `python -m pytest` from the repository root puts
+# the root on sys.path, where the folders `orchestrator/`, `skills/`, ... would be importable a
+# second time under their bare names; take it off so that every module has one name.
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != REPO]
 
-from orchestrator import RunResult, TreeError, load_tree_text, run
+import pytest  # noqa: E402 - after the sys.path fix above
+
+from hrc.orchestrator import RunResult, TreeError, load_tree_text, run  # noqa: E402
 
 DATA = Path(__file__).parent / "data"
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from orchestrator import Input, Node, Output, Registry, Status
+from hrc.orchestrator import Input, Node, Output, Registry, Status
 
 
 class Probe(Node):

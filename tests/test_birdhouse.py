@@ -8,9 +8,9 @@ import json
 
 import pytest
 
-from orchestrator import load_tree, run
-from orchestrator.runner import Runner
-from scenes.world import MujocoWorld
+from hrc.orchestrator import load_tree, run
+from hrc.orchestrator.runner import Runner
+from hrc.scenes.world import MujocoWorld
 
 PARTS = ["base", "front_panel", "back_panel", "left_panel", "right_panel", "roof_left", "roof_right", "perch"]
 
@@ -65,8 +65,8 @@ def test_the_learned_tables_are_kept_per_participant(tmp_path):
             ["adjustment", "drop_off_distance", "movement_speed", "reaction_time", "success_rate"]
         )
     ]
-    from policies.erao import EraoLayer
-    from policies.store import load_state
+    from hrc.policies.erao import EraoLayer
+    from hrc.policies.store import load_state
 
     first = EraoLayer(layer="high")
     load_state(tmp_path / "cautious" / "adjustment.npz", first)

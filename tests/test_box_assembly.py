@@ -7,10 +7,10 @@ import io
 
 import pytest
 
-from orchestrator import load_tree
-from orchestrator.participant import InteractiveParticipant, open_participant
-from orchestrator.runner import Runner
-from scenes.world import MujocoWorld
+from hrc.orchestrator import load_tree
+from hrc.orchestrator.participant import InteractiveParticipant, open_participant
+from hrc.orchestrator.runner import Runner
+from hrc.scenes.world import MujocoWorld
 
 PLACES = {"base": "place_box", "heater": "place_heater", "tray": "place_tray", "ring": "place_ring"}
 

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from conftest import DATA
 
-from orchestrator.cli import main
+from hrc.orchestrator.cli import main
 
 REPO = Path(__file__).parents[1]
 
@@ -152,10 +152,10 @@ def test_an_existing_report_survives_a_failed_write(capsys, tmp_path):
 
 def test_python_dash_m_and_no_command():
     out = subprocess.run(
-        [sys.executable, "-m", "orchestrator", "run", "--quiet"], cwd=REPO, capture_output=True, text=True
+        [sys.executable, "-m", "hrc", "run", "--quiet"], cwd=REPO, capture_output=True, text=True
     )
     assert out.returncode == 0 and "episodes succeeded" in out.stdout
-    out = subprocess.run([sys.executable, "-m", "orchestrator"], cwd=REPO, capture_output=True, text=True)
+    out = subprocess.run([sys.executable, "-m", "hrc"], cwd=REPO, capture_output=True, text=True)
     assert out.returncode == 2 and "usage: hrc" in out.stdout
 
 
@@ -170,7 +170,7 @@ def test_ctrl_c_halts_the_tree_writes_the_report_and_exits_130(tmp_path):
         [
             sys.executable,
             "-m",
-            "orchestrator",
+            "hrc",
             "run",
             str(tree),
             "--time-limit",

@@ -13,9 +13,9 @@ import json
 import numpy as np
 import pytest
 
-from orchestrator import Registry, load_tree_text, run
-from scenes.person import PersonParams, PlaceTask
-from scenes.world import MujocoWorld
+from hrc.orchestrator import Registry, load_tree_text, run
+from hrc.scenes.person import PersonParams, PlaceTask
+from hrc.scenes.world import MujocoWorld
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from orchestrator.cli import main
+from hrc.orchestrator.cli import main
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -58,8 +58,8 @@ def test_asked_once_the_robot_does_what_the_user_wants_exploring_takes_turns(qui
 
 
 def test_each_users_vectors_are_saved_in_their_profile(quick_run):
-    from policies.eirl import DeviationQ
-    from policies.store import load_state
+    from hrc.policies.eirl import DeviationQ
+    from hrc.policies.store import load_state
 
     _, out, figures = quick_run
     for user in figures["users"]:

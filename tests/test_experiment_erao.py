@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from orchestrator.cli import main
+from hrc.orchestrator.cli import main
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -47,8 +47,8 @@ def test_quick_run_writes_png_plots(quick_run):
 
 
 def test_pretrained_states_load_into_the_trees_policies(quick_run):
-    from policies.erao import EraoLayer
-    from policies.store import load_state
+    from hrc.policies.erao import EraoLayer
+    from hrc.policies.store import load_state
 
     _, out = quick_run
     high = EraoLayer(layer="high")

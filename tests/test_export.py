@@ -9,10 +9,10 @@ from pathlib import Path
 
 import pytest
 
-from orchestrator import Input, MemoryWorld, Node, Output, Registry, Status, load_tree, load_tree_text
-from orchestrator.build import build_tree, new_context
-from orchestrator.export import to_btcpp, to_dot, to_text
-from orchestrator.spec import NodeSpec, TreeSpec
+from hrc.orchestrator import Input, MemoryWorld, Node, Output, Registry, Status, load_tree, load_tree_text
+from hrc.orchestrator.build import build_tree, new_context
+from hrc.orchestrator.export import to_btcpp, to_dot, to_text
+from hrc.orchestrator.spec import NodeSpec, TreeSpec
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
 

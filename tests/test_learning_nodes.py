@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 from conftest import errors_of
 
-from orchestrator import Registry, load_tree_text, run
-from orchestrator.runner import Runner
-from policies.baselines import Fixed
-from policies.policy import Decision, Param, Policy
-from policies.store import PolicyStateError, load_state, save_state
+from hrc.orchestrator import Registry, load_tree_text, run
+from hrc.orchestrator.runner import Runner
+from hrc.policies.baselines import Fixed
+from hrc.policies.policy import Decision, Param, Policy
+from hrc.policies.store import PolicyStateError, load_state, save_state
 
 TREE = """\
 version: 1
@@ -100,7 +100,7 @@ class Counter(Policy):
 
 @pytest.fixture
 def with_counter(monkeypatch):
-    import policies.registry as registry
+    import hrc.policies.registry as registry
 
     kinds = {**registry.policy_kinds(), "counter": Counter}
     monkeypatch.setattr(registry, "_cache", kinds)
@@ -128,7 +128,7 @@ def test_a_crash_mid_save_leaves_the_previous_file(tmp_path, monkeypatch):
     def crash(*args, **kwargs):
         raise OSError("disk pulled out")
 
-    monkeypatch.setattr("policies.store.os.replace", crash)
+    monkeypatch.setattr("hrc.policies.store.os.replace", crash)
     with pytest.raises(OSError, match="disk pulled out"):
         save_state(path, policy)
     assert path.read_bytes() == before
@@ -149,7 +149,7 @@ def test_corrupt_or_mismatched_states_are_clear_errors(tmp_path):
 
 
 def test_a_bad_profile_stops_the_run_before_it_starts(with_counter, tmp_path, capsys):
-    from orchestrator.cli import main
+    from hrc.orchestrator.cli import main
 
     tree = tmp_path / "t.yaml"
     tree.write_text(TREE.replace("{kind: fixed, option: right}", "{kind: counter}"))
@@ -162,7 +162,7 @@ def test_a_bad_profile_stops_the_run_before_it_starts(with_counter, tmp_path, ca
 
 
 def test_hrc_list_shows_policy_kinds(capsys):
-    from orchestrator.cli import main
+    from hrc.orchestrator.cli import main
 
     assert main(["list", "--json"]) == 0
     kinds = {k["kind"]: k for k in json.loads(capsys.readouterr().out)["policy_kinds"]}

@@ -6,7 +6,7 @@ import textwrap
 
 from probe import registry_with_probe
 
-from orchestrator import MemoryWorld, RunResult, load_tree_text, run
+from hrc.orchestrator import MemoryWorld, RunResult, load_tree_text, run
 
 REG = registry_with_probe()
 

@@ -7,9 +7,9 @@ import textwrap
 
 import pytest
 
-from orchestrator import TreeError, load_tree_text, run
-from orchestrator.participant import EMOTIONS, InteractiveParticipant, ParticipantError, open_participant
-from scenes.participants import EraoParticipant
+from hrc.orchestrator import TreeError, load_tree_text, run
+from hrc.orchestrator.participant import EMOTIONS, InteractiveParticipant, ParticipantError, open_participant
+from hrc.scenes.participants import EraoParticipant
 
 PROFILE = """\
 model: erao
@@ -148,7 +148,7 @@ def test_a_tree_asks_the_participant_and_rewards_their_emotion(tmp_path):
 
 
 def test_unknown_participant_on_the_command_line(capsys):
-    from orchestrator.cli import main
+    from hrc.orchestrator.cli import main
 
     assert main(["run", "assembly_demo", "--participant", "nobody"]) == 2
     assert "participant 'nobody' not found" in capsys.readouterr().err

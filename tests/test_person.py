@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from scenes.person import PersonBody, PersonParams
+from hrc.scenes.person import PersonBody, PersonParams
 
 REST, REGION = np.array([1.0, 0.15, 0.05]), np.array([0.62, 0.0, 0.30])
 

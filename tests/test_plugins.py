@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from orchestrator import Input, Node, Registry, Status, load_tree_text, run
-from orchestrator.errors import RegistryError
+from hrc.errors import RegistryError
+from hrc.orchestrator import Input, Node, Registry, Status, load_tree_text, run
 
 PLUGIN = Path(__file__).parent / "plugins" / "hrc_demo_plugin"
 
@@ -44,9 +44,9 @@ def plugin_site(tmp_path_factory) -> Path:
 
 
 def hrc(args: list[str], site: Path, tmp_path: Path) -> subprocess.CompletedProcess:
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(site), str(Path(__file__).parents[1])])}
+    env = {**os.environ, "PYTHONPATH": str(site)}
     return subprocess.run(
-        [sys.executable, "-m", "orchestrator", *args], env=env, cwd=tmp_path, capture_output=True, text=True
+        [sys.executable, "-m", "hrc", *args], env=env, cwd=tmp_path, capture_output=True, text=True
     )
 
 
@@ -72,11 +72,11 @@ def test_a_tree_uses_the_plugin_node_unchanged(plugin_site, tmp_path):
     assert report["episodes"][0]["ticks"] == 3
     # and without the plug-in installed, the same file is invalid, with a clear message
     bare = subprocess.run(
-        [sys.executable, "-m", "orchestrator", "validate", str(tree)],
+        [sys.executable, "-m", "hrc", "validate", str(tree)],
         cwd=tmp_path,
         capture_output=True,
         text=True,
-        env={**os.environ, "PYTHONPATH": str(Path(__file__).parents[1])},
+        env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"},
     )
     assert bare.returncode == 2 and "beeps.yaml:5:7: error: unknown node type 'beep'" in bare.stderr
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from skills.poses import closing_yaw, looking_along, ray_miss, top_down
+from hrc.skills.poses import closing_yaw, looking_along, ray_miss, top_down
 
 
 @pytest.mark.parametrize("axis", [0, 1, 2])

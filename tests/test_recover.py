@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import pytest
 
-from orchestrator import Input, MemoryWorld, Node, Registry, Status, TreeError, load_tree_text
-from orchestrator.participant import Participant
-from orchestrator.runner import Runner
+from hrc.orchestrator import Input, MemoryWorld, Node, Registry, Status, TreeError, load_tree_text
+from hrc.orchestrator.participant import Participant
+from hrc.orchestrator.runner import Runner
 
 
 class TableWorld(MemoryWorld):

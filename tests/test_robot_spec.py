@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from scenes.robot import RobotSpecError, load_robot_spec
+from hrc.scenes.robot import RobotSpecError, load_robot_spec
 
 
 def test_the_panda_spec():

@@ -8,7 +8,7 @@ import json
 import pytest
 from probe import registry_with_probe
 
-from orchestrator import MemoryWorld, TreeError, load_tree, load_tree_text, run
+from hrc.orchestrator import MemoryWorld, TreeError, load_tree, load_tree_text, run
 
 REG = registry_with_probe()
 

@@ -10,9 +10,9 @@ import jsonschema
 import pytest
 import yaml
 
-from orchestrator import Input, Node, Output, Registry, Status, TreeError, load_tree_text
-from orchestrator.schema import schema_json, tree_schema
-from orchestrator.treefile import TOP_LEVEL_KEYS
+from hrc.orchestrator import Input, Node, Output, Registry, Status, TreeError, load_tree_text
+from hrc.orchestrator.schema import schema_json, tree_schema
+from hrc.orchestrator.treefile import TOP_LEVEL_KEYS
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from orchestrator import load_tree, load_tree_text, run
-from scenes.world import MujocoWorld
+from hrc.orchestrator import load_tree, load_tree_text, run
+from hrc.scenes.world import MujocoWorld
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
@@ -87,7 +87,7 @@ def test_point_ray_passes_within_2_cm_of_the_target(world):
 
 
 def test_gaze_points_the_head_within_3_degrees(world):
-    from skills.gaze import gaze_error_deg
+    from hrc.skills.gaze import gaze_error_deg
 
     for target in ("block_red", "person_hand", "place_b"):
         result = run_tree(f"root:\n  gaze: {{target: {target}}}\n", world)
@@ -144,7 +144,7 @@ def test_kinematic_mode_runs_the_same_tree(tmp_path):
 
 
 def nudge_registry():
-    from orchestrator import Input, Node, Registry, Status
+    from hrc.orchestrator import Input, Node, Registry, Status
 
     class NudgePart(Node):
         """Move a part by ``offset`` (m) once, ``at`` simulated seconds after it starts."""

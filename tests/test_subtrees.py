@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from conftest import DATA, run_yaml
 
-from orchestrator import load_tree, run
+from hrc.orchestrator import load_tree, run
 
 
 def test_instances_have_private_keys_and_remapped_ports():

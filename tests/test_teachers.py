@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from orchestrator import TreeError
-from orchestrator.participant import open_participant
-from orchestrator.source import load_yaml_text
-from scenes.teachers import TeachingParticipant, read_teacher
+from hrc.orchestrator import TreeError
+from hrc.orchestrator.participant import open_participant
+from hrc.orchestrator.source import load_yaml_text
+from hrc.scenes.teachers import TeachingParticipant, read_teacher
 
 HEATER = ["retry", "pick_place tray", "pick_place ring", "giveup"]
 
@@ -66,7 +66,7 @@ def test_a_bad_profile_names_the_file_line_and_value():
 
 
 def test_a_participant_that_cannot_answer_what_the_tree_asks_is_a_usage_error(capsys):
-    from orchestrator.cli import main
+    from hrc.orchestrator.cli import main
 
     assert main(["run", "box_assembly", "--participant", "cautious", "--physics", "kinematic"]) == 2
     err = capsys.readouterr().err

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from conftest import DATA, errors_of
 
-from orchestrator import TreeError, load_tree
+from hrc.orchestrator import TreeError, load_tree
 
 
 def diagnostics(path: Path) -> list[str]:
@@ -98,7 +98,7 @@ def test_bad_reference_syntax():
 
 
 def test_a_key_read_is_fine_once_anything_writes_it():
-    from orchestrator import load_tree_text
+    from hrc.orchestrator import load_tree_text
 
     tree = load_tree_text(
         "version: 1\nroot:\n  sequence:\n    - check: {key: n, value: 2}\n    - set: {key: n, value: 2}\n"
@@ -107,7 +107,7 @@ def test_a_key_read_is_fine_once_anything_writes_it():
 
 
 def test_keys_given_by_the_caller_are_known():
-    from orchestrator import load_tree_text
+    from hrc.orchestrator import load_tree_text
 
     text = "version: 1\nroot:\n  check: {key: speed, op: '>', value: 0}\n"
     with pytest.raises(TreeError):
@@ -221,7 +221,7 @@ def test_subtree_expansion_is_bounded():
 
 
 def test_shorthand_for_a_single_required_port():
-    from orchestrator import load_tree_text
+    from hrc.orchestrator import load_tree_text
 
     tree = load_tree_text("version: 1\nroot:\n  wait: 0.5\n")
     assert tree.root is not None and tree.root.params == {"seconds": 0.5}

@@ -122,6 +122,6 @@ root:
           - reward:
               signal: "{emotion}"
               observe: {emotion: "{emotion}"}
-              # Eq. 1 of the paper as policies.erao.emotion_reward maps it (R = 1)
+              # Eq. 1 of the paper as hrc.policies.erao.emotion_reward maps it (R = 1)
               table: {happiness: 1, neutral: 1, surprise: 0, anger: -1, disgust: -1, fear: -1, sadness: -1}
           - append: {key: done, value: "{wanted}"}

@@ -4,7 +4,7 @@ Each experiment is a function ``run(out, quick, seed, progress) -> dict`` that w
 ``figures.json`` and its PNG plots into ``out`` and returns the figures. They are imported only
 when run (they need matplotlib)::
 
-    from orchestrator.experiments import run_experiment
+    from hrc.orchestrator.experiments import run_experiment
     figures = run_experiment("erao", Path("out"), quick=True, seed=0, progress=None)
 """
 
@@ -17,8 +17,8 @@ from typing import Any
 
 #: Experiment name -> "module:function" (imported lazily).
 EXPERIMENTS: dict[str, str] = {
-    "erao": "orchestrator.experiments.erao:run",
-    "eirl": "orchestrator.experiments.eirl:run",
+    "erao": "hrc.orchestrator.experiments.erao:run",
+    "eirl": "hrc.orchestrator.experiments.eirl:run",
 }
 
 Progress = Callable[[str, float], None]

@@ -41,12 +41,12 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator.experiments import figure
-from orchestrator.participant import open_participant
-from orchestrator.runner import Runner, write_json_atomic
-from orchestrator.spec import TreeSpec
-from orchestrator.treefile import load_tree
-from orchestrator.world import open_world
+from hrc.orchestrator.experiments import figure
+from hrc.orchestrator.participant import open_participant
+from hrc.orchestrator.runner import Runner, write_json_atomic
+from hrc.orchestrator.spec import TreeSpec
+from hrc.orchestrator.treefile import load_tree
+from hrc.orchestrator.world import open_world
 
 TREE = "box_assembly"
 POLICY = "deviations"

@@ -4,7 +4,7 @@
 
 1. **Pre-training on random emotions** (the paper's Fig. 5): four low layers (one per adjustment
    type, with the sub-actions of ``trees/birdhouse_handover.yaml``) and then the high layer over
-   the four types, by :func:`policies.erao.pretrain` (quick 300, full 2000 episodes per phase).
+   the four types, by :func:`hrc.policies.erao.pretrain` (quick 300, full 2000 episodes per phase).
    With random emotions the next emotion does not depend on the action, so a low layer's expected
    reward is (2 R - 4 R) / 7 = -2/7 whatever it learns (two pleasant, four negative emotions, one
    zero): the running average settles there; the high layer's (weighted by Eqs. 4-5) just above.
@@ -64,14 +64,14 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator.experiments import figure
-from orchestrator.participant import open_participant
-from orchestrator.runner import Runner, RunResult, merge_outcomes, write_json_atomic
-from orchestrator.spec import PolicySpec, TreeSpec
-from orchestrator.treefile import load_tree
-from orchestrator.world import open_world
-from policies.erao import EMOTIONS, NEGATIVE, PAPER_ACTIONS, PLEASANT, EraoLayer, pretrain
-from policies.store import save_state
+from hrc.orchestrator.experiments import figure
+from hrc.orchestrator.participant import open_participant
+from hrc.orchestrator.runner import Runner, RunResult, merge_outcomes, write_json_atomic
+from hrc.orchestrator.spec import PolicySpec, TreeSpec
+from hrc.orchestrator.treefile import load_tree
+from hrc.orchestrator.world import open_world
+from hrc.policies.erao import EMOTIONS, NEGATIVE, PAPER_ACTIONS, PLEASANT, EraoLayer, pretrain
+from hrc.policies.store import save_state
 
 TREE = "birdhouse_handover"
 HIGH = "adjustment"  # the tree's high-layer policy
@@ -310,7 +310,7 @@ def preferred_choices(
     profile: Any, emotion: str, options: dict[str, list[str]], values: dict[str, dict[str, Any]]
 ) -> set[tuple[str, str]]:
     """The (type, sub-action) pairs the profile prefers in ``emotion`` (the module docstring's rules)."""
-    from skills.handover import DROP_OFF_DISTANCES
+    from hrc.skills.handover import DROP_OFF_DISTANCES
 
     speeds = {o: float(v) for o, v in values["movement_speed"].items()}
     delays = {o: float(v) for o, v in values["reaction_time"].items()}

@@ -1,6 +1,6 @@
 """The built-in node types: composites, decorators, blackboard nodes and simple leaves.
 
-Importing this package registers them in :data:`orchestrator.registry.BUILTINS`.
+Importing this package registers them in :data:`hrc.orchestrator.registry.BUILTINS`.
 """
 
 from . import (  # noqa: F401

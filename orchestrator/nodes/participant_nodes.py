@@ -6,7 +6,7 @@
     - react: {experience: "{experience}", emotion: emotion}        # how the handover felt
 
 The run's participant is a simulated model from a profile (``--participant cautious``) or a real
-person at the terminal (``--participant interactive``); see :mod:`orchestrator.participant`.
+person at the terminal (``--participant interactive``); see :mod:`hrc.orchestrator.participant`.
 """
 
 from __future__ import annotations

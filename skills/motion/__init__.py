@@ -1,7 +1,7 @@
 """Motion planning for the arm skills: IK (mink), jerk-limited trajectories (ruckig), straight
 tool lines, and a torque check by inverse dynamics (pinocchio).
 
-Everything is built from a :class:`scenes.robot.RobotSpec` and the robot's MJCF; nothing is
+Everything is built from a :class:`hrc.scenes.robot.RobotSpec` and the robot's MJCF; nothing is
 specific to one robot::
 
     planner = MotionPlanner(load_robot_spec("panda"))

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from scenes.robot import RobotSpec, position_limits
+from hrc.scenes.robot import RobotSpec, position_limits
 
 from .exceptions import ArmDefinitionError
 

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from scenes.robot import Limits
+from hrc.scenes.robot import Limits
 
 from .exceptions import PlanningError, Unreachable
 from .ik import IKSolver

@@ -8,7 +8,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from scenes.robot import RobotSpec
+from hrc.scenes.robot import RobotSpec
 
 from .exceptions import ArmDefinitionError
 from .trajectory import Trajectory

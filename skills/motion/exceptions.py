@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from hrc.errors import HrcError, InputError
 
-class MotionError(Exception):
+
+class MotionError(HrcError):
     """Base class of the motion stack's exceptions."""
 
     reason: str = "motion_failed"
@@ -91,7 +93,7 @@ class PlanningError(MotionError):
     reason = "planning_failed"
 
 
-class ArmDefinitionError(MotionError, ValueError):
+class ArmDefinitionError(MotionError, InputError):
     """The robot's spec and MJCF do not describe an arm the motion stack can plan for."""
 
     reason = "invalid_robot"

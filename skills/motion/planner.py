@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from scenes.robot import RobotSpec
+from hrc.scenes.robot import RobotSpec
 
 from .arm_model import ArmModel
 from .cartesian import line_path, time_line

@@ -11,7 +11,7 @@ import numpy as np
 import numpy.typing as npt
 import ruckig
 
-from scenes.robot import Limits
+from hrc.scenes.robot import Limits
 
 from .exceptions import JointLimitViolation, PlanningError
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from policies.eirl import DeviationQ, ExploreHandling, deviation_key
-from policies.policy import PolicyError
-from policies.store import load_state, save_state
+from hrc.policies.eirl import DeviationQ, ExploreHandling, deviation_key
+from hrc.policies.policy import PolicyError
+from hrc.policies.store import load_state, save_state
 
 SEEN = {"state": ["base"], "step": "heater", "deviation": "grasp_missed"}
 ACTIONS = ["retry", "pick_place tray", "pick_place ring", "giveup"]

@@ -10,8 +10,8 @@ import json
 import numpy as np
 import pytest
 
-from policies.erao import EMOTIONS, PAPER_ACTIONS, EraoLayer, emotion_reward, pretrain
-from policies.policy import Decision, PolicyError
+from hrc.policies.erao import EMOTIONS, PAPER_ACTIONS, EraoLayer, emotion_reward, pretrain
+from hrc.policies.policy import Decision, PolicyError
 
 SPEED = ["stop", "slow", "default"]
 TYPES = list(PAPER_ACTIONS)  # movement_speed, drop_off_distance, reaction_time, success_rate
@@ -190,7 +190,7 @@ def test_a_trained_layer_saved_and_loaded_acts_the_same():
 
 
 def test_a_layer_survives_the_policy_store_without_pickle(tmp_path):
-    store = pytest.importorskip("policies.store")
+    store = pytest.importorskip("hrc.policies.store")
     speed = layer_with({"fear": [0.5, 0.0, -0.2]}, choices={"fear": [2, 0, 1]})
     speed.learn(chose("fear", "stop"), 1.0, {"emotion": "neutral"})
     store.save_state(tmp_path / "speed.npz", speed)

@@ -8,10 +8,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pytest
 
-from scenes.robot import Limits, RobotSpec, load_robot_spec
+from hrc.scenes.robot import Limits, RobotSpec, load_robot_spec
 
 if TYPE_CHECKING:
-    from skills.motion import MotionPlanner, Trajectory
+    from hrc.skills.motion import MotionPlanner, Trajectory
 
 #: Tool pointing straight down (the tool z axis along -z of the world).
 DOWN = np.diag([1.0, -1.0, -1.0])
@@ -24,7 +24,7 @@ def spec() -> RobotSpec:
 
 @pytest.fixture(scope="session")
 def planner(spec: RobotSpec) -> MotionPlanner:
-    from skills.motion import MotionPlanner
+    from hrc.skills.motion import MotionPlanner
 
     return MotionPlanner(spec)
 

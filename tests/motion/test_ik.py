@@ -7,7 +7,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from skills.motion import IKSolver, Unreachable
+from hrc.skills.motion import IKSolver, Unreachable
 
 
 @pytest.fixture(scope="module")

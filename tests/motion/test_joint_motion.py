@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from skills.motion import JointLimitViolation, plan_joint_motion
+from hrc.skills.motion import JointLimitViolation, plan_joint_motion
 
 TOLERANCE = 1.01  # finite differences of samples, 1 % over a limit at most
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from skills.motion import Unreachable
+from hrc.skills.motion import Unreachable
 
 TABLE_POINT = np.array([0.5, 0.1, 0.0])  # on the table top, in front of the robot
 HIGH = TABLE_POINT + np.array([0.0, 0.0, 0.15])
@@ -67,7 +67,7 @@ def test_a_line_to_where_the_tool_is_does_not_move(planner, above):
 
 
 def test_the_vectorised_timing_equals_ruckigs_own(planner, down):
-    from skills.motion.path_motion import PathMotion
+    from hrc.skills.motion.path_motion import PathMotion
 
     q0 = planner.spec.home
     pos, _ = planner.arm.fk(q0)

@@ -9,8 +9,8 @@ import textwrap
 import numpy as np
 import pytest
 
-from scenes.robot import load_robot_spec
-from skills.motion import ArmDefinitionError, ArmModel, MotionPlanner
+from hrc.scenes.robot import load_robot_spec
+from hrc.skills.motion import ArmDefinitionError, ArmModel, MotionPlanner
 
 ARM6_XML = """
 <mujoco model="arm6">

@@ -1,7 +1,7 @@
 """A node type and a learner shipped in their own package, found through the entry-point groups."""
 
-from orchestrator import Input, Node, Output, Status
-from policies.policy import Decision, Param, Policy
+from hrc.orchestrator import Input, Node, Output, Status
+from hrc.policies.policy import Decision, Param, Policy
 
 
 class Beep(Node):

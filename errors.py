@@ -1,0 +1,142 @@
+"""The errors of hrc: one base class, one subclass per kind of bad input, and diagnostics.
+
+Every error hrc raises on purpose is an :class:`HrcError`. Bad input of any kind, a file or an
+argument that cannot be used, is an :class:`InputError`; the CLI exits with code 2 for it and
+prints its message (or each diagnostic) without a traceback::
+
+    HrcError
+    ├── InputError                      exit 2: bad input, nothing ran or nothing more runs
+    │   ├── LocatedError                diagnostics, each at FILE:LINE:COL
+    │   │   ├── TreeError               a tree file or a file it includes
+    │   │   └── RobotSpecError          a robot spec file (also a SceneError)
+    │   ├── SceneError                  a scene cannot be loaded or lacks what is needed
+    │   │   └── WorldError              a world cannot be opened (unknown kind, bad option)
+    │   ├── PolicyError                 a policy's kind, parameters or saved state
+    │   │   └── PolicyStateError        a saved policy profile cannot be read
+    │   ├── ParticipantError            a participant profile or model
+    │   ├── UsageError                  the command line or the Python API
+    │   ├── RegistryError               a node type or plug-in that cannot be registered
+    │   └── VideoError                  a video cannot be recorded here
+    └── (run-time failures raised inside a run: MotionError, SkillFailed, PortError)
+
+A problem in a tree file becomes a :class:`Diagnostic` that names the file, the line and the
+column, says what is wrong and, where it can, how to fix it::
+
+    trees/demo.yaml:12:7: error: unknown node type 'sequnce'
+      hint: did you mean 'sequence'?
+
+Loading and validation collect all the diagnostics of a file they can find in one pass and raise
+one :class:`TreeError` with the list.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Location:
+    """A place in a file: 1-based line and column."""
+
+    file: str
+    line: int
+    col: int
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}"
+
+
+@dataclass(frozen=True)
+class Diagnostic:
+    """One problem in a tree file."""
+
+    location: Location
+    message: str
+    hint: str | None = None
+    severity: str = "error"
+
+    def __str__(self) -> str:
+        text = f"{self.location}: {self.severity}: {self.message}"
+        if self.hint:
+            text += f"\n  hint: {self.hint}"
+        return text
+
+
+class HrcError(Exception):
+    """Base class of every error hrc raises on purpose."""
+
+
+class InputError(HrcError):
+    """Bad input: a file, a value or an argument that cannot be used (the CLI exits with 2)."""
+
+
+class LocatedError(InputError):
+    """Bad input found in a file: ``diagnostics`` lists every problem, each at FILE:LINE:COL."""
+
+    def __init__(self, diagnostics: Iterable[Diagnostic]):
+        self.diagnostics = sorted(
+            diagnostics, key=lambda d: (d.location.file, d.location.line, d.location.col)
+        )
+        super().__init__("\n".join(str(d) for d in self.diagnostics))
+
+
+class TreeError(LocatedError):
+    """A tree file (or a file it includes) is invalid. ``diagnostics`` lists every problem found."""
+
+
+class SceneError(InputError):
+    """A scene could not be loaded or lacks what the world needs (named in the message)."""
+
+
+class RobotSpecError(SceneError, LocatedError):
+    """A robot spec file is invalid (the diagnostics name file, line and the bad value)."""
+
+
+class WorldError(SceneError):
+    """A world could not be opened (unknown kind, missing scene, bad option)."""
+
+
+class PolicyError(InputError):
+    """A policy could not be made or used: unknown kind, bad parameter, bad option."""
+
+
+class PolicyStateError(PolicyError):
+    """A saved policy profile cannot be read (corrupt, another kind, another version)."""
+
+
+class ParticipantError(InputError):
+    """A participant could not be made (unknown profile or model, bad profile file)."""
+
+
+class UsageError(InputError):
+    """The command line or the Python API was called with a bad argument."""
+
+
+class RegistryError(InputError):
+    """A node type could not be registered (bad declaration, duplicate name, broken plug-in)."""
+
+
+class VideoError(InputError):
+    """A video cannot be recorded here (no offscreen rendering, no encoder, bad file name)."""
+
+
+def did_you_mean(word: str, candidates: Iterable[str], synonyms: dict[str, str] | None = None) -> str | None:
+    """Return a ``did you mean 'x'?`` hint for a misspelt ``word``, or None.
+
+    >>> did_you_mean("sequnce", ["sequence", "selector"])
+    "did you mean 'sequence'?"
+    """
+    if synonyms and word.lower() in synonyms:
+        return f"did you mean '{synonyms[word.lower()]}'?"
+    pool = list(candidates)
+    lowered = {c.lower(): c for c in pool}
+    if word.lower() in lowered:
+        return f"did you mean '{lowered[word.lower()]}'? (names are case-sensitive)"
+    close = difflib.get_close_matches(word, pool, n=3, cutoff=0.6)
+    if not close:
+        return None
+    if len(close) == 1:
+        return f"did you mean '{close[0]}'?"
+    return "did you mean " + " or ".join(f"'{c}'" for c in close) + "?"
