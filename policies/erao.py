@@ -46,6 +46,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from hrc.policies.policy import Decision, Param, Policy, PolicyError
 
@@ -106,6 +107,10 @@ class EraoLayer(Policy):
         Param("reward", float, 1.0, "R of Eq. 1: +R pleasant next emotion, -R negative one", minimum=0.0),
     )
 
+    options: tuple[str, ...]  # the columns, fixed by the first act (or load)
+    q: NDArray[np.float64]  # Q[s, a] of Eq. 2: rows EMOTIONS, columns options
+    choices: NDArray[np.int64]  # choices[s, a] of Eq. 5: updates per pair
+
     def __init__(self, rng: np.random.Generator | None = None, **config: Any):
         super().__init__(rng, **config)
         c = self.config
@@ -119,9 +124,7 @@ class EraoLayer(Policy):
                 f"parameter 'epsilon_min' of policy kind 'erao': {c['epsilon_min']} is above "
                 f"epsilon_start {c['epsilon_start']}; epsilon only decays"
             )
-        self.options: tuple[str, ...] | None = None  # the columns, fixed by the first act (or load)
-        self.q: np.ndarray | None = None  # Q[s, a] of Eq. 2: rows EMOTIONS, columns options
-        self.choices: np.ndarray | None = None  # choices[s, a] of Eq. 5: updates per pair
+        self._empty()
         self.steps = 0  # updates so far: the clock of Eq. 3's decay
 
     @property
@@ -154,7 +157,7 @@ class EraoLayer(Policy):
     def learn(
         self, decision: Decision, reward: float, next_observation: Mapping[str, Any] | None = None
     ) -> dict[str, Any]:
-        if self.q is None:
+        if not self.options:
             raise PolicyError("erao layer asked to learn before it chose anything (no Q-table yet)")
         if tuple(decision.options) != self.options:
             raise PolicyError(
@@ -191,10 +194,7 @@ class EraoLayer(Policy):
         return {"td_error": float(td_error), "reward": r, **out}
 
     def state(self) -> dict[str, Any]:
-        if self.options is None:  # nothing chosen yet: an empty table
-            options, q, choices = [], np.zeros((len(EMOTIONS), 0)), np.zeros((len(EMOTIONS), 0), np.int64)
-        else:
-            options, q, choices = list(self.options), self.q.copy(), self.choices.copy()
+        options, q, choices = list(self.options), self.q.copy(), self.choices.copy()
         return {
             "layer": self.config["layer"],
             "emotions": list(EMOTIONS),
@@ -218,7 +218,7 @@ class EraoLayer(Policy):
         options = tuple(state["options"])
         if not all(isinstance(o, str) for o in options) or len(set(options)) != len(options):
             raise PolicyError(f"erao state's options must be distinct names, got {list(options)}")
-        if self.options is not None and options != self.options:
+        if self.options and options != self.options:
             raise PolicyError(
                 f"erao state is for options {list(options)}, "
                 f"but this layer chooses among {list(self.options)}"
@@ -240,13 +240,19 @@ class EraoLayer(Policy):
         if options:
             self.options, self.q, self.choices = options, q.copy(), choices.astype(np.int64)
         else:
-            self.options, self.q, self.choices = None, None, None
+            self._empty()
         self.steps = int(steps)
+
+    def _empty(self) -> None:
+        """No options yet: the table has no columns until the first act (or load) fixes them."""
+        self.options = ()
+        self.q = np.zeros((len(EMOTIONS), 0))
+        self.choices = np.zeros((len(EMOTIONS), 0), np.int64)
 
     def _table(self, options: Sequence[str]) -> None:
         """Create the Q-table for the first options; afterwards, insist on the same options."""
         options = tuple(options)
-        if self.options is None:
+        if not self.options:
             if not options or len(set(options)) != len(options):
                 raise PolicyError(f"erao layer needs distinct options to choose among, got {list(options)}")
             self.options = options
@@ -376,7 +382,7 @@ def _pretrain_options(
 ) -> tuple[str, ...]:
     if options is not None and name in options:
         return tuple(options[name])
-    if layer.options is not None:
+    if layer.options:
         return layer.options
     if name in PAPER_ACTIONS:
         return PAPER_ACTIONS[name]
@@ -403,5 +409,5 @@ def _check_preferences(
 
 
 def _running_mean(values: Sequence[float]) -> list[float]:
-    values = np.asarray(values, dtype=float)
-    return (np.cumsum(values) / np.arange(1, len(values) + 1)).tolist()
+    array = np.asarray(values, dtype=float)
+    return list((np.cumsum(array) / np.arange(1, len(array) + 1)).tolist())

@@ -59,7 +59,7 @@ def save_state(path: Path, policy: Policy) -> None:
     arrays = _encode(policy.state())
     arrays["__meta__"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
     buffer = io.BytesIO()
-    np.savez(buffer, **arrays)
+    np.savez(buffer, **arrays)  # type: ignore[arg-type]  # numpy stubs type **kwds as allow_pickle
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "wb") as stream:
         stream.write(buffer.getvalue())
