@@ -14,6 +14,8 @@ from __future__ import annotations
 import sys
 from importlib import metadata
 
+from hrc.errors import PolicyError
+
 from .policy import Policy
 
 ENTRY_POINT_GROUP = "hrc_orchestrator.policies"
@@ -38,6 +40,27 @@ def policy_kinds() -> dict[str, type[Policy]]:
                 print(f"hrc: warning: {problems[-1]}", file=sys.stderr)
         _cache = kinds
     return _cache
+
+
+def register(cls: type[Policy]) -> type[Policy]:
+    """Add a policy kind in this process (a learner defined in a script or a test); returns ``cls``.
+
+    An installed package declares its kinds in the entry-point group instead, so that ``hrc`` on
+    the command line finds them too. A kind's name is its ``kind``; it must not be taken already.
+
+    >>> from hrc.policies.baselines import Fixed
+    >>> class Stubborn(Fixed):
+    ...     kind = "stubborn"
+    >>> register(Stubborn) is Stubborn and "stubborn" in policy_kinds()
+    True
+    """
+    if not (isinstance(cls, type) and issubclass(cls, Policy)) or not cls.kind:
+        raise PolicyError(f"{cls!r} is not a Policy subclass with a 'kind'")
+    kinds = policy_kinds()
+    if kinds.get(cls.kind, cls) is not cls:
+        raise PolicyError(f"policy kind '{cls.kind}' is taken (by {kinds[cls.kind].__module__})")
+    kinds[cls.kind] = cls
+    return cls
 
 
 def reset_cache() -> None:
