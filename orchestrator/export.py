@@ -340,8 +340,8 @@ def _builtin_attrs(spec: NodeSpec, node_type: NodeType) -> tuple[str, dict[str, 
         # hrc fails as soon as more than n - needed children have failed
         return "Parallel", {"success_count": str(needed), "failure_count": str(n - needed + 1)}
     if spec.type in _COUNTS:
-        port, attribute = _COUNTS[spec.type]
-        count = params.get(port)
+        port_name, attribute = _COUNTS[spec.type]
+        count = params.get(port_name)
         if isinstance(count, bool) or not isinstance(count, int):
             return None
         return BTCPP_BUILTINS[spec.type], {attribute: str(count)}
