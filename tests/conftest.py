@@ -19,6 +19,21 @@ from hrc.orchestrator import RunResult, TreeError, load_tree_text, run  # noqa: 
 DATA = Path(__file__).parent / "data"
 
 
+class _RootIsNotATestPackage:
+    """pytest collects every folder with an ``__init__.py`` on the way to a test as a package and
+    imports it under the folder's name; the repository root is the package ``hrc`` (installed
+    under that name), so it is collected as a plain folder instead."""
+
+    @pytest.hookimpl(tryfirst=True)
+    def pytest_collect_directory(self, path: Path, parent: pytest.Collector) -> pytest.Collector | None:
+        return pytest.Dir.from_parent(parent, path=path) if path == REPO else None
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    # registered as a plugin (not a conftest hook), so that it is asked about the root folder too
+    config.pluginmanager.register(_RootIsNotATestPackage(), "hrc-root-is-not-a-test-package")
+
+
 def tree_text(body: str) -> str:
     """A tree file around ``body`` (the root node, indented as under 'root:')."""
     return "version: 1\nname: t\nroot:\n" + textwrap.indent(textwrap.dedent(body).strip("\n"), "  ") + "\n"

@@ -69,8 +69,11 @@ def test_no_module_is_importable_under_a_second_name():
     for info in pkgutil.walk_packages(hrc.__path__, "hrc."):
         if not info.name.endswith("__main__"):
             importlib.import_module(info.name)
-    inside = [REPO / f for f in FOLDERS]
+    outside_package = (REPO / "tests", REPO / "benchmarks", REPO / "docs")
     for name, module in list(sys.modules.items()):
         file = getattr(module, "__file__", None)
-        if file and any(Path(file).resolve().is_relative_to(d) for d in inside):
-            assert name.startswith("hrc."), f"{file} is imported as '{name}'"
+        if not file:
+            continue
+        path = Path(file).resolve()
+        if path.is_relative_to(REPO) and not any(path.is_relative_to(d) for d in outside_package):
+            assert name == "hrc" or name.startswith("hrc."), f"{path} is imported as '{name}'"

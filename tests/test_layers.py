@@ -1,0 +1,88 @@
+"""The import contract: every module of hrc belongs to one layer and imports only the layers below it.
+
+The layers are written down in docs/architecture.md; this test is the same table as code. It reads
+the import graph with grimp, which sees every import statement, at the top of a module or inside a
+function alike, so a cycle cannot hide behind an import in a function body.
+"""
+
+from __future__ import annotations
+
+import grimp
+import pytest
+
+#: Module prefix -> layer; a module belongs to the layer of its longest matching prefix.
+LAYER_OF = {
+    "hrc.errors": "kernel",
+    "hrc.policies": "policies",
+    "hrc.skills.motion": "motion",
+    "hrc.scenes": "scenes",
+    "hrc.orchestrator": "core",
+    "hrc.skills": "skills",
+    "hrc.orchestrator.hri": "hri",
+    "hrc": "apps",
+    "hrc.__main__": "apps",
+    "hrc.orchestrator.cli": "apps",
+    "hrc.orchestrator.experiments": "apps",
+}
+
+#: Layer -> the layers it may import (its own included).
+MAY_IMPORT = {
+    "kernel": {"kernel"},
+    "policies": {"policies", "kernel"},
+    "motion": {"motion", "kernel"},
+    "scenes": {"scenes", "motion", "kernel"},
+    "core": {"core", "kernel"},
+    "skills": {"skills", "core", "motion", "kernel"},
+    "hri": {"hri", "core", "policies", "kernel"},
+    "apps": {"apps", "hri", "skills", "core", "scenes", "motion", "policies", "kernel"},
+}
+
+#: Third-party packages a layer must not import (the simulator and the motion libraries stay out of
+#: the tree core, the learners and the HRI layer; plotting stays in the apps).
+FORBIDDEN_PACKAGES = {
+    "kernel": {"numpy", "py_trees", "yaml", "mujoco", "mink", "ruckig", "pinocchio", "matplotlib"},
+    "policies": {"py_trees", "mujoco", "mink", "ruckig", "pinocchio", "matplotlib"},
+    "motion": {"py_trees", "matplotlib"},
+    "scenes": {"py_trees", "mink", "ruckig", "pinocchio", "matplotlib"},
+    "core": {"mujoco", "mink", "ruckig", "pinocchio", "matplotlib"},
+    "skills": {"mujoco", "mink", "ruckig", "pinocchio", "matplotlib"},
+    "hri": {"mujoco", "mink", "ruckig", "pinocchio", "matplotlib"},
+    "apps": set(),
+}
+
+
+def layer_of(module: str) -> str:
+    prefixes = [p for p in LAYER_OF if module == p or module.startswith(p + ".")]
+    return LAYER_OF[max(prefixes, key=len)]
+
+
+@pytest.fixture(scope="module")
+def graph() -> grimp.ImportGraph:
+    return grimp.build_graph("hrc", include_external_packages=True)
+
+
+def test_every_import_points_down_the_layers(graph):
+    wrong = []
+    for module in sorted(m for m in graph.modules if m.startswith("hrc")):
+        layer = layer_of(module)
+        for imported in sorted(graph.find_modules_directly_imported_by(module)):
+            if imported.startswith("hrc"):
+                if layer_of(imported) not in MAY_IMPORT[layer]:
+                    lines = graph.get_import_details(importer=module, imported=imported)
+                    where = ", ".join(f"line {d['line_number']}" for d in lines)
+                    wrong.append(f"{module} ({layer}) imports {imported} ({layer_of(imported)}) at {where}")
+            elif imported.split(".")[0] in FORBIDDEN_PACKAGES[layer]:
+                wrong.append(f"{module} ({layer}) imports {imported}")
+    assert not wrong, "imports against the layers (docs/architecture.md):\n" + "\n".join(wrong)
+
+
+def test_no_package_of_hrc_imports_itself_in_a_cycle(graph):
+    # within a layer, modules may import each other, but not round in a circle between packages
+    packages = sorted({m.rsplit(".", 1)[0] for m in graph.modules if m.startswith("hrc.")})
+    cycles = []
+    for a in packages:
+        for b in packages:
+            if a < b and not b.startswith(a + ".") and not a.startswith(b + "."):
+                if graph.chain_exists(a, b, as_packages=True) and graph.chain_exists(b, a, as_packages=True):
+                    cycles.append(f"{a} <-> {b}")
+    assert not cycles, "packages that import each other: " + ", ".join(cycles)
