@@ -1,10 +1,10 @@
 """Motion planning for the arm skills: IK (mink), jerk-limited trajectories (ruckig), straight
 tool lines, and a torque check by inverse dynamics (pinocchio).
 
-Everything is built from a :class:`hrc.scenes.robot.RobotSpec` and the robot's MJCF; nothing is
-specific to one robot::
+Everything is built from a :class:`~hrc.skills.motion.robot_spec.RobotSpec` (read from the
+robot's spec file) and the robot's MJCF; nothing is specific to one robot::
 
-    planner = MotionPlanner(load_robot_spec("panda"))
+    planner = planner_for(read_robot_spec("scenes/robots/panda/panda.yaml"))
     plan = planner.to_pose(q, pos, rot, speed=0.5)    # raises Unreachable, TorqueLimit, ...
     approach = planner.line(plan.q_end, pos - [0, 0, 0.1], rot, speed=0.3)
     stop = planner.brake(q, qd, qdd)                  # on preemption
@@ -26,7 +26,9 @@ from .ik import IKResult, IKSolver
 from .joint_path import CubicJointPath
 from .orientation import as_rotation_matrix, rotation_angle, slerp
 from .path_motion import PathMotion, limit_ratios, time_path
-from .planner import MotionPlanner, Plan
+from .planner import MotionPlanner, Plan, planner_for
+from .reach import can_reach
+from .robot_spec import Limits, RobotSpec, position_limits, read_robot_spec
 from .trajectory import JointMotion, Trajectory, plan_brake, plan_joint_motion
 
 __all__ = [
@@ -39,20 +41,26 @@ __all__ = [
     "IKSolver",
     "JointLimitViolation",
     "JointMotion",
+    "Limits",
     "MotionError",
     "MotionPlanner",
     "PathMotion",
     "Plan",
     "PlanningError",
+    "RobotSpec",
     "TorqueLimit",
     "Trajectory",
     "Unreachable",
     "as_rotation_matrix",
+    "can_reach",
     "limit_ratios",
     "line_path",
     "plan_brake",
     "plan_joint_motion",
     "plan_line",
+    "planner_for",
+    "position_limits",
+    "read_robot_spec",
     "rotation_angle",
     "slerp",
     "time_line",

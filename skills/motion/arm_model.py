@@ -6,9 +6,8 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from hrc.scenes.robot import RobotSpec, position_limits
-
 from .exceptions import ArmDefinitionError
+from .robot_spec import RobotSpec, position_limits
 
 _MOVABLE = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
 

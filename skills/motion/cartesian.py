@@ -8,13 +8,12 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from hrc.scenes.robot import Limits
-
 from .exceptions import PlanningError, Unreachable
 from .ik import IKSolver
 from .joint_path import CubicJointPath
 from .orientation import as_rotation_matrix, rotation_angle, slerp
 from .path_motion import time_path
+from .robot_spec import Limits
 from .trajectory import START_TOLERANCE, Trajectory, check_speed, check_within, plan_joint_motion
 
 #: Line length per waypoint at the first try, m (the path is made denser if it strays from the line).

@@ -8,9 +8,8 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from hrc.scenes.robot import RobotSpec
-
 from .exceptions import ArmDefinitionError
+from .robot_spec import RobotSpec
 from .trajectory import Trajectory
 
 #: Sample period of the torque check, s: RNEA itself is cheap, the Python loop around it is not, so

@@ -7,10 +7,9 @@ import numpy as np
 import numpy.typing as npt
 import ruckig
 
-from hrc.scenes.robot import Limits
-
 from .exceptions import PlanningError
 from .joint_path import CubicJointPath
+from .robot_spec import Limits
 from .trajectory import Trajectory, check_speed, evaluate_phases
 
 #: Time step of the limit check, s.

@@ -10,14 +10,13 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from hrc.scenes.robot import RobotSpec
-
 from .arm_model import ArmModel
 from .cartesian import line_path, time_line
 from .dynamics import DynamicsChecker, DynamicsReport
 from .exceptions import TorqueLimit
 from .ik import IKSolver
 from .orientation import as_rotation_matrix, rotation_angle
+from .robot_spec import RobotSpec
 from .trajectory import Trajectory, check_speed, plan_brake, plan_joint_motion
 
 
@@ -197,3 +196,19 @@ class MotionPlanner:
                 )
         limit = float(self.dynamics.torque_limits[self.spec.arm_joints.index(report.joint)])
         raise TorqueLimit(report.joint, report.torque, limit, speed)
+
+
+_PLANNERS: dict[tuple[object, ...], MotionPlanner] = {}
+
+
+def planner_for(spec: RobotSpec) -> MotionPlanner:
+    """The motion planner of a robot, built on first use and shared by every world and skill of
+    that robot (a plan depends only on its arguments: the planner keeps nothing between plans)::
+
+        plan = planner_for(world.robot).to_joints(q0, world.robot.home, speed=0.5)
+    """
+    key = spec.identity()
+    planner = _PLANNERS.get(key)
+    if planner is None:
+        planner = _PLANNERS[key] = MotionPlanner(spec)
+    return planner

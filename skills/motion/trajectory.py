@@ -11,9 +11,8 @@ import numpy as np
 import numpy.typing as npt
 import ruckig
 
-from hrc.scenes.robot import Limits
-
 from .exceptions import JointLimitViolation, PlanningError
+from .robot_spec import Limits
 
 #: Tolerance on a start position outside the limits (rounding, not a real violation).
 START_TOLERANCE = 1e-9

@@ -8,7 +8,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pytest
 
-from hrc.scenes.robot import Limits, RobotSpec, load_robot_spec
+from hrc.scenes.robot import load_robot_spec
+from hrc.skills.motion.robot_spec import Limits, RobotSpec
 
 if TYPE_CHECKING:
     from hrc.skills.motion import MotionPlanner, Trajectory

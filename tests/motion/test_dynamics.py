@@ -9,8 +9,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from hrc.scenes.robot import Limits
 from hrc.skills.motion import DynamicsChecker, MotionPlanner, TorqueLimit, plan_joint_motion
+from hrc.skills.motion.robot_spec import Limits
 
 GOAL = np.array([0.45, -0.2, 0.25])  # above the table, in front of the robot
 

@@ -1,0 +1,223 @@
+"""Robot specs: the arm joints, tool frame, gripper, home pose and limits of a robot, read from a
+spec file.
+
+A robot is an MJCF file of its own plus a spec file beside it (``scenes/robots/panda/``). Nothing
+in the skills or the motion stack is hard-wired to one robot: they read what they need from the
+spec. This module reads a spec file by path; :func:`hrc.scenes.robot.load_robot_spec` finds a
+shipped robot by name::
+
+    spec = read_robot_spec(Path("scenes/robots/panda/panda.yaml"))
+    spec.arm_joints[0], spec.limits.velocity[0]   # ('joint1', 2.175)
+    spec.mjcf_path                                # the robot's own MJCF file (pinocchio reads it)
+
+Position limits are not in the spec: they are the joint ranges of the MJCF, read by
+:func:`position_limits` from a compiled model.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import yaml
+
+from hrc.errors import Diagnostic, Location, RobotSpecError
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Per-joint limits of the arm (rad/s, rad/s², rad/s³, Nm)."""
+
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    jerk: np.ndarray
+    torque: np.ndarray
+
+    def scaled(self, speed: float) -> Limits:
+        """Limits for a speed scale in (0, 1]: velocity x s, acceleration x s², jerk x s³.
+
+        Scaling this way makes a trajectory exactly ``1/s`` times slower in time.
+        """
+        return Limits(self.velocity * speed, self.acceleration * speed**2, self.jerk * speed**3, self.torque)
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """What the skills know about a robot."""
+
+    name: str
+    file: Path
+    mjcf_path: Path
+    arm_joints: tuple[str, ...]
+    arm_actuators: tuple[str, ...]
+    home: np.ndarray
+    limits: Limits
+    tool_site: str
+    approach_axis: int  # 0, 1 or 2: the tool-frame axis that points out of the gripper
+    gripper_joints: tuple[str, ...]
+    gripper_actuators: tuple[str, ...]
+    gripper_open: float
+    gripper_closed: float
+    gripper_pads: tuple[str, ...]
+    gripper_max_force: float
+
+    @property
+    def dof(self) -> int:
+        return len(self.arm_joints)
+
+    def identity(self) -> tuple[object, ...]:
+        """A hashable value equal for equal specs (the arrays by their bytes), e.g. to share a
+        planner between the worlds of one robot."""
+        limits = self.limits
+        arrays = (self.home, limits.velocity, limits.acceleration, limits.jerk, limits.torque)
+        names = (self.arm_joints, self.arm_actuators, self.gripper_joints, self.gripper_actuators)
+        names = (*names, self.gripper_pads)
+        numbers = (self.approach_axis, self.gripper_open, self.gripper_closed, self.gripper_max_force)
+        paths = (str(self.file), str(self.mjcf_path))
+        return (self.name, self.tool_site, *paths, *names, *numbers, *(a.tobytes() for a in arrays))
+
+
+class _Node:
+    """A YAML mapping of the spec file with the locations of its values (for the diagnostics)."""
+
+    def __init__(self, file: str, node: yaml.MappingNode | None, loc: Location):
+        self.file, self.loc = file, loc
+        self.values: dict[str, yaml.Node] = {}
+        for key, value in node.value if node is not None else ():
+            if isinstance(key, yaml.ScalarNode):
+                self.values[key.value] = value
+
+    def where(self, key: str) -> Location:
+        node = self.values.get(key)
+        if node is None:
+            return self.loc
+        return Location(self.file, node.start_mark.line + 1, node.start_mark.column + 1)
+
+    def get(self, key: str, default: object = None) -> object:
+        node = self.values.get(key)
+        return default if node is None else yaml.safe_load(yaml.serialize(node))
+
+
+class _Reader:
+    def __init__(self) -> None:
+        self.problems: list[Diagnostic] = []
+
+    def problem(self, loc: Location, message: str) -> None:
+        self.problems.append(Diagnostic(loc, message))
+
+    def section(self, parent: _Node, key: str) -> _Node:
+        node = parent.values.get(key)
+        if not isinstance(node, yaml.MappingNode):
+            self.problem(parent.where(key), f"'{key}' must be a mapping")
+            return _Node(parent.file, None, parent.where(key))
+        return _Node(parent.file, node, parent.where(key))
+
+    def names(self, parent: _Node, key: str, n: int | None = None) -> tuple[str, ...]:
+        value = parent.get(key)
+        if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
+            self.problem(parent.where(key), f"'{key}' must be a list of names, got {value!r}")
+            return ()
+        if n is not None and len(value) != n:
+            self.problem(parent.where(key), f"'{key}' must have {n} entries, got {len(value)}")
+        return tuple(value)
+
+    def numbers(self, parent: _Node, key: str, n: int, positive: bool = True) -> np.ndarray:
+        value = parent.get(key)
+        ok = isinstance(value, list) and len(value) == n
+        ok = ok and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)  # type: ignore[union-attr]
+        if ok and positive:
+            ok = all(v > 0 for v in value)  # type: ignore[union-attr]
+        if not ok:
+            what = f"{n} positive numbers" if positive else f"{n} numbers"
+            self.problem(parent.where(key), f"'{key}' must be a list of {what}, got {value!r}")
+            return np.ones(n)
+        return np.asarray(value, dtype=float)
+
+    def number(self, parent: _Node, key: str) -> float:
+        value = parent.get(key)
+        if not isinstance(value, int | float) or isinstance(value, bool):
+            self.problem(parent.where(key), f"'{key}' must be a number, got {value!r}")
+            return 0.0
+        return float(value)
+
+    def text(self, parent: _Node, key: str) -> str:
+        value = parent.get(key)
+        if not isinstance(value, str) or not value:
+            self.problem(parent.where(key), f"'{key}' must be a name, got {value!r}")
+            return ""
+        return value
+
+
+def _document(path: Path) -> yaml.Node | None:
+    """The spec file's YAML node tree; raises :class:`RobotSpecError` if it cannot be read or parsed."""
+    name = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise RobotSpecError([Diagnostic(Location(name, 1, 1), f"cannot read file: {exc}")]) from None
+    try:
+        return yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        loc = Location(name, mark.line + 1, mark.column + 1) if mark is not None else Location(name, 1, 1)
+        raise RobotSpecError([Diagnostic(loc, "YAML syntax error: " + (exc.problem or str(exc)))]) from None
+    except yaml.YAMLError as exc:
+        raise RobotSpecError([Diagnostic(Location(name, 1, 1), f"YAML error: {exc}")]) from None
+
+
+def read_robot_spec(path: str | Path) -> RobotSpec:
+    """Read and check the robot spec file at ``path``; raises :class:`RobotSpecError` listing every
+    problem, each at FILE:LINE:COL."""
+    path = Path(path)
+    node = _document(path)
+    top = Location(str(path), 1, 1)
+    if not isinstance(node, yaml.MappingNode):
+        raise RobotSpecError([Diagnostic(top, "a robot spec is a mapping (name, mjcf, arm, tool, gripper)")])
+    doc = _Node(str(path), node, top)
+    r = _Reader()
+    arm, tool, gripper = r.section(doc, "arm"), r.section(doc, "tool"), r.section(doc, "gripper")
+    joints = r.names(arm, "joints")
+    n = len(joints) or 1
+    limits_doc = r.section(arm, "limits")
+    limits = Limits(
+        r.numbers(limits_doc, "velocity", n),
+        r.numbers(limits_doc, "acceleration", n),
+        r.numbers(limits_doc, "jerk", n),
+        r.numbers(limits_doc, "torque", n),
+    )
+    axis_name = tool.get("approach_axis", "z")
+    if axis_name not in ("x", "y", "z"):
+        r.problem(tool.where("approach_axis"), f"approach_axis must be x, y or z, got {axis_name!r}")
+        axis_name = "z"
+    mjcf = path.parent / r.text(doc, "mjcf")
+    if r.text(doc, "mjcf") and not mjcf.is_file():
+        r.problem(doc.where("mjcf"), f"MJCF file '{doc.get('mjcf')}' not found (looked for {mjcf})")
+    spec = RobotSpec(
+        name=r.text(doc, "name"),
+        file=path,
+        mjcf_path=mjcf,
+        arm_joints=joints,
+        arm_actuators=r.names(arm, "actuators", n),
+        home=r.numbers(arm, "home", n, positive=False),
+        limits=limits,
+        tool_site=r.text(tool, "site"),
+        approach_axis="xyz".index(str(axis_name)),
+        gripper_joints=r.names(gripper, "joints"),
+        gripper_actuators=r.names(gripper, "actuators"),
+        gripper_open=r.number(gripper, "open"),
+        gripper_closed=r.number(gripper, "closed"),
+        gripper_pads=r.names(gripper, "pads"),
+        gripper_max_force=r.number(gripper, "max_force"),
+    )
+    if r.problems:
+        raise RobotSpecError(r.problems)
+    return spec
+
+
+def position_limits(model: mujoco.MjModel, spec: RobotSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper position limits of the arm joints, from a compiled MuJoCo model."""
+    ids = [model.joint(name).id for name in spec.arm_joints]
+    ranges = np.array([model.jnt_range[i] for i in ids])
+    return ranges[:, 0].copy(), ranges[:, 1].copy()
