@@ -73,6 +73,9 @@ class Context:
     knowledge: Any = None  # the tree's Knowledge (<Agent, Property, Target> relations and places)
     build_node: Callable[..., Any] | None = None  # builds a node while the episode runs (recover)
     watch: Callable[[Any], None] | None = None  # the runner's bookkeeping of such a node
+    #: Questions about a target (a part) that node types of the tree answer, by name: a node that
+    #: plans over targets asks them (recover asks ``reachable``, which ``pick`` answers).
+    queries: dict[str, Callable[[str], bool]] = field(default_factory=dict)
 
     def now(self) -> float:
         """Simulated time of the world, in seconds."""

@@ -8,7 +8,7 @@ actuators into a PD tracker), and moves the person's hand. ::
 
     world = MujocoWorld("workcell_demo")          # a shipped scene by name, or a path
     world.reset(seed=0)
-    world.follow(world.planner.to_joints(world.robot_q(), q_goal, speed=0.5).trajectory)
+    world.follow(planner_for(world.robot).to_joints(world.robot_q(), q_goal, speed=0.5).trajectory)
     while not world.motion_done():
         world.advance()
     world.in_gripper("block_red"), world.on_place("block_red", "place_a")
@@ -162,7 +162,6 @@ class MujocoWorld(World):
         self._friction0 = m.geom_friction.copy()  # make_slip changes these until the gripper opens
         self._priority0 = m.geom_priority.copy()
         self._workspace = self._table_bounds()
-        self._planner = None
         self._site_ids: dict[str, int] = {}
         self._body_ids: dict[str, int] = {}
         self.recorder: Any = None
@@ -211,15 +210,6 @@ class MujocoWorld(World):
             if parent in self.arm_bodies:
                 self.arm_bodies.add(b)
         self._arm_geom_mask = np.isin(m.geom_bodyid, list(self.arm_bodies))
-
-    @property
-    def planner(self) -> Any:
-        """The motion planner of this world's robot (built on first use)."""
-        if self._planner is None:
-            from hrc.skills.motion import MotionPlanner  # the planner lives with the skills
-
-            self._planner = MotionPlanner(self.robot)
-        return self._planner
 
     def reset(self, seed: int) -> None:
         m, d = self.model, self.data
@@ -414,6 +404,37 @@ class MujocoWorld(World):
         pos, rot = self.site_pose("head_gaze")
         return pos, rot[:, 0]
 
+    def head_aim(self, target: np.ndarray, iterations: int = 6) -> tuple[float, float, bool]:
+        """Pan and tilt that point the head's gaze axis at ``target``, and whether the joint ranges
+        cut them short.
+
+        The gaze origin is off the joint axes, so the angles are refined a few times on a scratch
+        copy of the kinematics: each pass corrects pan by the horizontal and tilt by the vertical
+        angle between the gaze axis and the direction to the target.
+        """
+        m = self.model
+        scratch = self.scratch_data()
+        scratch.qpos[:] = self.data.qpos
+        pan_adr, tilt_adr = m.joint("head_pan").qposadr[0], m.joint("head_tilt").qposadr[0]
+        site = m.site("head_gaze").id
+        pan, tilt = self.head_angles()
+        for _ in range(iterations):
+            scratch.qpos[pan_adr], scratch.qpos[tilt_adr] = pan, tilt
+            mujoco.mj_kinematics(m, scratch)
+            origin, axis = scratch.site_xpos[site], scratch.site_xmat[site].reshape(3, 3)[:, 0]
+            want = target - origin
+            pan += np.arctan2(want[1], want[0]) - np.arctan2(axis[1], axis[0])
+            tilt -= np.arctan2(want[2], np.hypot(want[0], want[1])) - np.arctan2(
+                axis[2], np.hypot(axis[0], axis[1])
+            )
+        ranges = [m.jnt_range[m.joint(j).id] for j in ("head_pan", "head_tilt")]
+        (lo_p, hi_p), (lo_t, hi_t) = ranges
+        pan, tilt = float(np.clip(np.angle(np.exp(1j * pan)), lo_p, hi_p)), float(np.clip(tilt, lo_t, hi_t))
+        clipped = any(
+            abs(a - lo) < 1e-6 or abs(a - hi) < 1e-6 for a, (lo, hi) in zip((pan, tilt), ranges, strict=True)
+        )
+        return pan, tilt, clipped
+
     # -- lookups -------------------------------------------------------------------------------
     def has_site(self, name: str) -> bool:
         return mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, name) >= 0
@@ -532,9 +553,9 @@ class MujocoWorld(World):
         return float(np.linalg.norm(offset)) <= tolerance
 
     def robot_collisions(self, allowed: set[str] = frozenset()) -> list[str]:
-        """Names of the bodies the arm touches, other than the parts in ``allowed``."""
+        """Names of the bodies the arm touches, other than the parts in ``allowed`` (kinematic: none)."""
         m, d = self.model, self.data
-        if d.ncon == 0:
+        if d.ncon == 0 or self.physics == "kinematic":
             return []
         geoms = d.contact.geom  # (ncon, 2)
         arm = self._arm_geom_mask[geoms]
@@ -638,6 +659,26 @@ class MujocoWorld(World):
                 self.data.qpos[adr + 2] = self.model.qpos0[adr + 2]
             return
         self.data.eq_active[self._person_welds[part]] = 0
+
+    def person_palm_below(self) -> float:
+        """How far below a part's grasp point the person's palm takes it (m)."""
+        return self.person.params.palm_below
+
+    def person_expect(self, part: str) -> None:
+        """The person wants ``part`` now and brings the hand to the handover region."""
+        self.person.expect(part, self.time_s)
+
+    def person_relax(self) -> None:
+        """The person stops expecting a part."""
+        self.person.relax()
+
+    def person_rejected(self) -> str | None:
+        """The last part the person refused."""
+        return self.person.rejected
+
+    def person_waited_s(self) -> float | None:
+        """From when the person expected a part until they had it (s)."""
+        return self.person.waited_s
 
     def set_participant(self, participant: Any) -> None:
         """Move the person's hand as the participant's profile says (reach speed, reaction time)."""
@@ -763,22 +804,6 @@ class MujocoWorld(World):
         y = STORAGE_Y0 + STORAGE_DY * self.parts.index(part)
         self._teleport(part, np.array([STORAGE_X, y, m.geom_pos[floor][2] + self.rest_height(part)]))
         self.events.append({"event": "deviation", "kind": "taken", "part": part})
-
-    def can_reach(self, part: str, approach: float = 0.10) -> bool:
-        """Whether the robot could pick ``part`` now: IK finds the tool pointing down at the part's
-        grasp point and ``approach`` above it (the pick skill's two poses), from the arm's pose."""
-        from hrc.skills.motion import MotionError  # the world's planner is the skills' own
-        from hrc.skills.poses import top_down
-
-        planner = self.planner
-        grasp = self.grasp_point(part)
-        rot = top_down(0.0, self.robot.approach_axis)
-        try:
-            for height in (approach, 0.0):
-                planner.ik.solve(grasp + np.array([0.0, 0.0, height]), rot, self.robot_q())
-        except MotionError:
-            return False
-        return True
 
     def part_present(self, part: str) -> bool:
         """The part is in the workspace: held by the robot or the person, or on (or above) the table.

@@ -67,14 +67,14 @@ class Handover(Skill):
         self.allowed_contacts = {part}
         self.carrying = part
         self.peak = 0.0
-        world.person.expect(requested, self.now)
+        world.person_expect(requested)
         yield from self.wait(self.input("delay_s"))
         tool, rot = world.tool_pose()
         grasp_to_tool = tool - world.grasp_point(part)
         region = world.site_pos("handover_region")
         toward_robot = np.array([-region[0], -region[1], 0.0])
         toward_robot /= np.linalg.norm(toward_robot)
-        offer = region + np.array([0.0, 0.0, world.person.params.palm_below])
+        offer = region + np.array([0.0, 0.0, world.person_palm_below()])
         offer = offer + DROP_OFF_DISTANCES[drop_off] * toward_robot
         try:
             yield from self.move_pose(offer + grasp_to_tool, rot)
@@ -84,11 +84,11 @@ class Handover(Skill):
             yield from self.move_pose(offer + grasp_to_tool, turned)
         waited_from, lost_since = self.now, None
         # how far the person has to reach: from where their hand waits to under the part
-        under_part = world.grasp_point(part) - np.array([0.0, 0.0, world.person.params.palm_below])
+        under_part = world.grasp_point(part) - np.array([0.0, 0.0, world.person_palm_below()])
         self.measurements["reach_m"] = round(float(np.linalg.norm(under_part - region)), 4)
         world.offer(part)
         while not world.in_person_hand(part):
-            if world.person.rejected == part:  # the person refuses a part they did not ask for
+            if world.person_rejected() == part:  # the person refuses a part they did not ask for
                 self.measurements.update(right_part=False, waited_s=round(self.now - self.started, 4))
                 self.output(
                     "experience",
@@ -126,7 +126,7 @@ class Handover(Skill):
         yield from self.move_line(tool + 0.15 * toward_robot + np.array([0.0, 0.0, 0.05]), rot)
         self.measurements.update(
             peak_tool_speed=round(self.peak, 4),
-            waited_s=round(world.person.waited_s, 4) if world.person.waited_s is not None else None,
+            waited_s=round(waited, 4) if (waited := world.person_waited_s()) is not None else None,
             right_part=part == requested,
         )
         self.output(
@@ -149,7 +149,7 @@ class Handover(Skill):
     def terminate(self, new_status) -> None:
         self.world.offer(None)
         if new_status.name != "SUCCESS" and self.reason != "rejected" and self.world.has_person:
-            self.world.person.relax()  # nothing is coming: the person stops waiting for it
+            self.world.person_relax()  # nothing is coming: the person stops waiting for it
         super().terminate(new_status)
 
     def on_tick(self) -> None:

@@ -2,13 +2,30 @@
 
 from __future__ import annotations
 
+from functools import partial
+from typing import Any
+
 import numpy as np
 from py_trees.common import Status
 
 from hrc.orchestrator import Input, Output
 
+from .motion import MotionPlanner, can_reach
 from .poses import closing_yaw, top_down
 from .skill import Run, Skill, SkillFailed
+from .world import RobotWorld
+
+#: The approach height (m) that :func:`can_pick` checks, the ``approach`` port's default.
+APPROACH_M = 0.10
+
+
+def can_pick(world: RobotWorld, planner: MotionPlanner, part: str, approach: float = APPROACH_M) -> bool:
+    """Whether the robot could pick ``part`` now: IK finds the tool pointing down at the part's
+    grasp point and ``approach`` above it (the pick's two poses), from the arm's pose now."""
+    grasp = world.grasp_point(part)
+    rot = top_down(0.0, world.robot.approach_axis)
+    poses = [(grasp + np.array([0.0, 0.0, height]), rot) for height in (approach, 0.0)]
+    return can_reach(planner, poses, world.robot_q())
 
 
 class Pick(Skill):
@@ -18,6 +35,9 @@ class Pick(Skill):
     any more: taken away, before the arm moves or while it approaches), ``gripper_full`` (another
     part is held), ``unreachable``, ``grasp_missed`` (the fingers closed on nothing) or
     ``grasp_lost`` (it slipped while lifting). A part already held is picked at once.
+
+    At setup it answers the tree's ``reachable`` query (:func:`can_pick`), which ``recover``
+    asks of the parts it could handle next.
     """
 
     type_name = "pick"
@@ -27,13 +47,18 @@ class Pick(Skill):
         Input(
             "approach",
             float,
-            0.10,
+            APPROACH_M,
             "height of the straight-line approach above the grasp point (m)",
             minimum=0.0,
         ),
         Input("lift", float, 0.12, "how high to lift the part above where it was grasped (m)", minimum=0.0),
         Output("holding", "the key that receives the part's name once it is held"),
     )
+
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        # the question recover asks of its proposals: could the robot pick this part now?
+        self.context.queries["reachable"] = partial(can_pick, self.world, self.planner)
 
     def run(self) -> Run:
         world, part = self.world, self.input("part")
@@ -71,8 +96,7 @@ class Pick(Skill):
 
     def require_present(self, part: str) -> None:
         """Fail with ``object_missing`` if the world says the part has left the workspace."""
-        present = getattr(self.world, "part_present", None)
-        if present is not None and not present(part):
+        if not self.world.part_present(part):
             raise SkillFailed(
                 "object_missing", f"'{part}' is not in the workspace any more (someone took it away)"
             )

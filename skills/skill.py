@@ -26,15 +26,16 @@ outcome, reason, timing and the skill's own measurements) and a ``skill`` event 
 from __future__ import annotations
 
 from collections.abc import Generator
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from py_trees.common import Status
 
 from hrc.errors import HrcError
-from hrc.orchestrator import Input, Node, Output, PortError
+from hrc.orchestrator import Input, Node, Output
 
-from .motion import MotionError
+from .motion import MotionError, MotionPlanner, planner_for
+from .world import RobotWorld, require_robot_world
 
 Run = Generator[None, None, Status]
 Wait = Generator[None, None, None]
@@ -61,13 +62,28 @@ class Skill(Node):
     REASON = Output("reason", "the key that receives the failure reason (null on success)")
     ports = (SPEED, REASON)
 
+    _planner: MotionPlanner | None = None
+
     def setup(self, **kwargs: Any) -> None:
+        self._prepare()
+
+    def _prepare(self) -> MotionPlanner:
+        """Check the world (once) and get the planner of its robot; a node built while the
+        episode runs (a handler of ``recover``) is not set up, so it prepares on first use."""
         world = self.context.world
-        if not hasattr(world, "planner"):
-            raise PortError(
-                f"{self.path}: the skill '{self.type_name}' needs a robot world; give the tree a 'scene:' "
-                f"(the world here is {type(world).__name__})"
-            )
+        require_robot_world(world, f"{self.path}: the skill '{self.type_name}'")
+        self._planner = planner_for(world.robot)
+        return self._planner
+
+    @property
+    def planner(self) -> MotionPlanner:
+        """The motion planner of the world's robot (shared by every skill of that robot)."""
+        return self._planner or self._prepare()
+
+    @property
+    def world(self) -> RobotWorld:
+        """The world, as the robot-world protocol (checked at :meth:`setup`)."""
+        return cast(RobotWorld, self.context.world)
 
     def initialise(self) -> None:
         self.reason = None
@@ -138,11 +154,10 @@ class Skill(Node):
         while not world.motion_done():
             yield
             self.on_tick()
-            if world.physics == "dynamic":
-                hits = world.robot_collisions(self.allowed_contacts)
-                if hits:
-                    self._brake()
-                    raise SkillFailed("collision", f"the arm touched {', '.join(sorted(set(hits)))}")
+            hits = world.robot_collisions(self.allowed_contacts)
+            if hits:
+                self._brake()
+                raise SkillFailed("collision", f"the arm touched {', '.join(sorted(set(hits)))}")
             if self.carrying is not None:
                 # contacts flicker for a step now and then: lost means gone for 0.1 s
                 slipping = 0 if world.in_gripper(self.carrying) else slipping + 1
@@ -156,28 +171,28 @@ class Skill(Node):
 
     def _brake(self) -> None:
         q, qd, qdd = self.world.reference_state()
-        self.world.follow(self.world.planner.brake(q, qd, qdd))
+        self.world.follow(self.planner.brake(q, qd, qdd))
         self._moving = False
 
     def go(self, q_goal: np.ndarray, speed: float | None = None) -> Wait:
         """Move to a joint configuration."""
         yield from self.settle()
         q0, _, _ = self.world.reference_state()
-        plan = self.world.planner.to_joints(q0, np.asarray(q_goal, dtype=float), speed or self.speed)
+        plan = self.planner.to_joints(q0, np.asarray(q_goal, dtype=float), speed or self.speed)
         yield from self.follow(plan)
 
     def move_pose(self, pos: np.ndarray, rot: np.ndarray, speed: float | None = None) -> Wait:
         """Move the tool to a pose (inverse kinematics, then a joint motion)."""
         yield from self.settle()
         q0, _, _ = self.world.reference_state()
-        plan = self.world.planner.to_pose(q0, pos, rot, speed or self.speed)
+        plan = self.planner.to_pose(q0, pos, rot, speed or self.speed)
         yield from self.follow(plan)
 
     def move_line(self, pos: np.ndarray, rot: np.ndarray, speed: float | None = None) -> Wait:
         """Move the tool along a straight line to a pose (approach and retreat)."""
         yield from self.settle()
         q0, _, _ = self.world.reference_state()
-        plan = self.world.planner.line(q0, pos, rot, speed or self.speed)
+        plan = self.planner.line(q0, pos, rot, speed or self.speed)
         yield from self.follow(plan)
 
     def grip(self, opening: float, settle_s: float = 0.6) -> Wait:

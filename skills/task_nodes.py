@@ -17,9 +17,13 @@ part and puts it on its place; the node succeeds when the world shows it there::
 
 from __future__ import annotations
 
+from typing import Any, cast
+
 from py_trees.common import Status
 
 from hrc.orchestrator import Input, Node, Output, PortError
+
+from .world import DeviationWorld, PersonTaskWorld, require_robot_world
 
 #: The kinds of deviation ``deviate`` can inject, and the skill failure each leads to.
 KINDS = {"out_of_reach": "unreachable", "taken": "object_missing", "slip": "grasp_missed or grasp_lost"}
@@ -39,8 +43,11 @@ class Deviate(Node):
         Output("injected", "the key that receives {part: kind} of what was injected"),
     )
 
+    def setup(self, **kwargs: Any) -> None:
+        require_robot_world(self.context.world, f"{self.path}: '{self.type_name}'", DeviationWorld)
+
     def update(self) -> Status:
-        world = self.world
+        world = cast(DeviationWorld, self.context.world)
         chance, kinds, plan = float(self.input("chance")), list(self.input("kinds")), dict(self.input("plan"))
         for kind in [*kinds, *plan.values()]:
             if kind not in KINDS:
@@ -85,12 +92,16 @@ class PersonPlace(Node):
         Input("timeout_s", float, 60.0, "how long to wait for it (simulated s)", minimum=0.0),
     )
 
+    def setup(self, **kwargs: Any) -> None:
+        require_robot_world(self.context.world, f"{self.path}: '{self.type_name}'", PersonTaskWorld)
+
     def initialise(self) -> None:
         self.started = self.now
         self.asked = False
 
     def update(self) -> Status:
-        world, part, place = self.world, self.input("part"), self.input("place")
+        world = cast(PersonTaskWorld, self.context.world)
+        part, place = self.input("part"), self.input("place")
         if not self.asked:
             self.asked = True
             if world.on_place(part, place):

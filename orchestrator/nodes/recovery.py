@@ -156,7 +156,7 @@ class Recover(py_trees.composites.Composite):
         """Line 10: the handling actions feasible now (see the module docstring)."""
         world = self.world
         present = getattr(world, "part_present", lambda part: True)
-        reachable = getattr(world, "can_reach", lambda part: True)
+        reachable = self.context.queries.get("reachable", lambda part: True)  # pick answers it
         options = [RETRY]
         for r in self.context.knowledge.relations:
             if r.agent != "robot" or r.target == self.step_name or self.done(r.target):
