@@ -55,7 +55,7 @@ def offset(world: MujocoWorld, part: str, place: str) -> float:
 
 
 def at_rest(world: MujocoWorld, part: str) -> bool:
-    dof = world._part_dofs[part]
+    dof = world.scene.part_dofs[part]
     return float(np.abs(world.data.qvel[dof : dof + 6]).max()) < 1e-2
 
 
@@ -126,7 +126,7 @@ def test_parts_moved_to_the_same_place_lie_side_by_side():
     for _ in range(50):
         world.advance()
     assert world.on_place("heater", "place_out_of_reach")  # the first one is on the place
-    bodies = {world._part_bodies[p] for p in ("heater", "tray", "ring")}
+    bodies = {world.scene.part_bodies[p] for p in ("heater", "tray", "ring")}
     for part in ("heater", "tray", "ring"):
         assert world.part_pos(part)[2] == pytest.approx(world.rest_height(part), abs=1e-3), part
         assert at_rest(world, part) and upright(world, part)
@@ -178,7 +178,7 @@ def test_a_slipping_grasp_fails_once_and_the_retry_lifts_the_part(physics):
     assert first["reason"] in ("grasp_missed", "grasp_lost"), first
     assert second["outcome"] == "SUCCESS" and second["lift_m"] >= 0.10
     assert world.in_gripper("heater") and world.part_pos("heater")[2] - z0 >= 0.10
-    np.testing.assert_array_equal(world.model.geom_friction, world._friction0)  # restored
+    np.testing.assert_array_equal(world.model.geom_friction, world.slips.friction0)  # restored
     assert any(e.get("event") == "deviation" and e["kind"] == "slip" for e in events)
 
 
@@ -195,8 +195,8 @@ def test_reset_undoes_every_deviation():
     for part in world.parts:
         np.testing.assert_allclose(world.part_pos(part), start[part], atol=1e-9)
         assert world.part_present(part)
-    assert not world.person_busy() and world._slips == {}
-    np.testing.assert_array_equal(world.model.geom_friction, world._friction0)
+    assert not world.person_busy() and world.slips.state == {}
+    np.testing.assert_array_equal(world.model.geom_friction, world.slips.friction0)
 
 
 def test_deviations_refuse_a_held_part_and_unknown_names():

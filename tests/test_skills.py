@@ -159,9 +159,9 @@ def nudge_registry():
             if self.now < self.due - 1e-9:
                 return Status.RUNNING
             world, part = self.world, self.input("part")
-            adr = world._part_qpos[part]
+            adr = world.scene.part_qpos[part]
             world.data.qpos[adr : adr + 3] += self.input("offset")
-            dof = world.model.jnt_dofadr[world.model.body_jntadr[world._part_bodies[part]]]
+            dof = world.model.jnt_dofadr[world.model.body_jntadr[world.scene.part_bodies[part]]]
             world.data.qvel[dof : dof + 6] = 0
             return Status.SUCCESS
 
