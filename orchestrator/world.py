@@ -15,13 +15,15 @@ minimal one, with no physics, for testing trees and node types.
 from __future__ import annotations
 
 import abc
-from typing import Any
+from typing import Any, Protocol
 
 from hrc.errors import InputError, WorldError
 
 
-class World(abc.ABC):
-    """What the runner needs of a world."""
+class World(Protocol):
+    """What the runner needs of a world: a protocol, so that a world (the MuJoCo world of
+    ``scenes``) satisfies it without importing the core; :class:`MemoryWorld` subclasses it for
+    the defaults of ``close``, ``pop_events`` and ``describe``."""
 
     #: Simulated seconds between two ticks of the tree.
     control_period_s: float = 0.02
@@ -39,8 +41,9 @@ class World(abc.ABC):
     def advance(self) -> None:
         """Advance the simulation by one control period."""
 
-    def close(self) -> None:  # noqa: B027 - optional
+    def close(self) -> None:
         """Release resources (renderers, viewers). Called once when the run ends."""
+        return None  # nothing to release (a body: an explicit subclass needs no close of its own)
 
     def pop_events(self) -> list[dict[str, Any]]:
         """Events the world itself saw since the last call (the person took a part, ...), for the log."""

@@ -7,6 +7,7 @@ from py_trees.common import Status
 
 from hrc.orchestrator import Input
 
+from .motion import FailureReason
 from .skill import Run, Skill, SkillFailed
 from .world import RobotWorld
 
@@ -37,11 +38,13 @@ class Gaze(Skill):
     def run(self) -> Run:
         world, name = self.world, self.input("target")
         if not world.has_head:
-            raise SkillFailed("object_missing", "the scene has no pan-tilt head")
+            raise SkillFailed(FailureReason.OBJECT_MISSING, "the scene has no pan-tilt head")
         try:
             target = world.grasp_point(name) if name in world.parts else world.frame(name)[0]
         except KeyError:
-            raise SkillFailed("object_missing", f"nothing named '{name}' in the scene to look at") from None
+            raise SkillFailed(
+                FailureReason.OBJECT_MISSING, f"nothing named '{name}' in the scene to look at"
+            ) from None
         self.measurements["target"] = name
         pan, tilt, clipped = world.head_aim(target)
         world.set_head(pan, tilt)
@@ -52,7 +55,7 @@ class Gaze(Skill):
                 break
             if self.now - start >= self.input("max_time_s") - 1e-9:
                 self.measurements["gaze_error_deg"] = round(error, 3)
-                reason = "unreachable" if clipped else "timeout"
+                reason = FailureReason.UNREACHABLE if clipped else FailureReason.TIMEOUT
                 raise SkillFailed(reason, f"the head is {error:.1f} degrees off '{name}'")
             yield
         self.measurements["gaze_error_deg"] = round(error, 3)

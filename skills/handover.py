@@ -9,7 +9,7 @@ from py_trees.common import Status
 
 from hrc.orchestrator import Input, Output
 
-from .motion import Unreachable
+from .motion import FailureReason, Unreachable
 from .poses import rotation_about
 from .skill import Run, Skill, SkillFailed
 
@@ -58,9 +58,9 @@ class Handover(Skill):
         world, part = self.world, self.input("part")
         self.require_part(part)
         if not world.has_person:
-            raise SkillFailed("object_missing", "the scene has no person to hand over to")
+            raise SkillFailed(FailureReason.OBJECT_MISSING, "the scene has no person to hand over to")
         if not world.in_gripper(part):
-            raise SkillFailed("object_missing", f"'{part}' is not in the gripper")
+            raise SkillFailed(FailureReason.OBJECT_MISSING, f"'{part}' is not in the gripper")
         requested = self.input("requested") or part
         drop_off = self.input("drop_off_distance")
         self.measurements.update(part=part, requested=requested, drop_off_distance=drop_off, speed=self.speed)
@@ -102,15 +102,19 @@ class Handover(Skill):
                         "speed": self.speed,
                     },
                 )
-                raise SkillFailed("rejected", f"the person refused '{part}': they asked for '{requested}'")
+                raise SkillFailed(
+                    FailureReason.REJECTED, f"the person refused '{part}': they asked for '{requested}'"
+                )
             if self.now - waited_from >= self.input("max_wait_s") - 1e-9:
-                raise SkillFailed("timeout", f"nobody took '{part}' within {self.input('max_wait_s'):g} s")
+                raise SkillFailed(
+                    FailureReason.TIMEOUT, f"nobody took '{part}' within {self.input('max_wait_s'):g} s"
+                )
             if world.in_gripper(part):
                 lost_since = None
             else:  # contacts flicker now and then: lost means gone for 0.1 s, as while moving
                 lost_since = self.now if lost_since is None else lost_since
                 if self.now - lost_since >= 0.1 - 1e-9:
-                    raise SkillFailed("grasp_lost", f"'{part}' fell before the person took it")
+                    raise SkillFailed(FailureReason.GRASP_LOST, f"'{part}' fell before the person took it")
             yield
         world.offer(None)
         palm = world.body_pose("person_hand")[0]
@@ -121,7 +125,9 @@ class Handover(Skill):
         yield from self.grip(world.robot.gripper_open)
         # judged at the release: during a slow retreat the person may already have put it down
         if not world.in_person_hand(part):
-            raise SkillFailed("grasp_lost", f"the person does not hold '{part}' after the release")
+            raise SkillFailed(
+                FailureReason.GRASP_LOST, f"the person does not hold '{part}' after the release"
+            )
         tool, rot = world.tool_pose()
         yield from self.move_line(tool + 0.15 * toward_robot + np.array([0.0, 0.0, 0.05]), rot)
         self.measurements.update(
@@ -148,7 +154,7 @@ class Handover(Skill):
 
     def terminate(self, new_status) -> None:
         self.world.offer(None)
-        if new_status.name != "SUCCESS" and self.reason != "rejected" and self.world.has_person:
+        if new_status.name != "SUCCESS" and self.reason != FailureReason.REJECTED and self.world.has_person:
             self.world.person_relax()  # nothing is coming: the person stops waiting for it
         super().terminate(new_status)
 

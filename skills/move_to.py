@@ -7,6 +7,7 @@ from py_trees.common import Status
 
 from hrc.orchestrator import Input
 
+from .motion import FailureReason
 from .poses import top_down
 from .skill import Run, Skill, SkillFailed
 
@@ -32,7 +33,7 @@ class MoveTo(Skill):
         if joints:
             if len(joints) != world.robot.dof:
                 raise SkillFailed(
-                    "unreachable", f"'joints' needs {world.robot.dof} values, got {len(joints)}"
+                    FailureReason.UNREACHABLE, f"'joints' needs {world.robot.dof} values, got {len(joints)}"
                 )
             yield from self.go(np.asarray(joints, dtype=float))
             return Status.SUCCESS
@@ -42,7 +43,9 @@ class MoveTo(Skill):
         try:
             pos = world.grasp_point(target) if target in world.parts else world.frame(target)[0]
         except KeyError:
-            raise SkillFailed("object_missing", f"nothing named '{target}' in the scene") from None
+            raise SkillFailed(
+                FailureReason.OBJECT_MISSING, f"nothing named '{target}' in the scene"
+            ) from None
         offset = np.asarray(self.input("offset"), dtype=float)
         rot = (
             world.tool_pose()[1]

@@ -10,7 +10,7 @@ from py_trees.common import Status
 
 from hrc.orchestrator import Input, Output
 
-from .motion import MotionPlanner, can_reach
+from .motion import FailureReason, MotionPlanner, can_reach
 from .poses import closing_yaw, top_down
 from .skill import Run, Skill, SkillFailed
 from .world import RobotWorld
@@ -64,14 +64,15 @@ class Pick(Skill):
         world, part = self.world, self.input("part")
         self.require_part(part)
         if world.in_person_hand(part):
-            raise SkillFailed("object_missing", f"the person holds '{part}'")
+            raise SkillFailed(FailureReason.OBJECT_MISSING, f"the person holds '{part}'")
         self.require_present(part)
         if self.carrying == part:  # already in the gripper: nothing to do
             self.output("holding", part)
             return Status.SUCCESS
         if self.carrying is not None:
             raise SkillFailed(
-                "gripper_full", f"the gripper holds '{self.carrying}'; place or hand it over first"
+                FailureReason.GRIPPER_FULL,
+                f"the gripper holds '{self.carrying}'; place or hand it over first",
             )
         self.measurements["part"] = part
         self.allowed_contacts = {part}
@@ -87,7 +88,9 @@ class Pick(Skill):
         start_z = world.part_pos(part)[2]
         yield from self.grip(world.robot.gripper_closed)
         if not world.in_gripper(part):
-            raise SkillFailed("grasp_missed", f"the fingers closed but '{part}' is not between them")
+            raise SkillFailed(
+                FailureReason.GRASP_MISSED, f"the fingers closed but '{part}' is not between them"
+            )
         self.carrying = part
         yield from self.move_line(grasp + self.input("lift") * up, rot, speed=min(self.speed, 0.4))
         self.measurements["lift_m"] = round(float(world.part_pos(part)[2] - start_z), 4)
@@ -98,5 +101,6 @@ class Pick(Skill):
         """Fail with ``object_missing`` if the world says the part has left the workspace."""
         if not self.world.part_present(part):
             raise SkillFailed(
-                "object_missing", f"'{part}' is not in the workspace any more (someone took it away)"
+                FailureReason.OBJECT_MISSING,
+                f"'{part}' is not in the workspace any more (someone took it away)",
             )

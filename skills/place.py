@@ -7,6 +7,7 @@ from py_trees.common import Status
 
 from hrc.orchestrator import Input
 
+from .motion import FailureReason
 from .skill import Run, Skill, SkillFailed
 
 #: The place that puts a part back where it was at the start of the episode.
@@ -37,10 +38,11 @@ class Place(Skill):
         self.require_part(part)
         if place != START and not world.has_site(place):
             raise SkillFailed(
-                "object_missing", f"no place '{place}' in the scene (places: {', '.join(world.places)})"
+                FailureReason.OBJECT_MISSING,
+                f"no place '{place}' in the scene (places: {', '.join(world.places)})",
             )
         if not world.in_gripper(part):
-            raise SkillFailed("object_missing", f"'{part}' is not in the gripper")
+            raise SkillFailed(FailureReason.OBJECT_MISSING, f"'{part}' is not in the gripper")
         self.measurements.update(part=part, place=place)
         self.allowed_contacts = {part}
         self.carrying = part
@@ -63,5 +65,5 @@ class Place(Skill):
         error = float(np.linalg.norm(world.part_pos(part)[:2] - spot[:2]))
         self.measurements["place_error_m"] = round(error, 4)
         if error > self.input("tolerance"):
-            raise SkillFailed("misplaced", f"'{part}' rests {error * 100:.1f} cm from {place}")
+            raise SkillFailed(FailureReason.MISPLACED, f"'{part}' rests {error * 100:.1f} cm from {place}")
         return Status.SUCCESS

@@ -7,6 +7,7 @@ from py_trees.common import Status
 
 from hrc.orchestrator import Input
 
+from .motion import FailureReason
 from .poses import looking_along, ray_miss
 from .skill import Run, Skill, SkillFailed
 
@@ -33,7 +34,9 @@ class Point(Skill):
         try:
             target = world.grasp_point(name) if name in world.parts else world.frame(name)[0]
         except KeyError:
-            raise SkillFailed("object_missing", f"nothing named '{name}' in the scene to point at") from None
+            raise SkillFailed(
+                FailureReason.OBJECT_MISSING, f"nothing named '{name}' in the scene to point at"
+            ) from None
         base = world.body_pose(world.robot_base)[0]
         back = np.array([base[0] - target[0], base[1] - target[1], 0.0])
         back = back / (np.linalg.norm(back) or 1.0)

@@ -11,7 +11,7 @@ it ``yield``s while it waits for the world (each ``yield`` is one tick) and retu
             for _ in range(self.input("times")):
                 yield from self.move_pose(self.world.site_pos("handover_region"), DOWN, speed=0.5)
                 yield from self.go(self.world.robot.home)
-            return Status.SUCCESS     # or: raise SkillFailed("timeout", "nobody waved back")
+            return Status.SUCCESS     # or: raise SkillFailed(FailureReason.TIMEOUT, "nobody waved back")
 
 Planning failures (:mod:`hrc.skills.motion` exceptions) become FAILURE with their reason
 (``unreachable``, ``torque_limit``); ``raise SkillFailed(reason, message)`` anywhere in ``run``
@@ -26,15 +26,15 @@ outcome, reason, timing and the skill's own measurements) and a ``skill`` event 
 from __future__ import annotations
 
 from collections.abc import Generator
-from typing import Any, cast
+from typing import Any, ClassVar, cast
 
 import numpy as np
 from py_trees.common import Status
 
 from hrc.errors import HrcError
-from hrc.orchestrator import Input, Node, Output
+from hrc.orchestrator import Input, Node, Output, Port
 
-from .motion import MotionError, MotionPlanner, planner_for
+from .motion import FailureReason, MotionError, MotionPlanner, planner_for
 from .world import RobotWorld, require_robot_world
 
 Run = Generator[None, None, Status]
@@ -42,9 +42,12 @@ Wait = Generator[None, None, None]
 
 
 class SkillFailed(HrcError):
-    """Raised inside a skill's ``run`` to fail with a reason: ``raise SkillFailed("grasp_lost", "...")``."""
+    """Raised inside a skill's ``run`` to fail with a reason::
 
-    def __init__(self, reason: str, message: str = ""):
+    raise SkillFailed(FailureReason.GRASP_LOST, "'block' slipped out of the gripper")
+    """
+
+    def __init__(self, reason: FailureReason, message: str = ""):
         super().__init__(message or reason)
         self.reason = reason
         self.message = message or reason
@@ -60,7 +63,7 @@ class Skill(Node):
     #: The ports every skill has; skills that do not move the arm leave out ``speed``.
     SPEED = Input("speed", float, 0.5, "speed scale of the motions, in (0, 1]", minimum=0.01)
     REASON = Output("reason", "the key that receives the failure reason (null on success)")
-    ports = (SPEED, REASON)
+    ports: ClassVar[tuple[Port, ...]] = (SPEED, REASON)
 
     _planner: MotionPlanner | None = None
 
@@ -70,9 +73,8 @@ class Skill(Node):
     def _prepare(self) -> MotionPlanner:
         """Check the world (once) and get the planner of its robot; a node built while the
         episode runs (a handler of ``recover``) is not set up, so it prepares on first use."""
-        world = self.context.world
-        require_robot_world(world, f"{self.path}: the skill '{self.type_name}'")
-        self._planner = planner_for(world.robot)
+        require_robot_world(self.context.world, f"{self.path}: the skill '{self.type_name}'")
+        self._planner = planner_for(self.world.robot)
         return self._planner
 
     @property
@@ -157,13 +159,15 @@ class Skill(Node):
             hits = world.robot_collisions(self.allowed_contacts)
             if hits:
                 self._brake()
-                raise SkillFailed("collision", f"the arm touched {', '.join(sorted(set(hits)))}")
+                raise SkillFailed(FailureReason.COLLISION, f"the arm touched {', '.join(sorted(set(hits)))}")
             if self.carrying is not None:
                 # contacts flicker for a step now and then: lost means gone for 0.1 s
                 slipping = 0 if world.in_gripper(self.carrying) else slipping + 1
                 if slipping * world.control_period_s >= 0.1 - 1e-9:
                     self._brake()
-                    raise SkillFailed("grasp_lost", f"'{self.carrying}' slipped out of the gripper")
+                    raise SkillFailed(
+                        FailureReason.GRASP_LOST, f"'{self.carrying}' slipped out of the gripper"
+                    )
         self._moving = False
 
     def on_tick(self) -> None:
@@ -223,5 +227,6 @@ class Skill(Node):
         """Fail with ``object_missing`` unless ``part`` is in the scene."""
         if part not in self.world.parts:
             raise SkillFailed(
-                "object_missing", f"no part '{part}' in the scene (parts: {', '.join(self.world.parts)})"
+                FailureReason.OBJECT_MISSING,
+                f"no part '{part}' in the scene (parts: {', '.join(self.world.parts)})",
             )

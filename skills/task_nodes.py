@@ -23,6 +23,7 @@ from py_trees.common import Status
 
 from hrc.orchestrator import Input, Node, Output, PortError
 
+from .motion import FailureReason
 from .world import DeviationWorld, PersonTaskWorld, require_robot_world
 
 #: The kinds of deviation ``deviate`` can inject, and the skill failure each leads to.
@@ -111,5 +112,5 @@ class PersonPlace(Node):
         if not world.person_busy() and world.on_place(part, place):
             return Status.SUCCESS
         if self.now - self.started >= self.input("timeout_s"):
-            return self.fail("timeout", f"the person did not put '{part}' on '{place}'")
+            return self.fail(FailureReason.TIMEOUT, f"the person did not put '{part}' on '{place}'")
         return Status.RUNNING

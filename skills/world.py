@@ -29,6 +29,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from hrc.errors import UsageError
+from hrc.orchestrator.world import World
 
 from .motion import RobotSpec, Trajectory
 
@@ -39,21 +40,16 @@ Pose = tuple[np.ndarray, np.ndarray]
 
 
 @runtime_checkable
-class RobotWorld(Protocol):
-    """What a skill needs of a world (see the module docstring for units)."""
+class RobotWorld(World, Protocol):
+    """What a skill needs of a world (see the module docstring for units), beyond the runner's
+    :class:`~hrc.orchestrator.world.World` (``time_s``, ``control_period_s``, ``reset``,
+    ``advance``, ...)."""
 
-    # -- the clock and the robot ----------------------------------------------------------------
-    #: Simulated seconds between two ticks of the tree.
-    control_period_s: float
+    # -- the robot ------------------------------------------------------------------------------
     #: The robot's spec: joints, home, limits, gripper positions, approach axis.
     robot: RobotSpec
     #: Name of the body the arm is mounted on (its pose is the arm's base).
     robot_base: str
-
-    @property
-    def time_s(self) -> float:
-        """Simulated time since the reset, in s."""
-        ...
 
     def robot_q(self) -> np.ndarray:
         """The arm's measured joint positions (rad), shape (dof,)."""
@@ -249,6 +245,10 @@ def require_robot_world(world: object, who: str, protocol: type = RobotWorld) ->
 
 
 def _members(protocol: type) -> list[str]:
-    names = set(getattr(protocol, "__annotations__", {}))
-    names |= {name for name in vars(protocol) if not name.startswith("_")}
+    names: set[str] = set()
+    for cls in protocol.__mro__:
+        if cls is object or cls is Protocol or not getattr(cls, "_is_protocol", False):
+            continue
+        names |= set(getattr(cls, "__annotations__", {}))
+        names |= {name for name in vars(cls) if not name.startswith("_")}
     return sorted(names)

@@ -10,11 +10,13 @@ import numpy as np
 
 from hrc.errors import HrcError, InputError
 
+from .failure import FailureReason
+
 
 class MotionError(HrcError):
     """Base class of the motion stack's exceptions."""
 
-    reason: str = "motion_failed"
+    reason: FailureReason = FailureReason.MOTION_FAILED
 
 
 class Unreachable(MotionError):
@@ -26,7 +28,7 @@ class Unreachable(MotionError):
         iterations: Iterations the solver ran before it gave up.
     """
 
-    reason = "unreachable"
+    reason = FailureReason.UNREACHABLE
 
     def __init__(self, pos_error: float, rot_error: float, iterations: int, what: str = "the target pose"):
         self.pos_error = float(pos_error)
@@ -50,7 +52,7 @@ class JointLimitViolation(MotionError):
         upper: Upper position limit of the joint.
     """
 
-    reason = "unreachable"
+    reason = FailureReason.UNREACHABLE
 
     def __init__(self, joint: str, value: float, lower: float, upper: float, what: str = "goal"):
         self.joint = joint
@@ -73,7 +75,7 @@ class TorqueLimit(MotionError):
         speed: The slowest speed scale tried.
     """
 
-    reason = "torque_limit"
+    reason = FailureReason.TORQUE_LIMIT
 
     def __init__(self, joint: str, torque: float, limit: float, speed: float):
         self.joint = joint
@@ -90,10 +92,10 @@ class PlanningError(MotionError):
     """A motion could not be planned (e.g. a time parametrisation failed or a path could not be
     kept within its tolerance)."""
 
-    reason = "planning_failed"
+    reason = FailureReason.PLANNING_FAILED
 
 
 class ArmDefinitionError(MotionError, InputError):
     """The robot's spec and MJCF do not describe an arm the motion stack can plan for."""
 
-    reason = "invalid_robot"
+    reason = FailureReason.INVALID_ROBOT

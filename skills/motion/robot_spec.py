@@ -72,8 +72,8 @@ class RobotSpec:
         planner between the worlds of one robot."""
         limits = self.limits
         arrays = (self.home, limits.velocity, limits.acceleration, limits.jerk, limits.torque)
-        names = (self.arm_joints, self.arm_actuators, self.gripper_joints, self.gripper_actuators)
-        names = (*names, self.gripper_pads)
+        arm, gripper = (self.arm_joints, self.arm_actuators), (self.gripper_joints, self.gripper_actuators)
+        names = (*arm, *gripper, self.gripper_pads)
         numbers = (self.approach_axis, self.gripper_open, self.gripper_closed, self.gripper_max_force)
         paths = (str(self.file), str(self.mjcf_path))
         return (self.name, self.tool_site, *paths, *names, *numbers, *(a.tobytes() for a in arrays))
@@ -125,10 +125,11 @@ class _Reader:
 
     def numbers(self, parent: _Node, key: str, n: int, positive: bool = True) -> np.ndarray:
         value = parent.get(key)
-        ok = isinstance(value, list) and len(value) == n
-        ok = ok and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)  # type: ignore[union-attr]
+        items = value if isinstance(value, list) else []
+        ok = isinstance(value, list) and len(items) == n
+        ok = ok and all(isinstance(v, int | float) and not isinstance(v, bool) for v in items)
         if ok and positive:
-            ok = all(v > 0 for v in value)  # type: ignore[union-attr]
+            ok = all(v > 0 for v in items)
         if not ok:
             what = f"{n} positive numbers" if positive else f"{n} numbers"
             self.problem(parent.where(key), f"'{key}' must be a list of {what}, got {value!r}")
