@@ -112,9 +112,9 @@ class Lookups:
         g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "table")
         if g < 0:
             return None
-        rot = np.zeros(9)
-        mujoco.mju_quat2Mat(rot, m.geom_quat[g])
-        rot = rot.reshape(3, 3)  # a static geom of the world body: its frame is its pos and quat
+        flat = np.zeros(9)
+        mujoco.mju_quat2Mat(flat, m.geom_quat[g])
+        rot = flat.reshape(3, 3)  # a static geom of the world body: its frame is its pos and quat
         centre = m.geom_pos[g] + rot @ m.geom_aabb[g][:3]
         half = np.abs(rot) @ m.geom_aabb[g][3:]
         lo, hi = centre - half, centre + half

@@ -67,7 +67,7 @@ class PersonTasks:
         elif event == "place":
             hand.physics.hand_releases(task.part, task.place)
         if event is not None:
-            entry = {"event": "person", "action": event, "part": task.part}
+            entry: dict[str, Any] = {"event": "person", "action": event, "part": task.part}
             if event == "place":
                 entry["place"] = task.place
             events.append(entry)
