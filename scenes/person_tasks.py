@@ -33,8 +33,17 @@ class PersonTasks:
         return self.task is not None
 
     def pick_place(self, part: str, place: str, events: list[dict[str, Any]]) -> None:
-        """Start the hand taking ``part`` from its top and putting it onto ``place`` (see
-        ``MujocoWorld.person_pick_place``); raises ``ValueError`` if it cannot."""
+        """Start the hand putting ``part`` onto ``place`` (e.g. the heavy base into the box).
+
+        A scripted motion of the hand (:class:`hrc.scenes.person.PlaceTask`) on the world's clock:
+        the palm comes onto the part's top, takes it (the weld ``person_grasp_<part>`` as in a
+        handover; kinematic physics: the part moves with the hand), lifts and carries it above
+        the place, lowers it until its bottom is 2 mm above the place, lets go (it settles on the
+        place, as the robot's ``place`` sets parts down) and goes back to rest, at the person's
+        reach speed (``PersonParams``). :meth:`busy` is True until the hand is back at rest;
+        while the task runs, the handover behaviour waits. Raises ``ValueError`` if the part or
+        place is unknown, the part is held, or the hand is busy.
+        """
         hand, lookups, scene = self.hand, self.lookups, self.scene
         scene.require_part(part)
         if not scene.has_person:

@@ -17,6 +17,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+import mujoco
+
 from hrc.errors import VideoError
 
 
@@ -38,7 +40,6 @@ class VideoRecorder:
             raise VideoError(
                 "--video needs imageio and imageio-ffmpeg: pip install 'hrc-orchestrator[video]'"
             ) from None
-        import mujoco
 
         self.path = Path(path)
         if not self.path.parent.exists():
@@ -80,7 +81,7 @@ class Viewer:
     def __init__(self, world: Any):
         if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
             raise VideoError("--viewer needs a display (DISPLAY is not set); use --video FILE.mp4 instead")
-        import mujoco.viewer
+        import mujoco.viewer  # GLFW, only with a display: not at import time
 
         try:
             self.handle = mujoco.viewer.launch_passive(world.model, world.data)

@@ -44,6 +44,7 @@ import numpy as np
 from hrc.errors import SceneError
 from hrc.skills.motion.robot_spec import RobotSpec
 
+from .catalog import SCENES_DIR, find_scene, shipped_scenes
 from .contacts import Contacts
 from .controller import Hold, JointTrajectory, TrajectoryController
 from .deviations import Deviations
@@ -62,23 +63,11 @@ from .scene_model import SceneModel
 from .slips import Slips
 from .video import VideoError, VideoRecorder, Viewer  # imageio and the viewer load on first use
 
-SCENES_DIR = Path(__file__).resolve().parent
 #: The physics backends by the name ``physics=`` takes.
 BACKENDS: dict[str, type[Physics]] = {"dynamic": DynamicPhysics, "kinematic": KinematicPhysics}
 PHYSICS_MODES = tuple(BACKENDS)
 
-
-def find_scene(name_or_path: str | Path) -> Path:
-    """A scene file by path, or a shipped scene by name (``workcell_demo``)."""
-    path = Path(name_or_path)
-    if path.suffix == ".xml" or path.exists():
-        return path
-    return SCENES_DIR / f"{name_or_path}.xml"
-
-
-def shipped_scenes() -> list[str]:
-    """Names of the scenes shipped in ``scenes/``."""
-    return sorted(p.stem for p in SCENES_DIR.glob("*.xml"))
+__all__ = ["BACKENDS", "SCENES_DIR", "MujocoWorld", "find_scene", "open_world", "shipped_scenes"]
 
 
 class MujocoWorld:
@@ -349,17 +338,7 @@ class MujocoWorld:
         self.hand.set_participant(participant)
 
     def person_pick_place(self, part: str, place: str) -> None:
-        """The person puts ``part`` onto ``place`` with their hand (e.g. the heavy base into the box).
-
-        Starts a scripted motion of the hand (:class:`hrc.scenes.person.PlaceTask`) that runs on the
-        world's clock: the palm comes onto the part's top, takes it (the weld ``person_grasp_<part>``
-        as in a handover; kinematic physics: the part moves with the hand), lifts and carries it
-        above the place, lowers it until its bottom is 2 mm above the place, lets go (it settles
-        on the place, as the robot's ``place`` sets parts down) and goes back to rest, at the
-        person's reach speed (``PersonParams``). :meth:`person_busy` is True until the hand is
-        back at rest. While the task runs, the handover behaviour waits. Raises ``ValueError`` if
-        the part or place is unknown, the part is held, or the hand is busy.
-        """
+        """The person puts ``part`` onto ``place`` with their hand (see :meth:`PersonTasks.pick_place`)."""
         self.tasks.pick_place(part, place, self.events)
 
     def person_busy(self) -> bool:

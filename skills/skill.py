@@ -13,11 +13,15 @@ it ``yield``s while it waits for the world (each ``yield`` is one tick) and retu
                 yield from self.go(self.world.robot.home)
             return Status.SUCCESS     # or: raise SkillFailed(FailureReason.TIMEOUT, "nobody waved back")
 
-Planning failures (:mod:`hrc.skills.motion` exceptions) become FAILURE with their reason
+Every failure reason is a member of :class:`~hrc.skills.motion.failure.FailureReason`. Planning
+failures (:mod:`hrc.skills.motion` exceptions) become FAILURE with their reason
 (``unreachable``, ``torque_limit``); ``raise SkillFailed(reason, message)`` anywhere in ``run``
 fails with the others (``grasp_missed``, ``grasp_lost``, ``object_missing``, ``timeout``,
-``collision``). A skill that
-is halted while the arm moves brakes it to rest within the acceleration and jerk limits.
+``collision``). A skill that is halted while the arm moves brakes it to rest within the
+acceleration and jerk limits.
+
+The skill sees its world through :class:`~hrc.skills.world.RobotWorld` (checked at
+:meth:`Skill.setup`) and plans with :attr:`Skill.planner`, the robot's own.
 
 Every finished skill adds an entry to the episode's ``skills`` list in the report (type, path,
 outcome, reason, timing and the skill's own measurements) and a ``skill`` event to the log.

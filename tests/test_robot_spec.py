@@ -41,3 +41,15 @@ def test_a_broken_spec_lists_every_problem(tmp_path):
     assert f"{path}:4:7: error: MJCF file 'nowhere.xml' not found" in text
     assert "'velocity' must be a list of 7 positive numbers, got [2.175, 2.175]" in text
     assert "approach_axis must be x, y or z, got 'w'" in text
+
+
+def test_the_motion_stack_reads_a_spec_file_by_path_and_shares_one_planner_per_robot(tmp_path):
+    from hrc.skills.motion import planner_for, read_robot_spec
+
+    spec = load_robot_spec("panda")
+    again = read_robot_spec(spec.file)
+    assert again.identity() == spec.identity() and planner_for(again) is planner_for(spec)
+    path = tmp_path / "bad.yaml"
+    path.write_text("name: [unclosed\n")
+    with pytest.raises(RobotSpecError, match=rf"{path}:2:1: error: YAML syntax error"):
+        read_robot_spec(path)
