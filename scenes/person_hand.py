@@ -54,7 +54,7 @@ class PersonHand:
     def params(self) -> PersonParams:
         return self.body.params
 
-    def set_participant(self, participant: Any) -> None:
+    def set_participant(self, participant: object) -> None:
         """Move the hand as the participant's profile says (reach speed, reaction time)."""
         body = getattr(getattr(participant, "profile", None), "body", None)
         if body is not None:

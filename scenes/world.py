@@ -334,7 +334,7 @@ class MujocoWorld:
     def person_waited_s(self) -> float | None:
         return self.hand.body.waited_s
 
-    def set_participant(self, participant: Any) -> None:
+    def set_participant(self, participant: object) -> None:
         self.hand.set_participant(participant)
 
     def person_pick_place(self, part: str, place: str) -> None:

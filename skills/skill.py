@@ -38,7 +38,7 @@ from py_trees.common import Status
 from hrc.errors import HrcError
 from hrc.orchestrator import Input, Node, Output, Port
 
-from .motion import FailureReason, MotionError, MotionPlanner, planner_for
+from .motion import FailureReason, MotionError, MotionPlanner, Plan, planner_for
 from .world import RobotWorld, require_robot_world
 
 Run = Generator[None, None, Status]
@@ -149,7 +149,7 @@ class Skill(Node):
     def speed(self) -> float:
         return min(1.0, float(self.input("speed")))
 
-    def follow(self, plan: Any) -> Wait:
+    def follow(self, plan: Plan) -> Wait:
         """Follow a plan's trajectory until it ends; fail with ``collision`` if the arm hits something."""
         world = self.world
         world.follow(plan.trajectory)
