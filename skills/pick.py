@@ -2,13 +2,30 @@
 
 from __future__ import annotations
 
+from functools import partial
+from typing import Any
+
 import numpy as np
 from py_trees.common import Status
 
 from hrc.orchestrator import Input, Output
 
+from .motion import FailureReason, MotionPlanner, can_reach
 from .poses import closing_yaw, top_down
 from .skill import Run, Skill, SkillFailed
+from .world import RobotWorld
+
+#: The approach height (m) that :func:`can_pick` checks, the ``approach`` port's default.
+APPROACH_M = 0.10
+
+
+def can_pick(world: RobotWorld, planner: MotionPlanner, part: str, approach: float = APPROACH_M) -> bool:
+    """Whether the robot could pick ``part`` now: IK finds the tool pointing down at the part's
+    grasp point and ``approach`` above it (the pick's two poses), from the arm's pose now."""
+    grasp = world.grasp_point(part)
+    rot = top_down(0.0, world.robot.approach_axis)
+    poses = [(grasp + np.array([0.0, 0.0, height]), rot) for height in (approach, 0.0)]
+    return can_reach(planner, poses, world.robot_q())
 
 
 class Pick(Skill):
@@ -18,6 +35,9 @@ class Pick(Skill):
     any more: taken away, before the arm moves or while it approaches), ``gripper_full`` (another
     part is held), ``unreachable``, ``grasp_missed`` (the fingers closed on nothing) or
     ``grasp_lost`` (it slipped while lifting). A part already held is picked at once.
+
+    At setup it answers the tree's ``reachable`` query (:func:`can_pick`), which ``recover``
+    asks of the parts it could handle next.
     """
 
     type_name = "pick"
@@ -27,7 +47,7 @@ class Pick(Skill):
         Input(
             "approach",
             float,
-            0.10,
+            APPROACH_M,
             "height of the straight-line approach above the grasp point (m)",
             minimum=0.0,
         ),
@@ -35,18 +55,24 @@ class Pick(Skill):
         Output("holding", "the key that receives the part's name once it is held"),
     )
 
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        # the question recover asks of its proposals: could the robot pick this part now?
+        self.context.queries["reachable"] = partial(can_pick, self.world, self.planner)
+
     def run(self) -> Run:
         world, part = self.world, self.input("part")
         self.require_part(part)
         if world.in_person_hand(part):
-            raise SkillFailed("object_missing", f"the person holds '{part}'")
+            raise SkillFailed(FailureReason.OBJECT_MISSING, f"the person holds '{part}'")
         self.require_present(part)
         if self.carrying == part:  # already in the gripper: nothing to do
             self.output("holding", part)
             return Status.SUCCESS
         if self.carrying is not None:
             raise SkillFailed(
-                "gripper_full", f"the gripper holds '{self.carrying}'; place or hand it over first"
+                FailureReason.GRIPPER_FULL,
+                f"the gripper holds '{self.carrying}'; place or hand it over first",
             )
         self.measurements["part"] = part
         self.allowed_contacts = {part}
@@ -62,7 +88,9 @@ class Pick(Skill):
         start_z = world.part_pos(part)[2]
         yield from self.grip(world.robot.gripper_closed)
         if not world.in_gripper(part):
-            raise SkillFailed("grasp_missed", f"the fingers closed but '{part}' is not between them")
+            raise SkillFailed(
+                FailureReason.GRASP_MISSED, f"the fingers closed but '{part}' is not between them"
+            )
         self.carrying = part
         yield from self.move_line(grasp + self.input("lift") * up, rot, speed=min(self.speed, 0.4))
         self.measurements["lift_m"] = round(float(world.part_pos(part)[2] - start_z), 4)
@@ -71,8 +99,8 @@ class Pick(Skill):
 
     def require_present(self, part: str) -> None:
         """Fail with ``object_missing`` if the world says the part has left the workspace."""
-        present = getattr(self.world, "part_present", None)
-        if present is not None and not present(part):
+        if not self.world.part_present(part):
             raise SkillFailed(
-                "object_missing", f"'{part}' is not in the workspace any more (someone took it away)"
+                FailureReason.OBJECT_MISSING,
+                f"'{part}' is not in the workspace any more (someone took it away)",
             )

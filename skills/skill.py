@@ -11,13 +11,17 @@ it ``yield``s while it waits for the world (each ``yield`` is one tick) and retu
             for _ in range(self.input("times")):
                 yield from self.move_pose(self.world.site_pos("handover_region"), DOWN, speed=0.5)
                 yield from self.go(self.world.robot.home)
-            return Status.SUCCESS     # or: raise SkillFailed("timeout", "nobody waved back")
+            return Status.SUCCESS     # or: raise SkillFailed(FailureReason.TIMEOUT, "nobody waved back")
 
-Planning failures (:mod:`hrc.skills.motion` exceptions) become FAILURE with their reason
+Every failure reason is a member of :class:`~hrc.skills.motion.failure.FailureReason`. Planning
+failures (:mod:`hrc.skills.motion` exceptions) become FAILURE with their reason
 (``unreachable``, ``torque_limit``); ``raise SkillFailed(reason, message)`` anywhere in ``run``
 fails with the others (``grasp_missed``, ``grasp_lost``, ``object_missing``, ``timeout``,
-``collision``). A skill that
-is halted while the arm moves brakes it to rest within the acceleration and jerk limits.
+``collision``). A skill that is halted while the arm moves brakes it to rest within the
+acceleration and jerk limits.
+
+The skill sees its world through :class:`~hrc.skills.world.RobotWorld` (checked at
+:meth:`Skill.setup`) and plans with :attr:`Skill.planner`, the robot's own.
 
 Every finished skill adds an entry to the episode's ``skills`` list in the report (type, path,
 outcome, reason, timing and the skill's own measurements) and a ``skill`` event to the log.
@@ -26,24 +30,28 @@ outcome, reason, timing and the skill's own measurements) and a ``skill`` event 
 from __future__ import annotations
 
 from collections.abc import Generator
-from typing import Any
+from typing import Any, ClassVar, cast
 
 import numpy as np
 from py_trees.common import Status
 
 from hrc.errors import HrcError
-from hrc.orchestrator import Input, Node, Output, PortError
+from hrc.orchestrator import Input, Node, Output, Port
 
-from .motion import MotionError
+from .motion import FailureReason, MotionError, MotionPlanner, Plan, planner_for
+from .world import RobotWorld, require_robot_world
 
 Run = Generator[None, None, Status]
 Wait = Generator[None, None, None]
 
 
 class SkillFailed(HrcError):
-    """Raised inside a skill's ``run`` to fail with a reason: ``raise SkillFailed("grasp_lost", "...")``."""
+    """Raised inside a skill's ``run`` to fail with a reason::
 
-    def __init__(self, reason: str, message: str = ""):
+    raise SkillFailed(FailureReason.GRASP_LOST, "'block' slipped out of the gripper")
+    """
+
+    def __init__(self, reason: FailureReason, message: str = ""):
         super().__init__(message or reason)
         self.reason = reason
         self.message = message or reason
@@ -59,15 +67,29 @@ class Skill(Node):
     #: The ports every skill has; skills that do not move the arm leave out ``speed``.
     SPEED = Input("speed", float, 0.5, "speed scale of the motions, in (0, 1]", minimum=0.01)
     REASON = Output("reason", "the key that receives the failure reason (null on success)")
-    ports = (SPEED, REASON)
+    ports: ClassVar[tuple[Port, ...]] = (SPEED, REASON)
+
+    _planner: MotionPlanner | None = None
 
     def setup(self, **kwargs: Any) -> None:
-        world = self.context.world
-        if not hasattr(world, "planner"):
-            raise PortError(
-                f"{self.path}: the skill '{self.type_name}' needs a robot world; give the tree a 'scene:' "
-                f"(the world here is {type(world).__name__})"
-            )
+        self._prepare()
+
+    def _prepare(self) -> MotionPlanner:
+        """Check the world (once) and get the planner of its robot; a node built while the
+        episode runs (a handler of ``recover``) is not set up, so it prepares on first use."""
+        require_robot_world(self.context.world, f"{self.path}: the skill '{self.type_name}'")
+        self._planner = planner_for(self.world.robot)
+        return self._planner
+
+    @property
+    def planner(self) -> MotionPlanner:
+        """The motion planner of the world's robot (shared by every skill of that robot)."""
+        return self._planner or self._prepare()
+
+    @property
+    def world(self) -> RobotWorld:
+        """The world, as the robot-world protocol (checked at :meth:`setup`)."""
+        return cast(RobotWorld, self.context.world)
 
     def initialise(self) -> None:
         self.reason = None
@@ -127,7 +149,7 @@ class Skill(Node):
     def speed(self) -> float:
         return min(1.0, float(self.input("speed")))
 
-    def follow(self, plan: Any) -> Wait:
+    def follow(self, plan: Plan) -> Wait:
         """Follow a plan's trajectory until it ends; fail with ``collision`` if the arm hits something."""
         world = self.world
         world.follow(plan.trajectory)
@@ -138,17 +160,18 @@ class Skill(Node):
         while not world.motion_done():
             yield
             self.on_tick()
-            if world.physics == "dynamic":
-                hits = world.robot_collisions(self.allowed_contacts)
-                if hits:
-                    self._brake()
-                    raise SkillFailed("collision", f"the arm touched {', '.join(sorted(set(hits)))}")
+            hits = world.robot_collisions(self.allowed_contacts)
+            if hits:
+                self._brake()
+                raise SkillFailed(FailureReason.COLLISION, f"the arm touched {', '.join(sorted(set(hits)))}")
             if self.carrying is not None:
                 # contacts flicker for a step now and then: lost means gone for 0.1 s
                 slipping = 0 if world.in_gripper(self.carrying) else slipping + 1
                 if slipping * world.control_period_s >= 0.1 - 1e-9:
                     self._brake()
-                    raise SkillFailed("grasp_lost", f"'{self.carrying}' slipped out of the gripper")
+                    raise SkillFailed(
+                        FailureReason.GRASP_LOST, f"'{self.carrying}' slipped out of the gripper"
+                    )
         self._moving = False
 
     def on_tick(self) -> None:
@@ -156,28 +179,28 @@ class Skill(Node):
 
     def _brake(self) -> None:
         q, qd, qdd = self.world.reference_state()
-        self.world.follow(self.world.planner.brake(q, qd, qdd))
+        self.world.follow(self.planner.brake(q, qd, qdd))
         self._moving = False
 
     def go(self, q_goal: np.ndarray, speed: float | None = None) -> Wait:
         """Move to a joint configuration."""
         yield from self.settle()
         q0, _, _ = self.world.reference_state()
-        plan = self.world.planner.to_joints(q0, np.asarray(q_goal, dtype=float), speed or self.speed)
+        plan = self.planner.to_joints(q0, np.asarray(q_goal, dtype=float), speed or self.speed)
         yield from self.follow(plan)
 
     def move_pose(self, pos: np.ndarray, rot: np.ndarray, speed: float | None = None) -> Wait:
         """Move the tool to a pose (inverse kinematics, then a joint motion)."""
         yield from self.settle()
         q0, _, _ = self.world.reference_state()
-        plan = self.world.planner.to_pose(q0, pos, rot, speed or self.speed)
+        plan = self.planner.to_pose(q0, pos, rot, speed or self.speed)
         yield from self.follow(plan)
 
     def move_line(self, pos: np.ndarray, rot: np.ndarray, speed: float | None = None) -> Wait:
         """Move the tool along a straight line to a pose (approach and retreat)."""
         yield from self.settle()
         q0, _, _ = self.world.reference_state()
-        plan = self.world.planner.line(q0, pos, rot, speed or self.speed)
+        plan = self.planner.line(q0, pos, rot, speed or self.speed)
         yield from self.follow(plan)
 
     def grip(self, opening: float, settle_s: float = 0.6) -> Wait:
@@ -208,5 +231,6 @@ class Skill(Node):
         """Fail with ``object_missing`` unless ``part`` is in the scene."""
         if part not in self.world.parts:
             raise SkillFailed(
-                "object_missing", f"no part '{part}' in the scene (parts: {', '.join(self.world.parts)})"
+                FailureReason.OBJECT_MISSING,
+                f"no part '{part}' in the scene (parts: {', '.join(self.world.parts)})",
             )
