@@ -76,13 +76,26 @@ def test_every_import_points_down_the_layers(graph):
     assert not wrong, "imports against the layers (docs/architecture.md):\n" + "\n".join(wrong)
 
 
-def test_no_package_of_hrc_imports_itself_in_a_cycle(graph):
-    # within a layer, modules may import each other, but not round in a circle between packages
+def test_the_layers_form_a_stack_without_cycles():
+    # the table itself: no two layers may import each other, directly or round a circle
+    order: list[str] = []
+    remaining = {layer: set(below) - {layer} for layer, below in MAY_IMPORT.items()}
+    while remaining:
+        ready = sorted(layer for layer, below in remaining.items() if below <= set(order))
+        assert ready, f"the layers {sorted(remaining)} import each other in a circle"
+        order += ready
+        for layer in ready:
+            del remaining[layer]
+    assert order[0] == "kernel" and order[-1] == "apps"
+
+
+def test_within_a_layer_no_two_packages_import_each_other(graph):
     packages = sorted({m.rsplit(".", 1)[0] for m in graph.modules if m.startswith("hrc.")})
     cycles = []
     for a in packages:
         for b in packages:
-            if a < b and not b.startswith(a + ".") and not a.startswith(b + "."):
+            unrelated = not b.startswith(a + ".") and not a.startswith(b + ".")
+            if a < b and unrelated and layer_of(a) == layer_of(b):
                 if graph.chain_exists(a, b, as_packages=True) and graph.chain_exists(b, a, as_packages=True):
                     cycles.append(f"{a} <-> {b}")
     assert not cycles, "packages that import each other: " + ", ".join(cycles)
