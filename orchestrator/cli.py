@@ -26,7 +26,7 @@ from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError
 from hrc.policies.store import PolicyStateError
 
 from . import __version__
-from .participant import open_participant
+from .hri.participant import open_participant
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
 from .source import load_yaml_text

@@ -32,9 +32,9 @@ import py_trees
 from py_trees.common import Status
 
 from .build import build_tree, episode_seed, new_context
+from .hri.participant import check_participant, open_participant
+from .hri.policyset import build_policies, episode_summary, load_profile, save_profile
 from .node import Context
-from .participant import check_participant, open_participant
-from .policyset import build_policies, episode_summary, load_profile, save_profile
 from .registry import Registry
 from .spec import TreeSpec
 from .world import MemoryWorld, World, open_world

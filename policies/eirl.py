@@ -18,7 +18,7 @@ asked again and can teach a different action::
     handler.learn(d, handler.feedback_reward(True))    # liked: lines 19-28
     handler.act(seen, ["retry", "pick_place tray", "giveup"]).option   # 'pick_place tray' (line 17)
 
-The recover node (``orchestrator/nodes/recovery.py``) proposes, executes, asks and observes;
+The recover node (``orchestrator/hri/recovery.py``) proposes, executes, asks and observes;
 this file holds only the algorithm's values. Q* is kept as the value of each (state, step) pair
 on the optimal sequence, associated with its deviation vectors (line 13) and never changed by
 them (the paper: "the original optimal policy should not be directly affected").

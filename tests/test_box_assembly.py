@@ -8,7 +8,7 @@ import io
 import pytest
 
 from hrc.orchestrator import load_tree
-from hrc.orchestrator.participant import InteractiveParticipant, open_participant
+from hrc.orchestrator.hri.participant import InteractiveParticipant, open_participant
 from hrc.orchestrator.runner import Runner
 from hrc.scenes.world import MujocoWorld
 

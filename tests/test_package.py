@@ -46,7 +46,7 @@ def test_the_wheel_adds_exactly_one_top_level_import_name(wheel):
         "hrc/trees/birdhouse_handover.yaml",
         "hrc/scenes/workcell_demo.xml",
         "hrc/scenes/robots/panda/panda.yaml",
-        "hrc/scenes/profiles/cautious.yaml",
+        "hrc/orchestrator/hri/profiles/cautious.yaml",
     ):
         assert needed in names
     assert not any(n.startswith("hrc/tests/") or n.startswith("hrc/benchmarks/") for n in names)

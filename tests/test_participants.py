@@ -8,8 +8,13 @@ import textwrap
 import pytest
 
 from hrc.orchestrator import TreeError, load_tree_text, run
-from hrc.orchestrator.participant import EMOTIONS, InteractiveParticipant, ParticipantError, open_participant
-from hrc.scenes.participants import EraoParticipant
+from hrc.orchestrator.hri.erao_participant import EraoParticipant
+from hrc.orchestrator.hri.participant import (
+    EMOTIONS,
+    InteractiveParticipant,
+    ParticipantError,
+    open_participant,
+)
 
 PROFILE = """\
 model: erao

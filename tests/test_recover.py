@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 
 from hrc.orchestrator import Input, MemoryWorld, Node, Registry, Status, TreeError, load_tree_text
-from hrc.orchestrator.participant import Participant
+from hrc.orchestrator.hri.participant import Participant
 from hrc.orchestrator.runner import Runner
 
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 from hrc.orchestrator import TreeError
-from hrc.orchestrator.participant import open_participant
+from hrc.orchestrator.hri.eirl_teacher import TeachingParticipant, read_teacher
+from hrc.orchestrator.hri.participant import open_participant
 from hrc.orchestrator.source import load_yaml_text
-from hrc.scenes.teachers import TeachingParticipant, read_teacher
 
 HEATER = ["retry", "pick_place tray", "pick_place ring", "giveup"]
 

@@ -1,7 +1,7 @@
 """The eIRL paper's evaluation (papers/002, Sect. 5 and Fig. 6) on ``trees/box_assembly.yaml``.
 
 ``hrc experiment eirl --out DIR [--quick]`` runs, headless in the kinematic MuJoCo world, with the
-five shipped teaching profiles (alex, blair, casey, devon, emery; scenes/teachers.py):
+five shipped teaching profiles (alex, blair, casey, devon, emery; orchestrator/hri/eirl_teacher.py):
 
 1. **Teaching** (Fig. 6b): each user runs the assembly 5 times (quick: 3) with deviations
    introduced at random: every robot step (heater, tray, ring) gets one planned deviation in one
@@ -42,7 +42,7 @@ from typing import Any
 import numpy as np
 
 from hrc.orchestrator.experiments import figure
-from hrc.orchestrator.participant import open_participant
+from hrc.orchestrator.hri.participant import open_participant
 from hrc.orchestrator.runner import Runner, write_json_atomic
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree

@@ -30,7 +30,7 @@
    type's low layer's row; ties go to the first option) is compared with what the profile
    prefers, in every session.
 
-What a profile "prefers" is read off the participant model (scenes/participants.py,
+What a profile "prefers" is read off the participant model (orchestrator/hri/erao_participant.py,
 docs/participants.md), whose four discomfort terms are each felt as one emotion of the profile's
 (``emotions:``): D_speed = max(0, v - v_c) / sigma_v, D_reach = |r - r*| / sigma_r,
 D_wait = max(0, T - T_p) / sigma_T, D_part = wrong_part if the part is wrong. The sub-action
@@ -65,7 +65,7 @@ from typing import Any
 import numpy as np
 
 from hrc.orchestrator.experiments import figure
-from hrc.orchestrator.participant import open_participant
+from hrc.orchestrator.hri.participant import open_participant
 from hrc.orchestrator.runner import Runner, RunResult, merge_outcomes, write_json_atomic
 from hrc.orchestrator.spec import PolicySpec, TreeSpec
 from hrc.orchestrator.treefile import load_tree

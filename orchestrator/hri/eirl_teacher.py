@@ -2,7 +2,7 @@
 handled, chooses that when asked, and likes the robot's handling when it is what they would have
 chosen — with a configurable rate of mistakes.
 
-A profile (``scenes/profiles/alex.yaml``)::
+A profile (``orchestrator/hri/profiles/alex.yaml``)::
 
     model: eirl
     name: alex
@@ -17,7 +17,7 @@ A profile (``scenes/profiles/alex.yaml``)::
 Of the actions proposed, the user wants the first of their list that is among them (none of
 their list proposed: the first proposed). Docs: ``docs/participants.md``.
 
-    >>> from orchestrator.participant import open_participant
+    >>> from hrc.orchestrator.hri.participant import open_participant
     >>> alex = open_participant("alex")
     >>> alex.choose({"step": "heater", "deviation": "grasp_missed", "state": ["base"]},
     ...             ["retry", "pick_place tray", "giveup"])
@@ -33,8 +33,9 @@ from typing import Any
 import numpy as np
 
 from hrc.errors import Diagnostic, TreeError
-from hrc.orchestrator.participant import Participant
-from hrc.orchestrator.source import YMap
+
+from ..source import YMap
+from .participant import Participant
 
 
 @dataclass(frozen=True)

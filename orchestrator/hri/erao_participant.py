@@ -6,7 +6,7 @@ time and, after each handover, feel one of the seven emotions according to what 
 long they waited, whether it was the part they asked for — compared with their own preferences
 and tolerances. The model and its equations are written down in ``docs/participants.md``::
 
-    person = open_participant("cautious")         # scenes/profiles/cautious.yaml
+    person = open_participant("cautious")         # orchestrator/hri/profiles/cautious.yaml
     person.reset(seed=3)
     person.request(["base", "roof_left"])          # 'base'
     person.react({"peak_tool_speed": 0.9, "reach_m": 0.04, "waited_s": 2.0,
@@ -17,19 +17,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from hrc.errors import Diagnostic, TreeError
-from hrc.orchestrator.participant import EMOTIONS, Participant
-from hrc.orchestrator.source import YMap
+from hrc.scenes.person import PersonParams
 
-from .person import PersonParams
-
-#: The shipped profiles (``--participant cautious`` is ``PROFILES_DIR / "cautious.yaml"``).
-PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
+from ..source import YMap
+from .participant import EMOTIONS, Participant
 
 #: The four kinds of discomfort the model tells apart, each felt as an emotion of the profile's.
 DISCOMFORTS = ("speed", "reach", "wait", "part")

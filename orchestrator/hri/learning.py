@@ -30,7 +30,7 @@ from py_trees.common import Status
 
 from ..node import Context, Node, PortError
 from ..ports import Input, KeyMap, Output
-from ..registry import BuildArgs, builtin, builtin_factory
+from ..registry import BuildArgs, NodeType
 
 
 def _observe(context: Context, keys: dict[str, str]) -> dict:
@@ -79,18 +79,6 @@ class Choose(py_trees.composites.Composite):
         yield self
 
 
-@builtin_factory(
-    "choose",
-    "composite",
-    (
-        Input("policy", str, doc="the policy that chooses (declared under 'policies:')", static=True),
-        Input(
-            "observe", KeyMap, {}, "the observation: names mapped to the blackboard keys they are read from"
-        ),
-        Output("decision", "the key that receives the name of the chosen branch"),
-    ),
-    "Let a policy choose which child branch runs (the options are the children's names).",
-)
 def _choose(args: BuildArgs) -> py_trees.behaviour.Behaviour:
     return Choose(
         args.name,
@@ -102,7 +90,22 @@ def _choose(args: BuildArgs) -> py_trees.behaviour.Behaviour:
     )
 
 
-@builtin
+#: The ``choose`` node type (registered through the ``hrc_orchestrator.nodes`` entry points).
+CHOOSE = NodeType(
+    "choose",
+    "composite",
+    (
+        Input("policy", str, doc="the policy that chooses (declared under 'policies:')", static=True),
+        Input(
+            "observe", KeyMap, {}, "the observation: names mapped to the blackboard keys they are read from"
+        ),
+        Output("decision", "the key that receives the name of the chosen branch"),
+    ),
+    "Let a policy choose which child branch runs (the options are the children's names).",
+    _choose,
+)
+
+
 class Reward(Node):
     """Deliver a reward to the decisions awaiting one (of ``policies``, or of every policy).
 

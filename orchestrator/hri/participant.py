@@ -23,9 +23,12 @@ from typing import Any, TextIO
 
 from hrc.errors import Diagnostic, Location, ParticipantError, TreeError
 
-from .source import YMap, load_yaml_file
+from ..source import YMap, load_yaml_file
 
 PARTICIPANTS_ENTRY_POINT_GROUP = "hrc_orchestrator.participants"
+
+#: The shipped profiles (``--participant cautious`` is ``PROFILES_DIR / "cautious.yaml"``).
+PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
 
 #: The seven emotions the ERAO paper recognises, in its order.
 EMOTIONS = ("anger", "disgust", "fear", "happiness", "neutral", "sadness", "surprise")
@@ -152,9 +155,7 @@ def _models() -> dict[str, Callable[..., Participant]]:
 
 
 def profiles_dir() -> Path:
-    """The folder of the shipped participant profiles (``scenes/profiles``)."""
-    from hrc.scenes.participants import PROFILES_DIR  # the simulated participants' own data
-
+    """The folder of the shipped participant profiles (``orchestrator/hri/profiles``)."""
     return PROFILES_DIR
 
 

@@ -6,7 +6,7 @@
     - react: {experience: "{experience}", emotion: emotion}        # how the handover felt
 
 The run's participant is a simulated model from a profile (``--participant cautious``) or a real
-person at the terminal (``--participant interactive``); see :mod:`hrc.orchestrator.participant`.
+person at the terminal (``--participant interactive``); see :mod:`hrc.orchestrator.hri.participant`.
 """
 
 from __future__ import annotations
@@ -15,7 +15,6 @@ from py_trees.common import Status
 
 from ..node import Node, PortError
 from ..ports import REQUIRED, Input, Key, Output, Port
-from ..registry import builtin
 
 
 def _participant(node: Node):
@@ -25,7 +24,6 @@ def _participant(node: Node):
     return person
 
 
-@builtin
 class RequestPart(Node):
     """The participant asks for the next part, among ``parts``; fails (``no_request``) when they want none."""
 
@@ -52,7 +50,6 @@ class RequestPart(Node):
         return Status.SUCCESS
 
 
-@builtin
 class React(Node):
     """The participant reacts to what the robot did (a handover's measured ``experience``) with an emotion."""
 

@@ -17,7 +17,7 @@ from hrc.policies.policy import Decision, Policy
 from hrc.policies.registry import policy_kinds
 from hrc.policies.store import load_state, save_state
 
-from .spec import TreeSpec
+from ..spec import TreeSpec
 
 
 @dataclass

@@ -53,7 +53,7 @@ from py_trees.common import Status
 
 from ..node import Context, PortError
 from ..ports import Input, Output
-from ..registry import BuildArgs, builtin_factory
+from ..registry import BuildArgs, NodeType
 
 #: Failure reasons of the skills that are deviations of the task (not bugs of the tree).
 DEVIATIONS = ["unreachable", "object_missing", "grasp_missed", "grasp_lost"]
@@ -299,7 +299,21 @@ def step_of(option: str, step: str) -> str:
     return step if option == RETRY else option.split(" ", 1)[1]
 
 
-@builtin_factory(
+def _recover(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+    return Recover(
+        args.name,
+        args.children[0],
+        args.context,
+        args.literal("step"),
+        args.literal("policy"),
+        args.literal("deviations"),
+        args.literal("home"),
+        args.keys["handling"],
+    )
+
+
+#: The ``recover`` node type (registered through the ``hrc_orchestrator.nodes`` entry points).
+RECOVER = NodeType(
     "recover",
     "decorator",
     (
@@ -312,15 +326,5 @@ def step_of(option: str, step: str) -> str:
         Output("handling", "the key that receives the handling action taken"),
     ),
     "Run a step of the task; on a deviation propose handling actions, ask or use what the user taught.",
+    _recover,
 )
-def _recover(args: BuildArgs) -> py_trees.behaviour.Behaviour:
-    return Recover(
-        args.name,
-        args.children[0],
-        args.context,
-        args.literal("step"),
-        args.literal("policy"),
-        args.literal("deviations"),
-        args.literal("home"),
-        args.keys["handling"],
-    )

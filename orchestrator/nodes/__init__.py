@@ -3,12 +3,4 @@
 Importing this package registers them in :data:`hrc.orchestrator.registry.BUILTINS`.
 """
 
-from . import (  # noqa: F401
-    blackboard_nodes,
-    composites,
-    decorators,
-    learning,
-    leaves,
-    participant_nodes,
-    recovery,
-)
+from . import blackboard_nodes, composites, decorators, leaves  # noqa: F401
