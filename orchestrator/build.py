@@ -162,7 +162,6 @@ def build_tree(
         raise ValueError(f"{tree.file}: the tree has no 'root' (a file of subtrees can only be included)")
     registry = registry or Registry.default()
     builder = _Builder(tree, registry, context)
-    context.knowledge = tree.knowledge
 
     def build_node(node_type: str, params: dict[str, Any], path: str, name: str | None = None):
         """A node built while the episode runs (a handling action), with literal ports only."""

@@ -26,7 +26,7 @@ from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError
 from hrc.policies.store import PolicyStateError
 
 from . import __version__
-from .hri.participant import open_participant
+from .hri.participant import PARTICIPANT, open_participant
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
 from .source import load_yaml_text
@@ -257,7 +257,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             blackboard=overrides,
             on_episode=on_episode,
             profile_dir=args.profile_dir,
-            participant=open_participant(args.participant) if args.participant else None,
+            provide={PARTICIPANT: open_participant(args.participant)} if args.participant else None,
         )
         try:
             result = runner.run(args.episodes, args.seed)

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, TypeVar, cast
 
 import numpy as np
 import py_trees
@@ -41,9 +41,11 @@ from py_trees.common import Status
 from hrc.errors import HrcError
 
 from .blackboard import Blackboard, MissingKey
+from .context_key import ContextKey
 from .ports import Port, describe, type_matches
 
 _STATUSES = frozenset(Status)
+T = TypeVar("T")
 
 if TYPE_CHECKING:
     from .world import World
@@ -68,15 +70,22 @@ class Context:
     episode: int = 0
     emit: Callable[[dict[str, Any]], None] = lambda event: None
     record: dict[str, Any] = field(default_factory=dict)
-    policies: dict[str, Any] = field(default_factory=dict)  # name -> PolicySlot, for the whole run
-    participant: Any = None  # the run's Participant, if any
-    knowledge: Any = None  # the tree's Knowledge (<Agent, Property, Target> relations and places)
+    shared: dict[ContextKey[Any], object] = field(default_factory=dict)  # from the tree's sections
     build_node: Callable[..., Any] | None = None  # builds a node while the episode runs (recover)
     watch: Callable[[Any], None] | None = None  # the runner's bookkeeping of such a node
 
     def now(self) -> float:
         """Simulated time of the world, in seconds."""
         return self.world.time_s
+
+    def put(self, key: ContextKey[T], value: T) -> None:
+        """Share ``value`` with the episode's nodes (a section's run-time part does, see
+        :mod:`hrc.orchestrator.section`)."""
+        self.shared[key] = value
+
+    def get(self, key: ContextKey[T]) -> T | None:
+        """The value shared under ``key``, or None when the run has none."""
+        return cast("T | None", self.shared.get(key))
 
 
 class Const:

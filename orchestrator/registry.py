@@ -9,6 +9,10 @@ Built-in node types register here; third-party packages add theirs through the e
 The entry point's value is a :class:`~hrc.orchestrator.node.Node` subclass (registered under its
 ``type_name``) or a :class:`NodeType`. ``hrc list`` shows every registered type with its ports.
 
+Tree-file sections (top-level keys such as ``carry`` or ``policies``) are registered here too, in
+the group ``hrc_orchestrator.sections``: the value is a
+:class:`~hrc.orchestrator.section.Section` subclass or instance (see that module).
+
 >>> reg = Registry.default()
 >>> reg.get("sequence").kind
 'composite'
@@ -20,15 +24,20 @@ import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from importlib import metadata
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import py_trees
 
 from hrc.errors import RegistryError
 
 from .ports import Port
+from .section import CORE_SECTIONS, Reporter, Section
+
+if TYPE_CHECKING:
+    from .spec import NodeSpec, TreeSpec
 
 ENTRY_POINT_GROUP = "hrc_orchestrator.nodes"
+SECTIONS_ENTRY_POINT_GROUP = "hrc_orchestrator.sections"
 KINDS = ("leaf", "decorator", "composite")
 
 
@@ -48,6 +57,9 @@ class BuildArgs:
 
 
 Factory = Callable[[BuildArgs], py_trees.behaviour.Behaviour]
+#: A node type's check of one of its nodes against the whole tree (e.g. that the policy it names is
+#: declared): reports problems through the reporter, at the node's locations.
+TreeCheck = Callable[["NodeSpec", "TreeSpec", Reporter], None]
 
 
 @dataclass(frozen=True)
@@ -62,6 +74,10 @@ class NodeType:
     source: str = "builtin"
     #: Optional extra check at validation time: (params, number of children) -> [(port, problem)].
     check: Callable[[dict[str, Any], int], list[tuple[str, str]]] | None = None
+    #: Optional check of a node against the tree it is in (its sections, subtrees), at validation.
+    check_tree: TreeCheck | None = None
+    #: A composite that takes at most this many children (1: the file gives it one ``child:``).
+    max_children: int | None = None
 
     def port(self, name: str) -> Port | None:
         for port in self.ports:
@@ -81,7 +97,9 @@ class NodeType:
             return node_class(args.name, args.context, args.inputs, args.keys)
 
         doc = (node_class.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
-        return cls(name, getattr(node_class, "kind", "leaf"), ports, doc, factory, source)
+        kind = getattr(node_class, "kind", "leaf")
+        check_tree = getattr(node_class, "check_tree", None)
+        return cls(name, kind, ports, doc, factory, source, check_tree=check_tree)
 
     def describe(self) -> dict[str, Any]:
         """A JSON-ready description, as printed by ``hrc list --json``."""
@@ -104,6 +122,7 @@ class Registry:
 
     def __init__(self) -> None:
         self._types: dict[str, NodeType] = {}
+        self._sections: dict[str, Section[Any]] = {}  # in the order registered
         self.problems: list[str] = []  # plug-ins that could not be loaded
 
     def register(self, node_type: NodeType | type, source: str | None = None) -> NodeType:
@@ -136,11 +155,50 @@ class Registry:
         return sorted(self._types)
 
     def copy(self) -> Registry:
-        """A registry with the same types, to which a test can add its own."""
+        """A registry with the same types and sections, to which a test can add its own."""
         other = Registry()
         other._types = dict(self._types)
+        other._sections = dict(self._sections)
         other.problems = list(self.problems)
         return other
+
+    # -- sections ---------------------------------------------------------------------------
+    def register_section(self, section: Section[Any] | type[Section[Any]]) -> Section[Any]:
+        """Add a tree-file section (a Section subclass or instance); its key must be new."""
+        if isinstance(section, type):
+            section = section()
+        if not isinstance(section, Section):
+            raise RegistryError(f"{section!r} is not a Section")
+        key = section.key
+        if not key or not key.isidentifier() or key in CORE_SECTIONS:
+            raise RegistryError(f"section key {key!r} must be a new identifier, not one of {CORE_SECTIONS}")
+        if key in self._sections:
+            raise RegistryError(
+                f"section '{key}' is already registered (by {type(self._sections[key]).__name__})"
+            )
+        self._sections[key] = section
+        return section
+
+    def section(self, key: str) -> Section[Any] | None:
+        return self._sections.get(key)
+
+    def sections(self) -> list[Section[Any]]:
+        """The registered sections, in the order they were registered (built-ins first)."""
+        return list(self._sections.values())
+
+    def load_section_entry_points(self, group: str = SECTIONS_ENTRY_POINT_GROUP) -> None:
+        """Register the sections that installed packages declare in ``group``."""
+        for entry in sorted(metadata.entry_points(group=group), key=lambda e: e.name):
+            source = f"{entry.dist.name if entry.dist is not None else '?'} ({entry.value})"
+            try:
+                section = self.register_section(entry.load())
+                if section.key != entry.name:
+                    del self._sections[section.key]
+                    raise RegistryError(
+                        f"entry point is named '{entry.name}' but the section is '{section.key}'"
+                    )
+            except Exception as exc:  # a broken plug-in must not take the others down
+                self.problems.append(f"plug-in section '{entry.name}' from {source}: {exc}")
 
     def load_entry_points(self, group: str = ENTRY_POINT_GROUP) -> None:
         """Register the node types that installed packages declare in ``group``."""
@@ -164,10 +222,11 @@ class Registry:
     def default(cls) -> Registry:
         """The built-in node types plus every installed plug-in (loaded once per process)."""
         if cls._default is None:
-            from . import nodes  # noqa: F401 - registers the built-ins into BUILTINS
+            from . import carry, nodes  # noqa: F401 - register the built-ins into BUILTINS
 
             registry = BUILTINS.copy()
             registry.load_entry_points()
+            registry.load_section_entry_points()
             for problem in registry.problems:
                 print(f"hrc: warning: {problem}", file=sys.stderr)
             cls._default = registry
@@ -186,6 +245,15 @@ def builtin(node_class: type) -> type:
     """Class decorator that registers a built-in Node subclass."""
     BUILTINS.register(node_class)
     return node_class
+
+
+_SectionClass = TypeVar("_SectionClass", bound=type[Section[Any]])
+
+
+def builtin_section(section_class: _SectionClass) -> _SectionClass:
+    """Class decorator that registers a built-in section of the core (as a plug-in's would be)."""
+    BUILTINS.register_section(section_class)
+    return section_class
 
 
 def builtin_factory(

@@ -5,8 +5,9 @@ the world advance between ticks, until the root finishes or the simulated-time l
 On that limit, on Ctrl-C or on an error in a node, it halts the tree so that every running
 node's ``terminate`` runs. A run is deterministic for a seed: the same events and the same report
 (but for the wall-clock fields ``wall_time_s`` and ``rtf``). Every episode starts from the
-file's ``blackboard:`` values, except the keys the file lists under ``carry:``, which start
-where the episode before left them (the robot keeps its settings from one assembly to the next).
+file's ``blackboard:`` values. The tree's sections take part through their sessions
+(:class:`~hrc.orchestrator.section.Session`): ``carry:`` keys start where the episode before
+left them, a ``policies:`` section's learners live across episodes, and so on.
 
 In a user's own test::
 
@@ -19,29 +20,29 @@ In a user's own test::
 
 from __future__ import annotations
 
-import copy
 import json
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, Any, TypeVar
 
 import py_trees
 from py_trees.common import Status
 
 from .build import build_tree, episode_seed, new_context
-from .hri.participant import check_participant, open_participant
-from .hri.policyset import build_policies, episode_summary, load_profile, save_profile
+from .context_key import ContextKey
 from .node import Context
 from .registry import Registry
+from .section import RunSetup, Session
 from .spec import TreeSpec
 from .world import MemoryWorld, World, open_world
 
 REPORT_FORMAT = "hrc-report/1"
 DEFAULT_TIME_LIMIT_S = 600.0
 _RUNNING, _SUCCESS, _FAILURE, _INVALID = Status.RUNNING, Status.SUCCESS, Status.FAILURE, Status.INVALID
+S = TypeVar("S", bound=Session)
 
 
 def _json_default(value: Any) -> Any:
@@ -309,7 +310,8 @@ class Runner:
     """Runs a validated tree for some episodes on a world.
 
     ``on_episode`` is called with each :class:`EpisodeResult` as it completes (the CLI prints
-    progress with it).
+    progress with it). ``profile_dir`` is where sections keep learned state across runs (the
+    policies' files); ``provide`` gives the sections values by key, e.g. the participant.
     """
 
     def __init__(
@@ -322,7 +324,7 @@ class Runner:
         blackboard: dict[str, Any] | None = None,
         on_episode: Callable[[EpisodeResult], None] | None = None,
         profile_dir: str | Path | None = None,
-        participant: Any = None,
+        provide: Mapping[ContextKey[Any], object] | None = None,
     ):
         if not time_limit_s > 0:
             raise ValueError(f"time_limit_s must be > 0, got {time_limit_s!r}")
@@ -338,15 +340,16 @@ class Runner:
         self.blackboard = blackboard or {}
         self.on_episode = on_episode
         self.profile_dir = Path(profile_dir) if profile_dir is not None else None
-        self.policies: dict[str, Any] = {}
-        self.carried: dict[str, Any] = {}  # the tree's `carry:` keys, as the last episode left them
-        if participant is None and tree.participant:  # the tree's own participant profile
-            participant = open_participant(tree.participant)
-        self.participant = participant
-        if participant is not None:  # a model that cannot answer what the tree asks: say so now
-            check_participant(participant, tree_node_types(tree))
-        if participant is not None and hasattr(self.world, "set_participant"):
-            self.world.set_participant(participant)  # e.g. how fast the simulated hand moves
+        setup = RunSetup(tree, world, self.profile_dir, dict(provide or {}))
+        self.sessions: list[Session] = []  # the run-time parts of the tree's sections
+        for section in self.registry.sections():
+            session = section.open(tree.sections.get(section.key), setup)
+            if session is not None:
+                self.sessions.append(session)
+
+    def session(self, kind: type[S]) -> S | None:
+        """The runner's session of type ``kind`` (e.g. the policies of a ``policies:`` section)."""
+        return next((s for s in self.sessions if isinstance(s, kind)), None)
 
     def run(self, episodes: int = 1, seed: int = 0) -> RunResult:
         """Run ``episodes`` episodes; episode k always gets the same seed for a given ``seed``."""
@@ -354,16 +357,12 @@ class Runner:
             raise ValueError(f"episodes must be >= 1, got {episodes!r}")
         results: list[EpisodeResult] = []
         interrupted = False
-        self.carried = {}  # a run starts from the file's values
-        self.policies = build_policies(self.tree, seed)
-        if self.profile_dir is not None:
-            load_profile(self.policies, self.profile_dir)  # a bad file stops the run before it starts
+        for session in self.sessions:
+            session.start_run(seed)
         try:
             for index in range(episodes):
                 result = self.run_episode(index, seed)
                 results.append(result)
-                if self.profile_dir is not None and self.policies:
-                    save_profile(self.policies, self.profile_dir)
                 if self.on_episode is not None:
                     self.on_episode(result)
                 if result.stop_reason == "interrupted":
@@ -372,8 +371,8 @@ class Runner:
         finally:
             self.world.close()
         world = self.world.describe()
-        if self.participant is not None:
-            world = {**world, **self.participant.describe()}
+        for session in self.sessions:
+            world = {**world, **session.end_run()}
         return RunResult(self.tree, seed, results, world, self.time_limit_s, interrupted)
 
     def run_episode(self, index: int, seed: int) -> EpisodeResult:
@@ -382,12 +381,9 @@ class Runner:
         wall_start = time.perf_counter()
         world = self.world
         world.reset(eseed)
-        context = new_context(world, self.tree, seed, index, {**self.blackboard, **self.carried})
-        context.policies = self.policies
-        context.participant = self.participant
-        if self.participant is not None:
-            self.participant.reset(eseed)
-        before = {n: (s.decisions, len(s.rewards)) for n, s in self.policies.items()}
+        context = new_context(world, self.tree, seed, index, self.blackboard)
+        for session in self.sessions:
+            session.start_episode(context, eseed)
         episode: _Episode | None = None
         stop_reason, error = "finished", None
         try:
@@ -419,10 +415,8 @@ class Runner:
                 episode.halt()
             except Exception as exc:  # a terminate() that raises must not hide the first error
                 error = (error + "; " if error else "") + f"while halting: {type(exc).__name__}: {exc}"
-        if self.policies:
-            context.record["policies"] = episode_summary(self.policies, before)
-        data = context.blackboard.data
-        self.carried = {k: copy.deepcopy(data[k]) for k in self.tree.carry if k in data}
+        for session in self.sessions:
+            session.end_episode(context)
         status = "SUCCESS" if episode is not None and episode.root.status is _SUCCESS else "FAILURE"
         ticks = episode.tick_index if episode is not None else 0
         result = EpisodeResult(

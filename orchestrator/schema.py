@@ -27,7 +27,7 @@ from urllib.parse import quote
 from .ports import KEY_PATTERN, TYPE_NAMES, Key, Port
 from .registry import NodeType, Registry
 from .spec import SUPPORTED_VERSIONS
-from .treefile import TOP_LEVEL_KEYS
+from .treefile import tree_keys
 
 __all__ = ["SCHEMA_DRAFT", "schema_json", "tree_schema"]
 
@@ -158,7 +158,8 @@ def _node_type_schema(node_type: NodeType) -> dict[str, Any]:
     }
 
 
-def _sections() -> dict[str, dict[str, Any]]:
+def _core_sections() -> dict[str, dict[str, Any]]:
+    """The keys the core reads itself; registered sections bring their own (``Section.schema``)."""
     text = {"type": ["string", "null"]}
     versions = list(SUPPORTED_VERSIONS)
     return {
@@ -169,38 +170,10 @@ def _sections() -> dict[str, dict[str, Any]]:
         "name": {"description": "the tree's name (default: the file name)", **text},
         "description": {"description": "what the tree does", **text},
         "scene": {"description": "the scene the tree runs in", **text},
-        "participant": {"description": "the participant model of the scene", **text},
         "blackboard": {
             "description": "initial values of blackboard keys",
             "type": ["object", "null"],
             "propertyNames": {"pattern": _KEY_NAME},
-        },
-        "knowledge": {
-            "description": "the task's <Agent, Property, Target> relations, in the optimal order, and places",
-            "type": "object",
-            "properties": {
-                "relations": {
-                    "type": "array",
-                    "items": {
-                        "type": "array",
-                        "items": [  # draft-07 tuple form: agent, property, target
-                            {"enum": ["robot", "person"]},
-                            {"type": "string", "minLength": 1},
-                            {"type": "string", "minLength": 1},
-                        ],
-                        "minItems": 3,
-                        "maxItems": 3,
-                    },
-                },
-                "places": {"type": "object", "additionalProperties": {"type": "string"}},
-            },
-            "additionalProperties": False,
-        },
-        "carry": {
-            "description": "blackboard keys whose value at the end of an episode starts the next one",
-            "type": ["array", "null"],
-            "items": {"type": "string", "pattern": _KEY_NAME},
-            "uniqueItems": True,
         },
         "include": {
             "description": "files whose subtrees this file uses, relative to it",
@@ -210,7 +183,6 @@ def _sections() -> dict[str, dict[str, Any]]:
                 {"type": "null"},
             ],
         },
-        "policies": _policies_schema(),
         "subtrees": {
             "description": "subtrees defined once and instantiated by name",
             "type": ["object", "null"],
@@ -327,14 +299,17 @@ def tree_schema(registry: Registry | None = None) -> dict[str, Any]:
             _ref("node_string"),
         ],
     }
-    sections = _sections()
+    core = _core_sections()
+    sections: dict[str, Any] = {}
+    for key in tree_keys(registry):
+        section = registry.section(key)
+        sections[key] = section.schema() if section is not None else core[key]
     return {
         "$schema": SCHEMA_DRAFT,
         "title": "hrc tree file",
         "description": "A behaviour tree for hrc-orchestrator (tree format version 1).",
         "type": "object",
-        # a section that this module does not describe yet still is one
-        "properties": {key: sections.get(key, {}) for key in TOP_LEVEL_KEYS},
+        "properties": sections,
         "required": ["version"],
         "additionalProperties": False,
         "definitions": definitions,
@@ -344,19 +319,3 @@ def tree_schema(registry: Registry | None = None) -> dict[str, Any]:
 def schema_json(registry: Registry | None = None) -> str:
     """:func:`tree_schema` as indented JSON, ready to save as ``hrc-tree.schema.json``."""
     return json.dumps(tree_schema(registry), indent=2, ensure_ascii=False)
-
-
-def _policies_schema() -> dict[str, Any]:
-    """The ``policies:`` section: each policy a mapping with its kind and that kind's parameters."""
-    from hrc.policies.registry import policy_kinds
-
-    kinds = policy_kinds()
-    return {
-        "description": "policy instances that choose nodes ask: name -> {kind, parameters}",
-        "type": ["object", "null"],
-        "additionalProperties": {
-            "type": "object",
-            "required": ["kind"],
-            "properties": {"kind": {"enum": sorted(kinds), "description": "the policy kind (hrc list)"}},
-        },
-    }

@@ -73,47 +73,6 @@ class SubtreeDef:
 
 
 @dataclass
-class PolicySpec:
-    """A policy instance declared under ``policies:``: its kind and parameters."""
-
-    name: str
-    kind: str
-    loc: Location
-    kind_loc: Location
-    params: dict[str, Any] = field(default_factory=dict)
-    param_locs: dict[str, Location] = field(default_factory=dict)
-
-
-AGENTS = ("robot", "person")
-
-
-@dataclass(frozen=True)
-class Relation:
-    """One ``<Agent, Property, Target>`` triple of the task's knowledge (the eIRL paper's Sect. 3):
-    ``agent`` (robot or person) can and should do ``property`` (a node type or subtree of the
-    file, e.g. ``pick_place``) on ``target`` (a part)."""
-
-    agent: str
-    property: str
-    target: str
-    loc: Location
-
-
-@dataclass
-class Knowledge:
-    """The task's knowledge: its relations, in the order of the known optimal sequence, and where
-    each target goes (``places``), so that a step's expected state can be observed."""
-
-    relations: list[Relation] = field(default_factory=list)
-    places: dict[str, str] = field(default_factory=dict)
-    loc: Location | None = None
-
-    def relation(self, target: str) -> Relation | None:
-        """The step whose target is ``target``."""
-        return next((r for r in self.relations if r.target == target), None)
-
-
-@dataclass
 class TreeSpec:
     """A whole tree file, with the subtrees of the files it includes."""
 
@@ -123,13 +82,12 @@ class TreeSpec:
     root: NodeSpec | None
     description: str = ""
     scene: str | None = None
-    participant: str | None = None
     blackboard: dict[str, Any] = field(default_factory=dict)
     blackboard_locs: dict[str, Location] = field(default_factory=dict)
-    carry: list[str] = field(default_factory=list)  # keys whose end value starts the next episode
-    knowledge: Knowledge = field(default_factory=Knowledge)  # <Agent, Property, Target> relations
     subtrees: dict[str, SubtreeDef] = field(default_factory=dict)
-    policies: dict[str, PolicySpec] = field(default_factory=dict)
+    #: The values of the registered sections (``carry``, ``policies``, ...) by key; read one
+    #: with its section's ``of(tree)`` (:class:`hrc.orchestrator.section.Section`).
+    sections: dict[str, object] = field(default_factory=dict)
     includes: list[str] = field(default_factory=list)  # every file included, directly or not
     extra_keys: tuple[str, ...] = ()  # keys the caller promised to provide (`--set`, the API)
 

@@ -7,7 +7,9 @@ and raised together as one :class:`~hrc.orchestrator.errors.TreeError`::
     from hrc.orchestrator import load_tree
     tree = load_tree("trees/assembly_demo.yaml")   # raises TreeError listing every problem
 
-The format is documented in ``docs/tree-format.md``.
+The reader reads the core's keys (``version``, ``blackboard``, ``subtrees``, ``root``, ...); every
+other top-level key is a section registered in the registry, read by its own reader
+(:mod:`hrc.orchestrator.section`). The format is documented in ``docs/tree-format.md``.
 """
 
 from __future__ import annotations
@@ -19,33 +21,12 @@ from typing import Any
 from hrc.errors import Diagnostic, Location, TreeError, did_you_mean
 
 from .ports import KEY_PATTERN, REQUIRED, TYPE_NAMES, parse_key, type_matches
+from .registry import Registry
+from .section import top_level_keys
 from .source import YMap, YSeq, load_yaml_file, load_yaml_text, location_of
-from .spec import (
-    AGENTS,
-    SUPPORTED_VERSIONS,
-    Knowledge,
-    NodeSpec,
-    PolicySpec,
-    Relation,
-    SubtreeDef,
-    SubtreePort,
-    TreeSpec,
-)
+from .spec import SUPPORTED_VERSIONS, NodeSpec, SubtreeDef, SubtreePort, TreeSpec
+from .validation import validate
 
-TOP_LEVEL_KEYS = (
-    "version",
-    "name",
-    "description",
-    "scene",
-    "participant",
-    "blackboard",
-    "carry",
-    "knowledge",
-    "include",
-    "subtrees",
-    "policies",
-    "root",
-)
 _NODE_KEYS = ("name", "children", "child")
 _SUBTREE_KEYS = ("doc", "ports", "root")
 _SUBTREE_PORT_KEYS = ("doc", "default", "direction", "type")
@@ -74,10 +55,18 @@ def shipped_trees() -> list[str]:
     return sorted(p.stem for p in builtin_trees_dir().glob("*.yaml"))
 
 
+def tree_keys(registry: Registry | None = None) -> tuple[str, ...]:
+    """The top-level keys of tree files: the core's and the sections registered in ``registry``."""
+    registry = registry or Registry.default()
+    return top_level_keys([section.key for section in registry.sections()])
+
+
 class _Reader:
     """Reads one tree file and, recursively, the files it includes."""
 
-    def __init__(self) -> None:
+    def __init__(self, registry: Registry) -> None:
+        self.registry = registry
+        self.keys = tree_keys(registry)
         self.diagnostics: list[Diagnostic] = []
         self.loaded: dict[str, TreeSpec] = {}  # real path -> spec, so a diamond include loads once
 
@@ -110,8 +99,8 @@ class _Reader:
             )
             return None
         for key in doc:
-            if key not in TOP_LEVEL_KEYS:
-                hint = did_you_mean(str(key), TOP_LEVEL_KEYS) or "sections are: " + ", ".join(TOP_LEVEL_KEYS)
+            if key not in self.keys:
+                hint = did_you_mean(str(key), self.keys) or "sections are: " + ", ".join(self.keys)
                 self.error(doc.key_locs[key], f"unknown section '{key}'", hint)
         version = doc.get("version")
         if "version" not in doc:
@@ -131,14 +120,11 @@ class _Reader:
             root=None,
             description=self.string(doc, "description", default="") or "",
             scene=self.string(doc, "scene"),
-            participant=self.string(doc, "participant"),
         )
         self.read_blackboard(doc, spec)
-        self.read_carry(doc, spec)
-        self.read_knowledge(doc, spec)
+        self.read_sections(doc, spec)
         self.read_includes(doc, spec, base, stack)
         self.read_subtrees(doc, spec)
-        self.read_policies(doc, spec)
         if "root" in doc:
             spec.root = self.node(doc["root"], doc.where("root"))
         return spec
@@ -170,98 +156,14 @@ class _Reader:
             spec.blackboard[key] = value
             spec.blackboard_locs[key] = board.key_locs[key]
 
-    def read_carry(self, doc: YMap, spec: TreeSpec) -> None:
-        """``carry: [key, ...]``: blackboard keys whose value at the end of an episode is their
-        initial value in the next episode of the same run (e.g. the robot's current settings)."""
-        items = doc.get("carry")
-        if items is None:
-            return
-        if not isinstance(items, YSeq):
-            self.error(doc.where("carry"), "'carry' must be a list of blackboard keys, e.g. [speed, delay]")
-            return
-        for i, key in enumerate(items):
-            if not isinstance(key, str) or key not in spec.blackboard:
-                self.error(
-                    items.where(i),
-                    f"carry names {key!r}, which is not a key of this file's 'blackboard:' section",
-                    did_you_mean(str(key), spec.blackboard)
-                    or "a carried key needs an initial value for the first episode: add it to 'blackboard:'",
-                )
-            elif key in spec.carry:
-                self.error(items.where(i), f"carry names {key!r} twice")
-            else:
-                spec.carry.append(key)
-
-    def read_knowledge(self, doc: YMap, spec: TreeSpec) -> None:
-        """``knowledge: {relations: [[agent, property, target], ...], places: {target: place}}``."""
-        body = doc.get("knowledge")
-        if body is None:
-            return
-        example = "e.g. {relations: [[robot, pick_place, heater]], places: {heater: place_heater}}"
-        if not isinstance(body, YMap):
-            self.error(
-                doc.where("knowledge"), "'knowledge' must be a mapping with 'relations' and 'places'", example
-            )
-            return
-        for key in body:
-            if key not in ("relations", "places"):
-                self.error(
-                    body.key_locs[key], f"unknown key '{key}' in 'knowledge'", "expected relations, places"
-                )
-        knowledge = Knowledge(loc=doc.where("knowledge"))
-        relations = body.get("relations")
-        if not isinstance(relations, YSeq) or not relations:
-            self.error(
-                body.where("relations"),
-                "'knowledge.relations' must be a list of [agent, property, target]",
-                example,
-            )
-            relations = YSeq()
-        for i, item in enumerate(relations):
-            loc = relations.where(i)
-            if not (
-                isinstance(item, list) and len(item) == 3 and all(isinstance(x, str) and x for x in item)
-            ):
-                self.error(
-                    loc,
-                    f"a relation is [agent, property, target], got {item!r}",
-                    "e.g. [robot, pick_place, heater]",
-                )
+    def read_sections(self, doc: YMap, spec: TreeSpec) -> None:
+        """The registered sections, each read by its own reader (see hrc.orchestrator.section)."""
+        for section in self.registry.sections():
+            if doc.get(section.key) is None:
                 continue
-            agent, prop, target = item
-            if agent not in AGENTS:
-                self.error(
-                    loc,
-                    f"unknown agent {agent!r}",
-                    did_you_mean(agent, AGENTS) or "agents are robot and person",
-                )
-                continue
-            if knowledge.relation(target) is not None:
-                self.error(loc, f"target {target!r} has a relation already", "one step per target")
-                continue
-            knowledge.relations.append(Relation(agent, prop, target, loc))
-        places = body.get("places")
-        if places is None:  # every target is then reported without a place, below
-            places = YMap()
-        elif not isinstance(places, YMap):
-            self.error(body.where("places"), "'knowledge.places' must map each target to its place", example)
-            places = YMap()
-        for target, place in places.items():
-            if not isinstance(place, str) or knowledge.relation(str(target)) is None:
-                hint = did_you_mean(str(target), [r.target for r in knowledge.relations])
-                self.error(
-                    places.where(target), f"place of {target!r}: {place!r} is not the place of a target", hint
-                )
-                continue
-            knowledge.places[str(target)] = place
-        for relation in knowledge.relations:
-            if relation.target not in knowledge.places:
-                self.error(
-                    relation.loc,
-                    f"no place for target {relation.target!r}",
-                    "add it under 'knowledge.places'",
-                )
-        spec.knowledge = knowledge
+            value = section.read(doc[section.key], doc.where(section.key), spec, self)
+            if value is not None:
+                spec.sections[section.key] = value
 
     def read_includes(self, doc: YMap, spec: TreeSpec, base: Path, stack: list[str]) -> None:
         if "include" not in doc or doc["include"] is None:
@@ -309,27 +211,6 @@ class _Reader:
             )
             return
         spec.subtrees[subtree.name] = subtree
-
-    # -- policies --------------------------------------------------------------------------
-    def read_policies(self, doc: YMap, spec: TreeSpec) -> None:
-        policies = doc.get("policies")
-        if policies is None:
-            return
-        if not isinstance(policies, YMap):
-            self.error(doc.where("policies"), "'policies' must be a mapping of name: {kind: ..., parameters}")
-            return
-        for name, body in policies.items():
-            loc = policies.key_locs[name]
-            if not isinstance(name, str) or parse_key(name) != name:
-                self.error(loc, f"bad policy name {name!r}", "use letters, digits, '_' and '.'")
-                continue
-            if not isinstance(body, YMap) or not isinstance(body.get("kind"), str):
-                self.error(policies.where(name), f"policy '{name}' needs a 'kind', e.g. {{kind: erao, ...}}")
-                continue
-            params = {k: v for k, v in body.items() if k != "kind"}
-            spec.policies[name] = PolicySpec(
-                name, body["kind"], loc, body.where("kind"), params, {k: body.where(k) for k in params}
-            )
 
     # -- subtrees --------------------------------------------------------------------------
     def read_subtrees(self, doc: YMap, spec: TreeSpec) -> None:
@@ -497,19 +378,20 @@ def _display(path: Path) -> str:
         return str(path)
 
 
-def read_tree(path: str | Path) -> tuple[TreeSpec | None, list[Diagnostic]]:
-    """Parse a tree file and its includes without validating it against the registry."""
-    reader = _Reader()
+def read_tree(path: str | Path, registry: Registry | None = None) -> tuple[TreeSpec | None, list[Diagnostic]]:
+    """Parse a tree file and its includes without validating it against the registry (whose
+    sections it reads)."""
+    reader = _Reader(registry or Registry.default())
     path = Path(path)
     spec = reader.read_file(path, _display(path), [])
     return spec, reader.diagnostics
 
 
 def read_tree_text(
-    text: str, file: str = "<string>", base_dir: str | Path = "."
+    text: str, file: str = "<string>", base_dir: str | Path = ".", registry: Registry | None = None
 ) -> tuple[TreeSpec | None, list[Diagnostic]]:
     """Parse a tree from a string; includes are resolved relative to ``base_dir``."""
-    reader = _Reader()
+    reader = _Reader(registry or Registry.default())
     try:
         doc = load_yaml_text(text, file)
     except TreeError as exc:
@@ -518,25 +400,23 @@ def read_tree_text(
     return spec, reader.diagnostics
 
 
-def _checked(spec: TreeSpec | None, diagnostics: list[Diagnostic], registry: Any, keys: Any) -> TreeSpec:
-    from .registry import Registry
-    from .validation import validate
-
+def _checked(spec: TreeSpec | None, diagnostics: list[Diagnostic], registry: Registry, keys: Any) -> TreeSpec:
     if spec is not None:
         spec.extra_keys = tuple(keys)
-        diagnostics = [*diagnostics, *validate(spec, registry or Registry.default())]
+        diagnostics = [*diagnostics, *validate(spec, registry)]
     if diagnostics or spec is None:
         raise TreeError(diagnostics)
     return spec
 
 
-def load_tree(path: str | Path, registry: Any = None, blackboard_keys: Any = ()) -> TreeSpec:
+def load_tree(path: str | Path, registry: Registry | None = None, blackboard_keys: Any = ()) -> TreeSpec:
     """Read and validate a tree file; raises :class:`~hrc.orchestrator.errors.TreeError` listing all problems.
 
     ``path`` may also be the name of a shipped tree. ``blackboard_keys`` names keys the caller
     will provide (``hrc run --set``, ``run(blackboard=...)``) so that reading them is not an error.
     """
-    spec, diagnostics = read_tree(find_tree(str(path)))
+    registry = registry or Registry.default()
+    spec, diagnostics = read_tree(find_tree(str(path)), registry)
     return _checked(spec, diagnostics, registry, blackboard_keys)
 
 
@@ -544,9 +424,10 @@ def load_tree_text(
     text: str,
     file: str = "<string>",
     base_dir: str | Path = ".",
-    registry: Any = None,
+    registry: Registry | None = None,
     blackboard_keys: Any = (),
 ) -> TreeSpec:
     """Read and validate a tree given as a string (handy in tests); see :func:`load_tree`."""
-    spec, diagnostics = read_tree_text(text, file, base_dir)
+    registry = registry or Registry.default()
+    spec, diagnostics = read_tree_text(text, file, base_dir, registry)
     return _checked(spec, diagnostics, registry, blackboard_keys)

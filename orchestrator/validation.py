@@ -4,7 +4,8 @@ Finds, in one pass over the main tree and every subtree definition: unknown node
 "did you mean"), nodes given children they cannot take or missing the ones they need, unknown,
 missing and mistyped ports, malformed ``{key}`` references and keys that are read but never
 written, duplicate node names, subtrees that instantiate themselves (directly or not), and trees
-whose subtree expansion is too large to build.
+whose subtree expansion is too large to build. The registered sections check their own values
+(``Section.check``) and node types their nodes against the tree (``NodeType.check_tree``).
 """
 
 from __future__ import annotations
@@ -66,10 +67,9 @@ class _Validator:
         for name, subtree in tree.subtrees.items():
             if name in self.registry:
                 self.error(subtree.loc, f"subtree '{name}' has the name of a node type", "rename the subtree")
-        if tree.policies:
-            self.policies()
-        if tree.knowledge.relations:
-            self.knowledge()
+        for section in self.registry.sections():
+            if section.key in tree.sections:
+                section.check(tree.sections[section.key], tree, self.registry, self)
         scopes: dict[str | None, _Scope] = {}
         for name, subtree in tree.subtrees.items():
             scope = _Scope(f"subtree '{name}'", set(subtree.ports))
@@ -156,107 +156,12 @@ class _Validator:
                 f"'{spec.type}' is missing port '{port.name}' ({port.type_name})",
                 f"{port.name}: {port.doc}" if port.doc else None,
             )
-        if node_type.name == "choose":
-            self.choose(spec)
-        if node_type.name == "recover":
-            self.recover(spec)
+        if node_type.check_tree is not None:
+            node_type.check_tree(spec, self.tree, self)
         if node_type.check is not None:
             for pname, problem in node_type.check(spec.params, len(spec.children)):
                 loc = spec.param_locs.get(pname, spec.loc)
                 self.error(loc, f"bad value {describe(spec.params.get(pname))} for port '{pname}'", problem)
-
-    def choose(self, spec: NodeSpec) -> None:
-        """A ``choose`` names a declared policy, and its branches are told apart by their names."""
-        name = spec.params.get("policy")
-        if isinstance(name, str) and name not in self.tree.policies:
-            hint = did_you_mean(name, list(self.tree.policies)) or "declare it under 'policies:'"
-            self.error(spec.param_locs["policy"], f"no policy '{name}' is declared", hint)
-        seen: dict[str, Location] = {}
-        for child in spec.children:
-            if child.label in seen:
-                self.error(
-                    child.loc,
-                    f"two branches of 'choose' are both called '{child.label}'",
-                    "the branch names are the options the policy chooses among: give each a 'name'",
-                )
-            seen[child.label] = child.loc
-
-    def knowledge(self) -> None:
-        """Each robot relation's property is a node type or subtree that takes ``part`` and ``place``
-        (the recover node runs it for another target as a handling action)."""
-        for relation in self.tree.knowledge.relations:
-            if relation.agent != "robot":
-                continue
-            prop = relation.property
-            subtree = self.tree.subtrees.get(prop)
-            node_type = self.registry.get(prop)
-            if subtree is None and node_type is None:
-                candidates = [*self.tree.subtrees, *self.registry.names()]
-                hint = did_you_mean(prop, candidates) or "define a subtree with ports 'part' and 'place'"
-                self.error(relation.loc, f"property '{prop}' is neither a subtree nor a node type", hint)
-                continue
-            ports = set(subtree.ports) if subtree is not None else {p.name for p in node_type.ports}
-            missing = [p for p in ("part", "place") if p not in ports]
-            if missing:
-                self.error(
-                    relation.loc,
-                    f"property '{prop}' has no port {' or '.join(repr(m) for m in missing)}",
-                    "the robot does a relation by running it with part: TARGET, place: its place",
-                )
-
-    def recover(self, spec: NodeSpec) -> None:
-        """A ``recover`` names a declared policy and a robot step of the task's knowledge."""
-        name = spec.params.get("policy")
-        if isinstance(name, str) and name not in self.tree.policies:
-            hint = did_you_mean(name, list(self.tree.policies)) or "declare it under 'policies:'"
-            self.error(spec.param_locs["policy"], f"no policy '{name}' is declared", hint)
-        step = spec.params.get("step")
-        if isinstance(step, str):
-            relation = self.tree.knowledge.relation(step)
-            targets = [r.target for r in self.tree.knowledge.relations if r.agent == "robot"]
-            if relation is None or relation.agent != "robot":
-                hint = did_you_mean(step, targets) or (
-                    "the robot's steps: " + ", ".join(targets)
-                    if targets
-                    else "declare the task's 'knowledge:'"
-                )
-                self.error(
-                    spec.param_locs.get("step", spec.loc),
-                    f"'{step}' is not a robot step of the task's knowledge",
-                    hint,
-                )
-
-    def policies(self) -> None:
-        from hrc.policies.registry import policy_kinds
-
-        kinds = policy_kinds()
-        for policy in self.tree.policies.values():
-            cls = kinds.get(policy.kind)
-            if cls is None:
-                hint = did_you_mean(policy.kind, list(kinds)) or "installed kinds: " + ", ".join(
-                    sorted(kinds)
-                )
-                self.error(policy.kind_loc, f"unknown policy kind '{policy.kind}'", hint)
-                continue
-            declared = {p.name: p for p in cls.params}
-            for pname, value in policy.params.items():
-                param = declared.get(pname)
-                if param is None:
-                    hint = (
-                        did_you_mean(pname, list(declared))
-                        or f"'{policy.kind}' has: {', '.join(declared) or 'none'}"
-                    )
-                    self.error(
-                        policy.param_locs[pname],
-                        f"unknown parameter '{pname}' of policy kind '{policy.kind}'",
-                        hint,
-                    )
-                    continue
-                problem = param.check(value)
-                if problem:
-                    self.error(
-                        policy.param_locs[pname], f"bad value {describe(value)} for '{pname}'", problem
-                    )
 
     def apply_shorthand(self, spec: NodeSpec, node_type: NodeType) -> bool:
         assert spec.shorthand is not None

@@ -9,6 +9,7 @@ import json
 import pytest
 
 from hrc.orchestrator import load_tree, run
+from hrc.orchestrator.hri.policyset import run_policies
 from hrc.orchestrator.runner import Runner
 from hrc.scenes.world import MujocoWorld
 
@@ -72,7 +73,7 @@ def test_the_learned_tables_are_kept_per_participant(tmp_path):
     load_state(tmp_path / "cautious" / "adjustment.npz", first)
     runner = Runner(tree, world=world, profile_dir=tmp_path / "cautious")
     runner.run(episodes=1, seed=2)
-    after = runner.policies["adjustment"].policy.state()
+    after = run_policies(runner)["adjustment"].policy.state()
     # the second run started from the first one's table and went on learning
     assert after["steps"] == first.state()["steps"] + len(PARTS)
     assert after["choices"].sum() == first.state()["choices"].sum() + len(PARTS)

@@ -8,7 +8,8 @@ import io
 import pytest
 
 from hrc.orchestrator import load_tree
-from hrc.orchestrator.hri.participant import InteractiveParticipant, open_participant
+from hrc.orchestrator.hri.participant import PARTICIPANT, InteractiveParticipant, open_participant
+from hrc.orchestrator.hri.policyset import run_policies
 from hrc.orchestrator.runner import Runner
 from hrc.scenes.world import MujocoWorld
 
@@ -21,7 +22,7 @@ def run(plan: dict, participant="alex", physics="kinematic", episodes=1, profile
     runner = Runner(
         load_tree("box_assembly"),
         world=world,
-        participant=person,
+        provide={PARTICIPANT: person},
         profile_dir=profile_dir,
         blackboard={"deviation_plan": plan},
     )
@@ -45,7 +46,7 @@ def test_a_slipping_grasp_is_handled_as_the_user_chooses_with_physics():
     assert entry["step"] == "heater" and entry["state"] == ["base"]
     assert entry["action"] == "retry" and entry["asked"] == 1 and entry["liked"]  # alex retries
     assert world.on_place("heater", "place_heater")
-    vector = runner.policies["deviations"].policy.vectors["base|heater"][entry["deviation"]]
+    vector = run_policies(runner)["deviations"].policy.vectors["base|heater"][entry["deviation"]]
     assert vector == {"retry": 1.0, "pick_place tray": 0.0, "pick_place ring": 0.0, "giveup": 0.0}
 
 
@@ -87,7 +88,9 @@ def test_random_deviations_are_seeded_and_come_from_the_skills(kind, reason):
     tree = load_tree("box_assembly")
     blackboard = {"deviation_chance": 1.0, "deviation_kinds": [kind]}
     results = [
-        Runner(tree, world=world, participant=open_participant("casey"), blackboard=blackboard).run(1, 4)
+        Runner(
+            tree, world=world, provide={PARTICIPANT: open_participant("casey")}, blackboard=blackboard
+        ).run(1, 4)
         for _ in range(2)
     ]
     first, again = (r.episodes[0].record for r in results)
@@ -106,7 +109,10 @@ def test_random_deviations_are_seeded_and_come_from_the_skills(kind, reason):
 def test_bad_deviation_settings_are_clear_errors(blackboard, message):
     world = MujocoWorld("box_assembly", physics="kinematic")
     runner = Runner(
-        load_tree("box_assembly"), world=world, participant=open_participant("alex"), blackboard=blackboard
+        load_tree("box_assembly"),
+        world=world,
+        provide={PARTICIPANT: open_participant("alex")},
+        blackboard=blackboard,
     )
     episode = runner.run(1, 0).episodes[0]
     assert episode.stop_reason == "error" and message in episode.error

@@ -7,7 +7,8 @@ from __future__ import annotations
 import pytest
 
 from hrc.orchestrator import Input, MemoryWorld, Node, Registry, Status, TreeError, load_tree_text
-from hrc.orchestrator.hri.participant import Participant
+from hrc.orchestrator.hri.participant import PARTICIPANT, Participant
+from hrc.orchestrator.hri.policyset import run_policies
 from hrc.orchestrator.runner import Runner
 
 
@@ -118,9 +119,11 @@ ALL = ["retry", "fake_pick_place tray", "fake_pick_place ring", "giveup"]
 
 
 def run(world: TableWorld, teacher: Teacher, episodes: int = 1):
-    runner = Runner(load_tree_text(TREE, registry=REG), world=world, registry=REG, participant=teacher)
+    runner = Runner(
+        load_tree_text(TREE, registry=REG), world=world, registry=REG, provide={PARTICIPANT: teacher}
+    )
     result = runner.run(episodes, seed=0)
-    return result, runner.policies["deviations"].policy
+    return result, run_policies(runner)["deviations"].policy
 
 
 def test_first_occurrence_asks_the_user_and_a_liked_retry_is_learned():
@@ -210,7 +213,11 @@ def test_a_recover_halted_while_handling_stops_its_handler_cleanly():
     teacher = Teacher(["fake_pick_place ring"], [True])
     world = TableWorld({"heater": ["grasp_missed"]})
     runner = Runner(
-        load_tree_text(TREE, registry=REG), world=world, registry=REG, participant=teacher, time_limit_s=2.02
+        load_tree_text(TREE, registry=REG),
+        world=world,
+        registry=REG,
+        provide={PARTICIPANT: teacher},
+        time_limit_s=2.02,
     )  # during the handling of the ring, after the 2 s question
     episode = runner.run(1, seed=0).episodes[0]
     assert episode.stop_reason == "time_limit" and episode.error is None

@@ -12,7 +12,7 @@ import yaml
 
 from hrc.orchestrator import Input, Node, Output, Registry, Status, TreeError, load_tree_text
 from hrc.orchestrator.schema import schema_json, tree_schema
-from hrc.orchestrator.treefile import TOP_LEVEL_KEYS
+from hrc.orchestrator.treefile import tree_keys
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
 
@@ -88,7 +88,7 @@ def test_the_schema_is_a_valid_draft_7_schema():
 
 def test_the_top_level_has_exactly_the_sections_of_a_tree_file(validator):
     schema = tree_schema()
-    assert list(schema["properties"]) == list(TOP_LEVEL_KEYS)
+    assert list(schema["properties"]) == list(tree_keys())
     assert schema["additionalProperties"] is False
     assert schema["required"] == ["version"]
     assert schema["properties"]["version"]["const"] == 1

@@ -42,7 +42,8 @@ from typing import Any
 import numpy as np
 
 from hrc.orchestrator.experiments import figure
-from hrc.orchestrator.hri.participant import open_participant
+from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
+from hrc.orchestrator.hri.policyset import PoliciesSection, policy_specs, run_policies
 from hrc.orchestrator.runner import Runner, write_json_atomic
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
@@ -86,13 +87,13 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
             runner.blackboard = {"deviation_plan": plan}
             result = runner.run(1, seed * 1000 + k)
             records.append(result.episodes[0].record)
-        policy = runner.policies[POLICY].policy
+        policy = run_policies(runner)[POLICY].policy
         teaching[user] = _teaching_stats(user, plans, records, policy)
         step(f"{user}: teaching")
 
     # 2. Handling time with and without the user's help (Fig. 6a).
-    explore_tree = dataclasses.replace(
-        tree, policies={POLICY: dataclasses.replace(tree.policies[POLICY], kind="eirl_explore", params={})}
+    explore_tree = PoliciesSection.replaced(
+        tree, {POLICY: dataclasses.replace(policy_specs(tree)[POLICY], kind="eirl_explore", params={})}
     )
     times: list[dict[str, Any]] = []
     for user in users:
@@ -118,7 +119,7 @@ def _runner(tree: TreeSpec, user: str, folder: Path | None) -> Runner:
         tree,
         world=open_world(tree.scene, physics="kinematic"),
         profile_dir=folder,
-        participant=open_participant(user),
+        provide={PARTICIPANT: open_participant(user)},
     )
 
 
@@ -204,7 +205,7 @@ def _time_to_liked(
         total += first["handling_time_s"]
         questions += first["asked"]
         actions.append(first["action"])
-        policy = runner.policies[POLICY].policy
+        policy = run_policies(runner)[POLICY].policy
         if hasattr(policy, "untried"):  # exploring: it knows once it has tried every action
             if not policy.untried(first, first["options"]):
                 known = any(v > 0 for v in policy.vector(first, first["options"]).values())

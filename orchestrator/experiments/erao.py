@@ -53,7 +53,6 @@ about 25 % in the kinematic world). This is a rule table, not a measurement of e
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import shutil
 import time
@@ -65,9 +64,10 @@ from typing import Any
 import numpy as np
 
 from hrc.orchestrator.experiments import figure
-from hrc.orchestrator.hri.participant import open_participant
+from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
+from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs, run_policies
 from hrc.orchestrator.runner import Runner, RunResult, merge_outcomes, write_json_atomic
-from hrc.orchestrator.spec import PolicySpec, TreeSpec
+from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
 from hrc.orchestrator.world import open_world
 from hrc.policies.erao import EMOTIONS, NEGATIVE, PAPER_ACTIONS, PLEASANT, EraoLayer, pretrain
@@ -132,11 +132,11 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
     step("pre-training")
 
     # 2-3. Personalisation with each profile, and the default policy on the same seeds.
-    default_tree = dataclasses.replace(
+    default_tree = PoliciesSection.replaced(
         tree,
-        policies={
+        {
             name: PolicySpec(name, "fixed", spec.loc, spec.kind_loc, {"option": DEFAULT_OPTIONS[name]})
-            for name, spec in tree.policies.items()
+            for name, spec in policy_specs(tree).items()
         },
     )
     per_profile: dict[str, Any] = {}
@@ -151,7 +151,7 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
             snapshots: dict[int, np.ndarray] = {}
 
             def on_erao(result: Any, ref: list, profile: str = profile, snaps: dict = snapshots) -> None:
-                snaps[result.episode + 1] = ref[0].policies[HIGH].policy.q.copy()
+                snaps[result.episode + 1] = run_policies(ref[0])[HIGH].policy.q.copy()
                 step(f"{profile}: ERAO")
 
             runner, erao = _run(tree, profile, episodes, s, folder, on_erao)
@@ -164,7 +164,7 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
                     "erao": _emotion_stats(erao),
                     "default": _emotion_stats(default),
                     "q_high": {f"{n * EPISODE_MINUTES}min": snapshots[n].tolist() for n in (1, 2)},
-                    "q_high_final": runner.policies[HIGH].policy.q.tolist(),
+                    "q_high_final": run_policies(runner)[HIGH].policy.q.tolist(),
                     "preferences": _preference_match(
                         runner, erao, open_participant(profile), options, values
                     ),
@@ -272,7 +272,7 @@ def _run(
         tree,
         world=world,
         profile_dir=folder,
-        participant=open_participant(profile),
+        provide={PARTICIPANT: open_participant(profile)},
         on_episode=lambda result: on_episode(result, ref),
     )
     ref.append(runner)
@@ -341,14 +341,14 @@ def _preference_match(
     for ep in result.episodes:
         reactions = ep.record.get("emotions", [])
         visits.update(["neutral", *reactions[:-1]])  # the state of each handover: the previous emotion
-    high = runner.policies[HIGH].policy
+    high = run_policies(runner)[HIGH].policy
     out = []
     for emotion in EMOTIONS:
         if visits[emotion] < MIN_VISITS:
             continue
         s = EMOTIONS.index(emotion)
         kind = high.options[int(np.argmax(high.q[s]))]
-        low = runner.policies[kind].policy
+        low = run_policies(runner)[kind].policy
         how = low.options[int(np.argmax(low.q[s]))]
         wanted = preferred_choices(participant.profile, emotion, options, values)
         out.append(

@@ -28,14 +28,23 @@ from collections.abc import Iterator
 import py_trees
 from py_trees.common import Status
 
+from hrc.errors import Location
+
 from ..node import Context, Node, PortError
 from ..ports import Input, KeyMap, Output
 from ..registry import BuildArgs, NodeType
+from ..section import Reporter
+from ..spec import NodeSpec, TreeSpec
+from .policyset import POLICIES, PolicySlot, check_policy_named
 
 
 def _observe(context: Context, keys: dict[str, str]) -> dict:
     data = context.blackboard.data
     return {name: data.get(key) for name, key in keys.items()}
+
+
+def _slots(context: Context) -> dict[str, PolicySlot]:
+    return context.get(POLICIES) or {}
 
 
 class Choose(py_trees.composites.Composite):
@@ -53,7 +62,7 @@ class Choose(py_trees.composites.Composite):
 
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         if self.status != Status.RUNNING:
-            slot = self.context.policies.get(self.policy_name)
+            slot = _slots(self.context).get(self.policy_name)
             if slot is None:
                 raise PortError(f"{self.path}: no policy '{self.policy_name}' in this run")
             observation = _observe(self.context, self.observe)
@@ -77,6 +86,20 @@ class Choose(py_trees.composites.Composite):
             self.stop(status)
         self.status = status
         yield self
+
+
+def _check_choose(spec: NodeSpec, tree: TreeSpec, report: Reporter) -> None:
+    """A ``choose`` names a declared policy, and its branches are told apart by their names."""
+    check_policy_named(spec.params.get("policy"), spec.param_locs.get("policy", spec.loc), tree, report)
+    seen: dict[str, Location] = {}
+    for child in spec.children:
+        if child.label in seen:
+            report.error(
+                child.loc,
+                f"two branches of 'choose' are both called '{child.label}'",
+                "the branch names are the options the policy chooses among: give each a 'name'",
+            )
+        seen[child.label] = child.loc
 
 
 def _choose(args: BuildArgs) -> py_trees.behaviour.Behaviour:
@@ -103,6 +126,7 @@ CHOOSE = NodeType(
     ),
     "Let a policy choose which child branch runs (the options are the children's names).",
     _choose,
+    check_tree=_check_choose,
 )
 
 
@@ -133,11 +157,12 @@ class Reward(Node):
             reward = float(table[signal])
         else:
             reward = float(self.input("value"))
-        names = self.input("policies") or list(self.context.policies)
+        slots = _slots(self.context)
+        names = self.input("policies") or list(slots)
         next_observation = _observe(self.context, self.input("observe")) if self.input("observe") else None
         delivered = []
         for name in names:
-            slot = self.context.policies.get(name)
+            slot = slots.get(name)
             if slot is None:
                 raise PortError(f"{self.path}: no policy '{name}' in this run")
             if slot.pending is None:

@@ -23,6 +23,7 @@ from typing import Any, TextIO
 
 from hrc.errors import Diagnostic, Location, ParticipantError, TreeError
 
+from ..context_key import ContextKey
 from ..source import YMap, load_yaml_file
 
 PARTICIPANTS_ENTRY_POINT_GROUP = "hrc_orchestrator.participants"
@@ -32,7 +33,6 @@ PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
 
 #: The seven emotions the ERAO paper recognises, in its order.
 EMOTIONS = ("anger", "disgust", "fear", "happiness", "neutral", "sadness", "surprise")
-
 
 
 class Participant:
@@ -74,6 +74,10 @@ class Participant:
 
     def describe(self) -> dict[str, Any]:
         return {"participant": self.name, "model": type(self).__name__}
+
+
+#: The run's participant, shared with the nodes of every episode (see :mod:`.participant_section`).
+PARTICIPANT: ContextKey[Participant] = ContextKey("participant")
 
 
 #: What the participant nodes ask of a participant: node type -> the methods it calls.

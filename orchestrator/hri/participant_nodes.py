@@ -15,10 +15,11 @@ from py_trees.common import Status
 
 from ..node import Node, PortError
 from ..ports import REQUIRED, Input, Key, Output, Port
+from .participant import PARTICIPANT, Participant
 
 
-def _participant(node: Node):
-    person = node.context.participant
+def _participant(node: Node) -> Participant:
+    person = node.context.get(PARTICIPANT)
     if person is None:
         raise PortError(f"{node.path}: '{node.type_name}' needs a participant (hrc run --participant NAME)")
     return person

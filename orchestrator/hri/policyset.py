@@ -1,8 +1,12 @@
-"""The policies of one run: built once from the tree's ``policies:`` section, kept across episodes
-(learning carries over), loaded from and saved to a profile folder.
+"""The ``policies:`` section and the policies of one run: built once from the section, kept across
+episodes (learning carries over), loaded from and saved to a profile folder::
+
+    policies:
+      adjust: {kind: erao, layer: high}       # name: {kind, the kind's parameters}
 
 Each policy has a slot holding the decision that awaits its reward: a ``choose`` node puts it
-there, a ``reward`` node delivers the reward to it and clears it.
+there, a ``reward`` node delivers the reward to it and clears it. Nodes find the slots in their
+context (``context.get(POLICIES)``); after a run, :func:`run_policies` gives them by name.
 """
 
 from __future__ import annotations
@@ -13,11 +17,31 @@ from typing import Any
 
 import numpy as np
 
+from hrc.errors import Location, did_you_mean
 from hrc.policies.policy import Decision, Policy
 from hrc.policies.registry import policy_kinds
 from hrc.policies.store import load_state, save_state
 
+from ..context_key import ContextKey
+from ..node import Context
+from ..ports import describe, parse_key
+from ..registry import Registry
+from ..runner import Runner
+from ..section import Reporter, RunSetup, Section, Session
+from ..source import YMap
 from ..spec import TreeSpec
+
+
+@dataclass
+class PolicySpec:
+    """A policy instance declared under ``policies:``: its kind and parameters."""
+
+    name: str
+    kind: str
+    loc: Location
+    kind_loc: Location
+    params: dict[str, Any] = field(default_factory=dict)
+    param_locs: dict[str, Location] = field(default_factory=dict)
 
 
 @dataclass
@@ -32,11 +56,15 @@ class PolicySlot:
     rewards: list[float] = field(default_factory=list)
 
 
-def build_policies(tree: TreeSpec, seed: int) -> dict[str, PolicySlot]:
-    """Instantiate the tree's policies, each with its own generator derived from the run's seed."""
+#: The run's policy slots by name, shared with the nodes of every episode.
+POLICIES: ContextKey[dict[str, PolicySlot]] = ContextKey("policies")
+
+
+def build_policies(specs: dict[str, PolicySpec], seed: int) -> dict[str, PolicySlot]:
+    """Instantiate the declared policies, each with its own generator derived from the run's seed."""
     kinds = policy_kinds()
     slots = {}
-    for i, (name, spec) in enumerate(sorted(tree.policies.items())):
+    for i, (name, spec) in enumerate(sorted(specs.items())):
         rng = np.random.default_rng(np.random.SeedSequence([seed, 7, i]))
         slots[name] = PolicySlot(name, kinds[spec.kind](rng, **spec.params))
     return slots
@@ -72,3 +100,130 @@ def episode_summary(slots: dict[str, PolicySlot], before: dict[str, tuple[int, i
             "reward_mean": round(float(np.mean(rewards)), 9) if rewards else None,
         }
     return out
+
+
+class PolicySet(Session):
+    """The policies of one runner: built at the start of each run, given to every episode's
+    nodes, summed up in each episode's report and saved to the profile folder after it."""
+
+    def __init__(self, specs: dict[str, PolicySpec], profile_dir: Path | None):
+        self.specs = specs
+        self.profile_dir = profile_dir
+        self.slots: dict[str, PolicySlot] = {}
+        self._before: dict[str, tuple[int, int]] = {}
+
+    def start_run(self, seed: int) -> None:
+        self.slots = build_policies(self.specs, seed)
+        if self.profile_dir is not None:
+            load_profile(self.slots, self.profile_dir)  # a bad file stops the run before it starts
+
+    def start_episode(self, context: Context, seed: int) -> None:
+        context.put(POLICIES, self.slots)
+        self._before = {n: (s.decisions, len(s.rewards)) for n, s in self.slots.items()}
+
+    def end_episode(self, context: Context) -> None:
+        context.record["policies"] = episode_summary(self.slots, self._before)
+        if self.profile_dir is not None:
+            save_profile(self.slots, self.profile_dir)
+
+
+class PoliciesSection(Section[dict[str, PolicySpec]]):
+    """``policies: {name: {kind: KIND, parameter: value, ...}}``: the policies ``choose`` and
+    ``recover`` nodes ask, of the kinds installed (``hrc list``)."""
+
+    key = "policies"
+    doc = "policy instances that choose nodes ask: name -> {kind, parameters}"
+
+    def read(
+        self, value: object, loc: Location, tree: TreeSpec, report: Reporter
+    ) -> dict[str, PolicySpec] | None:
+        if not isinstance(value, YMap):
+            report.error(loc, "'policies' must be a mapping of name: {kind: ..., parameters}")
+            return None
+        specs: dict[str, PolicySpec] = {}
+        for name, body in value.items():
+            where = value.key_locs[name]
+            if not isinstance(name, str) or parse_key(name) != name:
+                report.error(where, f"bad policy name {name!r}", "use letters, digits, '_' and '.'")
+                continue
+            if not isinstance(body, YMap) or not isinstance(body.get("kind"), str):
+                report.error(value.where(name), f"policy '{name}' needs a 'kind', e.g. {{kind: erao, ...}}")
+                continue
+            params = {k: v for k, v in body.items() if k != "kind"}
+            specs[name] = PolicySpec(
+                name, body["kind"], where, body.where("kind"), params, {k: body.where(k) for k in params}
+            )
+        return specs
+
+    def check(
+        self, value: dict[str, PolicySpec], tree: TreeSpec, registry: Registry, report: Reporter
+    ) -> None:
+        """Each policy's kind is installed, and its parameters are the kind's, with valid values."""
+        kinds = policy_kinds()
+        for policy in value.values():
+            cls = kinds.get(policy.kind)
+            if cls is None:
+                hint = did_you_mean(policy.kind, list(kinds)) or "installed kinds: " + ", ".join(
+                    sorted(kinds)
+                )
+                report.error(policy.kind_loc, f"unknown policy kind '{policy.kind}'", hint)
+                continue
+            declared = {p.name: p for p in cls.params}
+            for pname, param_value in policy.params.items():
+                param = declared.get(pname)
+                if param is None:
+                    hint = (
+                        did_you_mean(pname, list(declared))
+                        or f"'{policy.kind}' has: {', '.join(declared) or 'none'}"
+                    )
+                    report.error(
+                        policy.param_locs[pname],
+                        f"unknown parameter '{pname}' of policy kind '{policy.kind}'",
+                        hint,
+                    )
+                    continue
+                problem = param.check(param_value)
+                if problem:
+                    report.error(
+                        policy.param_locs[pname], f"bad value {describe(param_value)} for '{pname}'", problem
+                    )
+
+    def schema(self) -> dict[str, Any]:
+        """Each policy a mapping with its kind and that kind's parameters."""
+        return {
+            "description": self.doc,
+            "type": ["object", "null"],
+            "additionalProperties": {
+                "type": "object",
+                "required": ["kind"],
+                "properties": {
+                    "kind": {"enum": sorted(policy_kinds()), "description": "the policy kind (hrc list)"}
+                },
+            },
+        }
+
+    def open(self, value: dict[str, PolicySpec] | None, setup: RunSetup) -> Session | None:
+        return PolicySet(value, setup.profile_dir) if value else None
+
+
+def policy_specs(tree: TreeSpec) -> dict[str, PolicySpec]:
+    """The policies the tree declares, by name (empty without a ``policies:`` section)."""
+    return PoliciesSection.of(tree) or {}
+
+
+def check_policy_named(name: object, loc: Location, tree: TreeSpec, report: Reporter) -> None:
+    """A node's ``policy`` port names a policy the tree declares (``choose``, ``recover``)."""
+    declared = policy_specs(tree)
+    if isinstance(name, str) and name not in declared:
+        hint = did_you_mean(name, list(declared)) or "declare it under 'policies:'"
+        report.error(loc, f"no policy '{name}' is declared", hint)
+
+
+def run_policies(runner: Runner) -> dict[str, PolicySlot]:
+    """The policies of ``runner``'s last run, by name (empty before it ran or without policies)::
+
+    runner.run(episodes=5)
+    q = run_policies(runner)["adjustment"].policy.q
+    """
+    policies = runner.session(PolicySet)
+    return policies.slots if policies is not None else {}

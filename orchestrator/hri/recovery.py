@@ -51,9 +51,16 @@ from typing import Any
 import py_trees
 from py_trees.common import Status
 
+from hrc.errors import did_you_mean
+
 from ..node import Context, PortError
 from ..ports import Input, Output
 from ..registry import BuildArgs, NodeType
+from ..section import Reporter
+from ..spec import NodeSpec, TreeSpec
+from .knowledge import KNOWLEDGE, Knowledge, knowledge_of
+from .participant import PARTICIPANT
+from .policyset import POLICIES, check_policy_named
 
 #: Failure reasons of the skills that are deviations of the task (not bugs of the tree).
 DEVIATIONS = ["unreachable", "object_missing", "grasp_missed", "grasp_lost"]
@@ -141,8 +148,12 @@ class Recover(py_trees.composites.Composite):
     def world(self) -> Any:
         return self.context.world
 
+    @property
+    def knowledge(self) -> Knowledge:
+        return self.context.get(KNOWLEDGE) or Knowledge()
+
     def _place(self, target: str) -> str:
-        return self.context.knowledge.places[target]
+        return self.knowledge.places[target]
 
     def done(self, target: str) -> bool:
         """The relation of ``target`` is satisfied: the target rests on its place."""
@@ -150,7 +161,7 @@ class Recover(py_trees.composites.Composite):
 
     def state(self) -> list[str]:
         """The known state s_t: the targets of the relations done, in the task's order."""
-        return [r.target for r in self.context.knowledge.relations if self.done(r.target)]
+        return [r.target for r in self.knowledge.relations if self.done(r.target)]
 
     def propose(self, excluded: set[str]) -> list[str]:
         """Line 10: the handling actions feasible now (see the module docstring)."""
@@ -158,7 +169,7 @@ class Recover(py_trees.composites.Composite):
         present = getattr(world, "part_present", lambda part: True)
         reachable = getattr(world, "can_reach", lambda part: True)
         options = [RETRY]
-        for r in self.context.knowledge.relations:
+        for r in self.knowledge.relations:
             if r.agent != "robot" or r.target == self.step_name or self.done(r.target):
                 continue
             if present(r.target) and reachable(r.target):
@@ -215,10 +226,10 @@ class Recover(py_trees.composites.Composite):
 
     def _handle(self, deviation: str) -> Generator[Any, Any, str | None]:
         context, world = self.context, self.world
-        slot = context.policies.get(self.policy_name)
+        slot = (context.get(POLICIES) or {}).get(self.policy_name)
         if slot is None:
             raise PortError(f"{self.path}: no policy '{self.policy_name}' in this run")
-        policy, person = slot.policy, context.participant
+        policy, person = slot.policy, context.get(PARTICIPANT)
         start = world.time_s
         observation = {"state": self.state(), "step": self.step_name, "deviation": deviation}
         context.emit({"event": "deviation", "path": self.path, **observation})
@@ -299,6 +310,25 @@ def step_of(option: str, step: str) -> str:
     return step if option == RETRY else option.split(" ", 1)[1]
 
 
+def _check_recover(spec: NodeSpec, tree: TreeSpec, report: Reporter) -> None:
+    """A ``recover`` names a declared policy and a robot step of the task's knowledge."""
+    check_policy_named(spec.params.get("policy"), spec.param_locs.get("policy", spec.loc), tree, report)
+    step = spec.params.get("step")
+    if isinstance(step, str):
+        knowledge = knowledge_of(tree)
+        relation = knowledge.relation(step)
+        targets = [r.target for r in knowledge.relations if r.agent == "robot"]
+        if relation is None or relation.agent != "robot":
+            hint = did_you_mean(step, targets) or (
+                "the robot's steps: " + ", ".join(targets) if targets else "declare the task's 'knowledge:'"
+            )
+            report.error(
+                spec.param_locs.get("step", spec.loc),
+                f"'{step}' is not a robot step of the task's knowledge",
+                hint,
+            )
+
+
 def _recover(args: BuildArgs) -> py_trees.behaviour.Behaviour:
     return Recover(
         args.name,
@@ -327,4 +357,5 @@ RECOVER = NodeType(
     ),
     "Run a step of the task; on a deviation propose handling actions, ask or use what the user taught.",
     _recover,
+    check_tree=_check_recover,
 )

@@ -1,0 +1,66 @@
+"""The ``participant:`` section: the run's participant, unless the caller gives one.
+
+::
+
+    participant: cautious          # a shipped profile, a profile file, or 'interactive'
+
+``hrc run --participant NAME`` (``Runner(provide={PARTICIPANT: person})`` from Python) replaces it.
+Before anything runs, the participant is checked against what the tree's nodes ask of it, and
+the world is told of it (how fast the simulated hand moves). Every episode resets it with the
+episode's seed and gives it to the nodes (``context.get(PARTICIPANT)``); the report's ``world``
+says who it was.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from hrc.errors import Location
+
+from ..node import Context
+from ..runner import tree_node_types
+from ..section import Reporter, RunSetup, Section, Session
+from ..spec import TreeSpec
+from .participant import PARTICIPANT, Participant, check_participant, open_participant
+
+
+class ParticipantRun(Session):
+    """The participant of one runner."""
+
+    def __init__(self, participant: Participant):
+        self.participant = participant
+
+    def start_episode(self, context: Context, seed: int) -> None:
+        context.put(PARTICIPANT, self.participant)
+        self.participant.reset(seed)
+
+    def end_run(self) -> dict[str, Any]:
+        return self.participant.describe()
+
+
+class ParticipantSection(Section[str]):
+    """``participant: NAME_OR_FILE``: the participant the tree runs with by default."""
+
+    key = "participant"
+    doc = "the participant model of the scene"
+
+    def read(self, value: object, loc: Location, tree: TreeSpec, report: Reporter) -> str | None:
+        if not isinstance(value, str):
+            report.error(loc, f"'participant' must be text, got {value!r}")
+            return None
+        return value
+
+    def schema(self) -> dict[str, Any]:
+        return {"description": self.doc, "type": ["string", "null"]}
+
+    def open(self, value: str | None, setup: RunSetup) -> Session | None:
+        participant = setup.given(PARTICIPANT)
+        if participant is None and value:  # the tree's own participant profile
+            participant = open_participant(value)
+        if participant is None:
+            return None
+        check_participant(participant, tree_node_types(setup.tree))  # one that cannot answer: say so now
+        set_participant = getattr(setup.world, "set_participant", None)
+        if set_participant is not None:
+            set_participant(participant)  # e.g. how fast the simulated hand moves
+        return ParticipantRun(participant)
