@@ -642,8 +642,8 @@ class MujocoWorld(World):
     def set_participant(self, participant: Any) -> None:
         """Move the person's hand as the participant's profile says (reach speed, reaction time)."""
         body = getattr(getattr(participant, "profile", None), "body", None)
-        if body is not None:
-            self.person.params = body
+        if body is not None:  # the profile's values over the defaults
+            self.person.params = PersonParams(**body)
 
     def person_pick_place(self, part: str, place: str) -> None:
         """The person puts ``part`` onto ``place`` with their hand (e.g. the heavy base into the box).

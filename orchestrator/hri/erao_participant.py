@@ -22,7 +22,6 @@ from typing import Any
 import numpy as np
 
 from hrc.errors import Diagnostic, TreeError
-from hrc.scenes.person import PersonParams
 
 from ..source import YMap
 from .participant import EMOTIONS, Participant
@@ -48,7 +47,9 @@ class EraoProfile:
     negative_above: float  # theta_n
     emotions: dict[str, str] = field(default_factory=dict)  # discomfort -> emotion it is felt as
     order: tuple[str, ...] = ()  # the order in which they ask for parts (empty: as offered)
-    body: PersonParams = field(default_factory=PersonParams)
+    #: How their hand moves, as the profile gives it (``reach_speed``, ``retract_speed``,
+    #: ``reaction_time_s``): the world's person takes these over its defaults.
+    body: dict[str, float] = field(default_factory=dict)
 
 
 _NUMBERS = (
@@ -95,7 +96,7 @@ def read_profile(doc: YMap, file: str) -> EraoProfile:
             )
     body_doc = doc.get("body") or {}
     body_keys = ("reach_speed", "retract_speed", "reaction_time_s")
-    body = PersonParams(**{k: float(body_doc[k]) for k in body_keys if k in body_doc})
+    body = {k: float(body_doc[k]) for k in body_keys if k in body_doc}
     order = tuple(doc.get("order") or ())
     if problems:
         raise TreeError(problems)
