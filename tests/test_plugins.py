@@ -140,3 +140,16 @@ def test_a_learner_from_the_plugin_runs_in_a_tree_unchanged(plugin_site, tmp_pat
     assert (tmp_path / "prof" / "pick.npz").exists()
     listing = json.loads(hrc(["list", "--json"], plugin_site, tmp_path).stdout)
     assert "alternate" in {k["kind"] for k in listing["policy_kinds"]}
+
+
+def test_a_section_from_the_plugin_is_read_checked_and_run_by_the_unchanged_cli(plugin_site, tmp_path):
+    tree = tmp_path / "hello.yaml"
+    tree.write_text("version: 1\nname: hello\ngreeting: hello there\nroot: always_success\n")
+    out = hrc(["run", str(tree), "--report", "r.json"], plugin_site, tmp_path)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert json.loads((tmp_path / "r.json").read_text())["episodes"][0]["greeting"] == "hello there"
+    schema = json.loads(hrc(["schema"], plugin_site, tmp_path).stdout)
+    assert schema["properties"]["greeting"]["type"] == "string"
+    tree.write_text("version: 1\nname: hello\ngreeting: [hello]\nroot: always_success\n")
+    out = hrc(["validate", str(tree)], plugin_site, tmp_path)
+    assert out.returncode == 2 and "hello.yaml:3:11: error: 'greeting' must be text" in out.stderr

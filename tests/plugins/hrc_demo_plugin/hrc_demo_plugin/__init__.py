@@ -1,6 +1,8 @@
-"""A node type and a learner shipped in their own package, found through the entry-point groups."""
+"""A node type, a learner and a tree-file section shipped in their own package, found through the
+entry-point groups."""
 
 from hrc.orchestrator import Input, Node, Output, Status
+from hrc.orchestrator.section import Section, Session
 from hrc.policies.policy import Decision, Param, Policy
 
 
@@ -48,3 +50,32 @@ class Alternate(Policy):
 
     def load(self, state):
         self.index = int(state["index"])
+
+
+class Greet(Session):
+    """Puts the greeting into every episode's entry of the report."""
+
+    def __init__(self, text):
+        self.text = text
+
+    def start_episode(self, context, seed):
+        context.record["greeting"] = self.text
+
+
+class GreetingSection(Section):
+    """``greeting: TEXT``: what the robot says as each episode starts."""
+
+    key = "greeting"
+    doc = "what the robot says as each episode starts"
+
+    def read(self, value, loc, tree, report):
+        if not isinstance(value, str):
+            report.error(loc, f"'greeting' must be text, got {value!r}")
+            return None
+        return value
+
+    def schema(self):
+        return {"description": self.doc, "type": "string"}
+
+    def open(self, value, setup):
+        return Greet(value) if value else None
