@@ -134,7 +134,7 @@ def _node_type_schema(node_type: NodeType) -> dict[str, Any]:
         port = _shorthand_port(node_type)
         if port is not None:  # a bare scalar is the value of the one port; a list or mapping is not
             forms.append({"allOf": [{"type": _SCALARS}, _port_schema(node_type, port)]})
-    elif node_type.kind == "decorator":
+    elif node_type.kind == "decorator" or node_type.max_children == 1:  # one `child:`
         properties["child"] = {"description": "the node it decorates", **_ref("node")}
         required.insert(0, "child")
         forms.append(mapping)

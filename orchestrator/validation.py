@@ -128,8 +128,21 @@ class _Validator:
                 )
             elif form is None:
                 self.error(spec.loc, f"'{spec.type}' needs a 'child:'")
+        elif kind == "composite" and node_type.max_children == 1:  # one `child:`, like a decorator's
+            if form in ("list", "children"):
+                self.error(
+                    spec.loc,
+                    f"'{spec.type}' takes one 'child:', not a list",
+                    "wrap several nodes in a sequence under 'child:'",
+                )
+            elif form is None:
+                self.error(spec.loc, f"'{spec.type}' needs a 'child:'")
         elif kind == "composite":
-            if form == "child":
+            if node_type.max_children is not None and n > node_type.max_children:
+                self.error(
+                    spec.loc, f"'{spec.type}' takes at most {node_type.max_children} children, got {n}"
+                )
+            elif form == "child":
                 self.error(spec.loc, f"'{spec.type}' is a composite: give it 'children:' (a list)")
             elif n == 0 and form != "child":
                 self.error(

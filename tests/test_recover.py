@@ -10,6 +10,7 @@ from hrc.orchestrator import Input, MemoryWorld, Node, Registry, Status, TreeErr
 from hrc.orchestrator.hri.participant import PARTICIPANT, Participant
 from hrc.orchestrator.hri.policyset import run_policies
 from hrc.orchestrator.runner import Runner
+from hrc.orchestrator.schema import tree_schema
 
 
 class TableWorld(MemoryWorld):
@@ -235,3 +236,19 @@ def test_knowledge_without_places_names_each_target_without_one():
     found = [str(d) for d in info.value.diagnostics]
     assert sum("no place for target" in d for d in found) == 4
     assert not any("must map each target" in d for d in found)
+
+
+def test_recover_is_a_composite_given_one_child():
+    assert REG.get("recover").kind == "composite"
+    listed = TREE.replace(
+        "child: {fake_pick_place: {part: heater, place: place_heater}}",
+        "children: [{fake_pick_place: {part: heater, place: place_heater}}, fake_home]",
+    )
+    with pytest.raises(TreeError) as info:
+        load_tree_text(listed, file="r.yaml", registry=REG)
+    assert [str(d) for d in info.value.diagnostics] == [
+        "r.yaml:14:7: error: 'recover' takes one 'child:', not a list\n"
+        "  hint: wrap several nodes in a sequence under 'child:'"
+    ]
+    body = tree_schema(REG)["definitions"]["node.recover"]["properties"]["recover"]
+    assert "child" in body["properties"] and "children" not in body["properties"]

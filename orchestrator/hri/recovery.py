@@ -345,7 +345,7 @@ def _recover(args: BuildArgs) -> py_trees.behaviour.Behaviour:
 #: The ``recover`` node type (registered through the ``hrc_orchestrator.nodes`` entry points).
 RECOVER = NodeType(
     "recover",
-    "decorator",
+    "composite",
     (
         Input("step", str, doc="the target of this step's relation in the task's 'knowledge:'", static=True),
         Input("policy", str, doc="the deviation-handling policy (e.g. kind: eirl)", static=True),
@@ -358,4 +358,5 @@ RECOVER = NodeType(
     "Run a step of the task; on a deviation propose handling actions, ask or use what the user taught.",
     _recover,
     check_tree=_check_recover,
+    max_children=1,  # the step; its handling actions are built while it runs
 )
