@@ -26,7 +26,8 @@ from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError
 from hrc.policies.store import PolicyStateError
 
 from . import __version__
-from .hri.participant import PARTICIPANT, open_participant
+from .experiments import EXPERIMENTS
+from .hri.participant import PARTICIPANT, open_participant, profiles_by_model
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
 from .source import load_yaml_text
@@ -96,6 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"hrc {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
+    shown_profiles = "; ".join(f"{model}: {', '.join(names)}" for model, names in profiles_by_model().items())
     p = sub.add_parser("run", help="run a tree headless and report what happened")
     p.add_argument(
         "tree",
@@ -142,8 +144,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--participant",
         metavar="NAME_OR_FILE",
-        help="the participant: a shipped profile (ERAO: cautious, impatient, indifferent; eIRL: alex, blair, "
-        "casey, devon, emery), a profile file, "
+        help=f"the participant: a shipped profile ({shown_profiles}), a profile file, "
         "or 'interactive' for a person at the terminal (default: the tree's 'participant:')",
     )
     p.add_argument(
@@ -168,7 +169,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="FILE", help="write to FILE instead of the terminal")
 
     p = sub.add_parser("experiment", help="run a paper's protocol headless; write figures.json and PNG plots")
-    p.add_argument("name", help="the experiment: erao or eirl (see orchestrator.experiments.EXPERIMENTS)")
+    p.add_argument("name", help=f"the experiment: {' or '.join(EXPERIMENTS)} (hrc.orchestrator.experiments)")
     p.add_argument("--out", metavar="DIR", required=True, help="the folder for figures.json and the plots")
     p.add_argument("--quick", action="store_true", help="a reduced run (under two minutes, for CI)")
     p.add_argument("--seed", type=_int, default=0, help="seed of the experiment (default 0)")
@@ -356,7 +357,7 @@ def _progress_bar(stage: str, fraction: float) -> None:
 
 
 def cmd_experiment(args: argparse.Namespace) -> int:
-    from .experiments import EXPERIMENTS, run_experiment
+    from .experiments import EXPERIMENTS, run_experiment, summary
 
     if args.name not in EXPERIMENTS:
         raise UsageError(f"unknown experiment '{args.name}' (experiments: {', '.join(sorted(EXPERIMENTS))})")
@@ -372,21 +373,8 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     finally:
         sys.stderr.write("\n")
     print(f"{args.name} ({'quick' if args.quick else 'full'}, seed {args.seed}): figures in {out}")
-    headline = figures.get("headline") or (
-        "pretrain_final_avg_reward",
-        "negative_rate_erao",
-        "negative_rate_default",
-        "preference_match_rate",
-    )
-    for key in headline:
-        if key in figures:
-            value = figures[key]
-            print(f"  {key}: {value:.3f}" if isinstance(value, float) else f"  {key}: {value}")
-    if "negative_rate_reduction" in figures:
-        reduction, target = figures["negative_rate_reduction"], figures.get("target_reduction")
-        shown = "n/a" if reduction is None else f"{reduction * 100:.0f} %"
-        verdict = "met" if figures.get("target_met") else "not met"
-        print(f"  negative emotions reduced by {shown} (target {target * 100:.0f} %: {verdict})")
+    for line in summary(args.name, figures):
+        print(line)
     return EXIT_OK
 
 

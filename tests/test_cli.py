@@ -272,3 +272,30 @@ def test_every_skill_is_listed_with_its_ports(capsys):
     handover = {p["name"]: p for p in types["handover"]["ports"]}
     assert handover["drop_off_distance"]["choices"] == ["close", "middle", "far"]
     assert {"part", "delay_s", "requested", "max_wait_s", "experience"} <= set(handover)
+
+
+def test_the_participant_help_names_every_shipped_profile(capsys):
+    from hrc.orchestrator.hri.participant import shipped_profiles
+
+    code, out, _ = hrc(capsys, "run", "--help")
+    assert code == 0
+    text = " ".join(out.split())
+    assert shipped_profiles() and all(name in text for name in shipped_profiles())
+
+
+def test_an_experiment_says_what_it_prints_through_its_summary():
+    from hrc.orchestrator.experiments import summary
+
+    figures = {"headline": ["queries_after_first_teaching", "profile_match_rate"], "profile_match_rate": 0.5}
+    figures["queries_after_first_teaching"] = 2
+    assert summary("eirl", figures) == ["  queries_after_first_teaching: 2", "  profile_match_rate: 0.500"]
+    erao = {
+        "negative_rate_erao": 0.25,
+        "negative_rate_reduction": 0.4,
+        "target_reduction": 0.3,
+        "target_met": True,
+    }
+    assert summary("erao", erao) == [
+        "  negative_rate_erao: 0.250",
+        "  negative emotions reduced by 40 % (target 30 %: met)",
+    ]

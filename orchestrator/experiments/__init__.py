@@ -1,40 +1,61 @@
 """Paper experiments run headless: ``hrc experiment NAME --out DIR [--quick] [--seed S]``.
 
-Each experiment is a function ``run(out, quick, seed, progress) -> dict`` that writes
-``figures.json`` and its PNG plots into ``out`` and returns the figures. They are imported only
-when run (they need matplotlib)::
+Each experiment is a module with a function ``run(out, quick, seed, progress) -> dict`` that
+writes ``figures.json`` and its PNG plots into ``out`` and returns the figures, and a function
+``summary(figures) -> list[str]``: the lines ``hrc experiment`` prints after it (the command line
+knows no experiment's figures). They are imported only when run (they need matplotlib)::
 
-    from hrc.orchestrator.experiments import run_experiment
+    from hrc.orchestrator.experiments import run_experiment, summary
     figures = run_experiment("erao", Path("out"), quick=True, seed=0, progress=None)
+    print("\n".join(summary("erao", figures)))
 """
 
 from __future__ import annotations
 
 import importlib
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-#: Experiment name -> "module:function" (imported lazily).
+#: Experiment name -> the module that has its ``run`` and ``summary`` (imported lazily).
 EXPERIMENTS: dict[str, str] = {
-    "erao": "hrc.orchestrator.experiments.erao:run",
-    "eirl": "hrc.orchestrator.experiments.eirl:run",
+    "erao": "hrc.orchestrator.experiments.erao",
+    "eirl": "hrc.orchestrator.experiments.eirl",
 }
 
 Progress = Callable[[str, float], None]
+
+
+def _module(name: str) -> Any:
+    if name not in EXPERIMENTS:
+        raise KeyError(f"unknown experiment {name!r}; experiments: {', '.join(sorted(EXPERIMENTS))}")
+    return importlib.import_module(EXPERIMENTS[name])
 
 
 def run_experiment(
     name: str, out: Path, quick: bool = False, seed: int = 0, progress: Progress | None = None
 ) -> dict[str, Any]:
     """Run experiment ``name`` into folder ``out`` (created if missing); returns its figures."""
-    if name not in EXPERIMENTS:
-        raise KeyError(f"unknown experiment {name!r}; experiments: {', '.join(sorted(EXPERIMENTS))}")
-    module_name, _, function = EXPERIMENTS[name].partition(":")
-    run = getattr(importlib.import_module(module_name), function)
+    run = _module(name).run
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     return run(out, quick, seed, progress or (lambda stage, fraction: None))
+
+
+def summary(name: str, figures: dict[str, Any]) -> list[str]:
+    """What experiment ``name`` says of its ``figures`` in a few lines (``hrc experiment`` prints them)."""
+    lines: list[str] = _module(name).summary(figures)
+    return lines
+
+
+def headline(figures: dict[str, Any], keys: Sequence[str]) -> list[str]:
+    """``  key: value`` lines for the ``keys`` the figures have (floats to three decimals)."""
+    lines = []
+    for key in keys:
+        if key in figures:
+            value = figures[key]
+            lines.append(f"  {key}: {value:.3f}" if isinstance(value, float) else f"  {key}: {value}")
+    return lines
 
 
 def figure(width: float, height: float, ncols: int = 1) -> tuple[Any, Any]:

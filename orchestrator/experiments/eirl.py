@@ -41,7 +41,7 @@ from typing import Any
 
 import numpy as np
 
-from hrc.orchestrator.experiments import figure
+from hrc.orchestrator.experiments import figure, headline
 from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
 from hrc.orchestrator.hri.policyset import PoliciesSection, policy_specs, run_policies
 from hrc.orchestrator.runner import Runner, write_json_atomic
@@ -112,6 +112,11 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
     figures["wall_time_s"] = round(time.perf_counter() - wall_start, 3)
     write_json_atomic(out / "figures.json", figures)
     return figures
+
+
+def summary(figures: dict[str, Any]) -> list[str]:
+    """The headline figures (``figures["headline"]`` names them)."""
+    return headline(figures, figures.get("headline", ()))
 
 
 def _runner(tree: TreeSpec, user: str, folder: Path | None) -> Runner:

@@ -63,7 +63,7 @@ from typing import Any
 
 import numpy as np
 
-from hrc.orchestrator.experiments import figure
+from hrc.orchestrator.experiments import figure, headline
 from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
 from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs, run_policies
 from hrc.orchestrator.runner import Runner, RunResult, merge_outcomes, write_json_atomic
@@ -220,6 +220,20 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
     write_json_atomic(out / "figures.json", figures)
     step("figures")
     return figures
+
+
+def summary(figures: dict[str, Any]) -> list[str]:
+    """The headline figures and whether the target reduction of negative emotions was met."""
+    lines = headline(
+        figures,
+        ("pretrain_final_avg_reward", "negative_rate_erao", "negative_rate_default", "preference_match_rate"),
+    )
+    if "negative_rate_reduction" in figures:
+        reduction, target = figures["negative_rate_reduction"], figures.get("target_reduction")
+        shown = "n/a" if reduction is None else f"{reduction * 100:.0f} %"
+        verdict = "met" if figures.get("target_met") else "not met"
+        lines.append(f"  negative emotions reduced by {shown} (target {target * 100:.0f} %: {verdict})")
+    return lines
 
 
 def _pooled(stats: list[dict[str, Any]]) -> dict[str, Any]:

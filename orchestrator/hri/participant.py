@@ -21,7 +21,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any, TextIO
 
-from hrc.errors import Diagnostic, Location, ParticipantError, TreeError
+from hrc.errors import Diagnostic, InputError, Location, ParticipantError, TreeError
 
 from ..context_key import ContextKey
 from ..source import YMap, load_yaml_file
@@ -165,6 +165,21 @@ def profiles_dir() -> Path:
 
 def shipped_profiles() -> list[str]:
     return sorted(p.stem for p in profiles_dir().glob("*.yaml"))
+
+
+def profiles_by_model() -> dict[str, list[str]]:
+    """The shipped profiles by their ``model:`` (``{"eirl": ["alex", ...], "erao": [...]}``);
+    a profile that cannot be read is left out (opening it says why)."""
+    found: dict[str, list[str]] = {}
+    for name in shipped_profiles():
+        try:
+            doc = load_yaml_file(profiles_dir() / f"{name}.yaml")
+        except InputError:
+            continue
+        model = doc.get("model") if isinstance(doc, YMap) else None
+        if isinstance(model, str):
+            found.setdefault(model, []).append(name)
+    return dict(sorted(found.items()))
 
 
 def open_participant(name_or_file: str) -> Participant:
