@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -36,6 +37,20 @@ from .world import MemoryWorld, WorldError, open_world
 
 DEFAULT_TREE = "pick_and_handover"
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class _WarningPrinter(logging.Handler):
+    """Prints the library's warnings (it logs, never prints) as ``hrc: warning: ...`` on stderr."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        print(f"hrc: {record.levelname.lower()}: {record.getMessage()}", file=sys.stderr)
+
+
+def _print_warnings() -> None:
+    """Route the warnings of every ``hrc.*`` logger to the terminal (once per process)."""
+    logger = logging.getLogger("hrc")
+    if not any(isinstance(h, _WarningPrinter) for h in logger.handlers):
+        logger.addHandler(_WarningPrinter(logging.WARNING))
 
 
 class _Parser(argparse.ArgumentParser):
@@ -390,6 +405,7 @@ COMMANDS = {
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``hrc``; returns the exit code."""
+    _print_warnings()
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:

@@ -20,7 +20,7 @@ the group ``hrc_orchestrator.sections``: the value is a
 
 from __future__ import annotations
 
-import sys
+import logging
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from importlib import metadata
@@ -38,6 +38,7 @@ if TYPE_CHECKING:
 
 ENTRY_POINT_GROUP = "hrc_orchestrator.nodes"
 SECTIONS_ENTRY_POINT_GROUP = "hrc_orchestrator.sections"
+_log = logging.getLogger(__name__)  # plug-ins that cannot be loaded are warned of here
 KINDS = ("leaf", "decorator", "composite")
 
 
@@ -228,7 +229,7 @@ class Registry:
             registry.load_entry_points()
             registry.load_section_entry_points()
             for problem in registry.problems:
-                print(f"hrc: warning: {problem}", file=sys.stderr)
+                _log.warning(problem)
             cls._default = registry
         return cls._default
 

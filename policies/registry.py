@@ -11,7 +11,7 @@ True
 
 from __future__ import annotations
 
-import sys
+import logging
 from importlib import metadata
 
 from .policy import Policy
@@ -19,6 +19,7 @@ from .policy import Policy
 ENTRY_POINT_GROUP = "hrc_orchestrator.policies"
 _cache: dict[str, type[Policy]] | None = None
 problems: list[str] = []
+_log = logging.getLogger(__name__)  # learners that cannot be loaded are warned of here
 
 
 def policy_kinds() -> dict[str, type[Policy]]:
@@ -35,7 +36,7 @@ def policy_kinds() -> dict[str, type[Policy]]:
                 kinds[entry.name] = cls
             except Exception as exc:  # a broken plug-in must not take the others down
                 problems.append(f"policy kind '{entry.name}' from {source}: {exc}")
-                print(f"hrc: warning: {problems[-1]}", file=sys.stderr)
+                _log.warning(problems[-1])
         _cache = kinds
     return _cache
 

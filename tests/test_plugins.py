@@ -153,3 +153,25 @@ def test_a_section_from_the_plugin_is_read_checked_and_run_by_the_unchanged_cli(
     tree.write_text("version: 1\nname: hello\ngreeting: [hello]\nroot: always_success\n")
     out = hrc(["validate", str(tree)], plugin_site, tmp_path)
     assert out.returncode == 2 and "hello.yaml:3:11: error: 'greeting' must be text" in out.stderr
+
+
+def test_the_library_warns_of_a_broken_plugin_through_logging(monkeypatch, caplog):
+    from importlib import metadata
+
+    import hrc.orchestrator.registry as registry_module
+
+    ghost = metadata.EntryPoint("ghost", "no_such_module:Ghost", registry_module.ENTRY_POINT_GROUP)
+    monkeypatch.setattr(
+        registry_module.metadata,
+        "entry_points",
+        lambda group: [ghost] if group == registry_module.ENTRY_POINT_GROUP else [],
+    )
+    Registry.reset_default()
+    try:
+        with caplog.at_level("WARNING", logger="hrc"):
+            registry = Registry.default()
+    finally:
+        Registry.reset_default()  # the next test loads the real plug-ins again
+    assert "sequence" in registry and "ghost" not in registry
+    [record] = [r for r in caplog.records if r.name == "hrc.orchestrator.registry"]
+    assert record.levelname == "WARNING" and "plug-in node type 'ghost'" in record.getMessage()
