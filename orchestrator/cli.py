@@ -329,6 +329,7 @@ def cmd_list(args: argparse.Namespace) -> int:
     if args.json:
         listing = {
             "node_types": [t.describe() for t in registry],
+            "sections": [{"key": s.key, "doc": s.doc} for s in registry.sections()],
             "policy_kinds": [kinds[k].describe() for k in sorted(kinds)],
             "problems": registry.problems + problems,
         }
@@ -343,6 +344,9 @@ def cmd_list(args: argparse.Namespace) -> int:
             default = "" if port.required else f" = {port.default!r}"
             arrow = "->" if port.direction == "out" else "<-"
             print(f"    {arrow} {port.name}: {port.type_name}{default}  {port.doc}".rstrip())
+    print("\nsections (top-level keys besides the core's):")
+    for section in registry.sections():
+        print(f"{section.key}\n    {section.doc}")
     print("\npolicy kinds:")
     for kind in sorted(kinds):
         info = kinds[kind].describe()
