@@ -48,6 +48,7 @@ from hrc.orchestrator.runner import Runner, write_json_atomic
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
 from hrc.orchestrator.world import open_world
+from hrc.policies.eirl import DeviationQ
 
 TREE = "box_assembly"
 POLICY = "deviations"
@@ -87,7 +88,7 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
             runner.blackboard = {"deviation_plan": plan}
             result = runner.run(1, seed * 1000 + k)
             records.append(result.episodes[0].record)
-        policy = run_policies(runner)[POLICY].policy
+        policy = _handler(runner)
         teaching[user] = _teaching_stats(user, plans, records, policy)
         step(f"{user}: teaching")
 
@@ -117,6 +118,13 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
 def summary(figures: dict[str, Any]) -> list[str]:
     """The headline figures (``figures["headline"]`` names them)."""
     return headline(figures, figures.get("headline", ()))
+
+
+def _handler(runner: Runner) -> DeviationQ:
+    """The deviation-handling policy of the runner's last run."""
+    policy = run_policies(runner)[POLICY].policy
+    assert isinstance(policy, DeviationQ), f"policy '{POLICY}' is a {type(policy).__name__}, not eIRL's"
+    return policy
 
 
 def _runner(tree: TreeSpec, user: str, folder: Path | None) -> Runner:
@@ -210,7 +218,7 @@ def _time_to_liked(
         total += first["handling_time_s"]
         questions += first["asked"]
         actions.append(first["action"])
-        policy = run_policies(runner)[POLICY].policy
+        policy = _handler(runner)
         if hasattr(policy, "untried"):  # exploring: it knows once it has tried every action
             if not policy.untried(first, first["options"]):
                 known = any(v > 0 for v in policy.vector(first, first["options"]).values())

@@ -151,7 +151,7 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
             snapshots: dict[int, np.ndarray] = {}
 
             def on_erao(result: Any, ref: list, profile: str = profile, snaps: dict = snapshots) -> None:
-                snaps[result.episode + 1] = run_policies(ref[0])[HIGH].policy.q.copy()
+                snaps[result.episode + 1] = _layer(ref[0], HIGH).q.copy()
                 step(f"{profile}: ERAO")
 
             runner, erao = _run(tree, profile, episodes, s, folder, on_erao)
@@ -164,7 +164,7 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
                     "erao": _emotion_stats(erao),
                     "default": _emotion_stats(default),
                     "q_high": {f"{n * EPISODE_MINUTES}min": snapshots[n].tolist() for n in (1, 2)},
-                    "q_high_final": run_policies(runner)[HIGH].policy.q.tolist(),
+                    "q_high_final": _layer(runner, HIGH).q.tolist(),
                     "preferences": _preference_match(
                         runner, erao, open_participant(profile), options, values
                     ),
@@ -229,11 +229,18 @@ def summary(figures: dict[str, Any]) -> list[str]:
         ("pretrain_final_avg_reward", "negative_rate_erao", "negative_rate_default", "preference_match_rate"),
     )
     if "negative_rate_reduction" in figures:
-        reduction, target = figures["negative_rate_reduction"], figures.get("target_reduction")
+        reduction, target = figures["negative_rate_reduction"], float(figures["target_reduction"])
         shown = "n/a" if reduction is None else f"{reduction * 100:.0f} %"
         verdict = "met" if figures.get("target_met") else "not met"
         lines.append(f"  negative emotions reduced by {shown} (target {target * 100:.0f} %: {verdict})")
     return lines
+
+
+def _layer(runner: Runner, name: str) -> EraoLayer:
+    """The ERAO layer that is policy ``name`` of the runner's last run."""
+    policy = run_policies(runner)[name].policy
+    assert isinstance(policy, EraoLayer), f"policy '{name}' is a {type(policy).__name__}, not an ERAO layer"
+    return policy
 
 
 def _pooled(stats: list[dict[str, Any]]) -> dict[str, Any]:
@@ -355,14 +362,14 @@ def _preference_match(
     for ep in result.episodes:
         reactions = ep.record.get("emotions", [])
         visits.update(["neutral", *reactions[:-1]])  # the state of each handover: the previous emotion
-    high = run_policies(runner)[HIGH].policy
+    high = _layer(runner, HIGH)
     out = []
     for emotion in EMOTIONS:
         if visits[emotion] < MIN_VISITS:
             continue
         s = EMOTIONS.index(emotion)
         kind = high.options[int(np.argmax(high.q[s]))]
-        low = run_policies(runner)[kind].policy
+        low = _layer(runner, kind)
         how = low.options[int(np.argmax(low.q[s]))]
         wanted = preferred_choices(participant.profile, emotion, options, values)
         out.append(

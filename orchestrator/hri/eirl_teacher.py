@@ -94,12 +94,12 @@ def read_teacher(doc: YMap, file: str) -> TeacherProfile:
         for step, actions in handling.items():
             steps[str(step)] = _actions(actions, handling.where(step), f"handling.{step}", problems)
     by_deviation: dict[str, dict[str, list[str]]] = {}
-    overrides = doc.get("by_deviation") or {}
-    if not isinstance(overrides, YMap | dict):
+    overrides = doc.get("by_deviation") or YMap()
+    if not isinstance(overrides, YMap):
         problems.append(
             Diagnostic(doc.where("by_deviation"), "'by_deviation' must map steps to {deviation: [actions]}")
         )
-        overrides = {}
+        overrides = YMap()
     for step, table in overrides.items():
         if not isinstance(table, YMap):
             problems.append(

@@ -16,7 +16,7 @@ the name a profile's ``model:`` gives.
 from __future__ import annotations
 
 import sys
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from importlib import metadata
 from pathlib import Path
 from typing import Any, TextIO
@@ -154,7 +154,7 @@ class InteractiveParticipant(Participant):
         return answer == "like"
 
 
-def _models() -> dict[str, Callable[..., Participant]]:
+def _models() -> dict[str, metadata.EntryPoint]:
     return {e.name: e for e in metadata.entry_points(group=PARTICIPANTS_ENTRY_POINT_GROUP)}
 
 

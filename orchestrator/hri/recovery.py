@@ -46,12 +46,13 @@ of the liked or disliked handling, including the questions).
 from __future__ import annotations
 
 from collections.abc import Generator, Iterator
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 import py_trees
 from py_trees.common import Status
 
 from hrc.errors import did_you_mean
+from hrc.policies.policy import Decision
 
 from ..node import Context, PortError
 from ..ports import Input, Output
@@ -61,6 +62,21 @@ from ..spec import NodeSpec, TreeSpec
 from .knowledge import KNOWLEDGE, Knowledge, knowledge_of
 from .participant import PARTICIPANT
 from .policyset import POLICIES, check_policy_named
+
+
+@runtime_checkable
+class Teachable(Protocol):
+    """What ``recover`` asks of its policy besides :class:`~hrc.policies.Policy`'s ``act`` and
+    ``learn`` (``kind: eirl`` has it): take the user's card, and turn a like into a reward."""
+
+    def told(self, decision: Decision, option: str) -> Decision:
+        """The decision once the user chose ``option`` (Fig. 3, line 15)."""
+        ...
+
+    def feedback_reward(self, liked: bool) -> float:
+        """The reward of a like (True) or dislike (lines 23-28)."""
+        ...
+
 
 #: Failure reasons of the skills that are deviations of the task (not bugs of the tree).
 DEVIATIONS = ["unreachable", "object_missing", "grasp_missed", "grasp_lost"]
@@ -130,6 +146,7 @@ class Recover(py_trees.composites.Composite):
             self._active = self._resume(active.status)
 
     def _resume(self, value: Any) -> Any:
+        assert self._script is not None  # tick() starts it
         try:
             return self._script.send(value)
         except StopIteration as done:
@@ -183,6 +200,8 @@ class Recover(py_trees.composites.Composite):
             return self.children[0]
         if option not in self._handlers:
             build = self.context.build_node
+            if build is None:
+                raise PortError(f"{self.path}: this episode cannot build handling actions")
             if option == GIVE_UP:
                 node = build(self.home, {}, f"{self.path}/{GIVE_UP}", name=GIVE_UP)
             else:
@@ -230,6 +249,10 @@ class Recover(py_trees.composites.Composite):
         if slot is None:
             raise PortError(f"{self.path}: no policy '{self.policy_name}' in this run")
         policy, person = slot.policy, context.get(PARTICIPANT)
+        if not isinstance(policy, Teachable):
+            raise PortError(
+                f"{self.path}: policy '{self.policy_name}' cannot be taught how to handle deviations"
+            )
         start = world.time_s
         observation = {"state": self.state(), "step": self.step_name, "deviation": deviation}
         context.emit({"event": "deviation", "path": self.path, **observation})
