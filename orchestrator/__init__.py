@@ -8,7 +8,8 @@ The Python API in a few lines::
     result = run(tree, episodes=3, seed=1)          # headless, on the simulated clock
     assert result.ok, result.report()["summary"]
 
-Node types subclass :class:`Node`; worlds implement :class:`World`.
+Node types subclass :class:`Node`; worlds implement :class:`World`; a tree file's sections (top-level
+keys owned by a module) subclass :class:`Section`.
 """
 
 from py_trees.common import Status
@@ -16,10 +17,12 @@ from py_trees.common import Status
 from hrc.errors import Diagnostic, HrcError, InputError, Location, TreeError
 
 from .blackboard import Blackboard
+from .context_key import ContextKey
 from .node import Context, Node, PortError
 from .ports import REQUIRED, Input, Key, Output, Port
 from .registry import NodeType, Registry
 from .runner import EpisodeResult, Runner, RunResult, run
+from .section import RunSetup, Section, Session
 from .spec import TreeSpec
 from .treefile import find_tree, load_tree, load_tree_text
 from .world import MemoryWorld, World
@@ -30,6 +33,7 @@ __all__ = [
     "REQUIRED",
     "Blackboard",
     "Context",
+    "ContextKey",
     "Diagnostic",
     "EpisodeResult",
     "HrcError",
@@ -45,7 +49,10 @@ __all__ = [
     "PortError",
     "Registry",
     "RunResult",
+    "RunSetup",
     "Runner",
+    "Section",
+    "Session",
     "Status",
     "TreeError",
     "TreeSpec",

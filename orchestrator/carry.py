@@ -18,7 +18,6 @@ from hrc.errors import Location, did_you_mean
 
 from .node import Context
 from .ports import KEY_PATTERN
-from .registry import builtin_section
 from .section import Reporter, RunSetup, Section, Session
 from .source import YSeq
 from .spec import TreeSpec
@@ -44,7 +43,6 @@ class Carry(Session):
         self.carried = {k: copy.deepcopy(data[k]) for k in self.keys if k in data}
 
 
-@builtin_section
 class CarrySection(Section[list[str]]):
     """``carry: [key, ...]``: keys of the file's ``blackboard:`` that carry over between episodes."""
 

@@ -24,12 +24,13 @@ import logging
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from importlib import metadata
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any
 
 import py_trees
 
 from hrc.errors import RegistryError
 
+from .carry import CarrySection
 from .ports import Port
 from .section import CORE_SECTIONS, Reporter, Section
 
@@ -223,7 +224,7 @@ class Registry:
     def default(cls) -> Registry:
         """The built-in node types plus every installed plug-in (loaded once per process)."""
         if cls._default is None:
-            from . import carry, nodes  # noqa: F401 - register the built-ins into BUILTINS
+            from . import nodes  # noqa: F401 - registers the built-ins into BUILTINS
 
             registry = BUILTINS.copy()
             registry.load_entry_points()
@@ -240,21 +241,13 @@ class Registry:
 
 
 BUILTINS = Registry()
+BUILTINS.register_section(CarrySection)  # the core's own section, registered as a package's would be
 
 
 def builtin(node_class: type) -> type:
     """Class decorator that registers a built-in Node subclass."""
     BUILTINS.register(node_class)
     return node_class
-
-
-_SectionClass = TypeVar("_SectionClass", bound=type[Section[Any]])
-
-
-def builtin_section(section_class: _SectionClass) -> _SectionClass:
-    """Class decorator that registers a built-in section of the core (as a plug-in's would be)."""
-    BUILTINS.register_section(section_class)
-    return section_class
 
 
 def builtin_factory(

@@ -1,9 +1,9 @@
 """Tree-file sections: top-level keys of a tree file owned by the module that registers them.
 
 The core reads its own keys (:data:`CORE_SECTIONS`: ``version``, ``name``, ``root``, ...). Every
-other top-level key is a :class:`Section`, registered in the :class:`~hrc.orchestrator.registry.Registry`
-as node types are: the core's own (``carry``) through :func:`~hrc.orchestrator.registry.builtin_section`,
-a package's through the entry-point group ``hrc_orchestrator.sections``::
+other top-level key is a :class:`Section`, registered in the
+:class:`~hrc.orchestrator.registry.Registry` as node types are: the core's own (``carry``) in
+``registry.BUILTINS``, a package's through the entry-point group ``hrc_orchestrator.sections``::
 
     [project.entry-points."hrc_orchestrator.sections"]
     goals = "my_package.goals:GoalsSection"
