@@ -182,6 +182,7 @@ class Registry:
         return section
 
     def section(self, key: str) -> Section[Any] | None:
+        """The section registered under the top-level key ``key``, if any."""
         return self._sections.get(key)
 
     def sections(self) -> list[Section[Any]]:
@@ -193,12 +194,12 @@ class Registry:
         for entry in sorted(metadata.entry_points(group=group), key=lambda e: e.name):
             source = f"{entry.dist.name if entry.dist is not None else '?'} ({entry.value})"
             try:
-                section = self.register_section(entry.load())
-                if section.key != entry.name:
-                    del self._sections[section.key]
-                    raise RegistryError(
-                        f"entry point is named '{entry.name}' but the section is '{section.key}'"
-                    )
+                loaded = entry.load()
+                section = loaded() if isinstance(loaded, type) else loaded
+                if getattr(section, "key", None) != entry.name:
+                    key = getattr(section, "key", None)
+                    raise RegistryError(f"entry point is named '{entry.name}' but the section is {key!r}")
+                self.register_section(section)
             except Exception as exc:  # a broken plug-in must not take the others down
                 self.problems.append(f"plug-in section '{entry.name}' from {source}: {exc}")
 

@@ -202,3 +202,22 @@ def test_a_section_key_is_new_and_not_one_of_the_cores(registry):
 
     with pytest.raises(RegistryError, match="must be a new identifier"):
         registry.register_section(Root)
+
+
+def test_a_plugin_section_must_be_named_like_its_key(monkeypatch):
+    from importlib import metadata
+
+    import hrc.orchestrator.registry as registry_module
+
+    misnamed = metadata.EntryPoint(
+        "tallies", "test_sections:TallySection", registry_module.SECTIONS_ENTRY_POINT_GROUP
+    )
+    monkeypatch.setattr(registry_module.metadata, "entry_points", lambda group: [misnamed])
+    monkeypatch.setattr(misnamed.__class__, "load", lambda self: TallySection)
+    registry = Registry()
+    registry.load_section_entry_points()
+    assert registry.section("tally") is None and registry.section("tallies") is None
+    assert registry.problems == [
+        "plug-in section 'tallies' from ? (test_sections:TallySection): "
+        "entry point is named 'tallies' but the section is 'tally'"
+    ]
