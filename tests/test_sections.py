@@ -221,3 +221,11 @@ def test_a_plugin_section_must_be_named_like_its_key(monkeypatch):
         "plug-in section 'tallies' from ? (test_sections:TallySection): "
         "entry point is named 'tallies' but the section is 'tally'"
     ]
+
+
+def test_the_complete_example_of_docs_extending_runs():
+    from pathlib import Path
+
+    text = (Path(__file__).parents[1] / "docs" / "extending.md").read_text(encoding="utf-8")
+    example = text.split("## A tree-file section", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
+    exec(compile(example, "docs/extending.md", "exec"), {"__name__": "docs_example"})  # asserts inside
