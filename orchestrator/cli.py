@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -26,7 +27,8 @@ from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError
 from hrc.policies.store import PolicyStateError
 
 from . import __version__
-from .participant import open_participant
+from .experiments import EXPERIMENTS
+from .hri.participant import PARTICIPANT, open_participant, profiles_by_model
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
 from .source import load_yaml_text
@@ -35,6 +37,20 @@ from .world import MemoryWorld, WorldError, open_world
 
 DEFAULT_TREE = "pick_and_handover"
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class _WarningPrinter(logging.Handler):
+    """Prints the library's warnings (it logs, never prints) as ``hrc: warning: ...`` on stderr."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        print(f"hrc: {record.levelname.lower()}: {record.getMessage()}", file=sys.stderr)
+
+
+def _print_warnings() -> None:
+    """Route the warnings of every ``hrc.*`` logger to the terminal (once per process)."""
+    logger = logging.getLogger("hrc")
+    if not any(isinstance(h, _WarningPrinter) for h in logger.handlers):
+        logger.addHandler(_WarningPrinter(logging.WARNING))
 
 
 class _Parser(argparse.ArgumentParser):
@@ -96,6 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"hrc {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
+    shown_profiles = "; ".join(f"{model}: {', '.join(names)}" for model, names in profiles_by_model().items())
     p = sub.add_parser("run", help="run a tree headless and report what happened")
     p.add_argument(
         "tree",
@@ -142,8 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--participant",
         metavar="NAME_OR_FILE",
-        help="the participant: a shipped profile (ERAO: cautious, impatient, indifferent; eIRL: alex, blair, "
-        "casey, devon, emery), a profile file, "
+        help=f"the participant: a shipped profile ({shown_profiles}), a profile file, "
         "or 'interactive' for a person at the terminal (default: the tree's 'participant:')",
     )
     p.add_argument(
@@ -168,7 +184,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="FILE", help="write to FILE instead of the terminal")
 
     p = sub.add_parser("experiment", help="run a paper's protocol headless; write figures.json and PNG plots")
-    p.add_argument("name", help="the experiment: erao or eirl (see orchestrator.experiments.EXPERIMENTS)")
+    p.add_argument("name", help=f"the experiment: {' or '.join(EXPERIMENTS)} (hrc.orchestrator.experiments)")
     p.add_argument("--out", metavar="DIR", required=True, help="the folder for figures.json and the plots")
     p.add_argument("--quick", action="store_true", help="a reduced run (under two minutes, for CI)")
     p.add_argument("--seed", type=_int, default=0, help="seed of the experiment (default 0)")
@@ -257,7 +273,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             blackboard=overrides,
             on_episode=on_episode,
             profile_dir=args.profile_dir,
-            participant=open_participant(args.participant) if args.participant else None,
+            provide={PARTICIPANT: open_participant(args.participant)} if args.participant else None,
         )
         try:
             result = runner.run(args.episodes, args.seed)
@@ -313,6 +329,7 @@ def cmd_list(args: argparse.Namespace) -> int:
     if args.json:
         listing = {
             "node_types": [t.describe() for t in registry],
+            "sections": [{"key": s.key, "doc": s.doc} for s in registry.sections()],
             "policy_kinds": [kinds[k].describe() for k in sorted(kinds)],
             "problems": registry.problems + problems,
         }
@@ -327,6 +344,9 @@ def cmd_list(args: argparse.Namespace) -> int:
             default = "" if port.required else f" = {port.default!r}"
             arrow = "->" if port.direction == "out" else "<-"
             print(f"    {arrow} {port.name}: {port.type_name}{default}  {port.doc}".rstrip())
+    print("\nsections (top-level keys besides the core's):")
+    for section in registry.sections():
+        print(f"{section.key}\n    {section.doc}")
     print("\npolicy kinds:")
     for kind in sorted(kinds):
         info = kinds[kind].describe()
@@ -356,7 +376,7 @@ def _progress_bar(stage: str, fraction: float) -> None:
 
 
 def cmd_experiment(args: argparse.Namespace) -> int:
-    from .experiments import EXPERIMENTS, run_experiment
+    from .experiments import EXPERIMENTS, run_experiment, summary
 
     if args.name not in EXPERIMENTS:
         raise UsageError(f"unknown experiment '{args.name}' (experiments: {', '.join(sorted(EXPERIMENTS))})")
@@ -372,21 +392,8 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     finally:
         sys.stderr.write("\n")
     print(f"{args.name} ({'quick' if args.quick else 'full'}, seed {args.seed}): figures in {out}")
-    headline = figures.get("headline") or (
-        "pretrain_final_avg_reward",
-        "negative_rate_erao",
-        "negative_rate_default",
-        "preference_match_rate",
-    )
-    for key in headline:
-        if key in figures:
-            value = figures[key]
-            print(f"  {key}: {value:.3f}" if isinstance(value, float) else f"  {key}: {value}")
-    if "negative_rate_reduction" in figures:
-        reduction, target = figures["negative_rate_reduction"], figures.get("target_reduction")
-        shown = "n/a" if reduction is None else f"{reduction * 100:.0f} %"
-        verdict = "met" if figures.get("target_met") else "not met"
-        print(f"  negative emotions reduced by {shown} (target {target * 100:.0f} %: {verdict})")
+    for line in summary(args.name, figures):
+        print(line)
     return EXIT_OK
 
 
@@ -402,6 +409,7 @@ COMMANDS = {
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``hrc``; returns the exit code."""
+    _print_warnings()
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:

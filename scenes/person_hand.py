@@ -57,8 +57,8 @@ class PersonHand:
     def set_participant(self, participant: object) -> None:
         """Move the hand as the participant's profile says (reach speed, reaction time)."""
         body = getattr(getattr(participant, "profile", None), "body", None)
-        if body is not None:
-            self.body.params = body
+        if body is not None:  # the profile's values over the defaults
+            self.body.params = PersonParams(**body)
 
     def pos(self) -> np.ndarray:
         """Where the palm is."""

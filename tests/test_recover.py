@@ -7,8 +7,10 @@ from __future__ import annotations
 import pytest
 
 from hrc.orchestrator import Input, MemoryWorld, Node, Registry, Status, TreeError, load_tree_text
-from hrc.orchestrator.participant import Participant
+from hrc.orchestrator.hri.participant import PARTICIPANT, Participant
+from hrc.orchestrator.hri.policyset import run_policies
 from hrc.orchestrator.runner import Runner
+from hrc.orchestrator.schema import tree_schema
 
 
 class TableWorld(MemoryWorld):
@@ -118,9 +120,11 @@ ALL = ["retry", "fake_pick_place tray", "fake_pick_place ring", "giveup"]
 
 
 def run(world: TableWorld, teacher: Teacher, episodes: int = 1):
-    runner = Runner(load_tree_text(TREE, registry=REG), world=world, registry=REG, participant=teacher)
+    runner = Runner(
+        load_tree_text(TREE, registry=REG), world=world, registry=REG, provide={PARTICIPANT: teacher}
+    )
     result = runner.run(episodes, seed=0)
-    return result, runner.policies["deviations"].policy
+    return result, run_policies(runner)["deviations"].policy
 
 
 def test_first_occurrence_asks_the_user_and_a_liked_retry_is_learned():
@@ -210,7 +214,11 @@ def test_a_recover_halted_while_handling_stops_its_handler_cleanly():
     teacher = Teacher(["fake_pick_place ring"], [True])
     world = TableWorld({"heater": ["grasp_missed"]})
     runner = Runner(
-        load_tree_text(TREE, registry=REG), world=world, registry=REG, participant=teacher, time_limit_s=2.02
+        load_tree_text(TREE, registry=REG),
+        world=world,
+        registry=REG,
+        provide={PARTICIPANT: teacher},
+        time_limit_s=2.02,
     )  # during the handling of the ring, after the 2 s question
     episode = runner.run(1, seed=0).episodes[0]
     assert episode.stop_reason == "time_limit" and episode.error is None
@@ -228,3 +236,19 @@ def test_knowledge_without_places_names_each_target_without_one():
     found = [str(d) for d in info.value.diagnostics]
     assert sum("no place for target" in d for d in found) == 4
     assert not any("must map each target" in d for d in found)
+
+
+def test_recover_is_a_composite_given_one_child():
+    assert REG.get("recover").kind == "composite"
+    listed = TREE.replace(
+        "child: {fake_pick_place: {part: heater, place: place_heater}}",
+        "children: [{fake_pick_place: {part: heater, place: place_heater}}, fake_home]",
+    )
+    with pytest.raises(TreeError) as info:
+        load_tree_text(listed, file="r.yaml", registry=REG)
+    assert [str(d) for d in info.value.diagnostics] == [
+        "r.yaml:14:7: error: 'recover' takes one 'child:', not a list\n"
+        "  hint: wrap several nodes in a sequence under 'child:'"
+    ]
+    body = tree_schema(REG)["definitions"]["node.recover"]["properties"]["recover"]
+    assert "child" in body["properties"] and "children" not in body["properties"]

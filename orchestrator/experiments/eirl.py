@@ -1,7 +1,7 @@
 """The eIRL paper's evaluation (papers/002, Sect. 5 and Fig. 6) on ``trees/box_assembly.yaml``.
 
 ``hrc experiment eirl --out DIR [--quick]`` runs, headless in the kinematic MuJoCo world, with the
-five shipped teaching profiles (alex, blair, casey, devon, emery; scenes/teachers.py):
+five shipped teaching profiles (alex, blair, casey, devon, emery; orchestrator/hri/eirl_teacher.py):
 
 1. **Teaching** (Fig. 6b): each user runs the assembly 5 times (quick: 3) with deviations
    introduced at random: every robot step (heater, tray, ring) gets one planned deviation in one
@@ -41,12 +41,14 @@ from typing import Any
 
 import numpy as np
 
-from hrc.orchestrator.experiments import figure
-from hrc.orchestrator.participant import open_participant
+from hrc.orchestrator.experiments import figure, headline
+from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
+from hrc.orchestrator.hri.policyset import PoliciesSection, policy_specs, run_policies
 from hrc.orchestrator.runner import Runner, write_json_atomic
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
 from hrc.orchestrator.world import open_world
+from hrc.policies.eirl import DeviationQ
 
 TREE = "box_assembly"
 POLICY = "deviations"
@@ -86,13 +88,13 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
             runner.blackboard = {"deviation_plan": plan}
             result = runner.run(1, seed * 1000 + k)
             records.append(result.episodes[0].record)
-        policy = runner.policies[POLICY].policy
+        policy = _handler(runner)
         teaching[user] = _teaching_stats(user, plans, records, policy)
         step(f"{user}: teaching")
 
     # 2. Handling time with and without the user's help (Fig. 6a).
-    explore_tree = dataclasses.replace(
-        tree, policies={POLICY: dataclasses.replace(tree.policies[POLICY], kind="eirl_explore", params={})}
+    explore_tree = PoliciesSection.replaced(
+        tree, {POLICY: dataclasses.replace(policy_specs(tree)[POLICY], kind="eirl_explore", params={})}
     )
     times: list[dict[str, Any]] = []
     for user in users:
@@ -113,12 +115,24 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
     return figures
 
 
+def summary(figures: dict[str, Any]) -> list[str]:
+    """The headline figures (``figures["headline"]`` names them)."""
+    return headline(figures, figures.get("headline", ()))
+
+
+def _handler(runner: Runner) -> DeviationQ:
+    """The deviation-handling policy of the runner's last run."""
+    policy = run_policies(runner)[POLICY].policy
+    assert isinstance(policy, DeviationQ), f"policy '{POLICY}' is a {type(policy).__name__}, not eIRL's"
+    return policy
+
+
 def _runner(tree: TreeSpec, user: str, folder: Path | None) -> Runner:
     return Runner(
         tree,
         world=open_world(tree.scene, physics="kinematic"),
         profile_dir=folder,
-        participant=open_participant(user),
+        provide={PARTICIPANT: open_participant(user)},
     )
 
 
@@ -204,7 +218,7 @@ def _time_to_liked(
         total += first["handling_time_s"]
         questions += first["asked"]
         actions.append(first["action"])
-        policy = runner.policies[POLICY].policy
+        policy = _handler(runner)
         if hasattr(policy, "untried"):  # exploring: it knows once it has tried every action
             if not policy.untried(first, first["options"]):
                 known = any(v > 0 for v in policy.vector(first, first["options"]).values())

@@ -30,7 +30,7 @@
    type's low layer's row; ties go to the first option) is compared with what the profile
    prefers, in every session.
 
-What a profile "prefers" is read off the participant model (scenes/participants.py,
+What a profile "prefers" is read off the participant model (orchestrator/hri/erao_participant.py,
 docs/participants.md), whose four discomfort terms are each felt as one emotion of the profile's
 (``emotions:``): D_speed = max(0, v - v_c) / sigma_v, D_reach = |r - r*| / sigma_r,
 D_wait = max(0, T - T_p) / sigma_T, D_part = wrong_part if the part is wrong. The sub-action
@@ -53,7 +53,6 @@ about 25 % in the kinematic world). This is a rule table, not a measurement of e
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import shutil
 import time
@@ -64,10 +63,11 @@ from typing import Any
 
 import numpy as np
 
-from hrc.orchestrator.experiments import figure
-from hrc.orchestrator.participant import open_participant
+from hrc.orchestrator.experiments import figure, headline
+from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
+from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs, run_policies
 from hrc.orchestrator.runner import Runner, RunResult, merge_outcomes, write_json_atomic
-from hrc.orchestrator.spec import PolicySpec, TreeSpec
+from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
 from hrc.orchestrator.world import open_world
 from hrc.policies.erao import EMOTIONS, NEGATIVE, PAPER_ACTIONS, PLEASANT, EraoLayer, pretrain
@@ -132,11 +132,11 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
     step("pre-training")
 
     # 2-3. Personalisation with each profile, and the default policy on the same seeds.
-    default_tree = dataclasses.replace(
+    default_tree = PoliciesSection.replaced(
         tree,
-        policies={
+        {
             name: PolicySpec(name, "fixed", spec.loc, spec.kind_loc, {"option": DEFAULT_OPTIONS[name]})
-            for name, spec in tree.policies.items()
+            for name, spec in policy_specs(tree).items()
         },
     )
     per_profile: dict[str, Any] = {}
@@ -151,7 +151,7 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
             snapshots: dict[int, np.ndarray] = {}
 
             def on_erao(result: Any, ref: list, profile: str = profile, snaps: dict = snapshots) -> None:
-                snaps[result.episode + 1] = ref[0].policies[HIGH].policy.q.copy()
+                snaps[result.episode + 1] = _layer(ref[0], HIGH).q.copy()
                 step(f"{profile}: ERAO")
 
             runner, erao = _run(tree, profile, episodes, s, folder, on_erao)
@@ -164,7 +164,7 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
                     "erao": _emotion_stats(erao),
                     "default": _emotion_stats(default),
                     "q_high": {f"{n * EPISODE_MINUTES}min": snapshots[n].tolist() for n in (1, 2)},
-                    "q_high_final": runner.policies[HIGH].policy.q.tolist(),
+                    "q_high_final": _layer(runner, HIGH).q.tolist(),
                     "preferences": _preference_match(
                         runner, erao, open_participant(profile), options, values
                     ),
@@ -222,6 +222,27 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
     return figures
 
 
+def summary(figures: dict[str, Any]) -> list[str]:
+    """The headline figures and whether the target reduction of negative emotions was met."""
+    lines = headline(
+        figures,
+        ("pretrain_final_avg_reward", "negative_rate_erao", "negative_rate_default", "preference_match_rate"),
+    )
+    if "negative_rate_reduction" in figures:
+        reduction, target = figures["negative_rate_reduction"], float(figures["target_reduction"])
+        shown = "n/a" if reduction is None else f"{reduction * 100:.0f} %"
+        verdict = "met" if figures.get("target_met") else "not met"
+        lines.append(f"  negative emotions reduced by {shown} (target {target * 100:.0f} %: {verdict})")
+    return lines
+
+
+def _layer(runner: Runner, name: str) -> EraoLayer:
+    """The ERAO layer that is policy ``name`` of the runner's last run."""
+    policy = run_policies(runner)[name].policy
+    assert isinstance(policy, EraoLayer), f"policy '{name}' is a {type(policy).__name__}, not an ERAO layer"
+    return policy
+
+
 def _pooled(stats: list[dict[str, Any]]) -> dict[str, Any]:
     """The sessions' emotion statistics added up (rates recomputed from the sums)."""
     last = sum(x["handovers_last"] for x in stats)
@@ -272,7 +293,7 @@ def _run(
         tree,
         world=world,
         profile_dir=folder,
-        participant=open_participant(profile),
+        provide={PARTICIPANT: open_participant(profile)},
         on_episode=lambda result: on_episode(result, ref),
     )
     ref.append(runner)
@@ -341,14 +362,14 @@ def _preference_match(
     for ep in result.episodes:
         reactions = ep.record.get("emotions", [])
         visits.update(["neutral", *reactions[:-1]])  # the state of each handover: the previous emotion
-    high = runner.policies[HIGH].policy
+    high = _layer(runner, HIGH)
     out = []
     for emotion in EMOTIONS:
         if visits[emotion] < MIN_VISITS:
             continue
         s = EMOTIONS.index(emotion)
         kind = high.options[int(np.argmax(high.q[s]))]
-        low = runner.policies[kind].policy
+        low = _layer(runner, kind)
         how = low.options[int(np.argmax(low.q[s]))]
         wanted = preferred_choices(participant.profile, emotion, options, values)
         out.append(

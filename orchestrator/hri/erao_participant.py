@@ -6,7 +6,7 @@ time and, after each handover, feel one of the seven emotions according to what 
 long they waited, whether it was the part they asked for — compared with their own preferences
 and tolerances. The model and its equations are written down in ``docs/participants.md``::
 
-    person = open_participant("cautious")         # scenes/profiles/cautious.yaml
+    person = open_participant("cautious")         # orchestrator/hri/profiles/cautious.yaml
     person.reset(seed=3)
     person.request(["base", "roof_left"])          # 'base'
     person.react({"peak_tool_speed": 0.9, "reach_m": 0.04, "waited_s": 2.0,
@@ -17,19 +17,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from hrc.errors import Diagnostic, TreeError
-from hrc.orchestrator.participant import EMOTIONS, Participant
-from hrc.orchestrator.source import YMap
 
-from .person import PersonParams
-
-#: The shipped profiles (``--participant cautious`` is ``PROFILES_DIR / "cautious.yaml"``).
-PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
+from ..source import YMap
+from .participant import EMOTIONS, Participant
 
 #: The four kinds of discomfort the model tells apart, each felt as an emotion of the profile's.
 DISCOMFORTS = ("speed", "reach", "wait", "part")
@@ -52,7 +47,9 @@ class EraoProfile:
     negative_above: float  # theta_n
     emotions: dict[str, str] = field(default_factory=dict)  # discomfort -> emotion it is felt as
     order: tuple[str, ...] = ()  # the order in which they ask for parts (empty: as offered)
-    body: PersonParams = field(default_factory=PersonParams)
+    #: How their hand moves, as the profile gives it (``reach_speed``, ``retract_speed``,
+    #: ``reaction_time_s``): the world's person takes these over its defaults.
+    body: dict[str, float] = field(default_factory=dict)
 
 
 _NUMBERS = (
@@ -99,7 +96,7 @@ def read_profile(doc: YMap, file: str) -> EraoProfile:
             )
     body_doc = doc.get("body") or {}
     body_keys = ("reach_speed", "retract_speed", "reaction_time_s")
-    body = PersonParams(**{k: float(body_doc[k]) for k in body_keys if k in body_doc})
+    body = {k: float(body_doc[k]) for k in body_keys if k in body_doc}
     order = tuple(doc.get("order") or ())
     if problems:
         raise TreeError(problems)

@@ -46,14 +46,37 @@ of the liked or disliked handling, including the questions).
 from __future__ import annotations
 
 from collections.abc import Generator, Iterator
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 import py_trees
 from py_trees.common import Status
 
+from hrc.errors import did_you_mean
+from hrc.policies.policy import Decision
+
 from ..node import Context, PortError
 from ..ports import Input, Output
-from ..registry import BuildArgs, builtin_factory
+from ..registry import BuildArgs, NodeType
+from ..section import Reporter
+from ..spec import NodeSpec, TreeSpec
+from .knowledge import KNOWLEDGE, Knowledge, knowledge_of
+from .participant import PARTICIPANT
+from .policyset import POLICIES, check_policy_named
+
+
+@runtime_checkable
+class Teachable(Protocol):
+    """What ``recover`` asks of its policy besides :class:`~hrc.policies.Policy`'s ``act`` and
+    ``learn`` (``kind: eirl`` has it): take the user's card, and turn a like into a reward."""
+
+    def told(self, decision: Decision, option: str) -> Decision:
+        """The decision once the user chose ``option`` (Fig. 3, line 15)."""
+        ...
+
+    def feedback_reward(self, liked: bool) -> float:
+        """The reward of a like (True) or dislike (lines 23-28)."""
+        ...
+
 
 #: Failure reasons of the skills that are deviations of the task (not bugs of the tree).
 DEVIATIONS = ["unreachable", "object_missing", "grasp_missed", "grasp_lost"]
@@ -123,6 +146,7 @@ class Recover(py_trees.composites.Composite):
             self._active = self._resume(active.status)
 
     def _resume(self, value: Any) -> Any:
+        assert self._script is not None  # tick() starts it
         try:
             return self._script.send(value)
         except StopIteration as done:
@@ -141,8 +165,12 @@ class Recover(py_trees.composites.Composite):
     def world(self) -> Any:
         return self.context.world
 
+    @property
+    def knowledge(self) -> Knowledge:
+        return self.context.get(KNOWLEDGE) or Knowledge()
+
     def _place(self, target: str) -> str:
-        return self.context.knowledge.places[target]
+        return self.knowledge.places[target]
 
     def done(self, target: str) -> bool:
         """The relation of ``target`` is satisfied: the target rests on its place."""
@@ -150,7 +178,7 @@ class Recover(py_trees.composites.Composite):
 
     def state(self) -> list[str]:
         """The known state s_t: the targets of the relations done, in the task's order."""
-        return [r.target for r in self.context.knowledge.relations if self.done(r.target)]
+        return [r.target for r in self.knowledge.relations if self.done(r.target)]
 
     def propose(self, excluded: set[str]) -> list[str]:
         """Line 10: the handling actions feasible now (see the module docstring)."""
@@ -158,7 +186,7 @@ class Recover(py_trees.composites.Composite):
         present = getattr(world, "part_present", lambda part: True)
         reachable = self.context.queries.get("reachable", lambda part: True)  # pick answers it
         options = [RETRY]
-        for r in self.context.knowledge.relations:
+        for r in self.knowledge.relations:
             if r.agent != "robot" or r.target == self.step_name or self.done(r.target):
                 continue
             if present(r.target) and reachable(r.target):
@@ -172,6 +200,8 @@ class Recover(py_trees.composites.Composite):
             return self.children[0]
         if option not in self._handlers:
             build = self.context.build_node
+            if build is None:
+                raise PortError(f"{self.path}: this episode cannot build handling actions")
             if option == GIVE_UP:
                 node = build(self.home, {}, f"{self.path}/{GIVE_UP}", name=GIVE_UP)
             else:
@@ -215,10 +245,14 @@ class Recover(py_trees.composites.Composite):
 
     def _handle(self, deviation: str) -> Generator[Any, Any, str | None]:
         context, world = self.context, self.world
-        slot = context.policies.get(self.policy_name)
+        slot = (context.get(POLICIES) or {}).get(self.policy_name)
         if slot is None:
             raise PortError(f"{self.path}: no policy '{self.policy_name}' in this run")
-        policy, person = slot.policy, context.participant
+        policy, person = slot.policy, context.get(PARTICIPANT)
+        if not isinstance(policy, Teachable):
+            raise PortError(
+                f"{self.path}: policy '{self.policy_name}' cannot be taught how to handle deviations"
+            )
         start = world.time_s
         observation = {"state": self.state(), "step": self.step_name, "deviation": deviation}
         context.emit({"event": "deviation", "path": self.path, **observation})
@@ -299,20 +333,25 @@ def step_of(option: str, step: str) -> str:
     return step if option == RETRY else option.split(" ", 1)[1]
 
 
-@builtin_factory(
-    "recover",
-    "decorator",
-    (
-        Input("step", str, doc="the target of this step's relation in the task's 'knowledge:'", static=True),
-        Input("policy", str, doc="the deviation-handling policy (e.g. kind: eirl)", static=True),
-        Input(
-            "deviations", list, DEVIATIONS, "the failure reasons that are deviations to handle", static=True
-        ),
-        Input("home", str, "go_home", "the node type that gives up: the robot goes home", static=True),
-        Output("handling", "the key that receives the handling action taken"),
-    ),
-    "Run a step of the task; on a deviation propose handling actions, ask or use what the user taught.",
-)
+def _check_recover(spec: NodeSpec, tree: TreeSpec, report: Reporter) -> None:
+    """A ``recover`` names a declared policy and a robot step of the task's knowledge."""
+    check_policy_named(spec.params.get("policy"), spec.param_locs.get("policy", spec.loc), tree, report)
+    step = spec.params.get("step")
+    if isinstance(step, str):
+        knowledge = knowledge_of(tree)
+        relation = knowledge.relation(step)
+        targets = [r.target for r in knowledge.relations if r.agent == "robot"]
+        if relation is None or relation.agent != "robot":
+            hint = did_you_mean(step, targets) or (
+                "the robot's steps: " + ", ".join(targets) if targets else "declare the task's 'knowledge:'"
+            )
+            report.error(
+                spec.param_locs.get("step", spec.loc),
+                f"'{step}' is not a robot step of the task's knowledge",
+                hint,
+            )
+
+
 def _recover(args: BuildArgs) -> py_trees.behaviour.Behaviour:
     return Recover(
         args.name,
@@ -324,3 +363,23 @@ def _recover(args: BuildArgs) -> py_trees.behaviour.Behaviour:
         args.literal("home"),
         args.keys["handling"],
     )
+
+
+#: The ``recover`` node type (registered through the ``hrc_orchestrator.nodes`` entry points).
+RECOVER = NodeType(
+    "recover",
+    "composite",
+    (
+        Input("step", str, doc="the target of this step's relation in the task's 'knowledge:'", static=True),
+        Input("policy", str, doc="the deviation-handling policy (e.g. kind: eirl)", static=True),
+        Input(
+            "deviations", list, DEVIATIONS, "the failure reasons that are deviations to handle", static=True
+        ),
+        Input("home", str, "go_home", "the node type that gives up: the robot goes home", static=True),
+        Output("handling", "the key that receives the handling action taken"),
+    ),
+    "Run a step of the task; on a deviation propose handling actions, ask or use what the user taught.",
+    _recover,
+    check_tree=_check_recover,
+    max_children=1,  # the step; its handling actions are built while it runs
+)

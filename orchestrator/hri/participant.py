@@ -16,20 +16,23 @@ the name a profile's ``model:`` gives.
 from __future__ import annotations
 
 import sys
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from importlib import metadata
 from pathlib import Path
 from typing import Any, TextIO
 
-from hrc.errors import Diagnostic, Location, ParticipantError, TreeError
+from hrc.errors import Diagnostic, InputError, Location, ParticipantError, TreeError
 
-from .source import YMap, load_yaml_file
+from ..context_key import ContextKey
+from ..source import YMap, load_yaml_file
 
 PARTICIPANTS_ENTRY_POINT_GROUP = "hrc_orchestrator.participants"
 
+#: The shipped profiles (``--participant cautious`` is ``PROFILES_DIR / "cautious.yaml"``).
+PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
+
 #: The seven emotions the ERAO paper recognises, in its order.
 EMOTIONS = ("anger", "disgust", "fear", "happiness", "neutral", "sadness", "surprise")
-
 
 
 class Participant:
@@ -71,6 +74,10 @@ class Participant:
 
     def describe(self) -> dict[str, Any]:
         return {"participant": self.name, "model": type(self).__name__}
+
+
+#: The run's participant, shared with the nodes of every episode (see :mod:`.participant_section`).
+PARTICIPANT: ContextKey[Participant] = ContextKey("participant")
 
 
 #: What the participant nodes ask of a participant: node type -> the methods it calls.
@@ -147,19 +154,32 @@ class InteractiveParticipant(Participant):
         return answer == "like"
 
 
-def _models() -> dict[str, Callable[..., Participant]]:
+def _models() -> dict[str, metadata.EntryPoint]:
     return {e.name: e for e in metadata.entry_points(group=PARTICIPANTS_ENTRY_POINT_GROUP)}
 
 
 def profiles_dir() -> Path:
-    """The folder of the shipped participant profiles (``scenes/profiles``)."""
-    from hrc.scenes.participants import PROFILES_DIR  # the simulated participants' own data
-
+    """The folder of the shipped participant profiles (``orchestrator/hri/profiles``)."""
     return PROFILES_DIR
 
 
 def shipped_profiles() -> list[str]:
     return sorted(p.stem for p in profiles_dir().glob("*.yaml"))
+
+
+def profiles_by_model() -> dict[str, list[str]]:
+    """The shipped profiles by their ``model:`` (``{"eirl": ["alex", ...], "erao": [...]}``);
+    a profile that cannot be read is left out (opening it says why)."""
+    found: dict[str, list[str]] = {}
+    for name in shipped_profiles():
+        try:
+            doc = load_yaml_file(profiles_dir() / f"{name}.yaml")
+        except InputError:
+            continue
+        model = doc.get("model") if isinstance(doc, YMap) else None
+        if isinstance(model, str):
+            found.setdefault(model, []).append(name)
+    return dict(sorted(found.items()))
 
 
 def open_participant(name_or_file: str) -> Participant:
