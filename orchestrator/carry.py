@@ -15,11 +15,11 @@ import copy
 from typing import Any
 
 from hrc.errors import Location, did_you_mean
+from hrc.source import YSeq
 
 from .node import Context
 from .ports import KEY_PATTERN
 from .section import Reporter, RunSetup, Section, Session
-from .source import YSeq
 from .spec import TreeSpec
 
 

@@ -25,13 +25,13 @@ from typing import Any
 
 from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError
 from hrc.policies.store import PolicyStateError
+from hrc.source import load_yaml_text
 
 from . import __version__
 from .experiments import EXPERIMENTS
 from .hri.participant import PARTICIPANT, open_participant, profiles_by_model
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
-from .source import load_yaml_text
 from .treefile import load_tree, shipped_trees
 from .world import MemoryWorld, WorldError, open_world
 

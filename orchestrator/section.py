@@ -118,7 +118,7 @@ class Section(Generic[T]):
 
     def read(self, value: object, loc: Location, tree: TreeSpec, report: Reporter) -> T | None:
         """The section's value from the located YAML ``value`` (a ``YMap``, ``YSeq`` or scalar of
-        :mod:`hrc.orchestrator.source`, whose ``where(key)`` gives locations) found at ``loc``.
+        :mod:`hrc.source`, whose ``where(key)`` gives locations) found at ``loc``.
 
         ``tree`` is the file read so far: its name, scene and blackboard (sections are read after
         the blackboard and before includes, subtrees and root). Report each problem and return

@@ -19,11 +19,11 @@ from pathlib import Path
 from typing import Any
 
 from hrc.errors import Diagnostic, Location, TreeError, did_you_mean
+from hrc.source import YMap, YSeq, load_yaml_file, load_yaml_text, location_of
 
 from .ports import KEY_PATTERN, REQUIRED, TYPE_NAMES, parse_key, type_matches
 from .registry import Registry
 from .section import top_level_keys
-from .source import YMap, YSeq, load_yaml_file, load_yaml_text, location_of
 from .spec import SUPPORTED_VERSIONS, NodeSpec, SubtreeDef, SubtreePort, TreeSpec
 from .validation import validate
 

@@ -13,6 +13,7 @@ import pytest
 #: Module prefix -> layer; a module belongs to the layer of its longest matching prefix.
 LAYER_OF = {
     "hrc.errors": "kernel",
+    "hrc.source": "kernel",
     "hrc.policies": "policies",
     "hrc.skills.motion": "motion",
     "hrc.scenes": "scenes",
@@ -40,7 +41,7 @@ MAY_IMPORT = {
 #: Third-party packages a layer must not import (the simulator and the motion libraries stay out of
 #: the tree core, the learners and the HRI layer; plotting stays in the apps).
 FORBIDDEN_PACKAGES = {
-    "kernel": {"numpy", "py_trees", "yaml", "mujoco", "mink", "ruckig", "pinocchio", "matplotlib"},
+    "kernel": {"numpy", "py_trees", "mujoco", "mink", "ruckig", "pinocchio", "matplotlib"},
     "policies": {"py_trees", "mujoco", "mink", "ruckig", "pinocchio", "matplotlib"},
     "motion": {"py_trees", "matplotlib"},
     "scenes": {"py_trees", "mink", "ruckig", "pinocchio", "matplotlib"},

@@ -17,8 +17,8 @@ from hrc.orchestrator.node import Context
 from hrc.orchestrator.runner import Runner
 from hrc.orchestrator.schema import tree_schema
 from hrc.orchestrator.section import Reporter, RunSetup, Section, Session
-from hrc.orchestrator.source import YSeq
 from hrc.orchestrator.spec import NodeSpec, TreeSpec
+from hrc.source import YSeq
 
 #: The tally of the episode: counter name -> count.
 TALLY: ContextKey[dict[str, int]] = ContextKey("tally")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from hrc.orchestrator import TreeError, load_tree
-from hrc.orchestrator.source import MAX_FILE_BYTES, YMap, load_yaml_text
+from hrc.source import MAX_FILE_BYTES, YMap, load_yaml_text
 
 
 def test_values_remember_their_lines():

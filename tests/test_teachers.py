@@ -7,7 +7,7 @@ import pytest
 from hrc.orchestrator import TreeError
 from hrc.orchestrator.hri.eirl_teacher import TeachingParticipant, read_teacher
 from hrc.orchestrator.hri.participant import open_participant
-from hrc.orchestrator.source import load_yaml_text
+from hrc.source import load_yaml_text
 
 HEATER = ["retry", "pick_place tray", "pick_place ring", "giveup"]
 

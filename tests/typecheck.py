@@ -14,7 +14,9 @@ import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-PACKAGE = ("__init__.py", "__main__.py", "errors.py", "orchestrator", "skills", "policies", "scenes")
+#: What the package holds: the root's own modules and the subpackages' folders.
+PACKAGE = ("__init__.py", "__main__.py", "errors.py", "source.py", "orchestrator", "skills", "policies",
+           "scenes")
 
 
 def run_mypy(*extra: str) -> subprocess.CompletedProcess[str]:

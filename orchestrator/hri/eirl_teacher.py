@@ -33,8 +33,8 @@ from typing import Any
 import numpy as np
 
 from hrc.errors import Diagnostic, TreeError
+from hrc.source import YMap
 
-from ..source import YMap
 from .participant import Participant
 
 

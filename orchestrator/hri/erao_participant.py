@@ -22,8 +22,8 @@ from typing import Any
 import numpy as np
 
 from hrc.errors import Diagnostic, TreeError
+from hrc.source import YMap
 
-from ..source import YMap
 from .participant import EMOTIONS, Participant
 
 #: The four kinds of discomfort the model tells apart, each felt as an emotion of the profile's.

@@ -19,12 +19,12 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from hrc.errors import Location, did_you_mean
+from hrc.source import YMap, YSeq
 
 from ..context_key import ContextKey
 from ..node import Context
 from ..registry import Registry
 from ..section import Reporter, RunSetup, Section, Session
-from ..source import YMap, YSeq
 from ..spec import TreeSpec
 
 AGENTS = ("robot", "person")

@@ -22,9 +22,9 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from hrc.errors import Diagnostic, InputError, Location, ParticipantError, TreeError
+from hrc.source import YMap, load_yaml_file
 
 from ..context_key import ContextKey
-from ..source import YMap, load_yaml_file
 
 PARTICIPANTS_ENTRY_POINT_GROUP = "hrc_orchestrator.participants"
 

@@ -21,6 +21,7 @@ from hrc.errors import Location, did_you_mean
 from hrc.policies.policy import Decision, Policy
 from hrc.policies.registry import policy_kinds
 from hrc.policies.store import load_state, save_state
+from hrc.source import YMap
 
 from ..context_key import ContextKey
 from ..node import Context
@@ -28,7 +29,6 @@ from ..ports import describe, parse_key
 from ..registry import Registry
 from ..runner import Runner
 from ..section import Reporter, RunSetup, Section, Session
-from ..source import YMap
 from ..spec import TreeSpec
 
 

@@ -21,9 +21,9 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
-import yaml
 
-from hrc.errors import Diagnostic, Location, RobotSpecError
+from hrc.errors import Diagnostic, Location, RobotSpecError, TreeError
+from hrc.source import YMap, load_yaml_file
 
 
 @dataclass(frozen=True)
@@ -79,42 +79,23 @@ class RobotSpec:
         return (self.name, self.tool_site, *paths, *names, *numbers, *(a.tobytes() for a in arrays))
 
 
-class _Node:
-    """A YAML mapping of the spec file with the locations of its values (for the diagnostics)."""
-
-    def __init__(self, file: str, node: yaml.MappingNode | None, loc: Location):
-        self.file, self.loc = file, loc
-        self.values: dict[str, yaml.Node] = {}
-        for key, value in node.value if node is not None else ():
-            if isinstance(key, yaml.ScalarNode):
-                self.values[key.value] = value
-
-    def where(self, key: str) -> Location:
-        node = self.values.get(key)
-        if node is None:
-            return self.loc
-        return Location(self.file, node.start_mark.line + 1, node.start_mark.column + 1)
-
-    def get(self, key: str, default: object = None) -> object:
-        node = self.values.get(key)
-        return default if node is None else yaml.safe_load(yaml.serialize(node))
-
-
 class _Reader:
+    """Reads the spec's values, collecting every problem at its FILE:LINE:COL."""
+
     def __init__(self) -> None:
         self.problems: list[Diagnostic] = []
 
     def problem(self, loc: Location, message: str) -> None:
         self.problems.append(Diagnostic(loc, message))
 
-    def section(self, parent: _Node, key: str) -> _Node:
-        node = parent.values.get(key)
-        if not isinstance(node, yaml.MappingNode):
+    def section(self, parent: YMap, key: str) -> YMap:
+        value = parent.get(key)
+        if not isinstance(value, YMap):
             self.problem(parent.where(key), f"'{key}' must be a mapping")
-            return _Node(parent.file, None, parent.where(key))
-        return _Node(parent.file, node, parent.where(key))
+            return YMap.empty(parent.where(key))
+        return value
 
-    def names(self, parent: _Node, key: str, n: int | None = None) -> tuple[str, ...]:
+    def names(self, parent: YMap, key: str, n: int | None = None) -> tuple[str, ...]:
         value = parent.get(key)
         if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
             self.problem(parent.where(key), f"'{key}' must be a list of names, got {value!r}")
@@ -123,7 +104,7 @@ class _Reader:
             self.problem(parent.where(key), f"'{key}' must have {n} entries, got {len(value)}")
         return tuple(value)
 
-    def numbers(self, parent: _Node, key: str, n: int, positive: bool = True) -> np.ndarray:
+    def numbers(self, parent: YMap, key: str, n: int, positive: bool = True) -> np.ndarray:
         value = parent.get(key)
         items = value if isinstance(value, list) else []
         ok = isinstance(value, list) and len(items) == n
@@ -136,14 +117,14 @@ class _Reader:
             return np.ones(n)
         return np.asarray(value, dtype=float)
 
-    def number(self, parent: _Node, key: str) -> float:
+    def number(self, parent: YMap, key: str) -> float:
         value = parent.get(key)
         if not isinstance(value, int | float) or isinstance(value, bool):
             self.problem(parent.where(key), f"'{key}' must be a number, got {value!r}")
             return 0.0
         return float(value)
 
-    def text(self, parent: _Node, key: str) -> str:
+    def text(self, parent: YMap, key: str) -> str:
         value = parent.get(key)
         if not isinstance(value, str) or not value:
             self.problem(parent.where(key), f"'{key}' must be a name, got {value!r}")
@@ -151,32 +132,17 @@ class _Reader:
         return value
 
 
-def _document(path: Path) -> yaml.Node | None:
-    """The spec file's YAML node tree; raises :class:`RobotSpecError` if it cannot be read or parsed."""
-    name = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise RobotSpecError([Diagnostic(Location(name, 1, 1), f"cannot read file: {exc}")]) from None
-    try:
-        return yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        loc = Location(name, mark.line + 1, mark.column + 1) if mark is not None else Location(name, 1, 1)
-        raise RobotSpecError([Diagnostic(loc, "YAML syntax error: " + (exc.problem or str(exc)))]) from None
-    except yaml.YAMLError as exc:
-        raise RobotSpecError([Diagnostic(Location(name, 1, 1), f"YAML error: {exc}")]) from None
-
-
 def read_robot_spec(path: str | Path) -> RobotSpec:
     """Read and check the robot spec file at ``path``; raises :class:`RobotSpecError` listing every
     problem, each at FILE:LINE:COL."""
     path = Path(path)
-    node = _document(path)
-    top = Location(str(path), 1, 1)
-    if not isinstance(node, yaml.MappingNode):
+    try:
+        doc = load_yaml_file(path)  # the safe, located reader every user file goes through
+    except TreeError as exc:
+        raise RobotSpecError(exc.diagnostics) from None
+    if not isinstance(doc, YMap):
+        top = Location(str(path), 1, 1)
         raise RobotSpecError([Diagnostic(top, "a robot spec is a mapping (name, mjcf, arm, tool, gripper)")])
-    doc = _Node(str(path), node, top)
     r = _Reader()
     arm, tool, gripper = r.section(doc, "arm"), r.section(doc, "tool"), r.section(doc, "gripper")
     joints = r.names(arm, "joints")

@@ -53,6 +53,13 @@ class YMap(dict):
         """The location of ``key``'s value, falling back to the key, then the mapping."""
         return self.value_locs.get(key) or self.key_locs.get(key) or self.loc
 
+    @classmethod
+    def empty(cls, loc: Location) -> YMap:
+        """An empty mapping at ``loc`` (what a missing or malformed section reads as)."""
+        out = cls()
+        out.loc, out.key_locs, out.value_locs = loc, {}, {}
+        return out
+
 
 class YSeq(list):
     """A YAML sequence with the location of itself (``loc``) and of each item."""
