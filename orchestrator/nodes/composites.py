@@ -63,7 +63,11 @@ class Parallel(py_trees.composites.Composite):
 
     Fails as soon as too many have failed for the threshold to be reached. Children that have
     finished are not ticked again until the parallel restarts; when the parallel finishes it
-    halts the children still running.
+    halts the children still running (a halt of the parallel itself halts them through
+    Composite.stop).
+
+    py_trees' own Parallel has no threshold of N children; like it (and like every py_trees
+    Composite, whose ``tick`` is abstract) this class implements ``tick``.
     """
 
     def __init__(self, name: str, threshold: int | str, children: list[py_trees.behaviour.Behaviour]):
@@ -104,15 +108,12 @@ class Parallel(py_trees.composites.Composite):
         else:
             new_status = Status.RUNNING
         if new_status != Status.RUNNING:
+            for child in self.children:  # finished: halt the children still running
+                if child.status == Status.RUNNING:
+                    child.stop(Status.INVALID)
             self.stop(new_status)
         self.status = new_status
         yield self
-
-    def stop(self, new_status: Status = Status.INVALID) -> None:
-        for child in self.children:
-            if child.status == Status.RUNNING:
-                child.stop(Status.INVALID)
-        super().stop(new_status)
 
 
 @builtin_factory(

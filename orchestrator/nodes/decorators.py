@@ -15,6 +15,8 @@ guard          ticks the child only while a blackboard condition holds; when it 
 for_each       runs the child once per item of a list, binding the item to a key; fails
                when the child fails on an item.
 =============  ===========================================================================
+
+``timeout``, ``guard`` and ``for_each`` decide before their child is ticked (:class:`CheckFirst`).
 """
 
 from __future__ import annotations
@@ -88,23 +90,47 @@ def _force_failure(args: BuildArgs) -> py_trees.behaviour.Behaviour:
     return py_trees.decorators.SuccessIsFailure(args.name, args.children[0])
 
 
-class _Decorator(py_trees.decorators.Decorator):
-    """A decorator that decides before ticking its child (py_trees' ticks the child first)."""
+class CheckFirst(py_trees.decorators.Decorator):
+    """A decorator that decides before its child is ticked whether to tick it at all.
+
+    Subclasses implement the life cycle as for any py_trees decorator (``initialise`` when it
+    starts, ``update`` after the child's tick, ``terminate``) and :meth:`check`, called each tick
+    after ``initialise`` and before the child: a status finishes the decorator with it, without
+    ticking the child (a finishing decorator halts a running child); None ticks the child.
+    """
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, context: Context):
         super().__init__(name=name, child=child)
         self.context = context
         self.reason: str | None = None
 
-    def update(self) -> Status:  # unused: tick() decides
+    def check(self) -> Status | None:
+        """The status to finish with before the child is ticked, or None to tick the child."""
+        return None
+
+    def update(self) -> Status:
         return self.decorated.status
 
-    def _finish(self, status: Status) -> Iterator[py_trees.behaviour.Behaviour]:
-        self.stop(status)  # halts a running child
+    # Why a tick of its own: py_trees' Decorator.tick ticks the child before update(), so a
+    # timeout past its deadline or a guard whose condition fails would let the child run one
+    # more control period. py_trees' own EternalGuard overrides tick for the same reason (but
+    # reads its condition through py_trees' global blackboard, which these trees do not use).
+    # This is Decorator.tick with check() between initialise() and the child's tick.
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        if self.status is not Status.RUNNING:
+            self.initialise()
+        status = self.check()
+        if status is None:
+            yield from self.decorated.tick()
+            status = self.update()
+        if status is not Status.RUNNING:
+            self.stop(status)  # halts a running child, then sets the status
+        else:
+            self.status = status
         yield self
 
 
-class Timeout(_Decorator):
+class Timeout(CheckFirst):
     """Fail with reason ``timeout`` once ``seconds`` of simulated time have passed."""
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, context: Context, seconds: float):
@@ -116,21 +142,16 @@ class Timeout(_Decorator):
         self.reason = None
         self.deadline = self.context.now() + self.seconds
 
-    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
-        if self.status != Status.RUNNING:
-            self.initialise()
+    def check(self) -> Status | None:
         if self.context.now() >= self.deadline - 1e-9:
             self.reason = "timeout"
             self.feedback_message = f"timed out after {self.seconds:g} s"
-            yield from self._finish(Status.FAILURE)
-            return
-        yield from self.decorated.tick()
-        status = self.decorated.status
+            return Status.FAILURE
+        return None
+
+    def update(self) -> Status:
         self.feedback_message = f"{max(0.0, self.deadline - self.context.now()):.2f} s left"
-        if status != Status.RUNNING:
-            self.stop(status)
-        self.status = status
-        yield self
+        return self.decorated.status
 
 
 @builtin_factory(
@@ -143,7 +164,7 @@ def _timeout(args: BuildArgs) -> py_trees.behaviour.Behaviour:
     return Timeout(args.name, args.children[0], args.context, float(args.literal("seconds")))
 
 
-class Guard(_Decorator):
+class Guard(CheckFirst):
     """Tick the child only while a condition on the blackboard holds."""
 
     def __init__(
@@ -158,22 +179,16 @@ class Guard(_Decorator):
         super().__init__(name, child, context)
         self.key, self.op, self.value = key, op, value
 
-    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
-        if self.status != Status.RUNNING:
-            self.reason = None
-            self.initialise()
+    def initialise(self) -> None:
+        self.reason = None
+
+    def check(self) -> Status | None:
         bb = self.context.blackboard
         if not evaluate(self.key, self.op, self.value.get(bb), bb, self.name):
             self.reason = "guard"
             self.feedback_message = f"condition {self.key} {self.op} {self.value!r} does not hold"
-            yield from self._finish(Status.FAILURE)
-            return
-        yield from self.decorated.tick()
-        status = self.decorated.status
-        if status != Status.RUNNING:
-            self.stop(status)
-        self.status = status
-        yield self
+            return Status.FAILURE
+        return None
 
 
 @builtin_factory(
@@ -193,7 +208,7 @@ def _guard(args: BuildArgs) -> py_trees.behaviour.Behaviour:
     )
 
 
-class ForEach(_Decorator):
+class ForEach(CheckFirst):
     """Run the child once per item of a list, binding each item to a key in turn."""
 
     def __init__(
@@ -228,14 +243,13 @@ class ForEach(_Decorator):
         if self.items:
             self._bind()
 
-    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
-        if self.status != Status.RUNNING:
-            self.initialise()
+    def check(self) -> Status | None:
         if self.index >= len(self.items):
             self.feedback_message = "no items"
-            yield from self._finish(Status.SUCCESS)
-            return
-        yield from self.decorated.tick()
+            return Status.SUCCESS
+        return None
+
+    def update(self) -> Status:
         status = self.decorated.status
         if status == Status.SUCCESS:
             self.index += 1
@@ -246,10 +260,7 @@ class ForEach(_Decorator):
         elif status == Status.FAILURE:
             self.reason = "item_failed"
         self.feedback_message = f"item {min(self.index + 1, len(self.items))} of {len(self.items)}"
-        if status != Status.RUNNING:
-            self.stop(status)
-        self.status = status
-        yield self
+        return status
 
 
 @builtin_factory(

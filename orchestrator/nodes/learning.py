@@ -51,25 +51,31 @@ class Choose(py_trees.composites.Composite):
         self.chosen: py_trees.behaviour.Behaviour | None = None
         self.reason: str | None = None
 
+    def initialise(self) -> None:
+        """The policy decides which child runs this time."""
+        slot = self.context.policies.get(self.policy_name)
+        if slot is None:
+            raise PortError(f"{self.path}: no policy '{self.policy_name}' in this run")
+        observation = _observe(self.context, self.observe)
+        decision = slot.policy.act(observation, self.options)
+        if decision.option not in self.options:
+            raise PortError(f"{self.path}: policy '{self.policy_name}' chose {decision.option!r}")
+        slot.pending, slot.pending_path = decision, self.path
+        slot.decisions += 1
+        self.context.emit(
+            {"event": "decision", "policy": self.policy_name, "path": self.path, **decision.describe()}
+        )
+        if self.decision_key is not None:
+            self.context.blackboard.data[self.decision_key] = decision.option
+        self.chosen = self.children[self.options.index(decision.option)]
+        self.current_child = self.chosen
+        self.feedback_message = f"{self.policy_name} chose {decision.option}"
+
+    # A py_trees Composite implements tick (it is abstract there; Sequence and Selector implement
+    # theirs): this one ticks only the chosen child, after initialise() has chosen it.
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         if self.status != Status.RUNNING:
-            slot = self.context.policies.get(self.policy_name)
-            if slot is None:
-                raise PortError(f"{self.path}: no policy '{self.policy_name}' in this run")
-            observation = _observe(self.context, self.observe)
-            decision = slot.policy.act(observation, self.options)
-            if decision.option not in self.options:
-                raise PortError(f"{self.path}: policy '{self.policy_name}' chose {decision.option!r}")
-            slot.pending, slot.pending_path = decision, self.path
-            slot.decisions += 1
-            self.context.emit(
-                {"event": "decision", "policy": self.policy_name, "path": self.path, **decision.describe()}
-            )
-            if self.decision_key is not None:
-                self.context.blackboard.data[self.decision_key] = decision.option
-            self.chosen = self.children[self.options.index(decision.option)]
-            self.current_child = self.chosen
-            self.feedback_message = f"{self.policy_name} chose {decision.option}"
+            self.initialise()
         assert self.chosen is not None
         yield from self.chosen.tick()
         status = self.chosen.status

@@ -97,6 +97,8 @@ class Recover(py_trees.composites.Composite):
         self._active: Any = None
 
     # -- ticking the script ---------------------------------------------------------------------
+    # A py_trees Composite implements tick (it is abstract there): this one runs the script, which
+    # says which node to tick next (the step, or a handling action), or to wait for the next tick.
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         if self.status != Status.RUNNING:
             self.reason = None
@@ -128,13 +130,13 @@ class Recover(py_trees.composites.Composite):
         except StopIteration as done:
             return done.value
 
-    def stop(self, new_status: Status = Status.INVALID) -> None:
+    def terminate(self, new_status: Status) -> None:
+        # the handlers are not children of the composite: a halt stops a running one here
         for handler in self._handlers.values():
             if handler.status == Status.RUNNING:
                 handler.stop(Status.INVALID)
         if new_status == Status.INVALID and self._script is not None:
             self._script.close()
-        super().stop(new_status)
 
     # -- the world, as the task's knowledge sees it ---------------------------------------------
     @property
