@@ -8,7 +8,8 @@ The Python API in a few lines::
     result = run(tree, episodes=3, seed=1)          # headless, on the simulated clock
     assert result.ok, result.report()["summary"]
 
-Node types subclass :class:`Node`; worlds implement :class:`World`.
+Node types subclass :class:`Node` (composites and decorators: :class:`TreeNode` with a py_trees
+class); worlds implement :class:`World`.
 """
 
 from py_trees.common import Status
@@ -21,6 +22,7 @@ from .ports import REQUIRED, Input, Key, Output, Port
 from .registry import NodeType, Registry
 from .runner import EpisodeResult, Runner, RunResult, run
 from .spec import TreeSpec
+from .tree_node import TreeNode, TreeObserver
 from .treefile import find_tree, load_tree, load_tree_text
 from .world import MemoryWorld, World
 
@@ -48,6 +50,8 @@ __all__ = [
     "Runner",
     "Status",
     "TreeError",
+    "TreeNode",
+    "TreeObserver",
     "TreeSpec",
     "World",
     "find_tree",

@@ -2,9 +2,9 @@
 
 All the work of the YAML layer happens here, once per episode: ports become constants or
 blackboard keys resolved to their absolute names, subtrees are expanded with their key
-remapping, and every behaviour gets its ``path`` (as in the event log) and ``hrc_type`` (the
-YAML node type). What is left to tick is plain py_trees behaviours — no wrapper costs anything
-per tick.
+remapping, and every behaviour — a :class:`~hrc.orchestrator.tree_node.TreeNode` — is placed in
+the tree with its ``path`` (as in the event log) and ``type_name`` (the YAML node type). What is
+left to tick is the behaviours themselves — no layer of the YAML between them and py_trees.
 
 >>> from orchestrator import load_tree_text, MemoryWorld
 >>> tree = load_tree_text("version: 1\\nroot: {sequence: [always_success]}")
@@ -22,22 +22,24 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
+from hrc.errors import RegistryError
+
 from .blackboard import Blackboard
 from .node import Const, Context, Ref
 from .ports import REQUIRED, KeyMap, parse_key, parse_ref
 from .registry import BuildArgs, Registry
 from .spec import NodeSpec, SubtreeDef, TreeSpec
+from .tree_node import TreeNode
 from .world import World
 
 
-class SubtreeInstance(py_trees.decorators.Decorator):
+class SubtreeInstance(TreeNode, py_trees.decorators.Decorator):
     """The node a subtree instance becomes: writes its literal ports, then runs the subtree."""
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, context: Context, inits: list):
         super().__init__(name=name, child=child)
         self.context = context
         self.inits = inits  # [(absolute key, literal value)]
-        self.reason: str | None = None
 
     def initialise(self) -> None:
         data = self.context.blackboard.data
@@ -65,7 +67,7 @@ class _Builder:
         self.registry = registry
         self.context = context
 
-    def node(self, spec: NodeSpec, scope: _Scope, path: str) -> py_trees.behaviour.Behaviour:
+    def node(self, spec: NodeSpec, scope: _Scope, path: str) -> TreeNode:
         children_paths = _child_paths(spec.children, path)
         node_type = self.registry.get(spec.type)
         if node_type is None:
@@ -90,16 +92,15 @@ class _Builder:
                 inputs[port.name] = Ref(scope.resolve(ref), port) if ref else Const(value)
             args = BuildArgs(spec.label, self.context, inputs, keys, children)
             behaviour = node_type.factory(args)
-        behaviour.path = path
-        behaviour.hrc_type = spec.type
-        behaviour.hrc_last = Status.INVALID
-        if not hasattr(behaviour, "reason"):
-            behaviour.reason = None
+            if not isinstance(behaviour, TreeNode):
+                raise RegistryError(
+                    f"node type '{spec.type}' ({node_type.source}) made a {type(behaviour).__qualname__}, "
+                    "not a hrc.orchestrator.TreeNode"
+                )
+        behaviour.place(self.context, path, spec.type)
         return behaviour
 
-    def instance(
-        self, spec: NodeSpec, subtree: SubtreeDef, scope: _Scope, path: str
-    ) -> py_trees.behaviour.Behaviour:
+    def instance(self, spec: NodeSpec, subtree: SubtreeDef, scope: _Scope, path: str) -> TreeNode:
         prefix = path + "/"
         remap: dict[str, str] = {}
         inits: list[tuple[str, Any]] = []
@@ -154,9 +155,7 @@ def new_context(
     return Context(world=world, blackboard=initial_blackboard(tree, blackboard), rng=rng, episode=episode)
 
 
-def build_tree(
-    tree: TreeSpec, context: Context, registry: Registry | None = None
-) -> py_trees.behaviour.Behaviour:
+def build_tree(tree: TreeSpec, context: Context, registry: Registry | None = None) -> TreeNode:
     """Build the py_trees tree of ``tree`` for one episode."""
     if tree.root is None:
         raise ValueError(f"{tree.file}: the tree has no 'root' (a file of subtrees can only be included)")
@@ -167,10 +166,7 @@ def build_tree(
     def build_node(node_type: str, params: dict[str, Any], path: str, name: str | None = None):
         """A node built while the episode runs (a handling action), with literal ports only."""
         spec = NodeSpec(node_type, tree.root.loc, name=name, params=dict(params))
-        node = builder.node(spec, _Scope("", {}), path)
-        if context.watch is not None:  # the runner keeps the books of it too
-            context.watch(node)
-        return node
+        return builder.node(spec, _Scope("", {}), path)
 
     context.build_node = build_node
     return builder.node(tree.root, _Scope("", {}), "/" + tree.root.label)

@@ -25,7 +25,8 @@ preemption)::
             return Status.SUCCESS
 
 A failing node says why with :meth:`Node.fail`: the reason goes to the event log and into the
-report's counts of failure reasons.
+report's counts of failure reasons. A node type implements the life cycle only, never ``tick()``
+or ``stop()``; see :mod:`hrc.orchestrator.tree_node` for what the base class carries and reports.
 """
 
 from __future__ import annotations
@@ -42,8 +43,7 @@ from hrc.errors import HrcError
 
 from .blackboard import Blackboard, MissingKey
 from .ports import Port, describe, type_matches
-
-_STATUSES = frozenset(Status)
+from .tree_node import TreeNode, TreeObserver
 
 if TYPE_CHECKING:
     from .world import World
@@ -59,7 +59,8 @@ class Context:
 
     ``emit`` adds an event to the event log (later node types log decisions, rewards and skill
     measurements through it); ``record`` is the episode's entry in the report, to which node
-    types may add their own sections.
+    types may add their own sections. ``observer`` is the runner's books of the episode: every
+    node's status changes and errors go to it (:class:`~hrc.orchestrator.tree_node.TreeObserver`).
     """
 
     world: World
@@ -72,7 +73,7 @@ class Context:
     participant: Any = None  # the run's Participant, if any
     knowledge: Any = None  # the tree's Knowledge (<Agent, Property, Target> relations and places)
     build_node: Callable[..., Any] | None = None  # builds a node while the episode runs (recover)
-    watch: Callable[[Any], None] | None = None  # the runner's bookkeeping of such a node
+    observer: TreeObserver | None = None
 
     def now(self) -> float:
         """Simulated time of the world, in seconds."""
@@ -123,14 +124,14 @@ class Ref:
 PortValue = Const | Ref
 
 
-class Node(py_trees.behaviour.Behaviour):
+class Node(TreeNode):
     """Base class of leaf node types; see the module docstring for an example.
 
-    Attributes set by the builder: ``context`` (:class:`Context`), ``path`` (the node's path in
-    the tree, as in the event log), ``reason`` (why it last failed, or None).
+    Besides ``context`` (:class:`Context`), a node carries what :class:`TreeNode` does: ``path``
+    (its path in the tree, as in the event log), ``type_name`` and ``reason`` (why it last
+    failed, or None).
     """
 
-    type_name: ClassVar[str] = ""
     kind: ClassVar[str] = "leaf"
     ports: ClassVar[tuple[Port, ...]] = ()
 
@@ -143,7 +144,7 @@ class Node(py_trees.behaviour.Behaviour):
     ):
         super().__init__(name=name)
         self.context = context
-        self.reason: str | None = None
+        self.reason = None
         self._inputs = inputs
         self._keys = keys
 
@@ -189,26 +190,21 @@ class Node(py_trees.behaviour.Behaviour):
         self.feedback_message = message or reason
         return Status.FAILURE
 
+    # Why a tick of its own: this is py_trees' Behaviour.tick (initialise when not running, update,
+    # stop when done) without what it adds on every tick of every leaf — a formatted debug message
+    # and `new_status not in list(Status)` — about 1.2 us a leaf a tick, which alone takes the
+    # benchmark's tick_overhead_ratio from 0.95 to 1.07 (benchmarks/README.md). update()'s result
+    # is still checked, by the wrapper TreeNode puts around it.
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
-        """py_trees' leaf tick (initialise if not running, update, stop when done), without its
-        per-tick debug-message formatting and list of statuses: a leaf ticks every control period."""
         if self.status is not Status.RUNNING:
             self.initialise()
         new_status = self.update()
-        if new_status not in _STATUSES:
-            raise TypeError(f"{self.path}: update() returned {new_status!r}, not a Status")
         if new_status is not Status.RUNNING:
-            self.stop(new_status)
-        self.status = new_status
+            self.stop(new_status)  # terminate(), then the status is set
+        else:
+            self.status = new_status
         yield self
-
-    def initialise(self) -> None:
-        """Called each time the node starts (its status was not RUNNING)."""
 
     def update(self) -> Status:
         raise NotImplementedError(f"node type '{self.type_name}' does not implement update()")
 
-
-def node_path(behaviour: py_trees.behaviour.Behaviour) -> str:
-    """The path of any behaviour built by the orchestrator, e.g. ``/assembly/fetch/pick``."""
-    return getattr(behaviour, "path", behaviour.name)

@@ -22,11 +22,10 @@ from dataclasses import dataclass, field
 from importlib import metadata
 from typing import Any
 
-import py_trees
-
 from hrc.errors import RegistryError
 
 from .ports import Port
+from .tree_node import TreeNode
 
 ENTRY_POINT_GROUP = "hrc_orchestrator.nodes"
 KINDS = ("leaf", "decorator", "composite")
@@ -40,14 +39,16 @@ class BuildArgs:
     context: Any  # orchestrator.node.Context
     inputs: dict[str, Any]  # value port name -> Const | Ref
     keys: dict[str, str | None]  # key-naming port (outputs, Key inputs) -> absolute key or None
-    children: list[py_trees.behaviour.Behaviour] = field(default_factory=list)
+    children: list[TreeNode] = field(default_factory=list)
 
     def literal(self, port: str) -> Any:
         """The literal value of a static port."""
         return self.inputs[port].value
 
 
-Factory = Callable[[BuildArgs], py_trees.behaviour.Behaviour]
+#: Makes a node type's behaviour: a :class:`~hrc.orchestrator.tree_node.TreeNode` (the builder
+#: refuses anything else), e.g. a subclass of TreeNode and a py_trees composite or decorator.
+Factory = Callable[[BuildArgs], TreeNode]
 
 
 @dataclass(frozen=True)
@@ -77,8 +78,9 @@ class NodeType:
             raise RegistryError(f"{node_class.__qualname__} has no type_name")
         ports = tuple(getattr(node_class, "ports", ()))
 
-        def factory(args: BuildArgs) -> py_trees.behaviour.Behaviour:
-            return node_class(args.name, args.context, args.inputs, args.keys)
+        def factory(args: BuildArgs) -> TreeNode:
+            node: TreeNode = node_class(args.name, args.context, args.inputs, args.keys)
+            return node
 
         doc = (node_class.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
         return cls(name, getattr(node_class, "kind", "leaf"), ports, doc, factory, source)

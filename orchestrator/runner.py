@@ -28,7 +28,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
-import py_trees
 from py_trees.common import Status
 
 from .build import build_tree, episode_seed, new_context
@@ -37,6 +36,7 @@ from .participant import check_participant, open_participant
 from .policyset import build_policies, episode_summary, load_profile, save_profile
 from .registry import Registry
 from .spec import TreeSpec
+from .tree_node import TreeNode
 from .world import MemoryWorld, World, open_world
 
 REPORT_FORMAT = "hrc-report/1"
@@ -184,41 +184,36 @@ class EventLog:
 class _Episode:
     """Ticks one built tree and keeps its books: outcome counts and status events.
 
-    A node's status *changes* are recorded: when it starts, finishes, or is halted. Each new
-    run of a node counts, because it is reset to INVALID (through ``stop``) before it runs again:
-    a composite starting anew resets its children, ``for_each``, ``repeat`` and ``retry`` reset
-    theirs between runs. A node that a still-running reactive parent re-ticks with the same
-    result is one outcome, not one per tick.
+    It is the episode's :class:`~hrc.orchestrator.tree_node.TreeObserver` (``context.observer``):
+    every node tells it of its status changes as they happen — when it starts, finishes, or is
+    halted — and of an error escaping it. Each new run of a node counts, because it is reset to
+    INVALID (through ``stop``) before it runs again: a composite starting anew resets its
+    children, ``for_each``, ``repeat`` and ``retry`` reset theirs between runs. A node that a
+    still-running reactive parent re-ticks with the same result is one outcome, not one per tick.
+    Nodes built while the episode runs (recover's handlers) report through the same context.
     """
 
-    def __init__(self, root: py_trees.behaviour.Behaviour, context: Context, log: EventLog | None):
+    def __init__(self, root: TreeNode, context: Context, log: EventLog | None):
         self.root = root
         self.context = context
         self.log = log
         self.tick_index = 0
         self.counts: dict[str, list[int]] = {}
         self.reasons: dict[str, dict[str, int]] = {}
-        self.watch(root)
-        context.watch = self.watch  # nodes built while the episode runs (recover's handlers)
+        self.error: Exception | None = None  # the last error a node reported, and where
+        self.error_path: str | None = None
+        context.observer = self
 
-    def watch(self, root: py_trees.behaviour.Behaviour) -> None:
-        """Keep the books of ``root`` and the nodes under it."""
-        for node in root.iterate():
-            node.stop = self._watch_stop(node, node.stop)
+    def status_changed(self, node: TreeNode, old: Status, new: Status) -> None:
+        self._changed(node, old, new)
 
-    def _watch_stop(self, node: py_trees.behaviour.Behaviour, stop: Callable[[Status], None]):
-        """Wrap ``node.stop`` to see resets and halts, which the tick generator does not yield."""
+    def raised(self, node: TreeNode, error: Exception) -> None:
+        if error is not self.error:  # the first report of an error comes from the innermost node
+            self.error, self.error_path = error, node.path
 
-        def watched(new_status: Status) -> None:
-            stop(new_status)  # children halted by this stop are recorded first, inside it
-            if new_status is _INVALID:
-                old = node.hrc_last
-                if old is not _INVALID:
-                    node.hrc_last = _INVALID
-                    if old is _RUNNING:
-                        self._changed(node, old, _INVALID)
-
-        return watched
+    def node_that_raised(self, error: BaseException) -> str | None:
+        """The path of the node that ``error`` escaped from, if a node reported it."""
+        return self.error_path if error is self.error else None
 
     def emit(self, event: dict[str, Any]) -> None:
         if self.log is not None:
@@ -229,20 +224,20 @@ class _Episode:
             }
             self.log.write({**head, **event})
 
-    def _changed(self, node: py_trees.behaviour.Behaviour, old: Status, new: Status) -> None:
+    def _changed(self, node: TreeNode, old: Status, new: Status) -> None:
         if new is not _RUNNING:
-            counts = self.counts.get(node.hrc_type)
+            counts = self.counts.get(node.type_name)
             if counts is None:
-                counts = self.counts[node.hrc_type] = [0, 0, 0]
+                counts = self.counts[node.type_name] = [0, 0, 0]
             if new is _SUCCESS:
                 counts[0] += 1
             elif new is _FAILURE:
                 counts[1] += 1
                 reason = node.reason
                 if reason:
-                    by_reason = self.reasons.get(node.hrc_type)
+                    by_reason = self.reasons.get(node.type_name)
                     if by_reason is None:
-                        by_reason = self.reasons[node.hrc_type] = {}
+                        by_reason = self.reasons[node.type_name] = {}
                     by_reason[reason] = by_reason.get(reason, 0) + 1
             else:
                 counts[2] += 1
@@ -250,7 +245,7 @@ class _Episode:
             event = {
                 "event": "status",
                 "path": node.path,
-                "type": node.hrc_type,
+                "type": node.type_name,
                 "from": old.name,
                 "to": new.name if new is not _INVALID else "HALTED",
             }
@@ -261,14 +256,9 @@ class _Episode:
             self.emit(event)
 
     def tick(self) -> None:
-        """Tick the tree once and record every status change it caused."""
+        """Tick the tree once; the nodes report their status changes as it goes."""
         self.tick_index += 1
-        for node in self.root.tick():
-            new = node.status
-            if new is not node.hrc_last:
-                old = node.hrc_last
-                node.hrc_last = new
-                self._changed(node, old, new)
+        self.root.tick_once()
 
     def halt(self) -> None:
         """Preempt the whole tree: every running node's terminate() runs."""
@@ -291,18 +281,6 @@ def tree_node_types(tree: TreeSpec) -> set[str]:
     """The node types a tree uses, in its root and its subtrees."""
     roots = [tree.root, *(sub.root for sub in tree.subtrees.values())]
     return {node.type for root in roots if root is not None for node in root.walk()}
-
-
-def _node_in_traceback(exc: BaseException) -> str | None:
-    """The path of the innermost tree node on the traceback of ``exc``."""
-    found = None
-    tb = exc.__traceback__
-    while tb is not None:
-        owner = tb.tb_frame.f_locals.get("self")
-        if isinstance(owner, py_trees.behaviour.Behaviour) and hasattr(owner, "path"):
-            found = owner.path
-        tb = tb.tb_next
-    return found
 
 
 class Runner:
@@ -396,7 +374,12 @@ class Runner:
             context.emit = episode.emit
             episode.emit({"event": "episode_start", "seed": eseed, "tree": self.tree.name})
             for node in root.iterate():
-                node.setup()
+                try:
+                    node.setup()
+                except Exception as exc:
+                    if isinstance(node, TreeNode):
+                        episode.raised(node, exc)
+                    raise
             limit = self.time_limit_s - 1e-9
             while True:
                 episode.tick()
@@ -411,7 +394,7 @@ class Runner:
         except KeyboardInterrupt:
             stop_reason = "interrupted"
         except Exception as exc:
-            where = _node_in_traceback(exc)
+            where = episode.node_that_raised(exc) if episode is not None else None
             stop_reason = "error"
             error = f"{type(exc).__name__}: {exc}" + (f" (in node {where})" if where else "")
         if episode is not None and stop_reason != "finished":

@@ -16,6 +16,8 @@ parallel            ticks every child each tick; succeeds once ``success`` child
                     succeeded (``all``, ``one`` or a number), fails as soon as that can no
                     longer happen; either way it halts the children still running.
 ==================  =========================================================================
+
+The sequences and selectors are py_trees' own, as nodes of a built tree (:class:`TreeNode`).
 """
 
 from __future__ import annotations
@@ -27,25 +29,34 @@ from py_trees.common import Status
 
 from ..ports import Input
 from ..registry import BuildArgs, builtin_factory
+from ..tree_node import TreeNode
 
 _MEMORY_DOC = "remember the running child (false: restart from the first child each tick)"
 
 
+class Sequence(TreeNode, py_trees.composites.Sequence):
+    """py_trees' Sequence (with or without memory), as a node of a built tree."""
+
+
+class Selector(TreeNode, py_trees.composites.Selector):
+    """py_trees' Selector (with or without memory), as a node of a built tree."""
+
+
 @builtin_factory("sequence", "composite", (), "Run children in order until one fails (with memory).")
-def _sequence(args: BuildArgs) -> py_trees.behaviour.Behaviour:
-    return py_trees.composites.Sequence(args.name, memory=True, children=args.children)
+def _sequence(args: BuildArgs) -> TreeNode:
+    return Sequence(args.name, memory=True, children=args.children)
 
 
 @builtin_factory(
     "reactive_sequence", "composite", (), "Run children in order, re-checking from the first every tick."
 )
-def _reactive_sequence(args: BuildArgs) -> py_trees.behaviour.Behaviour:
-    return py_trees.composites.Sequence(args.name, memory=False, children=args.children)
+def _reactive_sequence(args: BuildArgs) -> TreeNode:
+    return Sequence(args.name, memory=False, children=args.children)
 
 
 @builtin_factory("selector", "composite", (), "Try children in order until one succeeds (a fallback).")
-def _selector(args: BuildArgs) -> py_trees.behaviour.Behaviour:
-    return py_trees.composites.Selector(args.name, memory=True, children=args.children)
+def _selector(args: BuildArgs) -> TreeNode:
+    return Selector(args.name, memory=True, children=args.children)
 
 
 @builtin_factory(
@@ -54,11 +65,11 @@ def _selector(args: BuildArgs) -> py_trees.behaviour.Behaviour:
     (),
     "Try children in order every tick; a higher-priority child preempts a running lower one.",
 )
-def _reactive_selector(args: BuildArgs) -> py_trees.behaviour.Behaviour:
-    return py_trees.composites.Selector(args.name, memory=False, children=args.children)
+def _reactive_selector(args: BuildArgs) -> TreeNode:
+    return Selector(args.name, memory=False, children=args.children)
 
 
-class Parallel(py_trees.composites.Composite):
+class Parallel(TreeNode, py_trees.composites.Composite):
     """Tick all children every tick; succeed when ``threshold`` of them have succeeded.
 
     Fails as soon as too many have failed for the threshold to be reached. Children that have
@@ -70,10 +81,9 @@ class Parallel(py_trees.composites.Composite):
     Composite, whose ``tick`` is abstract) this class implements ``tick``.
     """
 
-    def __init__(self, name: str, threshold: int | str, children: list[py_trees.behaviour.Behaviour]):
+    def __init__(self, name: str, threshold: int | str, children: list[TreeNode]):
         super().__init__(name, children)
         self.threshold_spec = threshold
-        self.reason: str | None = None
 
     def _needed(self) -> int:
         if self.threshold_spec == "all":
@@ -135,7 +145,7 @@ class Parallel(py_trees.composites.Composite):
         else []
     ),
 )
-def _parallel(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+def _parallel(args: BuildArgs) -> TreeNode:
     return Parallel(args.name, args.literal("success"), args.children)
 
 

@@ -16,7 +16,10 @@ for_each       runs the child once per item of a list, binding the item to a key
                when the child fails on an item.
 =============  ===========================================================================
 
-``timeout``, ``guard`` and ``for_each`` decide before their child is ticked (:class:`CheckFirst`).
+Each is a py_trees decorator as a node of a built tree (:class:`TreeNode`): ``inverter``,
+``force_success`` and ``force_failure`` are py_trees' own, ``retry`` and ``repeat`` py_trees' with
+the child reset between runs; ``timeout``, ``guard`` and ``for_each`` decide before their child
+is ticked (:class:`CheckFirst`).
 """
 
 from __future__ import annotations
@@ -30,15 +33,28 @@ from py_trees.common import Status
 from ..node import Context, PortError
 from ..ports import REQUIRED, Input, Key, Output, Port
 from ..registry import BuildArgs, builtin_factory
+from ..tree_node import TreeNode
 from .compare import condition_ports, evaluate
 
 
+class Inverter(TreeNode, py_trees.decorators.Inverter):
+    """py_trees' Inverter, as a node of a built tree."""
+
+
+class ForceSuccess(TreeNode, py_trees.decorators.FailureIsSuccess):
+    """py_trees' FailureIsSuccess, as a node of a built tree."""
+
+
+class ForceFailure(TreeNode, py_trees.decorators.SuccessIsFailure):
+    """py_trees' SuccessIsFailure, as a node of a built tree."""
+
+
 @builtin_factory("inverter", "decorator", (), "Swap the child's SUCCESS and FAILURE.")
-def _inverter(args: BuildArgs) -> py_trees.behaviour.Behaviour:
-    return py_trees.decorators.Inverter(args.name, args.children[0])
+def _inverter(args: BuildArgs) -> TreeNode:
+    return Inverter(args.name, args.children[0])
 
 
-class Retry(py_trees.decorators.Retry):
+class Retry(TreeNode, py_trees.decorators.Retry):
     """py_trees' Retry, resetting the child before each new try so every try is its own run."""
 
     def update(self) -> Status:
@@ -48,7 +64,7 @@ class Retry(py_trees.decorators.Retry):
         return status
 
 
-class Repeat(py_trees.decorators.Repeat):
+class Repeat(TreeNode, py_trees.decorators.Repeat):
     """py_trees' Repeat, resetting the child before each new run so every run is its own run."""
 
     def update(self) -> Status:
@@ -64,7 +80,7 @@ class Repeat(py_trees.decorators.Repeat):
     (Input("attempts", int, doc="how many tries in all before giving up", minimum=1, static=True),),
     "Run the child again after a failure, up to `attempts` tries in all.",
 )
-def _retry(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+def _retry(args: BuildArgs) -> TreeNode:
     return Retry(args.name, args.children[0], num_failures=args.literal("attempts"))
 
 
@@ -74,23 +90,23 @@ def _retry(args: BuildArgs) -> py_trees.behaviour.Behaviour:
     (Input("times", int, doc="how many successful runs in a row", minimum=1, static=True),),
     "Run the child `times` times in a row; fail as soon as it fails.",
 )
-def _repeat(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+def _repeat(args: BuildArgs) -> TreeNode:
     return Repeat(args.name, args.children[0], num_success=args.literal("times"))
 
 
 @builtin_factory(
     "force_success", "decorator", (), "Succeed once the child has finished, whatever its outcome."
 )
-def _force_success(args: BuildArgs) -> py_trees.behaviour.Behaviour:
-    return py_trees.decorators.FailureIsSuccess(args.name, args.children[0])
+def _force_success(args: BuildArgs) -> TreeNode:
+    return ForceSuccess(args.name, args.children[0])
 
 
 @builtin_factory("force_failure", "decorator", (), "Fail once the child has finished, whatever its outcome.")
-def _force_failure(args: BuildArgs) -> py_trees.behaviour.Behaviour:
-    return py_trees.decorators.SuccessIsFailure(args.name, args.children[0])
+def _force_failure(args: BuildArgs) -> TreeNode:
+    return ForceFailure(args.name, args.children[0])
 
 
-class CheckFirst(py_trees.decorators.Decorator):
+class CheckFirst(TreeNode, py_trees.decorators.Decorator):
     """A decorator that decides before its child is ticked whether to tick it at all.
 
     Subclasses implement the life cycle as for any py_trees decorator (``initialise`` when it
@@ -102,7 +118,6 @@ class CheckFirst(py_trees.decorators.Decorator):
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, context: Context):
         super().__init__(name=name, child=child)
         self.context = context
-        self.reason: str | None = None
 
     def check(self) -> Status | None:
         """The status to finish with before the child is ticked, or None to tick the child."""
@@ -119,7 +134,11 @@ class CheckFirst(py_trees.decorators.Decorator):
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         if self.status is not Status.RUNNING:
             self.initialise()
-        status = self.check()
+        try:
+            status = self.check()
+        except Exception as error:
+            self.report_error(error)
+            raise
         if status is None:
             yield from self.decorated.tick()
             status = self.update()
@@ -160,7 +179,7 @@ class Timeout(CheckFirst):
     (Input("seconds", float, doc="simulated seconds the child may run", minimum=0.0, static=True),),
     "Fail (halting the child) once `seconds` of simulated time have passed.",
 )
-def _timeout(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+def _timeout(args: BuildArgs) -> TreeNode:
     return Timeout(args.name, args.children[0], args.context, float(args.literal("seconds")))
 
 
@@ -197,7 +216,7 @@ class Guard(CheckFirst):
     condition_ports("=="),
     "Run the child only while a blackboard condition holds; halt it and fail when it stops holding.",
 )
-def _guard(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+def _guard(args: BuildArgs) -> TreeNode:
     return Guard(
         args.name,
         args.children[0],
@@ -273,7 +292,7 @@ class ForEach(CheckFirst):
     ),
     "Run the child once for each item of a list, binding the item to a key.",
 )
-def _for_each(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+def _for_each(args: BuildArgs) -> TreeNode:
     return ForEach(
         args.name,
         args.children[0],

@@ -31,6 +31,7 @@ from py_trees.common import Status
 from ..node import Context, Node, PortError
 from ..ports import Input, KeyMap, Output
 from ..registry import BuildArgs, builtin, builtin_factory
+from ..tree_node import TreeNode
 
 
 def _observe(context: Context, keys: dict[str, str]) -> dict:
@@ -38,7 +39,7 @@ def _observe(context: Context, keys: dict[str, str]) -> dict:
     return {name: data.get(key) for name, key in keys.items()}
 
 
-class Choose(py_trees.composites.Composite):
+class Choose(TreeNode, py_trees.composites.Composite):
     """Ask a policy which child to run (by the children's names), then run only that child."""
 
     def __init__(self, name: str, children: list, context: Context, policy: str, observe: dict, decision):
@@ -49,7 +50,6 @@ class Choose(py_trees.composites.Composite):
         self.decision_key = decision
         self.options = tuple(child.name for child in children)
         self.chosen: py_trees.behaviour.Behaviour | None = None
-        self.reason: str | None = None
 
     def initialise(self) -> None:
         """The policy decides which child runs this time."""
@@ -97,7 +97,7 @@ class Choose(py_trees.composites.Composite):
     ),
     "Let a policy choose which child branch runs (the options are the children's names).",
 )
-def _choose(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+def _choose(args: BuildArgs) -> TreeNode:
     return Choose(
         args.name,
         args.children,

@@ -54,6 +54,7 @@ from py_trees.common import Status
 from ..node import Context, PortError
 from ..ports import Input, Output
 from ..registry import BuildArgs, builtin_factory
+from ..tree_node import TreeNode
 
 #: Failure reasons of the skills that are deviations of the task (not bugs of the tree).
 DEVIATIONS = ["unreachable", "object_missing", "grasp_missed", "grasp_lost"]
@@ -65,12 +66,12 @@ def failure_reason(behaviour: py_trees.behaviour.Behaviour) -> str | None:
     """The reason of the innermost failed node under ``behaviour`` (a skill's reason)."""
     found = None
     for node in behaviour.iterate():  # depth first: children before their parents
-        if node.status == Status.FAILURE and getattr(node, "reason", None):
+        if node.status == Status.FAILURE and isinstance(node, TreeNode) and node.reason:
             found = found or node.reason
     return found
 
 
-class Recover(py_trees.composites.Composite):
+class Recover(TreeNode, py_trees.composites.Composite):
     """Run a step of the task; handle its deviations as eIRL does (see the module docstring)."""
 
     def __init__(
@@ -91,8 +92,7 @@ class Recover(py_trees.composites.Composite):
         self.deviations = list(deviations)
         self.home = home
         self.handling_key = handling_key
-        self.reason: str | None = None
-        self._handlers: dict[str, py_trees.behaviour.Behaviour] = {}
+        self._handlers: dict[str, TreeNode] = {}
         self._script: Generator[Any, Any, Status] | None = None
         self._active: Any = None
 
@@ -125,10 +125,14 @@ class Recover(py_trees.composites.Composite):
             self._active = self._resume(active.status)
 
     def _resume(self, value: Any) -> Any:
+        assert self._script is not None
         try:
             return self._script.send(value)
         except StopIteration as done:
             return done.value
+        except Exception as error:  # the script's own error (a policy's, say): this node's
+            self.report_error(error)
+            raise
 
     def terminate(self, new_status: Status) -> None:
         # the handlers are not children of the composite: a halt stops a running one here
@@ -315,7 +319,7 @@ def step_of(option: str, step: str) -> str:
     ),
     "Run a step of the task; on a deviation propose handling actions, ask or use what the user taught.",
 )
-def _recover(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+def _recover(args: BuildArgs) -> TreeNode:
     return Recover(
         args.name,
         args.children[0],
