@@ -5,7 +5,8 @@ and turned into
 
 * a tree file (format version 1) that goes through ``load_tree_text`` + ``build_tree`` and is
   ticked through ``orchestrator.runner._Episode.tick()``, i.e. with the bookkeeping the runner
-  does on every tick (outcome counts, status tracking), and
+  does on every tick (the nodes report their status changes to the episode, its observer, which
+  keeps the outcome counts), and
 * the same tree written directly with py_trees (``Sequence``/``Selector`` without memory,
   ``Inverter``, ``Success``/``Failure``/``Running``, ``CheckBlackboardVariableValue`` on
   ``py_trees.blackboard`` keys), ticked with ``root.tick_once()``.
