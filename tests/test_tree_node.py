@@ -72,7 +72,9 @@ def spec_paths(tree) -> list[tuple[str, str]]:
     return out
 
 
-@pytest.mark.parametrize("source", ["every_kind", "assembly_demo", "pick_and_handover", "box_assembly"])
+@pytest.mark.parametrize(
+    "source", ["every_kind", "assembly_demo", "pick_and_handover", "box_assembly", "birdhouse_handover"]
+)
 def test_every_node_of_a_built_tree_is_ours_with_its_path_and_type(source):
     tree = load_tree_text(EVERY_KIND) if source == "every_kind" else load_tree(source)
     context = new_context(MemoryWorld(), tree, seed=0)
