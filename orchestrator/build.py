@@ -163,8 +163,9 @@ def build_tree(tree: TreeSpec, context: Context, registry: Registry | None = Non
     builder = _Builder(tree, registry, context)
     context.knowledge = tree.knowledge
 
-    def build_node(node_type: str, params: dict[str, Any], path: str, name: str | None = None):
+    def build_node(node_type: str, params: dict[str, Any], path: str, name: str | None = None) -> TreeNode:
         """A node built while the episode runs (a handling action), with literal ports only."""
+        assert tree.root is not None
         spec = NodeSpec(node_type, tree.root.loc, name=name, params=dict(params))
         return builder.node(spec, _Scope("", {}), path)
 
