@@ -8,8 +8,9 @@ The Python API in a few lines::
     result = run(tree, episodes=3, seed=1)          # headless, on the simulated clock
     assert result.ok, result.report()["summary"]
 
-Node types subclass :class:`Node`; worlds implement :class:`World`; a tree file's sections (top-level
-keys owned by a module) subclass :class:`Section`.
+Node types subclass :class:`Node` (composites and decorators: :class:`TreeNode` with a py_trees
+class); worlds implement :class:`World`; a tree file's sections (top-level keys owned by a module)
+subclass :class:`Section`.
 """
 
 from py_trees.common import Status
@@ -24,6 +25,7 @@ from .registry import NodeType, Registry
 from .runner import EpisodeResult, Runner, RunResult, run
 from .section import RunSetup, Section, Session
 from .spec import TreeSpec
+from .tree_node import TreeNode, TreeObserver
 from .treefile import find_tree, load_tree, load_tree_text
 from .world import MemoryWorld, World
 
@@ -55,6 +57,8 @@ __all__ = [
     "Session",
     "Status",
     "TreeError",
+    "TreeNode",
+    "TreeObserver",
     "TreeSpec",
     "World",
     "find_tree",

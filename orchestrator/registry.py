@@ -26,13 +26,12 @@ from dataclasses import dataclass, field
 from importlib import metadata
 from typing import TYPE_CHECKING, Any
 
-import py_trees
-
 from hrc.errors import RegistryError
 
 from .carry import CarrySection
 from .ports import Port
 from .section import CORE_SECTIONS, Reporter, Section
+from .tree_node import TreeNode
 
 if TYPE_CHECKING:
     from .spec import NodeSpec, TreeSpec
@@ -51,14 +50,16 @@ class BuildArgs:
     context: Any  # orchestrator.node.Context
     inputs: dict[str, Any]  # value port name -> Const | Ref
     keys: dict[str, str | None]  # key-naming port (outputs, Key inputs) -> absolute key or None
-    children: list[py_trees.behaviour.Behaviour] = field(default_factory=list)
+    children: list[TreeNode] = field(default_factory=list)
 
     def literal(self, port: str) -> Any:
         """The literal value of a static port."""
         return self.inputs[port].value
 
 
-Factory = Callable[[BuildArgs], py_trees.behaviour.Behaviour]
+#: Makes a node type's behaviour: a :class:`~hrc.orchestrator.tree_node.TreeNode` (the builder
+#: refuses anything else), e.g. a subclass of TreeNode and a py_trees composite or decorator.
+Factory = Callable[[BuildArgs], TreeNode]
 #: A node type's check of one of its nodes against the whole tree (e.g. that the policy it names is
 #: declared): reports problems through the reporter, at the node's locations.
 TreeCheck = Callable[["NodeSpec", "TreeSpec", Reporter], None]
@@ -95,8 +96,9 @@ class NodeType:
             raise RegistryError(f"{node_class.__qualname__} has no type_name")
         ports = tuple(getattr(node_class, "ports", ()))
 
-        def factory(args: BuildArgs) -> py_trees.behaviour.Behaviour:
-            return node_class(args.name, args.context, args.inputs, args.keys)
+        def factory(args: BuildArgs) -> TreeNode:
+            node: TreeNode = node_class(args.name, args.context, args.inputs, args.keys)
+            return node
 
         doc = (node_class.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
         kind = getattr(node_class, "kind", "leaf")

@@ -35,6 +35,7 @@ from ..ports import Input, KeyMap, Output
 from ..registry import BuildArgs, NodeType
 from ..section import Reporter
 from ..spec import NodeSpec, TreeSpec
+from ..tree_node import TreeNode
 from .policyset import POLICIES, PolicySlot, check_policy_named
 
 
@@ -47,7 +48,7 @@ def _slots(context: Context) -> dict[str, PolicySlot]:
     return context.get(POLICIES) or {}
 
 
-class Choose(py_trees.composites.Composite):
+class Choose(TreeNode, py_trees.composites.Composite):
     """Ask a policy which child to run (by the children's names), then run only that child."""
 
     def __init__(self, name: str, children: list, context: Context, policy: str, observe: dict, decision):
@@ -58,27 +59,32 @@ class Choose(py_trees.composites.Composite):
         self.decision_key = decision
         self.options = tuple(child.name for child in children)
         self.chosen: py_trees.behaviour.Behaviour | None = None
-        self.reason: str | None = None
 
+    def initialise(self) -> None:
+        """The policy decides which child runs this time."""
+        slot = _slots(self.context).get(self.policy_name)
+        if slot is None:
+            raise PortError(f"{self.path}: no policy '{self.policy_name}' in this run")
+        observation = _observe(self.context, self.observe)
+        decision = slot.policy.act(observation, self.options)
+        if decision.option not in self.options:
+            raise PortError(f"{self.path}: policy '{self.policy_name}' chose {decision.option!r}")
+        slot.pending, slot.pending_path = decision, self.path
+        slot.decisions += 1
+        self.context.emit(
+            {"event": "decision", "policy": self.policy_name, "path": self.path, **decision.describe()}
+        )
+        if self.decision_key is not None:
+            self.context.blackboard.data[self.decision_key] = decision.option
+        self.chosen = self.children[self.options.index(decision.option)]
+        self.current_child = self.chosen
+        self.feedback_message = f"{self.policy_name} chose {decision.option}"
+
+    # A py_trees Composite implements tick (it is abstract there; Sequence and Selector implement
+    # theirs): this one ticks only the chosen child, after initialise() has chosen it.
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         if self.status != Status.RUNNING:
-            slot = _slots(self.context).get(self.policy_name)
-            if slot is None:
-                raise PortError(f"{self.path}: no policy '{self.policy_name}' in this run")
-            observation = _observe(self.context, self.observe)
-            decision = slot.policy.act(observation, self.options)
-            if decision.option not in self.options:
-                raise PortError(f"{self.path}: policy '{self.policy_name}' chose {decision.option!r}")
-            slot.pending, slot.pending_path = decision, self.path
-            slot.decisions += 1
-            self.context.emit(
-                {"event": "decision", "policy": self.policy_name, "path": self.path, **decision.describe()}
-            )
-            if self.decision_key is not None:
-                self.context.blackboard.data[self.decision_key] = decision.option
-            self.chosen = self.children[self.options.index(decision.option)]
-            self.current_child = self.chosen
-            self.feedback_message = f"{self.policy_name} chose {decision.option}"
+            self.initialise()
         assert self.chosen is not None
         yield from self.chosen.tick()
         status = self.chosen.status
@@ -102,7 +108,7 @@ def _check_choose(spec: NodeSpec, tree: TreeSpec, report: Reporter) -> None:
         seen[child.label] = child.loc
 
 
-def _choose(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+def _choose(args: BuildArgs) -> TreeNode:
     return Choose(
         args.name,
         args.children,

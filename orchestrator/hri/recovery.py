@@ -59,6 +59,7 @@ from ..ports import Input, Output
 from ..registry import BuildArgs, NodeType
 from ..section import Reporter
 from ..spec import NodeSpec, TreeSpec
+from ..tree_node import TreeNode
 from .knowledge import KNOWLEDGE, Knowledge, knowledge_of
 from .participant import PARTICIPANT
 from .policyset import POLICIES, check_policy_named
@@ -88,12 +89,12 @@ def failure_reason(behaviour: py_trees.behaviour.Behaviour) -> str | None:
     """The reason of the innermost failed node under ``behaviour`` (a skill's reason)."""
     found = None
     for node in behaviour.iterate():  # depth first: children before their parents
-        if node.status == Status.FAILURE and getattr(node, "reason", None):
+        if node.status == Status.FAILURE and isinstance(node, TreeNode) and node.reason:
             found = found or node.reason
     return found
 
 
-class Recover(py_trees.composites.Composite):
+class Recover(TreeNode, py_trees.composites.Composite):
     """Run a step of the task; handle its deviations as eIRL does (see the module docstring)."""
 
     def __init__(
@@ -114,12 +115,13 @@ class Recover(py_trees.composites.Composite):
         self.deviations = list(deviations)
         self.home = home
         self.handling_key = handling_key
-        self.reason: str | None = None
-        self._handlers: dict[str, py_trees.behaviour.Behaviour] = {}
+        self._handlers: dict[str, TreeNode] = {}
         self._script: Generator[Any, Any, Status] | None = None
         self._active: Any = None
 
     # -- ticking the script ---------------------------------------------------------------------
+    # A py_trees Composite implements tick (it is abstract there): this one runs the script, which
+    # says which node to tick next (the step, or a handling action), or to wait for the next tick.
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         if self.status != Status.RUNNING:
             self.reason = None
@@ -151,14 +153,17 @@ class Recover(py_trees.composites.Composite):
             return self._script.send(value)
         except StopIteration as done:
             return done.value
+        except Exception as error:  # the script's own error (a policy's, say): this node's
+            self.report_error(error)
+            raise
 
-    def stop(self, new_status: Status = Status.INVALID) -> None:
+    def terminate(self, new_status: Status) -> None:
+        # the handlers are not children of the composite: a halt stops a running one here
         for handler in self._handlers.values():
             if handler.status == Status.RUNNING:
                 handler.stop(Status.INVALID)
         if new_status == Status.INVALID and self._script is not None:
             self._script.close()
-        super().stop(new_status)
 
     # -- the world, as the task's knowledge sees it ---------------------------------------------
     @property
@@ -352,7 +357,7 @@ def _check_recover(spec: NodeSpec, tree: TreeSpec, report: Reporter) -> None:
             )
 
 
-def _recover(args: BuildArgs) -> py_trees.behaviour.Behaviour:
+def _recover(args: BuildArgs) -> TreeNode:
     return Recover(
         args.name,
         args.children[0],
