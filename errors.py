@@ -19,6 +19,9 @@ prints its message (or each diagnostic) without a traceback::
     │   └── VideoError                  a video cannot be recorded here
     └── (run-time failures raised inside a run: MotionError, SkillFailed, PortError)
 
+Why a node of a tree failed is a :class:`FailureReason`: one enumeration for the skills, the
+motion stack and the nodes of the core and the HRI layer (documented in docs/skills.md).
+
 A problem in a tree file becomes a :class:`Diagnostic` that names the file, the line and the
 column, says what is wrong and, where it can, how to fix it::
 
@@ -34,6 +37,7 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass
+from enum import StrEnum
 
 
 @dataclass(frozen=True)
@@ -140,3 +144,66 @@ def did_you_mean(word: str, candidates: Iterable[str], synonyms: dict[str, str] 
     if len(close) == 1:
         return f"did you mean '{close[0]}'?"
     return "did you mean " + " or ".join(f"'{c}'" for c in close) + "?"
+
+
+class FailureReason(StrEnum):
+    """Why a node failed: a skill, a motion, a node of the tree core or of the HRI layer.
+
+    Each member is a ``str`` equal to its value (the string in the event log and the report)::
+
+        raise SkillFailed(FailureReason.GRASP_MISSED, "the fingers closed on nothing")
+        FailureReason.UNREACHABLE == "unreachable"          # True
+    """
+
+    # -- skills and the motion stack --------------------------------------------------------
+
+    #: IK did not reach the pose, a joint goal is outside the limits, or the head cannot look there.
+    UNREACHABLE = "unreachable"
+    #: The plan needs more torque than a joint has, even slowed down.
+    TORQUE_LIMIT = "torque_limit"
+    #: A trajectory could not be planned (time parametrisation, line tolerance).
+    PLANNING_FAILED = "planning_failed"
+    #: Any other refusal of the motion stack.
+    MOTION_FAILED = "motion_failed"
+    #: The robot's spec and MJCF do not describe an arm the motion stack can plan for.
+    INVALID_ROBOT = "invalid_robot"
+    #: No such part, place or target; the part is not where it must be (held by someone else,
+    #: taken away, not in the gripper); no head or person in the scene.
+    OBJECT_MISSING = "object_missing"
+    #: The gripper already holds another part.
+    GRIPPER_FULL = "gripper_full"
+    #: The fingers closed but the part is not between them.
+    GRASP_MISSED = "grasp_missed"
+    #: The part slipped out of the gripper (for 0.1 s) while moving or waiting.
+    GRASP_LOST = "grasp_lost"
+    #: The arm touched something other than the part it handles (dynamic physics).
+    COLLISION = "collision"
+    #: The part came to rest farther from the place than the tolerance.
+    MISPLACED = "misplaced"
+    #: The person refused the part (they asked for another one).
+    REJECTED = "rejected"
+    #: What was awaited did not happen in time (nobody took the part, the head did not settle,
+    #: the person did not finish their step).
+    TIMEOUT = "timeout"
+
+    # -- nodes of the tree core ---------------------------------------------------------------
+    #: ``check``: the key's value does not compare as the node asks.
+    CONDITION = "condition"
+    #: ``append``: the key holds something other than a list.
+    NOT_A_LIST = "not_a_list"
+    #: ``guard``: the condition stopped holding while the child ran.
+    GUARD = "guard"
+    #: ``for_each``: the child failed for an item.
+    ITEM_FAILED = "item_failed"
+    #: ``parallel``: more children failed than its ``success`` allows.
+    CHILDREN_FAILED = "children_failed"
+    #: ``always_failure`` without a ``reason`` of its own.
+    FAILED = "failed"
+
+    # -- HRI nodes ------------------------------------------------------------------------------
+    #: ``request_part``: the participant asks for nothing more.
+    NO_REQUEST = "no_request"
+    #: ``recover``: the handling action chosen was to give up (the robot went home).
+    GAVE_UP = "gave_up"
+    #: ``recover``: the step failed for a reason that is not a deviation it handles.
+    UNHANDLED = "unhandled"

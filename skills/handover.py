@@ -7,9 +7,10 @@ import math
 import numpy as np
 from py_trees.common import Status
 
+from hrc.errors import FailureReason
 from hrc.orchestrator import Input, Output
 
-from .motion import FailureReason, Unreachable
+from .motion import Unreachable
 from .poses import rotation_about
 from .skill import Run, Skill, SkillFailed
 

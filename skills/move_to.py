@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 from py_trees.common import Status
 
+from hrc.errors import FailureReason
 from hrc.orchestrator import Input
 
-from .motion import FailureReason
 from .poses import top_down
 from .skill import Run, Skill, SkillFailed
 

@@ -8,9 +8,10 @@ from typing import Any
 import numpy as np
 from py_trees.common import Status
 
+from hrc.errors import FailureReason
 from hrc.orchestrator import Input, Output
 
-from .motion import FailureReason, MotionPlanner, can_reach
+from .motion import MotionPlanner, can_reach
 from .poses import closing_yaw, top_down
 from .skill import Run, Skill, SkillFailed
 from .world import RobotWorld

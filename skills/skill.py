@@ -35,10 +35,10 @@ from typing import Any, ClassVar, cast
 import numpy as np
 from py_trees.common import Status
 
-from hrc.errors import HrcError
+from hrc.errors import FailureReason, HrcError
 from hrc.orchestrator import Input, Node, Output, Port
 
-from .motion import FailureReason, MotionError, MotionPlanner, Plan, planner_for
+from .motion import MotionError, MotionPlanner, Plan, planner_for
 from .world import RobotWorld, require_robot_world
 
 Run = Generator[None, None, Status]

@@ -21,9 +21,9 @@ from typing import Any, cast
 
 from py_trees.common import Status
 
+from hrc.errors import FailureReason
 from hrc.orchestrator import Input, Node, Output, PortError
 
-from .motion import FailureReason
 from .world import DeviationWorld, PersonTaskWorld, require_robot_world
 
 #: The kinds of deviation ``deviate`` can inject, and the skill failure each leads to.

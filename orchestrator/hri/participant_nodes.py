@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
+from hrc.errors import FailureReason
+
 from ..node import Node, PortError
 from ..ports import REQUIRED, Input, Key, Output, Port
 from .participant import PARTICIPANT, Participant
@@ -41,7 +43,7 @@ class RequestPart(Node):
         remaining = [p for p in self.input("parts") if p not in done]
         part = _participant(self).request(remaining)
         if part is None:
-            return self.fail("no_request", "the participant asks for nothing more")
+            return self.fail(FailureReason.NO_REQUEST, "the participant asks for nothing more")
         self.output("part", part)
         # a wrong part to fetch must be one still on the table; with none left, it is the right one
         others = [p for p in remaining if p != part]

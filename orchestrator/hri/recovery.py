@@ -51,7 +51,7 @@ from typing import Any, Protocol, runtime_checkable
 import py_trees
 from py_trees.common import Status
 
-from hrc.errors import did_you_mean
+from hrc.errors import FailureReason, did_you_mean
 from hrc.policies.policy import Decision
 
 from ..node import Context, PortError
@@ -238,13 +238,13 @@ class Recover(TreeNode, py_trees.composites.Composite):
                 return Status.FAILURE
             outcome = yield from self._handle(reason)
             if outcome == GIVE_UP:
-                self.reason = "gave_up"
+                self.reason = FailureReason.GAVE_UP
                 self.feedback_message = f"gave up at step '{step}'"
                 return Status.FAILURE
             if outcome == RETRY:
                 return Status.SUCCESS
             if outcome is None:  # nothing could handle it (even going home failed)
-                self.reason = "unhandled"
+                self.reason = FailureReason.UNHANDLED
                 return Status.FAILURE
             # another step was done: the child runs again from the new known state
 

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
+from hrc.errors import FailureReason
+
 from ..node import Node
 from ..ports import REQUIRED, Input, Key, Port
 from ..registry import builtin
@@ -50,7 +52,7 @@ class Append(Node):
         key = self.key("key") or ""
         current = self.context.blackboard.data.get(key)
         if current is not None and not isinstance(current, list):
-            return self.fail("not_a_list", f"{key} holds {current!r}, not a list")
+            return self.fail(FailureReason.NOT_A_LIST, f"{key} holds {current!r}, not a list")
         self.context.blackboard.data[key] = [*(current or []), self.input("value")]
         self.feedback_message = f"{key} has {len(current or []) + 1} items"
         return Status.SUCCESS
@@ -69,7 +71,7 @@ class Check(Node):
             self.feedback_message = f"{key} {op}" + ("" if op == "exists" else f" {value!r}")
             return Status.SUCCESS
         actual = self.context.blackboard.data.get(key)
-        return self.fail("condition", f"{key} is {actual!r}, not {op} {value!r}")
+        return self.fail(FailureReason.CONDITION, f"{key} is {actual!r}, not {op} {value!r}")
 
 
 @builtin

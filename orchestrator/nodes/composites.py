@@ -27,6 +27,8 @@ from collections.abc import Iterator
 import py_trees
 from py_trees.common import Status
 
+from hrc.errors import FailureReason
+
 from ..ports import Input
 from ..registry import BuildArgs, builtin_factory
 from ..tree_node import TreeNode
@@ -113,7 +115,7 @@ class Parallel(TreeNode, py_trees.composites.Composite):
             self.feedback_message = f"{succeeded} of {len(self.children)} succeeded (needed {needed})"
         elif failed > len(self.children) - needed:
             new_status = Status.FAILURE
-            self.reason = "children_failed"
+            self.reason = FailureReason.CHILDREN_FAILED
             self.feedback_message = f"{failed} of {len(self.children)} failed (needed {needed} to succeed)"
         else:
             new_status = Status.RUNNING

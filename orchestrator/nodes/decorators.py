@@ -30,6 +30,8 @@ from typing import Any
 import py_trees
 from py_trees.common import Status
 
+from hrc.errors import FailureReason
+
 from ..node import Context, PortError
 from ..ports import REQUIRED, Input, Key, Output, Port
 from ..registry import BuildArgs, builtin_factory
@@ -163,7 +165,7 @@ class Timeout(CheckFirst):
 
     def check(self) -> Status | None:
         if self.context.now() >= self.deadline - 1e-9:
-            self.reason = "timeout"
+            self.reason = FailureReason.TIMEOUT
             self.feedback_message = f"timed out after {self.seconds:g} s"
             return Status.FAILURE
         return None
@@ -204,7 +206,7 @@ class Guard(CheckFirst):
     def check(self) -> Status | None:
         bb = self.context.blackboard
         if not evaluate(self.key, self.op, self.value.get(bb), bb, self.name):
-            self.reason = "guard"
+            self.reason = FailureReason.GUARD
             self.feedback_message = f"condition {self.key} {self.op} {self.value!r} does not hold"
             return Status.FAILURE
         return None
@@ -277,7 +279,7 @@ class ForEach(CheckFirst):
                 self._bind()
                 status = Status.RUNNING
         elif status == Status.FAILURE:
-            self.reason = "item_failed"
+            self.reason = FailureReason.ITEM_FAILED
         self.feedback_message = f"item {min(self.index + 1, len(self.items))} of {len(self.items)}"
         return status
 

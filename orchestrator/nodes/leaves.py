@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
+from hrc.errors import FailureReason
+
 from ..node import Node
 from ..ports import Input
 from ..registry import builtin
@@ -32,7 +34,7 @@ class AlwaysFailure(Node):
     """Fail at once, with a reason."""
 
     type_name = "always_failure"
-    ports = (Input("reason", str, "failed", "the failure reason to report"),)
+    ports = (Input("reason", str, FailureReason.FAILED.value, "the failure reason to report"),)
 
     def update(self) -> Status:
         return self.fail(self.input("reason"))

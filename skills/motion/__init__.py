@@ -22,7 +22,6 @@ from .exceptions import (
     TorqueLimit,
     Unreachable,
 )
-from .failure import FailureReason
 from .ik import IKResult, IKSolver
 from .joint_path import CubicJointPath
 from .orientation import as_rotation_matrix, rotation_angle, slerp
@@ -38,7 +37,6 @@ __all__ = [
     "CubicJointPath",
     "DynamicsChecker",
     "DynamicsReport",
-    "FailureReason",
     "IKResult",
     "IKSolver",
     "JointLimitViolation",

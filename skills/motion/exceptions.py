@@ -8,9 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hrc.errors import HrcError, InputError
-
-from .failure import FailureReason
+from hrc.errors import FailureReason, HrcError, InputError
 
 
 class MotionError(HrcError):
