@@ -32,8 +32,9 @@ from .experiments import EXPERIMENTS
 from .hri.participant import PARTICIPANT, open_participant, profiles_by_model
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
+from .spec import TreeSpec
 from .treefile import load_tree, shipped_trees
-from .world import MemoryWorld, WorldError, open_world
+from .world import MemoryWorld, WatchableWorld, World, WorldError, open_world
 
 DEFAULT_TREE = "pick_and_handover"
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -223,7 +224,7 @@ def _episode_line(result: EpisodeResult) -> str:
     return line
 
 
-def _world_for(tree: Any, args: argparse.Namespace) -> Any:
+def _world_for(tree: TreeSpec, args: argparse.Namespace) -> World:
     """The world a run happens in: the tree's scene (or --scene) in MuJoCo, else a plain clock."""
     scene = args.scene or tree.scene
     if scene is None:
@@ -235,6 +236,11 @@ def _world_for(tree: Any, args: argparse.Namespace) -> Any:
         world = open_world(scene, physics=args.physics, control_period_s=args.period)
     except WorldError as exc:
         raise UsageError(f"cannot open scene '{scene}': {exc}") from None
+    if not (args.video or args.viewer):
+        return world
+    if not isinstance(world, WatchableWorld):
+        world.close()
+        raise UsageError(f"the world of scene '{scene}' ({type(world).__name__}) has no video or viewer")
     try:
         if args.video:
             if not args.video.endswith(".mp4"):

@@ -239,7 +239,8 @@ class _Reader:
                 self.error(loc, f"subtree '{name}' has no 'root'")
             else:
                 root = self.node(body["root"], body.where("root"))
-            doc_text = body.get("doc") if isinstance(body.get("doc"), str) else ""
+            doc_value = body.get("doc")
+            doc_text = doc_value if isinstance(doc_value, str) else ""
             subtree = SubtreeDef(name=name, loc=loc, root=root, doc=doc_text)
             self.read_subtree_ports(body, subtree)
             self.add_subtree(spec, subtree)
@@ -259,12 +260,14 @@ class _Reader:
                 self.error(loc, f"bad port name {pname!r}")
                 continue
             port = SubtreePort(name=pname, loc=loc)
-            if pbody is not None and not isinstance(pbody, YMap):
+            if pbody is None:  # a port with nothing said about it: an input without a default
+                pbody = YMap.empty(loc)
+            if not isinstance(pbody, YMap):
                 self.error(
                     ports.where(pname), f"port '{pname}' must be a mapping like {{doc: ..., default: ...}}"
                 )
                 continue
-            for key, value in (pbody or {}).items():
+            for key, value in pbody.items():
                 vloc = pbody.where(key)
                 if key not in _SUBTREE_PORT_KEYS:
                     hint = (

@@ -208,7 +208,7 @@ class _Validator:
                     'write it like {emotion: "{emotion}"}',
                 )
                 return
-            scope.reads.extend((key, loc) for key in parsed)
+            scope.reads.extend((key, loc) for key in parsed if key is not None)
             return
         if port.names_key:
             key = parse_key(value) if isinstance(value, str) else None

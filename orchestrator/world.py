@@ -15,7 +15,7 @@ minimal one, with no physics, for testing trees and node types.
 from __future__ import annotations
 
 import abc
-from typing import Any, Protocol
+from typing import Any, Protocol, runtime_checkable
 
 from hrc.errors import InputError, WorldError
 
@@ -52,6 +52,20 @@ class World(Protocol):
     def describe(self) -> dict[str, Any]:
         """A JSON-ready description of the world for the report."""
         return {"world": type(self).__name__, "control_period_s": self.control_period_s}
+
+
+@runtime_checkable
+class WatchableWorld(World, Protocol):
+    """A world a person can watch: a video of the run, or a viewer window (the MuJoCo world is one)."""
+
+    def record_video(self, path: str) -> None:
+        """Record the run from now on into the mp4 file ``path``; raises an :class:`InputError` when
+        this machine cannot render or encode (saying what to install)."""
+        ...
+
+    def open_viewer(self) -> None:
+        """Show the run in a window, paced to real time; raises an :class:`InputError` without a display."""
+        ...
 
 
 class MemoryWorld(World):

@@ -17,6 +17,10 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from hrc.errors import UsageError
+from hrc.orchestrator.spec import TreeSpec
+from hrc.orchestrator.world import World, open_world
+
 #: Experiment name -> the module that has its ``run`` and ``summary`` (imported lazily).
 EXPERIMENTS: dict[str, str] = {
     "erao": "hrc.orchestrator.experiments.erao",
@@ -46,6 +50,13 @@ def summary(name: str, figures: dict[str, Any]) -> list[str]:
     """What experiment ``name`` says of its ``figures`` in a few lines (``hrc experiment`` prints them)."""
     lines: list[str] = _module(name).summary(figures)
     return lines
+
+
+def scene_world(tree: TreeSpec, physics: str = "kinematic") -> World:
+    """The world of the experiment's shipped tree, in its own scene."""
+    if tree.scene is None:
+        raise UsageError(f"{tree.file}: the experiment's tree names no 'scene:'")
+    return open_world(tree.scene, physics=physics)
 
 
 def headline(figures: dict[str, Any], keys: Sequence[str]) -> list[str]:

@@ -36,18 +36,19 @@ import shutil
 import time
 from collections import defaultdict
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from hrc.orchestrator.experiments import figure, headline
+from hrc.orchestrator.experiments import figure, headline, scene_world
+from hrc.orchestrator.hri.eirl_teacher import TeachingParticipant
 from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
 from hrc.orchestrator.hri.policyset import PoliciesSection, policy_specs, run_policies
 from hrc.orchestrator.runner import Runner, write_json_atomic
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
-from hrc.orchestrator.world import open_world
 from hrc.policies.eirl import DeviationQ
 
 TREE = "box_assembly"
@@ -56,9 +57,21 @@ USERS = ("alex", "blair", "casey", "devon", "emery")
 STEPS = ("heater", "tray", "ring")
 KINDS = ("slip", "out_of_reach", "taken")
 EXTRA_CHANCE = 0.3
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The protocol's size: executions per user, the users, the deviations timed, tries per trial."""
+
+    executions: int
+    users: tuple[str, ...]
+    time_kinds: tuple[str, ...]
+    max_tries: int
+
+
 SETTINGS = {
-    "quick": {"executions": 3, "users": USERS[:3], "time_kinds": ("slip",), "max_tries": 6},
-    "full": {"executions": 5, "users": USERS, "time_kinds": KINDS, "max_tries": 6},
+    "quick": Settings(executions=3, users=USERS[:3], time_kinds=("slip",), max_tries=6),
+    "full": Settings(executions=5, users=USERS, time_kinds=KINDS, max_tries=6),
 }
 
 
@@ -66,11 +79,11 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
     """Run the protocol into ``out``; returns (and writes to ``figures.json``) the figures."""
     wall_start = time.perf_counter()
     settings = SETTINGS["quick" if quick else "full"]
-    users, executions = settings["users"], settings["executions"]
+    users, executions = settings.users, settings.executions
     tree = load_tree(TREE)
     for folder in (out / "profiles", out / "handling"):  # a new experiment starts from untaught users
         shutil.rmtree(folder, ignore_errors=True)
-    units = len(users) * (1 + 2 * len(STEPS) * len(settings["time_kinds"]))
+    units = len(users) * (1 + 2 * len(STEPS) * len(settings.time_kinds))
     done = [0]
 
     def step(stage: str) -> None:
@@ -99,10 +112,10 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
     times: list[dict[str, Any]] = []
     for user in users:
         for s in STEPS:
-            for kind in settings["time_kinds"]:
+            for kind in settings.time_kinds:
                 for mode, t in (("assisted", tree), ("exploration", explore_tree)):
                     folder = out / "handling" / f"{user}_{s}_{kind}_{mode}"
-                    found = _time_to_liked(t, user, s, kind, seed, settings["max_tries"], folder)
+                    found = _time_to_liked(t, user, s, kind, seed, settings.max_tries, folder)
                     times.append({"user": user, "step": s, "kind": kind, "mode": mode, **found})
                     step(f"{user}: handling time")
 
@@ -130,7 +143,7 @@ def _handler(runner: Runner) -> DeviationQ:
 def _runner(tree: TreeSpec, user: str, folder: Path | None) -> Runner:
     return Runner(
         tree,
-        world=open_world(tree.scene, physics="kinematic"),
+        world=scene_world(tree),
         profile_dir=folder,
         provide={PARTICIPANT: open_participant(user)},
     )
@@ -149,7 +162,9 @@ def _random_plans(rng: np.random.Generator, executions: int) -> list[dict[str, s
 
 
 def _teaching_stats(user: str, plans: list, records: list[dict], policy: Any) -> dict[str, Any]:
-    profile = open_participant(user).profile
+    teacher = open_participant(user)
+    assert isinstance(teacher, TeachingParticipant), f"profile '{user}' is not an eIRL teacher"
+    profile = teacher.profile
     entries = [e for r in records for e in r.get("deviations", [])]
     occurrences: dict[tuple, int] = defaultdict(int)
     taught: set[tuple] = set()
@@ -235,7 +250,7 @@ def _time_to_liked(
     }
 
 
-def _figures(quick: bool, seed: int, settings: dict, teaching: dict, times: list) -> dict[str, Any]:
+def _figures(quick: bool, seed: int, settings: Settings, teaching: dict, times: list) -> dict[str, Any]:
     verdicts = [v for t in teaching.values() for v in t["verdicts"]]
     by_occurrence: dict[int, int] = defaultdict(int)
     for t in teaching.values():
@@ -252,8 +267,8 @@ def _figures(quick: bool, seed: int, settings: dict, teaching: dict, times: list
         "experiment": "eirl",
         "mode": "quick" if quick else "full",
         "seed": seed,
-        "users": list(settings["users"]),
-        "executions_per_user": settings["executions"],
+        "users": list(settings.users),
+        "executions_per_user": settings.executions,
         "profile_match_rate": sum(v["match"] for v in verdicts) / len(verdicts) if verdicts else 0.0,
         "profiles_judged": len(verdicts),
         "queries_after_first_teaching": sum(t["queries_after_first_teaching"] for t in teaching.values()),

@@ -63,13 +63,13 @@ from typing import Any
 
 import numpy as np
 
-from hrc.orchestrator.experiments import figure, headline
+from hrc.errors import UsageError
+from hrc.orchestrator.experiments import figure, headline, scene_world
 from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
 from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs, run_policies
 from hrc.orchestrator.runner import Runner, RunResult, merge_outcomes, write_json_atomic
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
-from hrc.orchestrator.world import open_world
 from hrc.policies.erao import EMOTIONS, NEGATIVE, PAPER_ACTIONS, PLEASANT, EraoLayer, pretrain
 from hrc.policies.store import save_state
 
@@ -269,6 +269,8 @@ def _tree_choices(tree: TreeSpec) -> tuple[dict[str, list[str]], dict[str, dict[
     """Per policy, its choose node's options, and the value each option's ``set`` writes."""
     options: dict[str, list[str]] = {}
     values: dict[str, dict[str, Any]] = {}
+    if tree.root is None:
+        raise UsageError(f"{tree.file} has no 'root'")
     for node in tree.root.walk():
         if node.type == "choose" and "policy" in node.params:
             name = node.params["policy"]
@@ -287,7 +289,7 @@ def _tree_choices(tree: TreeSpec) -> tuple[dict[str, list[str]], dict[str, dict[
 def _run(
     tree: TreeSpec, profile: str, episodes: int, seed: int, folder: Path | None, on_episode: Callable
 ) -> tuple[Runner, RunResult]:
-    world = open_world(tree.scene, physics="kinematic")
+    world = scene_world(tree)
     ref: list[Runner] = []
     runner = Runner(
         tree,
@@ -335,7 +337,7 @@ def preferred_choices(
 
     speeds = {o: float(v) for o, v in values["movement_speed"].items()}
     delays = {o: float(v) for o, v in values["reaction_time"].items()}
-    least_delay = min(delays, key=delays.get)
+    least_delay = min(delays, key=lambda o: delays[o])
     drops = options["drop_off_distance"]
     nearest = min(
         drops, key=lambda o: abs(DROP_OFF_DISTANCES[values["drop_off_distance"][o]] - profile.preferred_reach)
