@@ -33,7 +33,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, ClassVar, TypeVar, cast
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol, TypeVar, cast
 
 import numpy as np
 import py_trees
@@ -51,6 +51,14 @@ T = TypeVar("T")
 
 if TYPE_CHECKING:
     from .world import World
+
+
+class NodeBuilder(Protocol):
+    """What :attr:`Context.build_node` is: the tree's builder, for a node made while a run goes on."""
+
+    def __call__(
+        self, node_type: str, params: dict[str, Any], path: str, name: str | None = None
+    ) -> TreeNode: ...
 
 
 class PortError(HrcError):
@@ -74,7 +82,9 @@ class Context:
     emit: Callable[[dict[str, Any]], None] = lambda event: None
     record: dict[str, Any] = field(default_factory=dict)
     shared: dict[ContextKey[Any], object] = field(default_factory=dict)  # from the tree's sections
-    build_node: Callable[..., Any] | None = None  # builds a node while the episode runs (recover)
+    #: Builds a node while the episode runs (recover's handling actions): ``build_node(type,
+    #: literal params, path, name=None)``, a node whose ports are all literals.
+    build_node: NodeBuilder | None = None
     observer: TreeObserver | None = None
     #: Questions about a target (a part) that node types of the tree answer, by name: a node that
     #: plans over targets asks them (recover asks ``reachable``, which ``pick`` answers).

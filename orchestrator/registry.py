@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 from hrc.errors import RegistryError
 
 from .carry import CarrySection
+from .node import Context
 from .ports import Port
 from .section import CORE_SECTIONS, Reporter, Section
 from .tree_node import TreeNode
@@ -47,7 +48,7 @@ class BuildArgs:
     """What a node type's factory receives to make its behaviour."""
 
     name: str
-    context: Any  # orchestrator.node.Context
+    context: Context
     inputs: dict[str, Any]  # value port name -> Const | Ref
     keys: dict[str, str | None]  # key-naming port (outputs, Key inputs) -> absolute key or None
     children: list[TreeNode] = field(default_factory=list)
