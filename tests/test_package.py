@@ -69,11 +69,12 @@ def test_no_module_is_importable_under_a_second_name():
     for info in pkgutil.walk_packages(hrc.__path__, "hrc."):
         if not info.name.endswith("__main__"):
             importlib.import_module(info.name)
-    outside_package = (REPO / "tests", REPO / "benchmarks", REPO / "docs")
+    # the package's own files: the root's modules and the subpackages' folders (not .venv, tests, ...)
+    folders = [REPO / f for f in FOLDERS]
     for name, module in list(sys.modules.items()):
         file = getattr(module, "__file__", None)
         if not file:
             continue
         path = Path(file).resolve()
-        if path.is_relative_to(REPO) and not any(path.is_relative_to(d) for d in outside_package):
+        if path.parent == REPO or any(path.is_relative_to(d) for d in folders):
             assert name == "hrc" or name.startswith("hrc."), f"{path} is imported as '{name}'"
