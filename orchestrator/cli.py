@@ -19,7 +19,7 @@ import argparse
 import json
 import logging
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +33,7 @@ from .hri.participant import PARTICIPANT, open_participant, profiles_by_model
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
 from .treefile import load_tree, shipped_trees
-from .world import MemoryWorld, WorldError, open_world
+from .world import MemoryWorld, World, WorldError, open_world
 
 DEFAULT_TREE = "pick_and_handover"
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -223,7 +223,7 @@ def _episode_line(result: EpisodeResult) -> str:
     return line
 
 
-def _world_for(tree: Any, args: argparse.Namespace) -> Any:
+def _world_for(tree: Any, args: argparse.Namespace) -> World:
     """The world a run happens in: the tree's scene (or --scene) in MuJoCo, else a plain clock."""
     scene = args.scene or tree.scene
     if scene is None:
@@ -239,13 +239,21 @@ def _world_for(tree: Any, args: argparse.Namespace) -> Any:
         if args.video:
             if not args.video.endswith(".mp4"):
                 raise UsageError(f"--video writes an mp4 file, got {args.video!r}")
-            world.record_video(args.video)
+            _world_can(world, "record_video", "--video")(args.video)
         if args.viewer:
-            world.open_viewer()
+            _world_can(world, "open_viewer", "--viewer")()
     except HrcError as exc:  # the world says why it cannot record or show
         world.close()
         raise UsageError(str(exc)) from None
     return world
+
+
+def _world_can(world: World, method: str, flag: str) -> Callable[..., None]:
+    """The world's ``method`` (``record_video``, ``open_viewer``), which not every world has."""
+    found: Callable[..., None] | None = getattr(world, method, None)
+    if found is None:
+        raise UsageError(f"{flag}: the world {type(world).__name__} cannot do that")
+    return found
 
 
 def cmd_run(args: argparse.Namespace) -> int:

@@ -61,6 +61,10 @@ class Port:
 
     ``direction`` is ``"in"`` or ``"out"``. ``static`` ports take literals only (they shape the
     tree, like a composite's ``memory``). ``choices`` restricts the allowed literal values.
+    ``names`` says what kind of scene name a literal is (``"part"``, ``"place"``, ``"frame"`` or
+    ``"camera"``; of a list, its items; of a mapping, its keys): the validator checks it against
+    the tree's scene. ``keywords`` are literals with a meaning of their own that are not scene
+    names (``move_to``'s ``home``, ``place``'s ``start``).
     """
 
     name: str
@@ -71,6 +75,8 @@ class Port:
     choices: tuple[Any, ...] | None = None
     minimum: float | None = None
     static: bool = False
+    names: str | None = None
+    keywords: tuple[str, ...] = ()
 
     @property
     def required(self) -> bool:
@@ -109,6 +115,8 @@ class Port:
             out["minimum"] = self.minimum
         if self.static:
             out["static"] = True
+        if self.names is not None:
+            out["names"] = self.names
         out["doc"] = self.doc
         return out
 
@@ -122,9 +130,11 @@ def Input(
     choices: tuple[Any, ...] | None = None,
     minimum: float | None = None,
     static: bool = False,
+    names: str | None = None,
+    keywords: tuple[str, ...] = (),
 ) -> Port:
-    """Declare an input port."""
-    return Port(name, type, default, doc, "in", choices, minimum, static)
+    """Declare an input port (``names``: the kind of scene name its literal is; see :class:`Port`)."""
+    return Port(name, type, default, doc, "in", choices, minimum, static, names, keywords)
 
 
 def Output(name: str, doc: str = "", default: Any = None) -> Port:

@@ -82,8 +82,10 @@ class TreeSpec:
     root: NodeSpec | None
     description: str = ""
     scene: str | None = None
+    scene_loc: Location | None = None  # where the file says 'scene:'
     blackboard: dict[str, Any] = field(default_factory=dict)
     blackboard_locs: dict[str, Location] = field(default_factory=dict)
+    blackboard_value_locs: dict[str, Location] = field(default_factory=dict)
     subtrees: dict[str, SubtreeDef] = field(default_factory=dict)
     #: The values of the registered sections (``carry``, ``policies``, ...) by key; read one
     #: with its section's ``of(tree)`` (:class:`hrc.orchestrator.section.Section`).

@@ -120,6 +120,7 @@ class _Reader:
             root=None,
             description=self.string(doc, "description", default="") or "",
             scene=self.string(doc, "scene"),
+            scene_loc=doc.where("scene") if "scene" in doc else None,
         )
         self.read_blackboard(doc, spec)
         self.read_sections(doc, spec)
@@ -155,6 +156,7 @@ class _Reader:
                 continue
             spec.blackboard[key] = value
             spec.blackboard_locs[key] = board.key_locs[key]
+            spec.blackboard_value_locs[key] = board.where(key)
 
     def read_sections(self, doc: YMap, spec: TreeSpec) -> None:
         """The registered sections, each read by its own reader (see hrc.orchestrator.section)."""

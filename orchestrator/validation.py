@@ -6,6 +6,8 @@ missing and mistyped ports, malformed ``{key}`` references and keys that are rea
 written, duplicate node names, subtrees that instantiate themselves (directly or not), and trees
 whose subtree expansion is too large to build. The registered sections check their own values
 (``Section.check``) and node types their nodes against the tree (``NodeType.check_tree``).
+Last, the scene names a tree uses are checked against its ``scene:``
+(:mod:`hrc.orchestrator.scene_check`).
 """
 
 from __future__ import annotations
@@ -17,6 +19,8 @@ from hrc.errors import Diagnostic, Location, did_you_mean
 
 from .ports import KeyMap, Port, describe, parse_key, parse_ref, type_matches
 from .registry import NodeType, Registry
+from .scene_check import check_scene
+from .scene_names import SceneLookup, look_up_scene
 from .spec import NodeSpec, SubtreeDef, TreeSpec
 
 MAX_EXPANDED_NODES = 50_000
@@ -208,7 +212,7 @@ class _Validator:
                     'write it like {emotion: "{emotion}"}',
                 )
                 return
-            scope.reads.extend((key, loc) for key in parsed)
+            scope.reads.extend((key, loc) for key in parsed if key is not None)
             return
         if port.names_key:
             key = parse_key(value) if isinstance(value, str) else None
@@ -356,6 +360,13 @@ class _Validator:
                 )
 
 
-def validate(tree: TreeSpec, registry: Registry) -> list[Diagnostic]:
-    """Every problem of ``tree`` against ``registry`` (empty when the tree is valid)."""
-    return _Validator(tree, registry).run()
+def validate(tree: TreeSpec, registry: Registry, scene: SceneLookup | None = None) -> list[Diagnostic]:
+    """Every problem of ``tree`` against ``registry`` and its scene (empty when the tree is valid).
+
+    ``scene`` is what is known of the tree's scene; by default the world plug-in describes it
+    (no scene checks without a plug-in that can)."""
+    validator = _Validator(tree, registry)
+    diagnostics = validator.run()
+    if tree.scene is not None:
+        check_scene(tree, registry, validator, scene or look_up_scene(tree.scene))
+    return diagnostics

@@ -15,7 +15,8 @@ minimal one, with no physics, for testing trees and node types.
 from __future__ import annotations
 
 import abc
-from typing import Any, Protocol
+from collections.abc import Callable
+from typing import Any, Protocol, cast
 
 from hrc.errors import InputError, WorldError
 
@@ -82,22 +83,36 @@ class MemoryWorld(World):
 WORLDS_ENTRY_POINT_GROUP = "hrc_orchestrator.worlds"
 
 
+def world_plugin(kind: str = "mujoco") -> object | None:
+    """The plug-in of the ``hrc_orchestrator.worlds`` entry point ``kind``, or None if none is installed.
+
+    A plug-in is a module (or object) with ``open_world(scene, **options)``, and optionally
+    ``describe_scene(scene)`` and ``shipped_scenes()`` (see :mod:`hrc.orchestrator.scene_names`);
+    a plain factory function is accepted as its ``open_world``.
+    """
+    from importlib import metadata
+
+    found = {e.name: e for e in metadata.entry_points(group=WORLDS_ENTRY_POINT_GROUP)}
+    entry = found.get(kind)
+    return entry.load() if entry is not None else None
+
 
 def open_world(scene: str, kind: str = "mujoco", **options: Any) -> World:
     """Open the world of ``kind`` on ``scene``, through the ``hrc_orchestrator.worlds`` entry points.
 
     The orchestrator never imports a simulator itself: the MuJoCo world is a plug-in like any
-    other (``scenes.world:open_world``). ``options`` go to the world's factory (``physics``,
+    other (``hrc.scenes.plugin``). ``options`` go to the world's factory (``physics``,
     ``control_period_s``, ...).
     """
     from importlib import metadata
 
-    found = {e.name: e for e in metadata.entry_points(group=WORLDS_ENTRY_POINT_GROUP)}
-    if kind not in found:
-        known = ", ".join(sorted(found)) or "none installed"
-        raise WorldError(f"no world of kind '{kind}' (installed: {known})")
-    factory = found[kind].load()
+    plugin = world_plugin(kind)
+    if plugin is None:
+        found = sorted(e.name for e in metadata.entry_points(group=WORLDS_ENTRY_POINT_GROUP))
+        raise WorldError(f"no world of kind '{kind}' (installed: {', '.join(found) or 'none installed'})")
+    factory: Callable[..., World] = getattr(plugin, "open_world", None) or cast(Callable[..., World], plugin)
     try:
-        return factory(scene, **options)
+        world: World = factory(scene, **options)
     except (InputError, ValueError, KeyError, OSError) as exc:
         raise WorldError(str(exc)) from None
+    return world

@@ -30,7 +30,7 @@ class Gaze(Skill):
     type_name = "gaze"
     ports = (
         Skill.REASON,
-        Input("target", str, doc="what to look at: a site, body or part name"),
+        Input("target", str, doc="what to look at: a site, body or part name", names="frame"),
         Input("tolerance_deg", float, 2.0, "how close the gaze must come (degrees)", minimum=0.1),
         Input("max_time_s", float, 3.0, "how long the head may take (s)", minimum=0.0),
     )

@@ -40,7 +40,7 @@ class Handover(Skill):
     type_name = "handover"
     ports = (
         *Skill.ports,
-        Input("part", str, doc="the held part to hand over"),
+        Input("part", str, doc="the held part to hand over", names="part"),
         Input(
             "drop_off_distance",
             str,
@@ -49,7 +49,14 @@ class Handover(Skill):
             choices=tuple(DROP_OFF_DISTANCES),
         ),
         Input("delay_s", float, 0.0, "reaction time before the robot moves (s)", minimum=0.0),
-        Input("requested", str, "", "the part the person asked for (empty: the part given)"),
+        Input(
+            "requested",
+            str,
+            "",
+            "the part the person asked for (empty: the part given)",
+            names="part",
+            keywords=("",),
+        ),
         Input("max_wait_s", float, 15.0, "how long to hold the part out before giving up (s)", minimum=0.0),
         Output("experience", "the key that receives the measurements (a mapping)"),
     )

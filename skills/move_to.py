@@ -22,7 +22,7 @@ class MoveTo(Skill):
     type_name = "move_to"
     ports = (
         *Skill.ports,
-        Input("target", str, "", "home, or a site, body or part name"),
+        Input("target", str, "", "home, or a site, body or part name", names="frame", keywords=("", "home")),
         Input("joints", list, [], "a joint configuration instead of a target (rad)"),
         Input("offset", list, [0.0, 0.0, 0.0], "added to the frame's position (m, world axes)"),
         Input("orientation", str, "down", "tool orientation at a frame", choices=("down", "keep")),

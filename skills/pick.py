@@ -43,7 +43,7 @@ class Pick(Skill):
     type_name = "pick"
     ports = (
         *Skill.ports,
-        Input("part", str, doc="the part to pick"),
+        Input("part", str, doc="the part to pick", names="part"),
         Input(
             "approach",
             float,

@@ -27,8 +27,14 @@ class Place(Skill):
     type_name = "place"
     ports = (
         *Skill.ports,
-        Input("part", str, doc="the held part to place"),
-        Input("place", str, doc="the place: a site of the scene, e.g. place_a; 'start': where the part was"),
+        Input("part", str, doc="the held part to place", names="part"),
+        Input(
+            "place",
+            str,
+            doc="the place: a place_* site of the scene, e.g. place_a; 'start': where the part was",
+            names="place",
+            keywords=(START,),
+        ),
         Input("approach", float, 0.10, "height of the straight-line descent (m)", minimum=0.0),
         Input("tolerance", float, 0.01, "how far from the place the part may come to rest (m)", minimum=0.0),
     )

@@ -23,7 +23,7 @@ class Point(Skill):
     type_name = "point"
     ports = (
         *Skill.ports,
-        Input("target", str, doc="what to point at: a site, body or part name"),
+        Input("target", str, doc="what to point at: a site, body or part name", names="frame"),
         Input("style", str, "certain", "certain or uncertain", choices=("certain", "uncertain")),
         Input("distance", float, 0.22, "distance of the tool from the target (m)", minimum=0.05),
         Input("hesitation_s", float, 0.8, "how long an uncertain point hesitates (s)", minimum=0.0),

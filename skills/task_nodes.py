@@ -36,11 +36,11 @@ class Deviate(Node):
 
     type_name = "deviate"
     ports = (
-        Input("parts", list, doc="the parts that may be affected"),
+        Input("parts", list, doc="the parts that may be affected", names="part"),
         Input("chance", float, 0.0, "probability that a part gets a deviation", minimum=0.0),
         Input("kinds", list, list(KINDS), "the kinds to draw from: " + ", ".join(KINDS)),
-        Input("plan", dict, {}, "forced deviations: part -> kind (overrides chance)"),
-        Input("far_place", str, "place_out_of_reach", "where an out-of-reach part is moved"),
+        Input("plan", dict, {}, "forced deviations: part -> kind (overrides chance)", names="part"),
+        Input("far_place", str, "place_out_of_reach", "where an out-of-reach part is moved", names="place"),
         Output("injected", "the key that receives {part: kind} of what was injected"),
     )
 
@@ -57,11 +57,11 @@ class Deviate(Node):
                 )
         if not 0.0 <= chance <= 1.0:
             raise PortError(f"{self.path}: 'chance' must be between 0 and 1, got {chance}")
-        unknown = [p for p in plan if p not in world.parts]
-        if unknown:
-            raise PortError(
-                f"{self.path}: 'plan' names {unknown}, not parts of the scene ({', '.join(world.parts)})"
-            )
+        for port, names in (("plan", list(plan)), ("parts", list(self.input("parts")))):
+            unknown = [p for p in names if p not in world.parts]
+            if unknown:
+                known = ", ".join(world.parts)
+                raise PortError(f"{self.path}: '{port}' names {unknown}, not parts of the scene ({known})")
         injected: dict[str, str] = {}
         for part in self.input("parts"):
             draw = self.rng.random()  # a draw for every part: a plan leaves the others' draws alone
@@ -88,8 +88,8 @@ class PersonPlace(Node):
 
     type_name = "person_place"
     ports = (
-        Input("part", str, doc="the part the person places"),
-        Input("place", str, doc="where it goes"),
+        Input("part", str, doc="the part the person places", names="part"),
+        Input("place", str, doc="where it goes", names="place"),
         Input("timeout_s", float, 60.0, "how long to wait for it (simulated s)", minimum=0.0),
     )
 
@@ -105,6 +105,14 @@ class PersonPlace(Node):
         part, place = self.input("part"), self.input("place")
         if not self.asked:
             self.asked = True
+            if part not in world.parts or place not in world.places:  # a name known only at run time
+                what, name, known = (
+                    ("part", part, world.parts) if part not in world.parts else ("place", place, world.places)
+                )
+                return self.fail(
+                    FailureReason.OBJECT_MISSING,
+                    f"no {what} '{name}' in the scene ({what}s: {', '.join(known)})",
+                )
             if world.on_place(part, place):
                 return Status.SUCCESS
             world.person_pick_place(part, place)

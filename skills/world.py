@@ -218,6 +218,9 @@ class DeviationWorld(Protocol):
 class PersonTaskWorld(Protocol):
     """What ``person_place`` needs: the person's hand puts a part on a place."""
 
+    parts: Sequence[str]
+    places: Sequence[str]
+
     def on_place(self, part: str, place: str, tolerance: float = ...) -> bool:
         """The part rests on the place (within ``tolerance`` m horizontally), held by no one."""
         ...

@@ -101,7 +101,14 @@ def test_gaze_points_the_head_within_3_degrees(world):
 
 
 def test_failure_reasons(world):
-    result = run_tree("root:\n  pick: {part: no_such_part}\n", world)
+    # a literal unknown part is refused before the run (test_scene_check.py); one known only at
+    # run time, through a key, fails the skill with its reason
+    by_key = 'version: 1\nscene: workcell_demo\nroot:\n  pick: {part: "{p}"}\n'
+    result = run(
+        load_tree_text(by_key, blackboard_keys=["p"]),
+        world=world,
+        blackboard={"p": "no_such_part"},
+    )
     assert result.episodes[0].outcomes["pick"]["reasons"] == {"object_missing": 1}
     result = run_tree("root:\n  move_to: {target: place_a, offset: [2.0, 0, 0]}\n", world)
     assert result.episodes[0].outcomes["move_to"]["reasons"] == {"unreachable": 1}

@@ -30,8 +30,8 @@ class RequestPart(Node):
 
     type_name = "request_part"
     ports = (
-        Input("parts", list, doc="the parts they may ask for (a list or a {key})"),
-        Input("done", list, [], "parts already handed over, which they do not ask for again"),
+        Input("parts", list, doc="the parts they may ask for (a list or a {key})", names="part"),
+        Input("done", list, [], "parts already handed over, which they do not ask for again", names="part"),
         Port("part", Key, REQUIRED, "the key that receives the requested part", "out"),
         Output("other", "the key that receives another part still to hand over (the requested one if none)"),
     )

@@ -1,0 +1,134 @@
+"""A tree is checked against its scene before it runs: every literal part, place and frame name
+and the scene's name itself, each error at FILE:LINE:COL with a did-you-mean."""
+
+from __future__ import annotations
+
+import textwrap
+
+import pytest
+from conftest import errors_of
+
+from hrc.orchestrator import cli, load_tree, load_tree_text, run
+from hrc.orchestrator import validation as validation_module
+from hrc.orchestrator.treefile import shipped_trees
+from hrc.scenes.world import MujocoWorld
+
+
+def box(body: str, blackboard: str = "", subtrees: str = "") -> str:
+    """A tree of the box_assembly scene with ``body`` as its root."""
+    return (
+        "version: 1\nscene: box_assembly\n"
+        + (f"blackboard:\n{textwrap.indent(blackboard, '  ')}" if blackboard else "")
+        + (f"subtrees:\n{textwrap.indent(subtrees, '  ')}" if subtrees else "")
+        + "root:\n"
+        + textwrap.indent(body, "  ")
+    )
+
+
+def test_an_unknown_part_is_an_error_at_its_value_with_a_did_you_mean():
+    text = box("person_place: {part: rnig, place: place_box}\n")
+    assert errors_of(text) == [
+        "t.yaml:4:24: error: no part 'rnig' in scene 'box_assembly'\n  hint: did you mean 'ring'?"
+    ]
+
+
+def test_unknown_places_and_frames_are_errors():
+    text = box(
+        "sequence:\n"
+        "  - person_place: {part: base, place: place_bx}\n"
+        "  - move_to: {target: handover_regoin}\n"
+        "  - move_to: {target: home}\n"
+        "  - place: {part: ring, place: start}\n"
+    )
+    assert errors_of(text) == [
+        "t.yaml:5:41: error: no place 'place_bx' in scene 'box_assembly'\n"
+        "  hint: did you mean 'place_box' or 'place_tray' or 'place_ring'?",
+        "t.yaml:6:25: error: no frame 'handover_regoin' in scene 'box_assembly'\n"
+        "  hint: did you mean 'handover_region'?",
+    ]
+
+
+def test_without_a_close_name_the_hint_lists_the_scenes_names():
+    (error,) = errors_of(box("pick: {part: lid}\n"))
+    assert error == (
+        "t.yaml:4:16: error: no part 'lid' in scene 'box_assembly'\n"
+        "  hint: the parts of 'box_assembly': base, heater, tray, ring"
+    )
+
+
+def test_list_items_and_mapping_keys_are_checked_where_a_port_names_parts():
+    text = box("deviate: {parts: [heater, trya], plan: {rign: slip}}\n")
+    assert errors_of(text) == [
+        "t.yaml:4:29: error: no part 'trya' in scene 'box_assembly'\n  hint: did you mean 'tray'?",
+        "t.yaml:4:43: error: no part 'rign' in scene 'box_assembly'\n  hint: did you mean 'ring'?",
+    ]
+
+
+def test_the_starting_value_of_a_key_that_feeds_a_part_port_is_checked():
+    text = box('deviate: {parts: "{parts}"}\n', blackboard="parts: [heater, tary]\n")
+    assert errors_of(text) == [
+        "t.yaml:4:19: error: no part 'tary' in scene 'box_assembly'\n  hint: did you mean 'tray'?"
+    ]
+
+
+def test_literals_given_to_subtree_ports_are_checked_through_nested_subtrees():
+    subtrees = (
+        "fetch:\n"
+        "  ports: {part: {}}\n"
+        '  root: {pick: {part: "{part}"}}\n'
+        "put:\n"
+        "  ports: {thing: {}, where: {default: place_tary}}\n"
+        "  root:\n"
+        "    sequence:\n"
+        '      - fetch: {part: "{thing}"}\n'
+        '      - place: {part: "{thing}", place: "{where}"}\n'
+    )
+    text = box("put: {thing: heatr}\n", subtrees=subtrees)
+    assert errors_of(text) == [
+        "t.yaml:8:24: error: no place 'place_tary' in scene 'box_assembly'\n"
+        "  hint: did you mean 'place_tray' or 'place_heater' or 'place_ring'?",
+        "t.yaml:14:16: error: no part 'heatr' in scene 'box_assembly'\n  hint: did you mean 'heater'?",
+    ]
+
+
+def test_an_unknown_scene_lists_the_shipped_scenes():
+    (error,) = errors_of("version: 1\nscene: box_asembly\nroot: {pick: {part: ring}}\n")
+    assert error.startswith("t.yaml:2:8: error: unknown scene 'box_asembly' (shipped scenes: birdhouse, ")
+    assert error.endswith("\n  hint: did you mean 'box_assembly'?")
+
+
+def test_a_key_given_at_run_time_is_not_checked_statically():
+    tree = load_tree_text(box('pick: {part: "{p}"}\n'), blackboard_keys=["p"])
+    assert tree.scene == "box_assembly"
+
+
+def test_a_tree_without_a_scene_or_without_a_world_plugin_is_not_checked(monkeypatch):
+    load_tree_text("version: 1\nroot: {pick: {part: rnig}}\n")
+    monkeypatch.setattr(validation_module, "look_up_scene", lambda scene: None)
+    load_tree_text(box("pick: {part: rnig}\n"))
+    load_tree_text("version: 1\nscene: box_asembly\nroot: {pick: {part: rnig}}\n")
+
+
+@pytest.mark.parametrize("name", shipped_trees())
+def test_every_shipped_tree_passes_its_scene_check(name):
+    load_tree(name)
+
+
+def test_hrc_validate_exits_2_on_a_misspelt_place(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    path = tmp_path / "bad.yaml"
+    root = "sequence:\n  - pick: {part: heater}\n  - place: {part: heater, place: place_heatr}\n"
+    path.write_text(box(root))
+    assert cli.main(["validate", "bad.yaml"]) == 2
+    assert capsys.readouterr().err == (
+        "bad.yaml:6:36: error: no place 'place_heatr' in scene 'box_assembly'\n"
+        "  hint: did you mean 'place_heater' or 'place_tray' or 'place_ring'?\n1 error\n"
+    )
+
+
+def test_an_unknown_part_known_only_at_run_time_fails_the_node_not_with_a_key_error():
+    tree = load_tree_text(box('person_place: {part: "{p}", place: place_box}\n'), blackboard_keys=["p"])
+    result = run(tree, world=MujocoWorld("box_assembly", physics="kinematic"), blackboard={"p": "rnig"})
+    episode = result.episodes[0]
+    assert episode.error is None and episode.stop_reason == "finished"
+    assert episode.outcomes["person_place"]["reasons"] == {"object_missing": 1}
