@@ -23,7 +23,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError
+from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError, did_you_mean
 from hrc.policies.store import PolicyStateError
 from hrc.source import load_yaml_text
 
@@ -32,7 +32,9 @@ from .experiments import EXPERIMENTS
 from .hri.participant import PARTICIPANT, open_participant, profiles_by_model
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
+from .spec import TreeSpec
 from .treefile import load_tree, shipped_trees
+from .validation import blackboard_keys
 from .world import MemoryWorld, World, WorldError, open_world
 
 DEFAULT_TREE = "pick_and_handover"
@@ -101,6 +103,19 @@ def _parse_set(items: Sequence[str]) -> dict[str, Any]:
         except TreeError as exc:
             raise UsageError(f"--set {key}: {exc.diagnostics[0].message}") from None
     return out
+
+
+def _check_set_keys(tree: TreeSpec, overrides: dict[str, Any]) -> None:
+    """Refuse ``--set`` of a key the tree never reads, writes or declares (a typo would be ignored)."""
+    known = blackboard_keys(tree, Registry.default())
+    for key in overrides:
+        if key not in known:
+            hint = did_you_mean(key, sorted(known))
+            listed = ", ".join(sorted(known)) or "none"
+            raise UsageError(
+                f"--set {key}: {tree.file} never reads or writes key '{key}'"
+                + (f"; {hint}" if hint else f" (its keys: {listed})")
+            )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -218,6 +233,10 @@ def _episode_line(result: EpisodeResult) -> str:
     )
     if result.stop_reason != "finished":
         line += f" [{result.stop_reason}]"
+    elif result.failed_node is not None:
+        line += f" — {result.failed_node} failed: {result.failure_reason or 'no reason given'}"
+        if result.failure_message and result.failure_message != result.failure_reason:
+            line += f" ({result.failure_message})"
     if result.error:
         line += f"\n  error: {result.error}"
     return line
@@ -261,6 +280,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     tree = load_tree(args.tree, blackboard_keys=overrides)
     if tree.root is None:
         raise UsageError(f"{tree.file} has no 'root': it is a file of subtrees, to be included")
+    _check_set_keys(tree, overrides)
     for path in (args.log, args.report):
         if path is not None and not Path(path).parent.exists():
             raise UsageError(f"cannot write {path}: folder {Path(path).parent} does not exist")

@@ -72,6 +72,11 @@ class EpisodeResult:
     ticks: int
     outcomes: dict[str, dict[str, Any]]
     error: str | None = None
+    #: Of a failed episode: the node whose failure failed the root (the deepest one that failed
+    #: in the tick the root did, else the root), its reason and its message.
+    failed_node: str | None = None
+    failure_reason: str | None = None
+    failure_message: str | None = None
     blackboard: dict[str, Any] = field(default_factory=dict, repr=False)
     record: dict[str, Any] = field(default_factory=dict, repr=False)
 
@@ -203,6 +208,8 @@ class _Episode:
         self.reasons: dict[str, dict[str, int]] = {}
         self.error: Exception | None = None  # the last error a node reported, and where
         self.error_path: str | None = None
+        #: The latest failure that explains the ones above it: (path, reason, message, tick).
+        self.failure: tuple[str, str | None, str, int] | None = None
         context.observer = self
 
     def status_changed(self, node: TreeNode, old: Status, new: Status) -> None:
@@ -234,6 +241,7 @@ class _Episode:
                 counts[0] += 1
             elif new is _FAILURE:
                 counts[1] += 1
+                self._failed(node)
                 reason = node.reason
                 if reason:
                     by_reason = self.reasons.get(node.type_name)
@@ -255,6 +263,14 @@ class _Episode:
             if new is _FAILURE and node.reason:
                 event["reason"] = node.reason
             self.emit(event)
+
+    def _failed(self, node: TreeNode) -> None:
+        """Keep the node that explains the failures: a parent that fails in the same tick as a
+        descendant passes that failure on; one that fails later (a timeout) has its own."""
+        last = self.failure
+        if last is not None and last[3] == self.tick_index and last[0].startswith(node.path + "/"):
+            return
+        self.failure = (node.path, node.reason, node.feedback_message, self.tick_index)
 
     def tick(self) -> None:
         """Tick the tree once; the nodes report their status changes as it goes."""
@@ -402,6 +418,7 @@ class Runner:
             session.end_episode(context)
         status = "SUCCESS" if episode is not None and episode.root.status is _SUCCESS else "FAILURE"
         ticks = episode.tick_index if episode is not None else 0
+        failure = episode.failure if episode is not None and status == "FAILURE" else None
         result = EpisodeResult(
             episode=index,
             seed=eseed,
@@ -412,6 +429,9 @@ class Runner:
             ticks=ticks,
             outcomes=episode.outcomes() if episode is not None else {},
             error=error,
+            failed_node=failure[0] if failure is not None else None,
+            failure_reason=failure[1] if failure is not None else None,
+            failure_message=failure[2] if failure is not None else None,
             blackboard=context.blackboard.snapshot(),
             record=context.record,
         )

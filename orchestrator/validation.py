@@ -62,6 +62,7 @@ class _Validator:
         self.tree = tree
         self.registry = registry
         self.diagnostics: list[Diagnostic] = []
+        self.main: _Scope | None = None  # the main tree's scope, once run
 
     def error(self, loc: Location, message: str, hint: str | None = None) -> None:
         self.diagnostics.append(Diagnostic(loc, message, hint))
@@ -86,6 +87,7 @@ class _Validator:
             self.node(tree.root, scope)
             self.check_keys(scope)
             scopes[None] = scope
+            self.main = scope
         if not self.check_recursion(scopes):
             self.check_size()
         return self.diagnostics
@@ -358,6 +360,17 @@ class _Validator:
                     f"the tree expands to more than {MAX_EXPANDED_NODES} nodes through its subtrees",
                     "nested subtree instances multiply; use for_each over a list instead",
                 )
+
+
+def blackboard_keys(tree: TreeSpec, registry: Registry) -> set[str]:
+    """The keys of the main tree's blackboard: those under ``blackboard:`` and those its nodes read
+    or write (what ``hrc run --set`` may set; keys of subtree definitions are the subtrees' own)."""
+    validator = _Validator(tree, registry)
+    validator.run()
+    main = validator.main
+    if main is None:
+        return set(tree.blackboard)
+    return set(tree.blackboard) | main.writes | {key for key, _ in main.reads}
 
 
 def validate(tree: TreeSpec, registry: Registry, scene: SceneLookup | None = None) -> list[Diagnostic]:

@@ -59,6 +59,44 @@ def test_time_limit_and_set(capsys, tmp_path):
     assert code == 1 and "after 0.50 s simulated (6 ticks" in out and "[time_limit]" in out
 
 
+def test_set_of_a_key_the_tree_never_reads_is_exit_2_with_a_did_you_mean(capsys):
+    code, out, err = hrc(capsys, "run", "box_assembly", "--set", "deviaton_plan={heater: slip}")
+    assert code == 2 and out == ""
+    assert err == (
+        "hrc: error: --set deviaton_plan: trees/box_assembly.yaml never reads or writes key "
+        "'deviaton_plan'; did you mean 'deviation_plan' or 'deviation_chance' or 'deviation_kinds'?\n"
+    )
+
+
+def test_set_of_a_key_only_a_node_writes_is_accepted(capsys, tmp_path):
+    tree = tmp_path / "t.yaml"
+    tree.write_text(
+        "version: 1\nroot:\n  sequence:\n    - set: {key: n, value: 1}\n    - check: {key: n, value: 1}\n"
+    )
+    code, _, err = hrc(capsys, "run", str(tree), "--set", "n=4", "--quiet")
+    assert code == 0, err
+
+
+def test_a_failed_episode_line_names_the_failing_node_and_its_reason(capsys, tmp_path):
+    tree = tmp_path / "t.yaml"
+    tree.write_text(
+        "version: 1\nroot:\n  sequence:\n    name: job\n    children:\n"
+        "      - selector:\n          - always_failure: {reason: first}\n          - always_success\n"
+        "      - always_failure: {reason: part_missing}\n"
+    )
+    code, out, _ = hrc(capsys, "run", str(tree))
+    assert code == 1
+    assert out.splitlines()[0].endswith(" wall) — /job/always_failure failed: part_missing")
+
+
+def test_a_timeout_is_named_as_the_failing_node_not_the_child_it_halted(capsys, tmp_path):
+    tree = tmp_path / "t.yaml"
+    tree.write_text("version: 1\nroot:\n  timeout:\n    seconds: 0.1\n    child: running\n")
+    code, out, _ = hrc(capsys, "run", str(tree))
+    assert code == 1
+    assert out.splitlines()[0].endswith(" — /timeout failed: timeout (timed out after 0.1 s)")
+
+
 @pytest.mark.parametrize(
     "args, message",
     [
