@@ -24,7 +24,8 @@ The skill sees its world through :class:`~hrc.skills.world.RobotWorld` (checked 
 :meth:`Skill.setup`) and plans with :attr:`Skill.planner`, the robot's own.
 
 Every finished skill adds an entry to the episode's ``skills`` list in the report (type, path,
-outcome, reason, timing and the skill's own measurements) and a ``skill`` event to the log.
+outcome, reason and message, timing and the skill's own measurements) and a ``skill`` event to
+the log.
 """
 
 from __future__ import annotations
@@ -137,6 +138,7 @@ class Skill(Node):
             "path": self.path,
             "outcome": "HALTED" if status == Status.INVALID else status.name,
             "reason": self.reason if status == Status.FAILURE else None,
+            "message": (self.feedback_message or None) if status == Status.FAILURE else None,
             "t_start": round(self.started, 6),
             "duration_s": round(self.now - self.started, 6),
             **self.measurements,

@@ -65,6 +65,16 @@ def test_pick_fails_with_the_reason_of_what_went_wrong(script, reason):
     assert skills_of(result, "pick")[0]["reason"] == reason
 
 
+def test_the_reports_skill_entry_carries_the_failure_message():
+    world = FakeWorld()
+    world.taken.add("block")
+    result = run_on(world, "sequence:\n  - move_to: {target: place_a}\n  - pick: {part: block}")
+    move, pick = skills_of(result)
+    assert move["outcome"] == "SUCCESS" and move["message"] is None
+    assert pick["reason"] == "object_missing"
+    assert pick["message"] == "'block' is not in the workspace any more (someone took it away)"
+
+
 def test_pick_fails_unreachable_for_a_part_out_of_reach():
     result = run_on(FakeWorld(parts={"block": (2.5, 0.0, 0.02)}), "pick: {part: block}")
     assert reasons(result, "pick") == {"unreachable": 1}
