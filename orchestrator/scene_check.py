@@ -8,12 +8,14 @@ itself::
     trees/t.yaml:5:18: error: no part 'rnig' in scene 'box_assembly'
       hint: did you mean 'ring'?
 
-A ``{key}`` value cannot be known before the tree runs, but two kinds of literal reach such a
-port through a key and are checked too: the starting value of a key under ``blackboard:``, and
-the literal a subtree instance gives a subtree port that feeds such a port inside the subtree
-(directly or through further subtrees; also a subtree port's default). Of a list, each item is
-checked; of a mapping, each key. Values given at run time (``--set``, ``run(blackboard=...)``)
-and values written by nodes are checked by the nodes that use them, when they run.
+The registered sections name theirs too (``Section.scene_names``: the ``knowledge:`` section's
+targets are parts and their places places). A ``{key}`` value cannot be known before the tree
+runs, but two kinds of literal reach such a port through a key and are checked too: the starting
+value of a key under ``blackboard:``, and the literal a subtree instance gives a subtree port that
+feeds such a port inside the subtree (directly or through further subtrees; also a subtree
+port's default). Of a list, each item is checked; of a mapping, each key. Values given at run
+time (``--set``, ``run(blackboard=...)``) and values written by nodes are checked by the nodes
+that use them, when they run.
 """
 
 from __future__ import annotations
@@ -66,6 +68,10 @@ class SceneCheck:
                     self.check_value(port.default, use, port.loc)
             if subtree.root is not None:
                 self.check_nodes(subtree.root)
+        for section in self.registry.sections():
+            if section.key in self.tree.sections:
+                for kind, name, loc in section.scene_names(self.tree.sections[section.key]):
+                    self.check_name(name, _Use(kind), loc)
         if self.tree.root is not None:
             fed: dict[str, _Use] = {}
             for key, use in self.check_nodes(self.tree.root):

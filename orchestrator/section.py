@@ -31,7 +31,7 @@ docs/extending.md walks through a complete one.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar, Generic, Protocol, TypeVar, cast
@@ -129,6 +129,12 @@ class Section(Generic[T]):
     def check(self, value: T, tree: TreeSpec, registry: Registry, report: Reporter) -> None:
         """Check the value against the whole tree (its subtrees and root are read) and the node
         types of ``registry``; runs when the tree is validated."""
+
+    def scene_names(self, value: T) -> Iterable[tuple[str, str, Location]]:
+        """The scene names the value uses, as ``(kind, name, where)`` (kind: part, place, frame or
+        camera); they are checked against the tree's scene as a port's literals are
+        (:mod:`hrc.orchestrator.scene_check`)."""
+        return ()
 
     def schema(self) -> dict[str, Any]:
         """The JSON-schema fragment of the section's value, for ``hrc schema`` (draft-07)."""

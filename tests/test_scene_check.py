@@ -132,3 +132,15 @@ def test_an_unknown_part_known_only_at_run_time_fails_the_node_not_with_a_key_er
     episode = result.episodes[0]
     assert episode.error is None and episode.stop_reason == "finished"
     assert episode.outcomes["person_place"]["reasons"] == {"object_missing": 1}
+
+
+def test_a_sections_scene_names_are_checked_the_knowledge_targets_and_places():
+    text = (
+        "version: 1\nscene: box_assembly\n"
+        "knowledge:\n  relations: [[person, pick_place, base]]\n  places: {base: place_bx}\n"
+        "root: {person_place: {part: base, place: place_box}}\n"
+    )
+    assert errors_of(text) == [
+        "t.yaml:5:18: error: no place 'place_bx' in scene 'box_assembly'\n"
+        "  hint: did you mean 'place_box' or 'place_tray' or 'place_ring'?"
+    ]

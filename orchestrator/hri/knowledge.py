@@ -15,6 +15,7 @@ runs, its nodes find the knowledge in their context: ``context.get(KNOWLEDGE)``.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -50,6 +51,7 @@ class Knowledge:
     relations: list[Relation] = field(default_factory=list)
     places: dict[str, str] = field(default_factory=dict)
     loc: Location | None = None
+    place_locs: dict[str, Location] = field(default_factory=dict)  # where each target's place is
 
     def relation(self, target: str) -> Relation | None:
         """The step whose target is ``target``."""
@@ -133,6 +135,7 @@ class KnowledgeSection(Section[Knowledge]):
                 )
                 continue
             knowledge.places[str(target)] = place
+            knowledge.place_locs[str(target)] = places.where(target)
         for relation in knowledge.relations:
             if relation.target not in knowledge.places:
                 report.error(
@@ -141,6 +144,15 @@ class KnowledgeSection(Section[Knowledge]):
                     "add it under 'knowledge.places'",
                 )
         return knowledge
+
+    def scene_names(self, value: Knowledge) -> Iterator[tuple[str, str, Location]]:
+        """Every target is a part of the scene, and its place a place."""
+        for relation in value.relations:
+            yield "part", relation.target, relation.loc
+        for target, place in value.places.items():
+            where = value.place_locs.get(target, value.loc)
+            if where is not None:
+                yield "place", place, where
 
     def check(self, value: Knowledge, tree: TreeSpec, registry: Registry, report: Reporter) -> None:
         """Each robot relation's property is a node type or subtree that takes ``part`` and ``place``
