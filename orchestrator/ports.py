@@ -64,7 +64,9 @@ class Port:
     ``names`` says what kind of scene name a literal is (``"part"``, ``"place"``, ``"frame"`` or
     ``"camera"``; of a list, its items; of a mapping, its keys): the validator checks it against
     the tree's scene. ``keywords`` are literals with a meaning of their own that are not scene
-    names (``move_to``'s ``home``, ``place``'s ``start``).
+    names (``move_to``'s ``home``, ``place``'s ``start``). ``names_as`` names the output port
+    whose key the literal ends up in (``set``'s ``value`` goes to its ``key``): the literal is
+    checked as whatever reads that key takes.
     """
 
     name: str
@@ -77,6 +79,7 @@ class Port:
     static: bool = False
     names: str | None = None
     keywords: tuple[str, ...] = ()
+    names_as: str | None = None
 
     @property
     def required(self) -> bool:
@@ -132,9 +135,10 @@ def Input(
     static: bool = False,
     names: str | None = None,
     keywords: tuple[str, ...] = (),
+    names_as: str | None = None,
 ) -> Port:
     """Declare an input port (``names``: the kind of scene name its literal is; see :class:`Port`)."""
-    return Port(name, type, default, doc, "in", choices, minimum, static, names, keywords)
+    return Port(name, type, default, doc, "in", choices, minimum, static, names, keywords, names_as)
 
 
 def Output(name: str, doc: str = "", default: Any = None) -> Port:

@@ -27,7 +27,7 @@ from typing import Any
 from hrc.errors import Location, did_you_mean
 from hrc.source import YMap, YSeq
 
-from .ports import Port, parse_ref
+from .ports import Port, parse_key, parse_ref
 from .registry import Registry
 from .scene_names import SceneLookup
 from .section import Reporter
@@ -67,15 +67,13 @@ class SceneCheck:
                 if port is not None and isinstance(port.default, str | list | dict):
                     self.check_value(port.default, use, port.loc)
             if subtree.root is not None:
-                self.check_nodes(subtree.root)
+                self.check_written(subtree.root, self.check_nodes(subtree.root))
         for section in self.registry.sections():
             if section.key in self.tree.sections:
                 for kind, name, loc in section.scene_names(self.tree.sections[section.key]):
                     self.check_name(name, _Use(kind), loc)
         if self.tree.root is not None:
-            fed: dict[str, _Use] = {}
-            for key, use in self.check_nodes(self.tree.root):
-                fed.setdefault(key, use)
+            fed = self.check_written(self.tree.root, self.check_nodes(self.tree.root))
             for key, use in fed.items():
                 if key in self.tree.blackboard:
                     loc = self.tree.blackboard_value_locs.get(key) or self.tree.blackboard_locs[key]
@@ -146,6 +144,27 @@ class SceneCheck:
                     fed.append((ref, use))
                 elif ref is None:
                     self.check_value(value, use, node.param_locs.get(pname, node.loc))
+        return fed
+
+    def check_written(self, root: NodeSpec, reads: list[tuple[str, _Use]]) -> dict[str, _Use]:
+        """Check the literals that ports with ``names_as`` write to a key that a scene-name port
+        reads (``set: {key: k, value: heater}``, ``for_each: {items: [heater], as: k}``, then
+        ``pick: {part: "{k}"}``); returns each key such ports read, with its kind."""
+        fed: dict[str, _Use] = {}
+        for key, use in reads:
+            fed.setdefault(key, use)
+        for node in root.walk():
+            node_type = self.registry.get(node.type)
+            if node_type is None:
+                continue
+            for port in node_type.ports:
+                if port.names_as is None or port.name not in node.params:
+                    continue
+                written = node.params.get(port.names_as)
+                target = parse_key(written) if isinstance(written, str) else None
+                value = node.params[port.name]
+                if target is not None and target in fed and parse_ref(value) is None:
+                    self.check_value(value, fed[target], node.param_locs.get(port.name, node.loc))
         return fed
 
     def check_value(self, value: Any, use: _Use, loc: Location) -> None:

@@ -144,3 +144,23 @@ def test_a_sections_scene_names_are_checked_the_knowledge_targets_and_places():
         "t.yaml:5:18: error: no place 'place_bx' in scene 'box_assembly'\n"
         "  hint: did you mean 'place_box' or 'place_tray' or 'place_ring'?"
     ]
+
+
+def test_literals_that_set_append_and_for_each_write_to_a_key_a_part_port_reads_are_checked():
+    text = box(
+        "sequence:\n"
+        "  - set: {key: p, value: heatr}\n"
+        '  - pick: {part: "{p}"}\n'
+        "  - for_each:\n"
+        "      items: [tray, rnig]\n"
+        "      as: q\n"
+        '      child: {pick: {part: "{q}"}}\n'
+        "  - append: {key: parts, value: bse}\n"
+        '  - deviate: {parts: "{parts}"}\n'
+        "  - set: {key: other, value: not_a_part}\n"
+    )
+    assert errors_of(text) == [
+        "t.yaml:5:28: error: no part 'heatr' in scene 'box_assembly'\n  hint: did you mean 'heater'?",
+        "t.yaml:8:23: error: no part 'rnig' in scene 'box_assembly'\n  hint: did you mean 'ring'?",
+        "t.yaml:11:35: error: no part 'bse' in scene 'box_assembly'\n  hint: did you mean 'base'?",
+    ]

@@ -26,7 +26,7 @@ class SetValue(Node):
     type_name = "set"
     ports = (
         Port("key", Key, REQUIRED, "the key to write", "out"),
-        Input("value", object, doc="the value to write (a literal or a {key} to copy)"),
+        Input("value", object, doc="the value to write (a literal or a {key} to copy)", names_as="key"),
     )
 
     def update(self) -> Status:
@@ -43,7 +43,7 @@ class Append(Node):
     type_name = "append"
     ports = (
         Port("key", Key, REQUIRED, "the key of the list", "out"),
-        Input("value", object, doc="the value to append (a literal or a {key})"),
+        Input("value", object, doc="the value to append (a literal or a {key})", names_as="key"),
     )
 
     def update(self) -> Status:

@@ -286,7 +286,7 @@ class ForEach(CheckFirst):
     "for_each",
     "decorator",
     (
-        Input("items", list, doc="the list to go through (a literal list or a {key})"),
+        Input("items", list, doc="the list to go through (a literal list or a {key})", names_as="as"),
         Port("as", Key, REQUIRED, "the key each item is written to while the child runs for it", "out"),
         Output("index", doc="the key the item's 0-based position is written to"),
     ),
