@@ -8,8 +8,7 @@ import textwrap
 import pytest
 from conftest import errors_of
 
-from hrc.orchestrator import cli, load_tree, load_tree_text, run
-from hrc.orchestrator import validation as validation_module
+from hrc.orchestrator import cli, load_tree, load_tree_text, run, scene_names
 from hrc.orchestrator.treefile import shipped_trees
 from hrc.scenes.world import MujocoWorld
 
@@ -102,9 +101,10 @@ def test_a_key_given_at_run_time_is_not_checked_statically():
     assert tree.scene == "box_assembly"
 
 
-def test_a_tree_without_a_scene_or_without_a_world_plugin_is_not_checked(monkeypatch):
+@pytest.mark.parametrize("plugin", [None, lambda scene, **options: None], ids=["none", "plain factory"])
+def test_a_tree_without_a_scene_or_without_a_plugin_that_describes_scenes_is_not_checked(monkeypatch, plugin):
     load_tree_text("version: 1\nroot: {pick: {part: rnig}}\n")
-    monkeypatch.setattr(validation_module, "look_up_scene", lambda scene: None)
+    monkeypatch.setattr(scene_names, "world_plugin", lambda kind: plugin)
     load_tree_text(box("pick: {part: rnig}\n"))
     load_tree_text("version: 1\nscene: box_asembly\nroot: {pick: {part: rnig}}\n")
 
