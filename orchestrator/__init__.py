@@ -17,6 +17,7 @@ from py_trees.common import Status
 
 from hrc.errors import Diagnostic, HrcError, InputError, Location, TreeError
 
+from . import nodes  # noqa: F401 - the built-in node types register themselves into registry.BUILTINS
 from .blackboard import Blackboard
 from .context_key import ContextKey
 from .node import Context, Node, PortError

@@ -24,12 +24,14 @@ from pathlib import Path
 from typing import Any
 
 from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError, did_you_mean
+from hrc.policies.registry import policy_kinds, problems
 from hrc.policies.store import PolicyStateError
 from hrc.source import load_yaml_text
 
 from . import __version__
 from .experiments import EXPERIMENTS
 from .hri.participant import PARTICIPANT, open_participant, profiles_by_model
+from .ports import parse_key
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
 from .spec import TreeSpec
@@ -91,8 +93,6 @@ def _positive_float(text: str) -> float:
 
 def _parse_set(items: Sequence[str]) -> dict[str, Any]:
     """``KEY=VALUE`` pairs; VALUE is read as a YAML value (``3``, ``true``, ``[a, b]``, ``text``)."""
-    from .ports import parse_key
-
     out: dict[str, Any] = {}
     for item in items:
         key, sep, text = item.partition("=")
@@ -347,8 +347,6 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 
 def cmd_list(args: argparse.Namespace) -> int:
-    from hrc.policies.registry import policy_kinds, problems
-
     registry = Registry.default()
     kinds = policy_kinds()
     if args.json:

@@ -226,10 +226,12 @@ class Registry:
 
     @classmethod
     def default(cls) -> Registry:
-        """The built-in node types plus every installed plug-in (loaded once per process)."""
-        if cls._default is None:
-            from . import nodes  # noqa: F401 - registers the built-ins into BUILTINS
+        """The built-in node types plus every installed plug-in (loaded once per process).
 
+        The built-ins register themselves into :data:`BUILTINS` when their modules are imported,
+        which importing :mod:`hrc.orchestrator` does (its package imports :mod:`.nodes`).
+        """
+        if cls._default is None:
             registry = BUILTINS.copy()
             registry.load_entry_points()
             registry.load_section_entry_points()

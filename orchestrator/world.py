@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import abc
 from collections.abc import Callable
+from importlib import metadata
 from typing import Any, Protocol, cast, runtime_checkable
 
 from hrc.errors import InputError, WorldError
@@ -104,8 +105,6 @@ def world_plugin(kind: str = "mujoco") -> object | None:
     ``describe_scene(scene)`` and ``shipped_scenes()`` (see :mod:`hrc.orchestrator.scene_names`);
     a plain factory function is accepted as its ``open_world``.
     """
-    from importlib import metadata
-
     found = {e.name: e for e in metadata.entry_points(group=WORLDS_ENTRY_POINT_GROUP)}
     entry = found.get(kind)
     return entry.load() if entry is not None else None
@@ -118,8 +117,6 @@ def open_world(scene: str, kind: str = "mujoco", **options: Any) -> World:
     other (``hrc.scenes.plugin``). ``options`` go to the world's factory (``physics``,
     ``control_period_s``, ...).
     """
-    from importlib import metadata
-
     plugin = world_plugin(kind)
     if plugin is None:
         found = sorted(e.name for e in metadata.entry_points(group=WORLDS_ENTRY_POINT_GROUP))

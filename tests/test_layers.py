@@ -100,3 +100,37 @@ def test_within_a_layer_no_two_packages_import_each_other(graph):
                 if graph.chain_exists(a, b, as_packages=True) and graph.chain_exists(b, a, as_packages=True):
                     cycles.append(f"{a} <-> {b}")
     assert not cycles, "packages that import each other: " + ", ".join(cycles)
+
+
+#: Imports that may stand inside a function: optional or heavy third-party modules, loaded when
+#: the feature that needs them is used (a video, a viewer window, plots).
+LAZY_THIRD_PARTY = {"imageio", "imageio.v2", "mujoco.viewer", "matplotlib", "matplotlib.figure"}
+
+
+def test_no_import_inside_a_function_outside_the_apps():
+    # the apps load the heavy commands' modules when the command runs; anywhere else an import in
+    # a function would hide a dependency (or a cycle) from the reader and from this contract
+    import ast
+    import importlib.util
+
+    wrong = []
+    for module in sorted(m for m in grimp.build_graph("hrc").modules):
+        spec = importlib.util.find_spec(module)
+        if spec is None or spec.origin is None or not spec.origin.endswith(".py"):
+            continue
+        tree = ast.parse(open(spec.origin, encoding="utf-8").read())
+        for func in ast.walk(tree):
+            if not isinstance(func, ast.FunctionDef | ast.AsyncFunctionDef):
+                continue
+            for node in ast.walk(func):
+                if isinstance(node, ast.Import):
+                    names = [a.name for a in node.names]
+                elif isinstance(node, ast.ImportFrom):
+                    names = ["." * node.level + (node.module or "")]
+                else:
+                    continue
+                for name in names:
+                    if name in LAZY_THIRD_PARTY or layer_of(module) == "apps":
+                        continue
+                    wrong.append(f"{module}:{node.lineno} imports {name} inside {func.name}()")
+    assert not wrong, "imports inside functions:\n" + "\n".join(wrong)

@@ -72,6 +72,7 @@ from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
 from hrc.policies.erao import EMOTIONS, NEGATIVE, PAPER_ACTIONS, PLEASANT, EraoLayer, pretrain
 from hrc.policies.store import save_state
+from hrc.skills.handover import DROP_OFF_DISTANCES
 
 TREE = "birdhouse_handover"
 HIGH = "adjustment"  # the tree's high-layer policy
@@ -333,8 +334,6 @@ def preferred_choices(
     profile: Any, emotion: str, options: dict[str, list[str]], values: dict[str, dict[str, Any]]
 ) -> set[tuple[str, str]]:
     """The (type, sub-action) pairs the profile prefers in ``emotion`` (the module docstring's rules)."""
-    from hrc.skills.handover import DROP_OFF_DISTANCES
-
     speeds = {o: float(v) for o, v in values["movement_speed"].items()}
     delays = {o: float(v) for o, v in values["reaction_time"].items()}
     least_delay = min(delays, key=lambda o: delays[o])
