@@ -337,3 +337,38 @@ def test_an_experiment_says_what_it_prints_through_its_summary():
         "  negative_rate_erao: 0.250",
         "  negative emotions reduced by 40 % (target 30 %: met)",
     ]
+
+
+def _every_subclass(cls: type) -> list[type]:
+    found = []
+    for sub in cls.__subclasses__():
+        found += [sub, *_every_subclass(sub)]
+    return found
+
+
+def test_every_kind_of_bad_input_is_exit_2_and_other_errors_exit_1_without_traceback(capsys, monkeypatch):
+    import importlib
+
+    from hrc import errors
+
+    for module in ("hrc.skills.motion", "hrc.skills.skill"):  # their errors join the hierarchy
+        importlib.import_module(module)
+    from hrc.orchestrator import cli
+
+    kinds = sorted({errors.InputError, *_every_subclass(errors.InputError)}, key=lambda c: c.__name__)
+    assert {errors.TreeError, errors.SceneError, errors.PolicyError, errors.ParticipantError} <= set(kinds)
+    assert errors.UsageError in kinds and errors.RobotSpecError in kinds
+    for kind in [*kinds, errors.HrcError]:
+        located = issubclass(kind, errors.LocatedError)
+        where = errors.Location("t.yaml", 3, 5)
+        exc = kind([errors.Diagnostic(where, "bad value 7")]) if located else kind("bad value 7")
+
+        def raising(args, exc=exc):
+            raise exc
+
+        monkeypatch.setitem(cli.COMMANDS, "validate", raising)
+        code, _, err = hrc(capsys, "validate", "x.yaml")
+        expected = 1 if kind is errors.HrcError else 2
+        assert code == expected, kind.__name__
+        assert "bad value 7" in err and "Traceback" not in err, kind.__name__
+        assert ("t.yaml:3:5: error: bad value 7" in err) == located, kind.__name__

@@ -3,7 +3,7 @@ entry-point groups."""
 
 from hrc.orchestrator import Input, Node, Output, Status
 from hrc.orchestrator.section import Section, Session
-from hrc.policies.policy import Decision, Param, Policy
+from hrc.policies import Decision, Param, Policy
 
 
 class Beep(Node):
