@@ -114,6 +114,11 @@ class ParticipantError(InputError):
     """A participant could not be made (unknown profile or model, bad profile file)."""
 
 
+class FileError(InputError):
+    """A file cannot be written or read safely: a device, FIFO, directory or symlink where a
+    regular file belongs, a file over its size cap, a full disk, a folder that is in use."""
+
+
 class UsageError(InputError):
     """The command line or the Python API was called with a bad argument."""
 

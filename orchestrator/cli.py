@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError, did_you_mean
+from hrc.files import open_stream, writable_target, write_text
 from hrc.policies.registry import policy_kinds, problems
 from hrc.policies.store import PolicyStateError
 from hrc.source import load_yaml_text
@@ -217,13 +218,7 @@ def _write_text(path: str | None, text: str) -> None:
     if path is None:
         sys.stdout.write(text if text.endswith("\n") else text + "\n")
         return
-    target = Path(path)
-    tmp = target.with_name(target.name + ".tmp")
-    try:
-        tmp.write_text(text if text.endswith("\n") else text + "\n", encoding="utf-8")
-        tmp.replace(target)
-    except OSError as exc:
-        raise UsageError(f"cannot write {path}: {exc.strerror}") from None
+    write_text(path, text if text.endswith("\n") else text + "\n", dash=True)
 
 
 def _episode_line(result: EpisodeResult) -> str:
@@ -278,17 +273,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     if tree.root is None:
         raise UsageError(f"{tree.file} has no 'root': it is a file of subtrees, to be included")
     _check_set_keys(tree, overrides)
-    for path in (args.log, args.report):
-        if path is not None and not Path(path).parent.exists():
-            raise UsageError(f"cannot write {path}: folder {Path(path).parent} does not exist")
+    if args.report is not None:  # a report that cannot be written is refused before the run, not after
+        writable_target(args.report, "report")
     on_episode = None if args.quiet else (lambda r: print(_episode_line(r), flush=True))
     log_stream = None
     try:
         if args.log is not None:
-            try:
-                log_stream = open(args.log, "w", encoding="utf-8")
-            except OSError as exc:
-                raise UsageError(f"cannot write {args.log}: {exc.strerror}") from None
+            log_stream = open_stream(args.log, "log")
         world = _world_for(tree, args)
         runner = Runner(
             tree,

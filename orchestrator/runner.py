@@ -30,6 +30,8 @@ from typing import IO, Any, TypeVar
 
 from py_trees.common import Status
 
+from hrc.files import open_stream, write_text
+
 from .build import build_tree, episode_seed, new_context
 from .context_key import ContextKey
 from .node import Context
@@ -170,11 +172,9 @@ def merge_outcomes(many: Any) -> dict[str, dict[str, Any]]:
 
 
 def write_json_atomic(path: str | Path, data: Any) -> None:
-    """Write JSON to ``path`` through a temporary file, so a crash never leaves half a file."""
-    path = Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=2, default=_json_default) + "\n", encoding="utf-8")
-    tmp.replace(path)
+    """Write JSON to ``path`` atomically through :func:`hrc.files.write_text`, so a crash never
+    leaves half a file (``/dev/null`` discards)."""
+    write_text(path, json.dumps(data, indent=2, default=_json_default) + "\n", what="report")
 
 
 class EventLog:
@@ -462,6 +462,6 @@ def run(
     :class:`~hrc.orchestrator.world.MemoryWorld` clock.
     """
     if isinstance(log, str | Path):
-        with open(log, "w", encoding="utf-8") as stream:
+        with open_stream(log, "log") as stream:
             return Runner(tree, world, registry, time_limit_s, stream, blackboard).run(episodes, seed)
     return Runner(tree, world, registry, time_limit_s, log, blackboard).run(episodes, seed)

@@ -15,13 +15,13 @@ from __future__ import annotations
 
 import io
 import json
-import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from hrc.errors import PolicyStateError
+from hrc.files import write_bytes
 
 from .policy import Policy
 
@@ -60,12 +60,7 @@ def save_state(path: Path, policy: Policy) -> None:
     arrays["__meta__"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
     buffer = io.BytesIO()
     np.savez(buffer, **arrays)  # type: ignore[arg-type]  # numpy stubs type **kwds as allow_pickle
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as stream:
-        stream.write(buffer.getvalue())
-        stream.flush()
-        os.fsync(stream.fileno())
-    os.replace(tmp, path)
+    write_bytes(path, buffer.getvalue(), what="policy state")
 
 
 def load_state(path: Path, policy: Policy) -> None:

@@ -14,6 +14,7 @@ import pytest
 LAYER_OF = {
     "hrc.errors": "kernel",
     "hrc.source": "kernel",
+    "hrc.files": "kernel",
     "hrc.policies": "policies",
     "hrc.skills.motion": "motion",
     "hrc.scenes": "scenes",

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from conftest import errors_of
 
+from hrc.errors import FileError
 from hrc.orchestrator import Registry, load_tree_text, run
 from hrc.orchestrator.runner import Runner
 from hrc.policies.baselines import Fixed
@@ -128,10 +129,11 @@ def test_a_crash_mid_save_leaves_the_previous_file(tmp_path, monkeypatch):
     def crash(*args, **kwargs):
         raise OSError("disk pulled out")
 
-    monkeypatch.setattr("hrc.policies.store.os.replace", crash)
-    with pytest.raises(OSError, match="disk pulled out"):
+    monkeypatch.setattr("hrc.files.os.replace", crash)
+    with pytest.raises(FileError, match="disk pulled out"):
         save_state(path, policy)
     assert path.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.npz"]  # no temporary file left
     restored = Counter()
     load_state(path, restored)
     assert restored.total.tolist() == [4.0, 2.0]

@@ -15,8 +15,8 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 #: What the package holds: the root's own modules and the subpackages' folders.
-PACKAGE = ("__init__.py", "__main__.py", "errors.py", "source.py", "orchestrator", "skills", "policies",
-           "scenes")
+PACKAGE = ("__init__.py", "__main__.py", "errors.py", "source.py", "files.py", "orchestrator", "skills",
+           "policies", "scenes")
 
 
 def run_mypy(*extra: str) -> subprocess.CompletedProcess[str]:

@@ -13,11 +13,13 @@ knows no experiment's figures). They are imported only when run (they need matpl
 from __future__ import annotations
 
 import importlib
+import io
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from hrc.errors import UsageError
+from hrc.errors import FileError, UsageError
+from hrc.files import write_bytes
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.world import World, open_world
 
@@ -42,7 +44,10 @@ def run_experiment(
     """Run experiment ``name`` into folder ``out`` (created if missing); returns its figures."""
     run = _module(name).run
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise FileError(f"cannot write in {out}: {exc.strerror or 'not a folder'}") from None
     return run(out, quick, seed, progress or (lambda stage, fraction: None))
 
 
@@ -76,3 +81,10 @@ def figure(width: float, height: float, ncols: int = 1) -> tuple[Any, Any]:
 
     fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
     return fig, fig.subplots(1, ncols)
+
+
+def save_figure(fig: Any, path: Path) -> None:
+    """Write ``fig`` as a PNG to ``path`` through :func:`hrc.files.write_bytes` (atomic, safe)."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
+    write_bytes(path, buffer.getvalue(), what="plot")

@@ -42,7 +42,7 @@ from typing import Any
 
 import numpy as np
 
-from hrc.orchestrator.experiments import figure, headline, scene_world
+from hrc.orchestrator.experiments import figure, headline, save_figure, scene_world
 from hrc.orchestrator.hri.eirl_teacher import TeachingParticipant
 from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
 from hrc.orchestrator.hri.policyset import PoliciesSection, policy_specs, run_policies
@@ -317,7 +317,7 @@ def _plot_profiles(path: Path, teaching: dict[str, Any]) -> None:
     table.set_fontsize(7)
     table.scale(1, 4)
     ax.set_title("Learned deviation handling per user (Fig. 6b): deviation -> action")
-    fig.savefig(path)
+    save_figure(fig, path)
 
 
 def _plot_times(path: Path, by_step: dict[str, dict[str, float]]) -> None:
@@ -328,7 +328,7 @@ def _plot_times(path: Path, by_step: dict[str, dict[str, float]]) -> None:
     ax.set_xticks(x, [f"step {i + 2}: {s}\n({4 - i} actions)" for i, s in enumerate(STEPS)])
     ax.set(ylabel="simulated s until handled as liked", title="Time to handle a deviation (Fig. 6a)")
     ax.legend(fontsize=8)
-    fig.savefig(path)
+    save_figure(fig, path)
 
 
 def _plot_queries(path: Path, by_occurrence: dict[int, int]) -> None:
@@ -337,4 +337,4 @@ def _plot_queries(path: Path, by_occurrence: dict[int, int]) -> None:
     ax.bar(n, [by_occurrence[k] for k in n])
     ax.set(xlabel="occurrence of the deviation", ylabel="questions asked", title="Questions per occurrence")
     ax.set_xticks(n)
-    fig.savefig(path)
+    save_figure(fig, path)

@@ -64,7 +64,7 @@ from typing import Any
 import numpy as np
 
 from hrc.errors import UsageError
-from hrc.orchestrator.experiments import figure, headline, scene_world
+from hrc.orchestrator.experiments import figure, headline, save_figure, scene_world
 from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
 from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs, run_policies
 from hrc.orchestrator.runner import Runner, RunResult, merge_outcomes, write_json_atomic
@@ -394,7 +394,7 @@ def _plot_pretrain(path: Path, curves: dict[str, list[float]]) -> None:
         ax.axhline(curves[f"{phase}_running"][-1], color="C1", ls="--", lw=1, label="settles at")
         ax.set(title=f"Pre-training, {title}", xlabel="episode", ylabel="average reward", ylim=(-1.1, 1.1))
         ax.legend(loc="upper right", fontsize=8)
-    fig.savefig(path)
+    save_figure(fig, path)
 
 
 def _plot_negative_rates(path: Path, per_profile: dict[str, Any]) -> None:
@@ -405,7 +405,7 @@ def _plot_negative_rates(path: Path, per_profile: dict[str, Any]) -> None:
             ax.plot(np.arange(1, len(curve) + 1), curve, marker="o", ms=3, color=color, label=policy)
         ax.set(title=profile, xlabel="birdhouse", ylabel="negative emotions per handover", ylim=(-0.05, 1.05))
         ax.legend(loc="upper right", fontsize=8)
-    fig.savefig(path)
+    save_figure(fig, path)
 
 
 def _plot_q(path: Path, q: np.ndarray, types: list[str], title: str) -> None:
@@ -418,4 +418,4 @@ def _plot_q(path: Path, q: np.ndarray, types: list[str], title: str) -> None:
         ax.text(j, i, f"{v:.2f}", ha="center", va="center", fontsize=8)
     ax.set(title=title, xlabel="adjustment type", ylabel="emotion")
     fig.colorbar(image, ax=ax, label="Q")
-    fig.savefig(path)
+    save_figure(fig, path)
