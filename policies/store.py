@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from hrc.errors import PolicyStateError
+from hrc.errors import FileError, PolicyStateError
 from hrc.files import write_bytes
 
 from .policy import Policy
@@ -46,10 +46,8 @@ def _encode(state: dict[str, Any]) -> dict[str, np.ndarray]:
     return arrays
 
 
-def save_state(path: Path, policy: Policy) -> None:
-    """Write ``policy.state()`` to ``path`` atomically."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+def state_bytes(policy: Policy) -> bytes:
+    """The contents of the ``.npz`` file of ``policy.state()``."""
     meta = {
         "format": FORMAT,
         "format_version": FORMAT_VERSION,
@@ -60,7 +58,17 @@ def save_state(path: Path, policy: Policy) -> None:
     arrays["__meta__"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
     buffer = io.BytesIO()
     np.savez(buffer, **arrays)  # type: ignore[arg-type]  # numpy stubs type **kwds as allow_pickle
-    write_bytes(path, buffer.getvalue(), what="policy state")
+    return buffer.getvalue()
+
+
+def save_state(path: Path, policy: Policy) -> None:
+    """Write ``policy.state()`` to ``path`` atomically (through :func:`hrc.files.write_bytes`)."""
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise FileError(f"cannot write {path}: folder {path.parent}: {exc.strerror or exc}") from None
+    write_bytes(path, state_bytes(policy), what="policy state")
 
 
 def load_state(path: Path, policy: Policy) -> None:

@@ -59,7 +59,7 @@ def test_the_learned_tables_are_kept_per_participant(tmp_path):
     world = MujocoWorld("birdhouse", physics="kinematic")
     tree = load_tree("birdhouse_handover")
     Runner(tree, world=world, profile_dir=tmp_path / "cautious").run(episodes=1, seed=1)
-    saved = sorted(p.name for p in (tmp_path / "cautious").iterdir())
+    saved = sorted(p.name for p in (tmp_path / "cautious").iterdir() if p.name != ".hrc-lock")
     assert saved == [
         f"{n}.npz"
         for n in sorted(

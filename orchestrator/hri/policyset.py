@@ -19,8 +19,9 @@ import numpy as np
 
 from hrc.errors import Location, did_you_mean
 from hrc.policies.policy import Decision, Policy
+from hrc.policies.profile import ProfileFolder
 from hrc.policies.registry import policy_kinds
-from hrc.policies.store import load_state, save_state
+from hrc.policies.store import load_state, state_bytes
 from hrc.source import YMap
 
 from ..context_key import ContextKey
@@ -81,10 +82,9 @@ def load_profile(slots: dict[str, PolicySlot], folder: Path) -> list[str]:
     return restored
 
 
-def save_profile(slots: dict[str, PolicySlot], folder: Path) -> None:
-    """Save every policy's state to ``folder/<name>.npz`` (atomically, one file each)."""
-    for name, slot in slots.items():
-        save_state(Path(folder) / f"{name}.npz", slot.policy)
+def save_profile(slots: dict[str, PolicySlot], folder: ProfileFolder) -> None:
+    """Save every policy's state to ``folder/<name>.npz``, all of them or none (the folder locked)."""
+    folder.save({f"{name}.npz": state_bytes(slot.policy) for name, slot in slots.items()})
 
 
 def episode_summary(slots: dict[str, PolicySlot], before: dict[str, tuple[int, int]]) -> dict[str, Any]:
@@ -104,18 +104,25 @@ def episode_summary(slots: dict[str, PolicySlot], before: dict[str, tuple[int, i
 
 class PolicySet(Session):
     """The policies of one runner: built at the start of each run, given to every episode's
-    nodes, summed up in each episode's report and saved to the profile folder after it."""
+    nodes, summed up in each episode's report and saved to the profile folder after it. The
+    profile folder is locked from the start of the run to its end (see :mod:`hrc.policies.profile`)."""
 
     def __init__(self, specs: dict[str, PolicySpec], profile_dir: Path | None):
         self.specs = specs
         self.profile_dir = profile_dir
+        self.profile = ProfileFolder(profile_dir) if profile_dir is not None else None
         self.slots: dict[str, PolicySlot] = {}
         self._before: dict[str, tuple[int, int]] = {}
 
     def start_run(self, seed: int) -> None:
         self.slots = build_policies(self.specs, seed)
-        if self.profile_dir is not None:
-            load_profile(self.slots, self.profile_dir)  # a bad file stops the run before it starts
+        if self.profile is not None:
+            self.profile.lock()  # checked writable and not in use before episode 1
+            try:
+                load_profile(self.slots, self.profile.folder)  # a bad file stops the run before it starts
+            except BaseException:
+                self.profile.release()
+                raise
 
     def start_episode(self, context: Context, seed: int) -> None:
         context.put(POLICIES, self.slots)
@@ -123,8 +130,17 @@ class PolicySet(Session):
 
     def end_episode(self, context: Context) -> None:
         context.record["policies"] = episode_summary(self.slots, self._before)
-        if self.profile_dir is not None:
-            save_profile(self.slots, self.profile_dir)
+        if self.profile is not None:
+            try:
+                save_profile(self.slots, self.profile)
+            except BaseException:
+                self.profile.release()
+                raise
+
+    def end_run(self) -> dict[str, Any]:
+        if self.profile is not None:
+            self.profile.release()
+        return {}
 
 
 class PoliciesSection(Section[dict[str, PolicySpec]]):
