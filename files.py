@@ -278,7 +278,8 @@ def read_bytes(path: str | Path, cap: int, what: str = "file") -> bytes:
     except OSError as exc:
         raise FileError(f"cannot read {path}: {_why(exc)}") from None
     try:
-        mode = os.fstat(fd).st_mode
+        info = os.fstat(fd)
+        mode = info.st_mode
         if not stat.S_ISREG(mode):
             raise FileError(f"cannot read {path}: it is {_kind(mode)}, not a regular file; refused")
         if _virtual(fd, path):
@@ -295,6 +296,6 @@ def read_bytes(path: str | Path, cap: int, what: str = "file") -> bytes:
         raise FileError(f"cannot read {path}: {_why(exc)}") from None
     finally:
         os.close(fd)
-    if size > cap:
-        raise FileError(f"{path}: file is larger than {cap} bytes; refused")
+    if size > cap:  # the size stat gives is only for the message: the cap is what was read
+        raise FileError(f"{path}: file is {max(size, info.st_size)} bytes, larger than {cap}; refused")
     return b"".join(chunks)

@@ -23,7 +23,8 @@ from typing import Any
 
 import yaml
 
-from hrc.errors import Diagnostic, Location, TreeError
+from hrc.errors import Diagnostic, FileError, Location, TreeError
+from hrc.files import read_bytes
 
 MAX_FILE_BYTES = 1_000_000
 MAX_DEPTH = 64
@@ -222,23 +223,22 @@ def load_yaml_text(text: str, file: str) -> Any:
 
 
 def load_yaml_file(path: str | Path, display: str | None = None) -> Any:
-    """Read and parse the YAML file at ``path`` (see :func:`load_yaml_text`)."""
+    """Read and parse the YAML file at ``path`` (see :func:`load_yaml_text`).
+
+    At most ``MAX_FILE_BYTES`` are read, whatever ``stat`` says; a device, a FIFO or a file of
+    ``/proc`` is refused before anything is read (:func:`hrc.files.read_bytes`)."""
     path = Path(path)
     name = display or str(path)
     try:
-        size = path.stat().st_size
-    except OSError as exc:
-        raise TreeError([Diagnostic(Location(name, 1, 1), f"cannot read file: {exc.strerror}")]) from None
-    if size > MAX_FILE_BYTES:
-        raise TreeError(
-            [Diagnostic(Location(name, 1, 1), f"file is {size} bytes, larger than {MAX_FILE_BYTES}; refused")]
-        )
+        data = read_bytes(path, MAX_FILE_BYTES, "YAML file")
+    except FileError as exc:
+        why = str(exc).removeprefix(f"{path}: ").removeprefix(f"cannot read {path}: ")
+        message = why if why.startswith("file is") else f"cannot read file: {why}"
+        raise TreeError([Diagnostic(Location(name, 1, 1), message)]) from None
     try:
-        text = path.read_text(encoding="utf-8")
+        text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise TreeError(
             [Diagnostic(Location(name, 1, 1), f"file is not UTF-8 text ({exc.reason})")]
         ) from None
-    except OSError as exc:
-        raise TreeError([Diagnostic(Location(name, 1, 1), f"cannot read file: {exc.strerror}")]) from None
     return load_yaml_text(text, name)

@@ -15,13 +15,19 @@ from __future__ import annotations
 
 import io
 import json
+import math
+import re
+import struct
+import zipfile
+import zlib
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.lib.format as npformat
 
 from hrc.errors import FileError, PolicyStateError
-from hrc.files import write_bytes
+from hrc.files import read_bytes, write_bytes
 
 from .policy import Policy
 
@@ -71,31 +77,139 @@ def save_state(path: Path, policy: Policy) -> None:
     write_bytes(path, state_bytes(policy), what="policy state")
 
 
+#: Caps on what a policy state file may hold, checked before anything is decompressed or loaded.
+MAX_STATE_FILE_BYTES = 64 * 1024 * 1024
+MAX_STATE_ARRAY_BYTES = 256 * 1024 * 1024  # all arrays together, decompressed
+MAX_STATE_ENTRIES = 1024
+MAX_JSON_BYTES = 1024 * 1024
+MAX_JSON_DEPTH = 32
+MAX_JSON_INT_DIGITS = 30
+_ARRAY_KINDS = "biufcUS?"  # numbers, booleans, strings: never objects or raw records
+_ENTRY_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]{0,127}")
+
+
+def _read_entries(path: Path, data: bytes) -> dict[str, np.ndarray]:
+    """The arrays of the ``.npz`` bytes ``data``, each header checked (name, dtype, shape, size
+    within the caps) before its data is decompressed; never unpickles."""
+    arrays: dict[str, np.ndarray] = {}
+    budget = MAX_STATE_ARRAY_BYTES
+    with zipfile.ZipFile(io.BytesIO(data)) as archive:
+        members = archive.infolist()
+        if len(members) > MAX_STATE_ENTRIES:
+            raise PolicyStateError(f"{path}: more than {MAX_STATE_ENTRIES} entries; refused")
+        for member in members:
+            name = member.filename[:-4] if member.filename.endswith(".npy") else ""
+            if not _ENTRY_NAME.fullmatch(name) or name in arrays:
+                raise PolicyStateError(f"{path}: bad entry name {member.filename[:80]!r}")
+            with archive.open(member) as stream:
+                version = npformat.read_magic(stream)
+                if version == (1, 0):
+                    shape, fortran, dtype = npformat.read_array_header_1_0(stream)
+                elif version == (2, 0):
+                    shape, fortran, dtype = npformat.read_array_header_2_0(stream)
+                else:
+                    raise PolicyStateError(f"{path}: entry '{name}' has npy format {version}; refused")
+                if dtype.hasobject or dtype.kind not in _ARRAY_KINDS or dtype.fields is not None:
+                    why = f"entry '{name}' has dtype {dtype}; only numbers and strings"
+                    raise PolicyStateError(f"{path}: {why}")
+                count = math.prod(shape)
+                size = count * dtype.itemsize
+                if size > budget:
+                    raise PolicyStateError(
+                        f"{path}: entry '{name}' claims {size} bytes; the arrays may hold "
+                        f"{MAX_STATE_ARRAY_BYTES} in all; refused"
+                    )
+                budget -= size
+                raw = stream.read(size)
+                if len(raw) != size:
+                    raise PolicyStateError(f"{path}: entry '{name}' is truncated")
+            array = np.frombuffer(raw, dtype=dtype, count=count).copy()
+            arrays[name] = array.reshape(shape, order="F" if fortran else "C")
+    return arrays
+
+
+def _bounded_int(text: str) -> int:
+    if len(text.lstrip("-")) > MAX_JSON_INT_DIGITS:
+        raise ValueError(f"an integer of {len(text)} digits")
+    return int(text)
+
+
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"the number {text[:20]} is out of range")
+    return value
+
+
+def _refuse_constant(text: str) -> Any:
+    raise ValueError(f"{text} is not a number hrc saves")
+
+
+def _json_entry(path: Path, arrays: dict[str, np.ndarray], key: str) -> dict[str, Any]:
+    """The JSON object in entry ``key`` (bytes), bounded in size, nesting and numbers."""
+    entry = arrays.pop(key, None)
+    if entry is None:
+        raise PolicyStateError(f"{path}: not a policy state written by hrc (no '{key}')")
+    if entry.dtype != np.uint8 or entry.ndim != 1 or entry.size > MAX_JSON_BYTES:
+        raise PolicyStateError(f"{path}: entry '{key}' is not a JSON text of at most {MAX_JSON_BYTES} bytes")
+    text = entry.tobytes().decode("utf-8", errors="replace")
+    depth = deepest = 0
+    in_string = escaped = False
+    for char in text:  # nesting checked before parsing: no recursion error, however deep
+        if in_string:
+            escaped, in_string = (False, True) if escaped else (char == "\\", char != '"')
+        elif char == '"':
+            in_string = True
+        elif char in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif char in "]}":
+            depth -= 1
+    if deepest > MAX_JSON_DEPTH:
+        raise PolicyStateError(f"{path}: entry '{key}' is nested deeper than {MAX_JSON_DEPTH} levels")
+    try:
+        value = json.loads(
+            text, parse_int=_bounded_int, parse_float=_finite_float, parse_constant=_refuse_constant
+        )
+    except ValueError as exc:
+        raise PolicyStateError(f"{path}: entry '{key}' is not valid JSON ({exc})") from None
+    if not isinstance(value, dict):
+        raise PolicyStateError(f"{path}: entry '{key}' is a {type(value).__name__}, not a mapping")
+    return value
+
+
 def load_state(path: Path, policy: Policy) -> None:
-    """Restore ``policy`` from ``path``; raises :class:`PolicyStateError` when the file is unusable."""
+    """Restore ``policy`` from ``path``; raises :class:`PolicyStateError` when the file is unusable.
+
+    The file is read with a byte cap (:data:`MAX_STATE_FILE_BYTES`; devices, FIFOs and ``/proc``
+    refused); every entry's header is checked before it is decompressed (names, dtypes — never
+    objects —, shapes, :data:`MAX_STATE_ARRAY_BYTES` in all), and the JSON entries are bounded in
+    size, nesting and numbers."""
     path = Path(path)
     try:
-        with np.load(path, allow_pickle=False) as data:
-            arrays = {k: data[k] for k in data.files}
-    except (OSError, ValueError, EOFError) as exc:
+        data = read_bytes(path, MAX_STATE_FILE_BYTES, "policy state")
+    except FileError as exc:
         raise PolicyStateError(f"{path}: not a readable policy state ({exc})") from None
     try:
-        meta = json.loads(arrays.pop("__meta__").tobytes().decode())
-        plain = json.loads(arrays.pop("__plain__").tobytes().decode())
-    except (KeyError, ValueError) as exc:
-        raise PolicyStateError(f"{path}: not a policy state written by hrc ({exc})") from None
+        arrays = _read_entries(path, data)
+    except PolicyStateError:
+        raise
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, zlib.error, EOFError, OSError, ValueError,
+            NotImplementedError, KeyError, struct.error, SyntaxError, MemoryError, OverflowError) as exc:
+        raise PolicyStateError(f"{path}: not a readable policy state ({type(exc).__name__}: {exc})") from None
+    meta = _json_entry(path, arrays, "__meta__")
+    plain = _json_entry(path, arrays, "__plain__")
     if meta.get("format") != FORMAT or meta.get("format_version") != FORMAT_VERSION:
-        raise PolicyStateError(
-            f"{path}: unsupported format {meta.get('format')!r} v{meta.get('format_version')}"
-        )
+        found = f"{str(meta.get('format'))[:40]!r} v{str(meta.get('format_version'))[:20]}"
+        raise PolicyStateError(f"{path}: unsupported format {found}")
     if meta.get("kind") != policy.kind:
-        raise PolicyStateError(f"{path}: holds a '{meta.get('kind')}' policy, not '{policy.kind}'")
+        raise PolicyStateError(f"{path}: holds a '{str(meta.get('kind'))[:40]}' policy, not '{policy.kind}'")
     if meta.get("state_version") != policy.state_version:
         raise PolicyStateError(
-            f"{path}: state version {meta.get('state_version')}, "
+            f"{path}: state version {str(meta.get('state_version'))[:20]}, "
             f"this '{policy.kind}' reads {policy.state_version}"
         )
     try:
         policy.load({**plain, **arrays})
-    except (KeyError, ValueError, TypeError) as exc:
-        raise PolicyStateError(f"{path}: {exc}") from None
+    except (KeyError, ValueError, TypeError, AttributeError, OverflowError, IndexError) as exc:
+        raise PolicyStateError(f"{path}: {type(exc).__name__}: {exc}"[:400]) from None
