@@ -163,3 +163,24 @@ def test_kill_9_at_any_point_of_a_save_leaves_one_episode_s_set_and_the_next_run
     else:
         pytest.fail("the save never completed")
     assert kill_at > 8 and seen == {b"episode 1", b"episode 2"}  # killed both before and after the commit
+
+
+def test_a_full_disk_at_the_end_of_episode_1_exits_2_keeps_the_profile_and_frees_the_folder(
+    tmp_path, capsys, monkeypatch
+):
+    tree = tmp_path / "t.yaml"
+    tree.write_text(TREE)
+    profile = tmp_path / "P"
+    assert main(["run", str(tree), "--quiet", "--profile-dir", str(profile)]) == 0
+    before = (profile / "pick.npz").read_bytes()
+
+    def full(fd, data):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(files.os, "write", full)
+    capsys.readouterr()
+    code = main(["run", str(tree), "--quiet", "--profile-dir", str(profile)])
+    assert code == 2 and f"cannot write in {profile}: No space left on device" in capsys.readouterr().err
+    monkeypatch.undo()
+    assert (profile / "pick.npz").read_bytes() == before and _litter(profile) == []
+    assert main(["run", str(tree), "--quiet", "--profile-dir", str(profile)]) == 0  # the lock was let go

@@ -54,7 +54,6 @@ about 25 % in the kinematic world). This is a rule table, not a measurement of e
 from __future__ import annotations
 
 import math
-import shutil
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -64,6 +63,7 @@ from typing import Any
 import numpy as np
 
 from hrc.errors import UsageError
+from hrc.files import write_bytes
 from hrc.orchestrator.experiments import figure, headline, save_figure, scene_world
 from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
 from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs, run_policies
@@ -148,7 +148,7 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
             folder = out / "profiles" / profile / f"seed_{s}"
             folder.mkdir(parents=True, exist_ok=True)
             for file in pretrained.glob("*.npz"):
-                shutil.copyfile(file, folder / file.name)
+                write_bytes(folder / file.name, file.read_bytes(), what="policy state")
             snapshots: dict[int, np.ndarray] = {}
 
             def on_erao(result: Any, ref: list, profile: str = profile, snaps: dict = snapshots) -> None:
