@@ -12,6 +12,7 @@ from hrc.errors import SceneError
 from hrc.skills.motion.robot_spec import RobotSpec
 
 from .robot_index import RobotIndex
+from .scene_names import parts_of
 
 
 def _add_person_welds(spec: mujoco.MjSpec, parts: list[str]) -> None:
@@ -45,11 +46,7 @@ class SceneModel:
     def __init__(self, path: Path, robot: RobotSpec):
         self.path = path
         spec = mujoco.MjSpec.from_file(str(path))
-        self.parts = [
-            b.name
-            for b in spec.bodies
-            if b.name and any(j.type == mujoco.mjtJoint.mjJNT_FREE for j in b.joints)
-        ]
+        self.parts = parts_of(spec)
         self.has_person = any(b.name == "person_hand" for b in spec.bodies)
         if self.has_person:
             _add_person_welds(spec, self.parts)

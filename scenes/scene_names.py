@@ -51,6 +51,12 @@ def describe_scene(scene: str | Path) -> SceneNames:
     return _names_of(real, real.stat().st_mtime_ns)
 
 
+def parts_of(spec: mujoco.MjSpec) -> list[str]:
+    """A scene's parts: its named free bodies (what the robot picks and the person takes)."""
+    free = mujoco.mjtJoint.mjJNT_FREE
+    return [b.name for b in spec.bodies if b.name and any(j.type == free for j in b.joints)]
+
+
 @functools.lru_cache(maxsize=32)
 def _names_of(path: Path, mtime_ns: int) -> SceneNames:
     try:
@@ -58,7 +64,7 @@ def _names_of(path: Path, mtime_ns: int) -> SceneNames:
     except Exception as exc:  # MuJoCo's parser raises a bare ValueError with its own message
         raise SceneError(f"{path}: {exc}") from None
     bodies = [b for b in spec.bodies if b.name]
-    parts = tuple(b.name for b in bodies if any(j.type == mujoco.mjtJoint.mjJNT_FREE for j in b.joints))
+    parts = tuple(parts_of(spec))
     sites = [s.name for s in spec.sites if s.name]
     return SceneNames(
         scene=path.stem,

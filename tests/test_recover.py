@@ -33,9 +33,6 @@ class TableWorld(MemoryWorld):
     def part_present(self, part: str) -> bool:
         return True
 
-    def can_reach(self, part: str) -> bool:
-        return True
-
 
 class FakePickPlace(Node):
     type_name = "fake_pick_place"
