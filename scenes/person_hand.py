@@ -4,6 +4,7 @@ moves, the part the robot offers it, and what the hand does to parts (take, put 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import mujoco
@@ -54,11 +55,9 @@ class PersonHand:
     def params(self) -> PersonParams:
         return self.body.params
 
-    def set_participant(self, participant: object) -> None:
-        """Move the hand as the participant's profile says (reach speed, reaction time)."""
-        body = getattr(getattr(participant, "profile", None), "body", None)
-        if body is not None:  # the profile's values over the defaults
-            self.body.params = PersonParams(**body)
+    def set_body(self, body: Mapping[str, float]) -> None:
+        """Move the hand with these values (a participant profile's ``body:``) over the defaults."""
+        self.body.params = PersonParams(**body)
 
     def pos(self) -> np.ndarray:
         """Where the palm is."""

@@ -35,6 +35,7 @@ held parts carried rigidly — for long learning runs), then moves the person's 
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -334,8 +335,9 @@ class MujocoWorld:
     def person_waited_s(self) -> float | None:
         return self.hand.body.waited_s
 
-    def set_participant(self, participant: object) -> None:
-        self.hand.set_participant(participant)
+    def set_person_body(self, body: Mapping[str, float]) -> None:
+        """Move the person's hand as a participant's profile says (reach speed, reaction time)."""
+        self.hand.set_body(body)
 
     def person_pick_place(self, part: str, place: str) -> None:
         """The person puts ``part`` onto ``place`` with their hand (see :meth:`PersonTasks.pick_place`)."""

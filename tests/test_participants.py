@@ -157,3 +157,16 @@ def test_unknown_participant_on_the_command_line(capsys):
 
     assert main(["run", "assembly_demo", "--participant", "nobody"]) == 2
     assert "participant 'nobody' not found" in capsys.readouterr().err
+
+
+def test_the_profiles_body_moves_the_simulated_hand():
+    from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
+    from hrc.orchestrator.runner import Runner
+    from hrc.scenes.world import MujocoWorld
+
+    world = MujocoWorld("workcell_demo", physics="kinematic")
+    tree = load_tree_text("version: 1\nname: t\nscene: workcell_demo\nroot: always_success\n")
+    default_reach = world.person.params.reach_speed
+    Runner(tree, world=world, provide={PARTICIPANT: open_participant("cautious")})
+    assert world.person.params.reach_speed == 0.25 != default_reach  # cautious.yaml: body.reach_speed
+    assert world.person.params.reaction_time_s == 0.5

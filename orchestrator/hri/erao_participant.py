@@ -118,6 +118,9 @@ class EraoParticipant(Participant):
     def from_profile(cls, doc: YMap, file: str) -> EraoParticipant:
         return cls(read_profile(doc, file))
 
+    def body(self) -> Mapping[str, float]:
+        return self.profile.body
+
     def reset(self, seed: int) -> None:
         self.rng = np.random.default_rng(np.random.SeedSequence([seed, 11]))
         self.last_emotion = "neutral"

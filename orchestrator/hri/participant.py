@@ -19,7 +19,7 @@ import sys
 from collections.abc import Mapping, Sequence
 from importlib import metadata
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any, Protocol, TextIO, runtime_checkable
 
 from hrc.errors import Diagnostic, InputError, Location, ParticipantError, TreeError
 from hrc.source import YMap, load_yaml_file
@@ -33,6 +33,15 @@ PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
 
 #: The seven emotions the ERAO paper recognises, in its order.
 EMOTIONS = ("anger", "disgust", "fear", "happiness", "neutral", "sadness", "surprise")
+
+
+@runtime_checkable
+class PersonBodyWorld(Protocol):
+    """A world with a simulated person's body, which moves as the participant's profile says."""
+
+    def set_person_body(self, body: Mapping[str, float]) -> None:
+        """Move the person's hand with these values (see :meth:`Participant.body`)."""
+        ...
 
 
 class Participant:
@@ -71,6 +80,11 @@ class Participant:
     def accept(self, part: str, requested: str | None) -> bool:
         """Whether the person accepts ``part`` when they asked for ``requested``."""
         return requested is None or part == requested
+
+    def body(self) -> Mapping[str, float]:
+        """How the person's hand moves, as their profile's ``body:`` section says (``reach_speed``,
+        ``retract_speed`` in m/s, ``reaction_time_s``); empty: as the world's person moves by default."""
+        return {}
 
     def describe(self) -> dict[str, Any]:
         return {"participant": self.name, "model": type(self).__name__}

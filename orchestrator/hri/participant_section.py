@@ -21,7 +21,7 @@ from ..node import Context
 from ..runner import tree_node_types
 from ..section import Reporter, RunSetup, Section, Session
 from ..spec import TreeSpec
-from .participant import PARTICIPANT, Participant, check_participant, open_participant
+from .participant import PARTICIPANT, Participant, PersonBodyWorld, check_participant, open_participant
 
 
 class ParticipantRun(Session):
@@ -60,7 +60,7 @@ class ParticipantSection(Section[str]):
         if participant is None:
             return None
         check_participant(participant, tree_node_types(setup.tree))  # one that cannot answer: say so now
-        set_participant = getattr(setup.world, "set_participant", None)
-        if set_participant is not None:
-            set_participant(participant)  # e.g. how fast the simulated hand moves
+        body = participant.body()
+        if body and isinstance(setup.world, PersonBodyWorld):
+            setup.world.set_person_body(body)  # e.g. how fast the simulated hand moves
         return ParticipantRun(participant)
