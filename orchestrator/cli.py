@@ -10,7 +10,9 @@
     hrc schema --out hrc-tree.schema.json
     hrc experiment erao --out results/erao --quick    # a paper's protocol: figures.json + PNGs (erao, eirl)
 
-Exit codes: 0 success; 1 an episode failed; 2 invalid input or usage; 130 interrupted (Ctrl-C).
+Exit codes: 0 success; 1 an episode failed; 2 invalid input or usage, or a file that cannot be
+written; 130 interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM), 129 hung up (SIGHUP): the
+tree was halted, the episode closed in the log and the report still written.
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ from .ports import parse_key
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
 from .spec import TreeSpec
+from .stopping import STOP, Stopped
 from .treefile import load_tree, shipped_trees
 from .validation import blackboard_keys
 from .world import MemoryWorld, WatchableWorld, World, WorldError, open_world
@@ -122,7 +125,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="hrc",
         description="Behaviour trees in YAML for human-robot collaborative assembly.",
-        epilog="Exit codes: 0 success, 1 an episode failed, 2 invalid input or usage, 130 interrupted.",
+        epilog="Exit codes: 0 success, 1 an episode failed, 2 invalid input or usage, "
+        "130/143/129 stopped by SIGINT/SIGTERM/SIGHUP.",
     )
     parser.add_argument("--version", action="version", version=f"hrc {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
@@ -242,6 +246,16 @@ def _episode_line(result: EpisodeResult) -> str:
     return line
 
 
+def _say(line: str) -> None:
+    """Print a progress line; a terminal that is gone (SIGHUP: EIO) never stops the run or its report."""
+    try:
+        print(line, flush=True)
+    except BrokenPipeError:  # `hrc run | head`: the reader has had enough (main exits 0)
+        raise
+    except OSError:
+        pass
+
+
 def _world_for(tree: TreeSpec, args: argparse.Namespace) -> World:
     """The world a run happens in: the tree's scene (or --scene) in MuJoCo, else a plain clock."""
     scene = args.scene or tree.scene
@@ -273,6 +287,14 @@ def _world_for(tree: TreeSpec, args: argparse.Namespace) -> World:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    """``hrc run``, with SIGINT, SIGTERM and SIGHUP deferred but in the tick loop: a signal at any
+    moment halts the tree or stops the run before its next episode, and the report is written."""
+    with STOP.handling(immediate=False):
+        code = _run(args)
+        return STOP.requested.exit_code if STOP.requested is not None else code
+
+
+def _run(args: argparse.Namespace) -> int:
     overrides = _parse_set(args.set)
     tree = load_tree(args.tree, blackboard_keys=overrides)
     if tree.root is None:
@@ -281,8 +303,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     for path in (args.log, args.report):
         if path is not None and not Path(path).parent.exists():
             raise UsageError(f"cannot write {path}: folder {Path(path).parent} does not exist")
-    on_episode = None if args.quiet else (lambda r: print(_episode_line(r), flush=True))
+    on_episode = None if args.quiet else (lambda r: _say(_episode_line(r)))
     log_stream = None
+    log_closed_error: str | None = None
     try:
         if args.log is not None:
             try:
@@ -306,13 +329,25 @@ def cmd_run(args: argparse.Namespace) -> int:
             raise UsageError(str(exc)) from None
     finally:
         if log_stream is not None:
-            log_stream.close()
+            try:
+                log_stream.close()  # a buffered log flushes here: a full disk shows here too
+            except OSError as exc:
+                log_closed_error = f"{type(exc).__name__}: {exc}"
+    if result.log_error is None and log_closed_error is not None:
+        result.log_error = log_closed_error
     summary = result.report()["summary"]
-    print(
+    _say(
         f"{tree.name}: {summary['succeeded']}/{summary['episodes']} episodes succeeded"
         f" (seed {args.seed}, {summary['sim_time_s']:.2f} s simulated)"
-        + (" — interrupted" if result.interrupted else "")
+        + (f" — {result.stopped_by}" if result.stopped_by else "")
     )
+    if result.log_error is not None:
+        print(
+            f"hrc: error: cannot write the event log {args.log}: {result.log_error}; logging stopped"
+            f" there and the run stopped at the end of that episode ({len(result.episodes)} ran)"
+            + (f"; the report {args.report} is complete" if args.report is not None else ""),
+            file=sys.stderr,
+        )
     if args.report is not None:
         try:
             write_json_atomic(args.report, result.report())
@@ -410,10 +445,17 @@ def cmd_experiment(args: argparse.Namespace) -> int:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise UsageError(f"cannot create {args.out}: {exc.strerror}") from None
+    stopped: Stopped | None = None
     try:
-        figures = run_experiment(args.name, out, quick=args.quick, seed=args.seed, progress=_progress_bar)
+        with STOP.handling(immediate=True):  # each run closes its episode, then the experiment stops
+            figures = run_experiment(args.name, out, quick=args.quick, seed=args.seed, progress=_progress_bar)
+    except Stopped as stop:
+        stopped = stop
     finally:
         sys.stderr.write("\n")
+    if stopped is not None:
+        print(f"hrc: experiment {args.name} {stopped.reason} ({stopped.signal_name})", file=sys.stderr)
+        return stopped.exit_code
     print(f"{args.name} ({'quick' if args.quick else 'full'}, seed {args.seed}): figures in {out}")
     for line in summary(args.name, figures):
         print(line)
@@ -452,5 +494,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("hrc: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except Stopped as stop:  # a signal outside a run's episodes, in code that stops at once
+        print(f"hrc: {stop.reason} ({stop.signal_name})", file=sys.stderr)
+        return stop.exit_code
     except BrokenPipeError:  # `hrc show ... | head`
         return EXIT_OK

@@ -2,8 +2,10 @@
 
 The runner builds the tree afresh for every episode, ticks it once per control period and lets
 the world advance between ticks, until the root finishes or the simulated-time limit is reached.
-On that limit, on Ctrl-C or on an error in a node, it halts the tree so that every running
-node's ``terminate`` runs. A run is deterministic for a seed: the same events and the same report
+On that limit, on Ctrl-C (or SIGTERM, SIGHUP: :mod:`hrc.orchestrator.stopping`) or on an error in
+a node, it halts the tree so that every running node's ``terminate`` runs; a stop ends the run
+after that episode is closed, and a failed event-log write ends it after the episode has
+finished by itself. A run is deterministic for a seed: the same events and the same report
 (but for the wall-clock fields ``wall_time_s`` and ``rtf``). Every episode starts from the
 file's ``blackboard:`` values. The tree's sections take part through their sessions
 (:class:`~hrc.orchestrator.section.Session`): ``carry:`` keys start where the episode before
@@ -36,6 +38,7 @@ from .node import Context
 from .registry import Registry
 from .section import RunSetup, Session
 from .spec import TreeSpec
+from .stopping import SIGNALS, STOP, Stopped
 from .tree_node import TreeNode
 from .world import MemoryWorld, World, open_world
 
@@ -66,7 +69,7 @@ class EpisodeResult:
     episode: int
     seed: int
     status: str  # "SUCCESS" or "FAILURE"
-    stop_reason: str  # "finished", "time_limit", "interrupted" or "error"
+    stop_reason: str  # "finished", "time_limit", "error", or "interrupted", "terminated", "hangup"
     sim_time_s: float
     wall_time_s: float
     ticks: int
@@ -112,6 +115,17 @@ class RunResult:
     world: dict[str, Any]
     time_limit_s: float
     interrupted: bool = False
+    #: What stopped the run early: "interrupted" (SIGINT, Ctrl-C), "terminated" (SIGTERM) or
+    #: "hangup" (SIGHUP); None when it was not stopped.
+    stopped_by: str | None = None
+    #: Why the event log stopped logging (a write failed: a full disk...), then the run stopped
+    #: at the end of that episode; None when every event was written.
+    log_error: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.interrupted and self.stopped_by is None:
+            self.stopped_by = "interrupted"
+        self.interrupted = self.stopped_by is not None
 
     @property
     def ok(self) -> bool:
@@ -120,9 +134,12 @@ class RunResult:
 
     @property
     def exit_code(self) -> int:
-        """0 when every episode succeeded, 1 when any failed, 130 when interrupted."""
-        if self.interrupted:
-            return 130
+        """0 when every episode succeeded, 1 when any failed; 130, 143 or 129 when stopped by
+        SIGINT, SIGTERM or SIGHUP; 2 when the event log could not be written."""
+        if self.stopped_by is not None:
+            return _EXIT_OF_STOP[self.stopped_by]
+        if self.log_error is not None:
+            return 2
         return 0 if self.ok else 1
 
     def report(self) -> dict[str, Any]:
@@ -144,6 +161,8 @@ class RunResult:
                 "failed": n - succeeded,
                 "success_rate": succeeded / n if n else 0.0,
                 "interrupted": self.interrupted,
+                **({"stopped_by": self.stopped_by} if self.stopped_by else {}),
+                **({"log_error": self.log_error} if self.log_error else {}),
                 "sim_time_s": round(sim, 9),
                 "wall_time_s": wall,
                 "ticks": sum(e.ticks for e in self.episodes),
@@ -154,6 +173,12 @@ class RunResult:
 
     def write_report(self, path: str | Path) -> None:
         write_json_atomic(path, self.report())
+
+
+_EXIT_OF_STOP = dict(SIGNALS.values())
+
+
+_STOP_REASONS = set(_EXIT_OF_STOP)  # "interrupted", "terminated", "hangup"
 
 
 def merge_outcomes(many: Any) -> dict[str, dict[str, Any]]:
@@ -177,11 +202,40 @@ def write_json_atomic(path: str | Path, data: Any) -> None:
     tmp.replace(path)
 
 
-class EventLog:
-    """Writes events as JSON lines: ``{"t": 0.04, "tick": 2, "episode": 0, "event": "status", ...}``."""
+class _LogStream:
+    """The event log's stream, guarded: a write is never cut by a signal (it is deferred), and a
+    write that fails (a full disk, a closed pipe) never reaches the tree, whose task goes on —
+    logging stops and the error is kept (``error``) for the runner to end the run at the end of
+    the episode."""
 
     def __init__(self, stream: IO[str]):
         self.stream = stream
+        self.error: str | None = None
+
+    def write(self, text: str) -> None:
+        if self.error is not None:
+            return
+        outer = STOP.hold()
+        try:
+            self.stream.write(text)
+        except (OSError, ValueError) as exc:  # ValueError: a closed stream, an encoding
+            self.error = f"{type(exc).__name__}: {exc}"
+        finally:
+            STOP.release(outer)
+
+
+class EventLog:
+    """Writes events as JSON lines: ``{"t": 0.04, "tick": 2, "episode": 0, "event": "status", ...}``.
+
+    A failed write is not raised: logging stops and ``error`` says why (see :class:`Runner`)."""
+
+    def __init__(self, stream: IO[str]):
+        self.stream = _LogStream(stream)
+
+    @property
+    def error(self) -> str | None:
+        """Why logging stopped (the first failed write), or None."""
+        return self.stream.error
 
     def write(self, event: dict[str, Any]) -> None:
         self.stream.write(json.dumps(event, default=_json_default, separators=(",", ":")) + "\n")
@@ -349,25 +403,38 @@ class Runner:
         """Run ``episodes`` episodes; episode k always gets the same seed for a given ``seed``."""
         if episodes < 1:
             raise ValueError(f"episodes must be >= 1, got {episodes!r}")
+        with STOP.deferred():  # a stop (a signal) is raised in the tick loop only
+            return self._run(episodes, seed)
+
+    def _run(self, episodes: int, seed: int) -> RunResult:
         results: list[EpisodeResult] = []
-        interrupted = False
+        stopped_by: str | None = None
         for session in self.sessions:
             session.start_run(seed)
         try:
             for index in range(episodes):
+                if STOP.requested is not None:  # a signal between episodes or before the first
+                    break
                 result = self.run_episode(index, seed)
                 results.append(result)
                 if self.on_episode is not None:
                     self.on_episode(result)
-                if result.stop_reason == "interrupted":
-                    interrupted = True
+                if result.stop_reason in _STOP_REASONS:
+                    stopped_by = result.stop_reason
                     break
+                if self.log is not None and self.log.error is not None:
+                    break  # the episode has finished by itself; the next one would go unlogged
         finally:
             self.world.close()
         world = self.world.describe()
         for session in self.sessions:
             world = {**world, **session.end_run()}
-        return RunResult(self.tree, seed, results, world, self.time_limit_s, interrupted)
+        if STOP.requested is not None:
+            stopped_by = STOP.requested.reason
+        log_error = self.log.error if self.log is not None else None
+        return RunResult(
+            self.tree, seed, results, world, self.time_limit_s, stopped_by=stopped_by, log_error=log_error
+        )
 
     def run_episode(self, index: int, seed: int) -> EpisodeResult:
         """Run episode ``index`` of a run seeded with ``seed``."""
@@ -385,26 +452,29 @@ class Runner:
             episode = _Episode(root, context, self.log)
             context.emit = episode.emit
             episode.emit({"event": "episode_start", "seed": eseed, "tree": self.tree.name})
-            for node in root.iterate():
-                try:
-                    node.setup()
-                except Exception as exc:
-                    if isinstance(node, TreeNode):
-                        episode.raised(node, exc)
-                    raise
-            limit = self.time_limit_s - 1e-9
-            while True:
-                episode.tick()
-                if root.status is _SUCCESS or root.status is _FAILURE:
-                    break
-                if world.time_s >= limit:
-                    stop_reason = "time_limit"
-                    break
-                world.advance()
-                for event in world.pop_events():
-                    episode.emit(event)
+            with STOP.interruptible():  # a signal stops the tree here, even in a blocked tick
+                for node in root.iterate():
+                    try:
+                        node.setup()
+                    except Exception as exc:
+                        if isinstance(node, TreeNode):
+                            episode.raised(node, exc)
+                        raise
+                limit = self.time_limit_s - 1e-9
+                while True:
+                    episode.tick()
+                    if root.status is _SUCCESS or root.status is _FAILURE:
+                        break
+                    if world.time_s >= limit:
+                        stop_reason = "time_limit"
+                        break
+                    world.advance()
+                    for event in world.pop_events():
+                        episode.emit(event)
         except KeyboardInterrupt:
             stop_reason = "interrupted"
+        except Stopped as stop:
+            stop_reason = stop.reason
         except Exception as exc:
             where = episode.node_that_raised(exc) if episode is not None else None
             stop_reason = "error"

@@ -1,0 +1,273 @@
+"""Reports that survive: SIGINT, SIGTERM and SIGHUP at any moment of ``hrc run`` (in a tick, in
+the per-episode profile save) and of ``hrc experiment`` end with the report written, the started
+episode closed in the log and exit 130 / 143 / 129; a failing event log never aborts the task.
+
+No sleeps: each test waits for the run to reach the moment it signals by reading the run's log
+from a pipe, or has the run signal itself from inside the profile save."""
+
+from __future__ import annotations
+
+import errno
+import io
+import json
+import os
+import select
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hrc.orchestrator import cli, load_tree_text
+from hrc.orchestrator.cli import main
+from hrc.orchestrator.runner import Runner
+from hrc.orchestrator.world import MemoryWorld
+
+REPO = Path(__file__).parents[1]
+FOREVER = "version: 1\nroot:\n  repeat: {times: 1000000000, child: always_success}\n"
+EXITS = {
+    signal.SIGINT: (130, "interrupted"),
+    signal.SIGTERM: (143, "terminated"),
+    signal.SIGHUP: (129, "hangup"),
+}
+
+
+def log_lines(text: str) -> list[dict]:
+    return [json.loads(line) for line in text.splitlines() if line.startswith("{")]
+
+
+def wait_for_first_line(proc: subprocess.Popen) -> str:
+    assert proc.stdout is not None
+    ready, _, _ = select.select([proc.stdout], [], [], 120)  # a guard against a hang, not a timing
+    assert ready, "the run printed nothing"
+    return proc.stdout.readline()
+
+
+@pytest.mark.parametrize("signum", list(EXITS), ids=lambda s: signal.Signals(s).name)
+def test_each_signal_in_a_tick_halts_the_tree_closes_the_episode_and_writes_the_report(tmp_path, signum):
+    tree = tmp_path / "forever.yaml"
+    tree.write_text(FOREVER)
+    report = tmp_path / "r.json"
+    args = ["run", str(tree), "--time-limit", "1e9", "--episodes", "3", "--log", "/dev/stdout"]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "hrc", *args, "--report", str(report)],
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    first = wait_for_first_line(proc)  # the run has started once the log has reached the pipe
+    assert '"event":"episode_start"' in first
+    proc.send_signal(signum)
+    out, err = proc.communicate(timeout=120)
+    code, reason = EXITS[signum]
+    assert proc.returncode == code, err
+    assert "Traceback" not in err
+    events = log_lines(first + out)
+    assert events[-1]["event"] == "episode_end" and events[-1]["stop_reason"] == reason
+    assert [e["event"] for e in events].count("episode_start") == 1  # no episode after the stop
+    assert any(e.get("to") == "HALTED" for e in events)  # the running repeat was halted
+    data = json.loads(report.read_text())
+    assert [e["stop_reason"] for e in data["episodes"]] == [reason]
+    assert data["summary"]["interrupted"] is True and data["summary"]["stopped_by"] == reason
+    assert f"— {reason}" in out
+
+
+PLUGIN = '''
+import os, signal
+from hrc.policies import Decision, Param, Policy
+
+
+class SignalOnSave(Policy):
+    """Always the first option; sends its process the signals it is given while it is saved."""
+
+    kind = "signal_on_save"
+    params = (Param("signals", str, "", "signal numbers, comma-separated"),)
+
+    def __init__(self, rng=None, **config):
+        super().__init__(rng, **config)
+        self.saves = 0
+
+    def act(self, observation, options):
+        return Decision(options[0], tuple(options), dict(observation))
+
+    def learn(self, decision, reward, next_observation=None):
+        return {}
+
+    def state(self):
+        for signum in self.config["signals"].split(","):
+            os.kill(os.getpid(), int(signum))  # the handler runs here, in the middle of the save
+        self.saves += 1
+        return {"saves": self.saves}
+
+    def load(self, state):
+        self.saves = int(state["saves"])
+'''
+
+
+def plugin_site(tmp_path: Path) -> Path:
+    site = tmp_path / "site"
+    (site / "signal_plugin-0.1.dist-info").mkdir(parents=True)
+    (site / "signal_plugin-0.1.dist-info" / "METADATA").write_text(
+        "Metadata-Version: 2.1\nName: signal-plugin\nVersion: 0.1\n"
+    )
+    (site / "signal_plugin-0.1.dist-info" / "entry_points.txt").write_text(
+        "[hrc_orchestrator.policies]\nsignal_on_save = signal_plugin:SignalOnSave\n"
+    )
+    (site / "signal_plugin.py").write_text(PLUGIN)
+    return site
+
+
+@pytest.mark.parametrize(
+    "signals", [[signal.SIGINT], [signal.SIGTERM, signal.SIGINT]], ids=["SIGINT", "SIGTERM-then-SIGINT"]
+)
+def test_a_signal_during_the_profile_save_lets_the_save_finish_then_stops_with_the_report(tmp_path, signals):
+    tree = tmp_path / "learn.yaml"
+    tree.write_text(
+        "version: 1\nname: learn\npolicies:\n"
+        f"  pick: {{kind: signal_on_save, signals: '{','.join(str(int(s)) for s in signals)}'}}\n"
+        "root:\n  choose:\n    policy: pick\n    children:\n"
+        "      - always_success: {name: a}\n      - always_success: {name: b}\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-m", "hrc", "run", str(tree), "--episodes", "3", "--profile-dir", "prof",
+         "--log", "log.jsonl", "--report", "r.json"],
+        env={**os.environ, "PYTHONPATH": str(plugin_site(tmp_path))},
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    code, reason = EXITS[signals[0]]  # the first signal decides; the second changes nothing
+    assert out.returncode == code, out.stderr
+    assert "Traceback" not in out.stderr
+    report = json.loads((tmp_path / "r.json").read_text())
+    # episode 0 had finished by itself; the run stopped after its save, before episode 1
+    assert [(e["status"], e["stop_reason"]) for e in report["episodes"]] == [("SUCCESS", "finished")]
+    assert report["summary"]["stopped_by"] == reason
+    events = log_lines((tmp_path / "log.jsonl").read_text())
+    assert events[-1]["event"] == "episode_end" and events[-1]["episode"] == 0
+    with np.load(tmp_path / "prof" / "pick.npz", allow_pickle=False) as saved:  # the whole save
+        assert json.loads(saved["__plain__"].tobytes()) == {"saves": 1}
+    assert sorted(p.name for p in (tmp_path / "prof").iterdir()) == ["pick.npz"]  # no litter
+
+
+EXPERIMENT = '''
+import sys
+from pathlib import Path
+from hrc.orchestrator import load_tree_text
+from hrc.orchestrator.runner import Runner
+from hrc.orchestrator.world import MemoryWorld
+
+
+def run(out, quick, seed, progress):
+    tree = load_tree_text(Path(sys.argv[1]).read_text())
+    for k in range(2):
+        result = Runner(tree, world=MemoryWorld(), time_limit_s=1e9, log=sys.stdout).run(3, k)
+        print("the experiment went on after a stopped run", result.stopped_by, flush=True)
+    return {}
+
+
+def summary(figures):
+    return []
+'''
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP], ids=lambda s: signal.Signals(s).name)
+def test_a_signal_in_an_experiment_closes_the_episode_and_stops_the_experiment(tmp_path, signum):
+    (tmp_path / "probe_experiment.py").write_text(EXPERIMENT)
+    tree = tmp_path / "forever.yaml"
+    tree.write_text(FOREVER)
+    script = (
+        "import sys; sys.path.insert(0, sys.argv[2]); from hrc.orchestrator import experiments;"
+        "experiments.EXPERIMENTS['probe'] = 'probe_experiment';"
+        "from hrc.orchestrator.cli import main; sys.exit(main(['experiment', 'probe', '--out', sys.argv[3]]))"
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-c", script, str(tree), str(tmp_path), str(tmp_path / "out")],
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    first = wait_for_first_line(proc)
+    assert '"event":"episode_start"' in first
+    proc.send_signal(signum)
+    out, err = proc.communicate(timeout=120)
+    code, reason = EXITS[signum]
+    assert proc.returncode == code, err
+    assert "Traceback" not in err and f"hrc: experiment probe {reason}" in err
+    assert "went on" not in out
+    events = log_lines(first + out)
+    assert events[-1]["event"] == "episode_end" and events[-1]["stop_reason"] == reason
+
+
+class FullDisk(io.StringIO):
+    """A log stream on a disk that fills up after ``room`` writes (then every write fails)."""
+
+    def __init__(self, room: int):
+        super().__init__()
+        self.room = room
+
+    def write(self, text: str) -> int:
+        if self.room <= 0:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        self.room -= 1
+        return super().write(text)
+
+
+MOTION = (
+    "version: 1\nroot:\n  sequence:\n    - wait: {seconds: 1.0, name: move}\n"
+    "    - always_success: {name: done}\n"
+)
+
+
+def test_a_failing_log_write_never_aborts_the_task_the_run_stops_after_the_episode():
+    stream = FullDisk(room=3)  # the episode's start and two status events, then a full disk
+    runner = Runner(load_tree_text(MOTION), world=MemoryWorld(0.1), log=stream)
+    result = runner.run(episodes=3)
+    [episode] = result.episodes  # the task went on to its end; no episode after it
+    assert (episode.status, episode.stop_reason, episode.error) == ("SUCCESS", "finished", None)
+    assert episode.sim_time_s == 1.0 and episode.outcomes["always_success"]["SUCCESS"] == 1
+    assert result.log_error == "OSError: [Errno 28] No space left on device"
+    assert result.exit_code == 2 and not result.interrupted
+    assert result.report()["summary"]["log_error"] == result.log_error
+    assert len(stream.getvalue().splitlines()) == 3
+
+
+def test_hrc_run_with_a_log_on_a_full_disk_says_so_writes_the_report_and_exits_2(
+    tmp_path, monkeypatch, capsys
+):
+    class FullDiskRunner(Runner):  # the log file the CLI opened, as if on a disk that is full
+        def __init__(self, *args, log=None, **kwargs):
+            super().__init__(*args, log=FullDisk(room=2), **kwargs)
+
+    monkeypatch.setattr(cli, "Runner", FullDiskRunner)
+    tree = tmp_path / "motion.yaml"
+    tree.write_text(MOTION)
+    log, report = tmp_path / "events.jsonl", tmp_path / "r.json"
+    code = main(["run", str(tree), "--episodes", "2", "--log", str(log), "--report", str(report)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert f"cannot write the event log {log}: OSError: [Errno 28] No space left on device" in err
+    assert "Traceback" not in err
+    data = json.loads(report.read_text())
+    assert [(e["status"], e["stop_reason"]) for e in data["episodes"]] == [("SUCCESS", "finished")]
+    assert "No space left" in data["summary"]["log_error"]
+
+
+def test_a_log_whose_close_fails_is_a_log_error_too(tmp_path, monkeypatch, capsys):
+    class CloseFails(io.StringIO):
+        def close(self) -> None:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    # a buffered file flushes at close: a full disk may show only there
+    monkeypatch.setattr(cli, "open", lambda *args, **kwargs: CloseFails(), raising=False)
+    tree = tmp_path / "motion.yaml"
+    tree.write_text(MOTION)
+    code = main(["run", str(tree), "--log", str(tmp_path / "e.jsonl"), "--report", str(tmp_path / "r.json")])
+    err = capsys.readouterr().err
+    assert code == 2 and "cannot write the event log" in err and "No space left" in err
+    assert json.loads((tmp_path / "r.json").read_text())["summary"]["succeeded"] == 1
