@@ -70,16 +70,16 @@ class StopControl:
             return
         previous: dict[int, Any] = {}
         outer = self.immediate
-        self.immediate = False
+        self.installed, self.requested, self.immediate = True, None, False
         try:
             for signum in SIGNALS:
                 previous[signum] = signal.signal(signum, self._handler)
-            self.installed, self.requested, self.immediate = True, None, immediate
+            self.immediate = immediate
             yield self
         finally:
             self.immediate = False
-            for signum, handler in previous.items():
-                signal.signal(signum, handler)
+            for signum, handler in previous.items():  # None: a handler set outside Python
+                signal.signal(signum, signal.SIG_DFL if handler is None else handler)
             self.installed, self.requested, self.immediate = False, None, outer
 
     @contextmanager

@@ -77,6 +77,7 @@ def test_each_signal_in_a_tick_halts_the_tree_closes_the_episode_and_writes_the_
 
 PLUGIN = '''
 import os, signal
+from hrc.orchestrator.section import Section
 from hrc.policies import Decision, Param, Policy
 
 
@@ -104,6 +105,21 @@ class SignalOnSave(Policy):
 
     def load(self, state):
         self.saves = int(state["saves"])
+
+
+class SignalAtOpen(Section):
+    """``signal_at_open: N``: the run sends itself signal N while it is set up."""
+
+    key = "signal_at_open"
+    doc = "a signal the run sends itself while it is set up"
+
+    def read(self, value, loc, tree, report):
+        return value
+
+    def open(self, value, setup):
+        if value:
+            os.kill(os.getpid(), int(value))
+        return None
 '''
 
 
@@ -115,15 +131,25 @@ def plugin_site(tmp_path: Path) -> Path:
     )
     (site / "signal_plugin-0.1.dist-info" / "entry_points.txt").write_text(
         "[hrc_orchestrator.policies]\nsignal_on_save = signal_plugin:SignalOnSave\n"
+        "[hrc_orchestrator.sections]\nsignal_at_open = signal_plugin:SignalAtOpen\n"
     )
     (site / "signal_plugin.py").write_text(PLUGIN)
     return site
 
 
-@pytest.mark.parametrize(
-    "signals", [[signal.SIGINT], [signal.SIGTERM, signal.SIGINT]], ids=["SIGINT", "SIGTERM-then-SIGINT"]
-)
-def test_a_signal_during_the_profile_save_lets_the_save_finish_then_stops_with_the_report(tmp_path, signals):
+def run_with_plugin(tmp_path: Path, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "hrc", "run", *args, "--log", "log.jsonl", "--report", "r.json"],
+        env={**os.environ, "PYTHONPATH": str(plugin_site(tmp_path))},
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+def test_a_signal_during_the_profile_save_lets_the_save_finish_then_stops_with_the_report(tmp_path):
+    signals = [signal.SIGINT, signal.SIGTERM]  # Ctrl-C, then a second signal while stopping
     tree = tmp_path / "learn.yaml"
     tree.write_text(
         "version: 1\nname: learn\npolicies:\n"
@@ -131,15 +157,7 @@ def test_a_signal_during_the_profile_save_lets_the_save_finish_then_stops_with_t
         "root:\n  choose:\n    policy: pick\n    children:\n"
         "      - always_success: {name: a}\n      - always_success: {name: b}\n"
     )
-    out = subprocess.run(
-        [sys.executable, "-m", "hrc", "run", str(tree), "--episodes", "3", "--profile-dir", "prof",
-         "--log", "log.jsonl", "--report", "r.json"],
-        env={**os.environ, "PYTHONPATH": str(plugin_site(tmp_path))},
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    out = run_with_plugin(tmp_path, str(tree), "--episodes", "3", "--profile-dir", "prof")
     code, reason = EXITS[signals[0]]  # the first signal decides; the second changes nothing
     assert out.returncode == code, out.stderr
     assert "Traceback" not in out.stderr
@@ -152,6 +170,43 @@ def test_a_signal_during_the_profile_save_lets_the_save_finish_then_stops_with_t
     with np.load(tmp_path / "prof" / "pick.npz", allow_pickle=False) as saved:  # the whole save
         assert json.loads(saved["__plain__"].tobytes()) == {"saves": 1}
     assert sorted(p.name for p in (tmp_path / "prof").iterdir()) == ["pick.npz"]  # no litter
+
+
+def test_a_signal_while_the_run_is_set_up_stops_it_before_its_first_episode_with_a_report(tmp_path):
+    tree = tmp_path / "t.yaml"
+    tree.write_text(f"version: 1\nsignal_at_open: {int(signal.SIGHUP)}\nroot: always_success\n")
+    out = run_with_plugin(tmp_path, str(tree), "--episodes", "2")
+    assert out.returncode == 129, out.stderr
+    assert "Traceback" not in out.stderr
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert report["episodes"] == [] and report["summary"]["stopped_by"] == "hangup"
+    assert (tmp_path / "log.jsonl").read_text() == ""  # no episode started
+
+
+def test_a_signal_while_a_tick_is_blocked_on_the_person_at_the_terminal(tmp_path):
+    tree = tmp_path / "ask.yaml"
+    tree.write_text(
+        "version: 1\nblackboard: {parts: [base, roof]}\n"
+        'root:\n  request_part: {parts: "{parts}", part: wanted}\n'
+    )
+    logged = ["--log", str(tmp_path / "log.jsonl"), "--report", str(tmp_path / "r.json")]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "hrc", "run", str(tree), "--participant", "interactive", *logged],
+        cwd=REPO,
+        stdin=subprocess.PIPE,  # open, and nobody types: the tick waits in readline()
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert wait_for_first_line(proc) == "Which part do you want next?\n"
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 143, err
+    assert "Traceback" not in err
+    [episode] = json.loads((tmp_path / "r.json").read_text())["episodes"]
+    assert episode["stop_reason"] == "terminated"
+    events = log_lines((tmp_path / "log.jsonl").read_text())
+    assert events[-1]["event"] == "episode_end" and events[-1]["stop_reason"] == "terminated"
 
 
 EXPERIMENT = '''
