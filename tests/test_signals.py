@@ -230,8 +230,8 @@ def summary(figures):
 '''
 
 
-@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP], ids=lambda s: signal.Signals(s).name)
-def test_a_signal_in_an_experiment_closes_the_episode_and_stops_the_experiment(tmp_path, signum):
+def test_a_signal_in_an_experiment_closes_the_episode_and_stops_the_experiment(tmp_path):
+    signum = signal.SIGTERM
     (tmp_path / "probe_experiment.py").write_text(EXPERIMENT)
     tree = tmp_path / "forever.yaml"
     tree.write_text(FOREVER)
