@@ -326,3 +326,27 @@ def test_a_log_whose_close_fails_is_a_log_error_too(tmp_path, monkeypatch, capsy
     err = capsys.readouterr().err
     assert code == 2 and "cannot write the event log" in err and "No space left" in err
     assert json.loads((tmp_path / "r.json").read_text())["summary"]["succeeded"] == 1
+
+
+def test_a_signal_while_the_report_is_written_lets_it_finish(tmp_path, monkeypatch, capsys):
+    class SignalWhenWritten:  # turned into JSON (like a numpy array) as the report is written
+        def tolist(self) -> list[int]:
+            os.kill(os.getpid(), signal.SIGTERM)  # main() has the handlers installed: no kill
+            return [1, 2, 3]
+
+    class ReportSignals(Runner):
+        def run(self, episodes: int = 1, seed: int = 0):
+            result = super().run(episodes, seed)
+            result.episodes[-1].record["probe"] = SignalWhenWritten()
+            return result
+
+    monkeypatch.setattr(cli, "Runner", ReportSignals)
+    tree = tmp_path / "motion.yaml"
+    tree.write_text(MOTION)
+    report = tmp_path / "r.json"
+    before = signal.getsignal(signal.SIGTERM)
+    code = main(["run", str(tree), "--report", str(report)])
+    assert code == 143, capsys.readouterr().err
+    data = json.loads(report.read_text())  # the whole report, though the signal came in the middle
+    assert data["episodes"][0]["probe"] == [1, 2, 3] and data["summary"]["succeeded"] == 1
+    assert signal.getsignal(signal.SIGTERM) is before  # the previous handler is back

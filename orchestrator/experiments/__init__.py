@@ -8,6 +8,12 @@ knows no experiment's figures). They are imported only when run (they need matpl
     from hrc.orchestrator.experiments import run_experiment, summary
     figures = run_experiment("erao", Path("out"), quick=True, seed=0, progress=None)
     print("\n".join(summary("erao", figures)))
+
+Under ``hrc experiment``, SIGINT, SIGTERM and SIGHUP stop the experiment: the run in progress
+halts its tree, closes its episode and saves its profile, then ``Runner.run`` raises
+:class:`~hrc.orchestrator.stopping.Stopped` (a ``BaseException``, like ``KeyboardInterrupt``)
+instead of returning, and the command exits 130, 143 or 129. An experiment never catches it: it
+never reaches code that would take the stopped run for a finished one.
 """
 
 from __future__ import annotations
