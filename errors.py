@@ -35,9 +35,57 @@ one :class:`TreeError` with the list.
 from __future__ import annotations
 
 import difflib
+import math
+import sys
 from collections.abc import Iterable
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import Any
+
+#: How many characters of a name from the input a diagnostic shows before an ellipsis.
+MAX_SHOWN = 60
+
+
+def escape(text: str) -> str:
+    """``text`` with control and escape characters written as Python escapes (``\\x1b``,
+    ``\\n``), so that a name from a file can never move the cursor or recolour a terminal."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
+def shown(name: object, limit: int = MAX_SHOWN) -> str:
+    """A name from the input as a diagnostic shows it: escaped (:func:`escape`) and cut to
+    ``limit`` characters with an ellipsis.
+
+    >>> shown("bell" + chr(7)), shown("x" * 70)[-4:]
+    ('bell\\\\x07', 'xxx…')
+    """
+    text = escape(name if isinstance(name, str) else str(name))
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def is_finite(value: int | float) -> bool:
+    """Whether a number is finite and usable as a float (``10**400`` as an integer is not)."""
+    if isinstance(value, int):
+        return -sys.float_info.max <= value <= sys.float_info.max
+    return math.isfinite(value)
+
+
+def nonfinite(value: Any, depth: int = 0) -> str | None:
+    """``nan``, ``inf`` or ``-inf`` (or an integer too large for a float) when ``value`` is or
+    holds one (in a list or a mapping), else None: such a number never reaches the robot."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, int | float):
+        if is_finite(value):
+            return None
+        return "a number too large" if isinstance(value, int) else repr(float(value))
+    if depth < 64 and isinstance(value, list | tuple):
+        return next((bad for item in value if (bad := nonfinite(item, depth + 1)) is not None), None)
+    if depth < 64 and isinstance(value, dict):
+        return next((bad for item in value.values() if (bad := nonfinite(item, depth + 1)) is not None), None)
+    return None
 
 
 @dataclass(frozen=True)
@@ -62,10 +110,16 @@ class Diagnostic:
     severity: str = "error"
 
     def __str__(self) -> str:
-        text = f"{self.location}: {self.severity}: {self.message}"
+        # Names from the input are escaped where they are quoted (shown()); this is the net
+        # under that: no control character of a message reaches the terminal raw.
+        text = f"{self.location}: {self.severity}: {_lines(self.message)}"
         if self.hint:
-            text += f"\n  hint: {self.hint}"
+            text += f"\n  hint: {_lines(self.hint)}"
         return text
+
+
+def _lines(text: str) -> str:
+    return "\n".join(escape(line) for line in text.split("\n"))
 
 
 class HrcError(Exception):
@@ -132,18 +186,22 @@ def did_you_mean(word: str, candidates: Iterable[str], synonyms: dict[str, str] 
     >>> did_you_mean("sequnce", ["sequence", "selector"])
     "did you mean 'sequence'?"
     """
+    if not isinstance(word, str):  # a key of a YAML mapping may be a number, a date, null
+        word = str(word)
+    if len(word) > 4 * MAX_SHOWN:  # no misspelling is that long (and difflib is quadratic)
+        return None
     if synonyms and word.lower() in synonyms:
         return f"did you mean '{synonyms[word.lower()]}'?"
-    pool = list(candidates)
+    pool = [c for c in candidates if isinstance(c, str)]
     lowered = {c.lower(): c for c in pool}
     if word.lower() in lowered:
-        return f"did you mean '{lowered[word.lower()]}'? (names are case-sensitive)"
+        return f"did you mean '{shown(lowered[word.lower()])}'? (names are case-sensitive)"
     close = difflib.get_close_matches(word, pool, n=3, cutoff=0.6)
     if not close:
         return None
     if len(close) == 1:
-        return f"did you mean '{close[0]}'?"
-    return "did you mean " + " or ".join(f"'{c}'" for c in close) + "?"
+        return f"did you mean '{shown(close[0])}'?"
+    return "did you mean " + " or ".join(f"'{shown(c)}'" for c in close) + "?"
 
 
 class FailureReason(StrEnum):

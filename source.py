@@ -18,6 +18,7 @@ document that expands (through aliases) to more than ``MAX_NODES`` values. PyYAM
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +30,8 @@ MAX_FILE_BYTES = 1_000_000
 MAX_DEPTH = 64
 MAX_ALIASES = 256
 MAX_NODES = 200_000
+#: Integers past this (about 4300 decimal digits) cannot even be printed by Python; refused.
+MAX_INT_BITS = 14_000
 
 _SCALAR_TAGS = {
     "tag:yaml.org,2002:str",
@@ -83,7 +86,9 @@ class _Refused(Exception):
 
 
 class _BoundedLoader(yaml.SafeLoader):
-    """SafeLoader's composer with a bound on alias uses and nesting depth."""
+    """SafeLoader's composer with a bound on alias uses and nesting depth; ``1e-3`` is a number
+    (as in YAML 1.2), not the text YAML 1.1 reads, so that ``1e309`` is an infinity that numeric
+    ports refuse rather than a string."""
 
     def __init__(self, stream: str):
         super().__init__(stream)
@@ -108,6 +113,11 @@ class _BoundedLoader(yaml.SafeLoader):
             self.depth -= 1
 
 
+_BoundedLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9][0-9_]*[eE][-+]?[0-9]+$"), list("-+0123456789")
+)
+
+
 def _loc(file: str, mark: Any) -> Location:
     return Location(file, mark.line + 1, mark.column + 1)
 
@@ -130,7 +140,20 @@ class _Converter:
         loc = _loc(self.file, node.start_mark)
         if isinstance(node, yaml.ScalarNode):
             if node.tag in _SCALAR_TAGS:
-                return self.loader.construct_object(node)
+                try:
+                    value = self.loader.construct_object(node)
+                    if isinstance(value, int) and value.bit_length() > MAX_INT_BITS:
+                        raise ValueError("too large")  # 0x... is read, but cannot be printed
+                    return value
+                except ValueError:  # Python refuses to convert integers of more than 4300 digits
+                    self.diagnostics.append(
+                        Diagnostic(
+                            loc,
+                            f"number too large ({len(node.value)} characters)",
+                            "write a number of at most a few dozen digits",
+                        )
+                    )
+                    return None
             if node.tag == _TIMESTAMP:  # an unquoted date stays the text the user wrote
                 return node.value
             self.diagnostics.append(
@@ -193,7 +216,10 @@ def load_yaml_text(text: str, file: str) -> Any:
         raise TreeError(
             [Diagnostic(Location(file, 1, 1), f"file is larger than {MAX_FILE_BYTES} bytes; refused")]
         )
-    loader = _BoundedLoader(text)
+    try:
+        loader = _BoundedLoader(text)  # its reader refuses control characters at once
+    except yaml.reader.ReaderError as exc:
+        raise TreeError([_unprintable(text, file, exc)]) from None
     try:
         node = loader.get_single_node()
         if node is None:
@@ -219,6 +245,20 @@ def load_yaml_text(text: str, file: str) -> Any:
     if converter.diagnostics:
         raise TreeError(converter.diagnostics)
     return value
+
+
+def _unprintable(text: str, file: str, exc: yaml.reader.ReaderError) -> Diagnostic:
+    """The located diagnostic of a character YAML does not allow (a control character, NUL)."""
+    position = exc.position if isinstance(exc.position, int) and 0 <= exc.position <= len(text) else 0
+    line = text.count("\n", 0, position) + 1
+    col = position - (text.rfind("\n", 0, position) + 1) + 1
+    char = exc.character
+    shown = repr(chr(char)) if isinstance(char, int) else repr(char)
+    return Diagnostic(
+        Location(file, line, col),
+        f"control character {shown} is not allowed in YAML",
+        "remove it; in a double-quoted string write an escape such as \\t instead",
+    )
 
 
 def load_yaml_file(path: str | Path, display: str | None = None) -> Any:

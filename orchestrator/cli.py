@@ -18,12 +18,13 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError, did_you_mean
+from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError, did_you_mean, shown
 from hrc.policies.registry import policy_kinds, problems
 from hrc.policies.store import PolicyStateError
 from hrc.source import load_yaml_text
@@ -68,7 +69,7 @@ def _positive_int(text: str) -> int:
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {shown(repr(text))}") from None
     if value < 1:
         raise argparse.ArgumentTypeError(f"expected a number >= 1, got {value}")
     return value
@@ -78,16 +79,54 @@ def _int(text: str) -> int:
     try:
         return int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {shown(repr(text))}") from None
+
+
+MAX_SEED = 2**63 - 1
+MAX_EPISODES = 1_000_000
+MAX_TIME_LIMIT_S = 1e9  # simulated seconds (about 30 years): refuses 1e300, not a long run
+MIN_PERIOD_S, MAX_PERIOD_S = 0.001, 1.0
+
+
+def _seed(text: str) -> int:
+    value = _int(text)
+    if not 0 <= value <= MAX_SEED:
+        raise argparse.ArgumentTypeError(f"expected a seed from 0 to 2**63-1, got {shown(text)}")
+    return value
+
+
+def _episodes(text: str) -> int:
+    value = _positive_int(text)
+    if value > MAX_EPISODES:
+        raise argparse.ArgumentTypeError(f"expected at most {MAX_EPISODES} episodes, got {value}")
+    return value
+
+
+def _time_limit(text: str) -> float:
+    value = _positive_float(text)
+    if value > MAX_TIME_LIMIT_S:
+        raise argparse.ArgumentTypeError(f"expected at most {MAX_TIME_LIMIT_S:g} seconds, got {shown(text)}")
+    return value
+
+
+def _period(text: str) -> float:
+    """The control period: 1 ms to 1 s (a smaller one would make a run of a few seconds tick for
+    hours; a larger one makes control meaningless)."""
+    value = _positive_float(text)
+    if not MIN_PERIOD_S <= value <= MAX_PERIOD_S:
+        raise argparse.ArgumentTypeError(
+            f"expected a period from {MIN_PERIOD_S:g} to {MAX_PERIOD_S:g} seconds, got {shown(text)}"
+        )
+    return value
 
 
 def _positive_float(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {shown(repr(text))}") from None
     if not value > 0 or value != value or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {shown(repr(text))}")
     return value
 
 
@@ -135,23 +174,23 @@ def build_parser() -> argparse.ArgumentParser:
         default=DEFAULT_TREE,
         help=f"a tree file, or the name of a shipped tree (default: {DEFAULT_TREE})",
     )
-    p.add_argument("--episodes", type=_positive_int, default=1, help="how many episodes (default 1)")
-    p.add_argument("--seed", type=_int, default=0, help="seed of the run; same seed, same run (default 0)")
+    p.add_argument("--episodes", type=_episodes, default=1, help="how many episodes (default 1)")
+    p.add_argument("--seed", type=_seed, default=0, help="seed of the run; same seed, same run (default 0)")
     p.add_argument("--log", metavar="FILE", help="write the event log (JSON lines) to FILE")
     p.add_argument("--report", metavar="FILE", help="write the report (JSON) to FILE")
     p.add_argument(
         "--time-limit",
-        type=_positive_float,
+        type=_time_limit,
         default=DEFAULT_TIME_LIMIT_S,
         metavar="SECONDS",
         help=f"simulated seconds per episode before the tree is halted (default {DEFAULT_TIME_LIMIT_S:g})",
     )
     p.add_argument(
         "--period",
-        type=_positive_float,
+        type=_period,
         default=0.02,
         metavar="SECONDS",
-        help="control period: simulated seconds between ticks (default 0.02)",
+        help="control period: simulated seconds between ticks, 0.001 to 1 (default 0.02)",
     )
     p.add_argument(
         "--set",
@@ -183,12 +222,27 @@ def build_parser() -> argparse.ArgumentParser:
         help="load the policies' learned states from DIR/<policy>.npz and save them there after each episode",
     )
     p.add_argument("--quiet", action="store_true", help="print only the summary line")
+    p.add_argument(
+        "--allow-include-outside",
+        action="store_true",
+        help="let the tree include files outside its folder and the shipped trees",
+    )
 
     p = sub.add_parser("validate", help="check tree files without running them")
     p.add_argument("files", nargs="+", metavar="FILE")
+    p.add_argument(
+        "--allow-include-outside",
+        action="store_true",
+        help="let the tree include files outside its folder and the shipped trees",
+    )
 
     p = sub.add_parser("show", help="print a tree as text, Graphviz dot or BehaviorTree.CPP XML")
     p.add_argument("tree", help="a tree file or the name of a shipped tree")
+    p.add_argument(
+        "--allow-include-outside",
+        action="store_true",
+        help="let the tree include files outside its folder and the shipped trees",
+    )
     p.add_argument("--format", choices=("text", "dot", "btcpp"), default="text")
     p.add_argument("--out", metavar="FILE", help="write to FILE instead of the terminal")
 
@@ -202,7 +256,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("name", help=f"the experiment: {' or '.join(EXPERIMENTS)} (hrc.orchestrator.experiments)")
     p.add_argument("--out", metavar="DIR", required=True, help="the folder for figures.json and the plots")
     p.add_argument("--quick", action="store_true", help="a reduced run (under two minutes, for CI)")
-    p.add_argument("--seed", type=_int, default=0, help="seed of the experiment (default 0)")
+    p.add_argument("--seed", type=_seed, default=0, help="seed of the experiment (default 0)")
     return parser
 
 
@@ -274,11 +328,13 @@ def _world_for(tree: TreeSpec, args: argparse.Namespace) -> World:
 
 def cmd_run(args: argparse.Namespace) -> int:
     overrides = _parse_set(args.set)
-    tree = load_tree(args.tree, blackboard_keys=overrides)
+    tree = load_tree(args.tree, blackboard_keys=overrides, allow_outside=args.allow_include_outside)
     if tree.root is None:
         raise UsageError(f"{tree.file} has no 'root': it is a file of subtrees, to be included")
     _check_set_keys(tree, overrides)
-    for path in (args.log, args.report):
+    for option, path in (("--log", args.log), ("--report", args.report)):
+        if path is not None and (not path or path.endswith(("/", os.sep))):
+            raise UsageError(f"{option} needs a file name, got {path!r}")
         if path is not None and not Path(path).parent.exists():
             raise UsageError(f"cannot write {path}: folder {Path(path).parent} does not exist")
     on_episode = None if args.quiet else (lambda r: print(_episode_line(r), flush=True))
@@ -325,7 +381,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     status = EXIT_OK
     for file in args.files:
         try:
-            tree = load_tree(file)
+            tree = load_tree(file, allow_outside=args.allow_include_outside)
         except TreeError as exc:
             _print_diagnostics(exc)
             status = EXIT_INVALID
@@ -338,7 +394,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 def cmd_show(args: argparse.Namespace) -> int:
     from . import export
 
-    tree = load_tree(args.tree)
+    tree = load_tree(args.tree, allow_outside=args.allow_include_outside)
     if tree.root is None:
         raise UsageError(f"{tree.file} has no 'root': nothing to show")
     render = {"text": export.to_text, "dot": export.to_dot, "btcpp": export.to_btcpp}[args.format]

@@ -20,6 +20,8 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
+from hrc.errors import is_finite, nonfinite
+
 
 class _Required:
     def __repr__(self) -> str:
@@ -98,6 +100,9 @@ class Port:
         """Return why ``value`` is not acceptable as a literal for this port, or None."""
         if self.names_key:
             return None if isinstance(value, str) and parse_key(value) else "expected a key name like 'part'"
+        bad = nonfinite(value)
+        if bad is not None:
+            return f"expected a finite number, got {bad}"
         if not type_matches(self.type, value):
             return f"expected {self.type_name}, got {describe(value)}"
         if self.choices is not None and value not in self.choices:
@@ -151,9 +156,9 @@ def type_matches(expected: Any, value: Any) -> bool:
     if expected is object:
         return True
     if expected is float:
-        return isinstance(value, int | float) and not isinstance(value, bool)
+        return isinstance(value, int | float) and not isinstance(value, bool) and is_finite(value)
     if expected is int:
-        return isinstance(value, int) and not isinstance(value, bool)
+        return isinstance(value, int) and not isinstance(value, bool) and is_finite(value)
     if expected is Key:
         return isinstance(value, str)
     if expected is KeyMap:

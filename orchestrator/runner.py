@@ -54,6 +54,36 @@ def _json_default(value: Any) -> Any:
     return str(value)
 
 
+def dumps_json(data: Any, **options: Any) -> str:
+    """``data`` as strict JSON: a non-finite number (a NaN reward, an infinite distance) is written
+    as ``null``, and in a mapping a flag ``"<key>_nonfinite": true`` beside it says so; never
+    ``NaN``, which is not JSON."""
+    try:
+        return json.dumps(data, default=_json_default, allow_nan=False, **options)
+    except ValueError:  # only in the rare record with a NaN: the common path costs nothing
+        return json.dumps(_json_safe(data), default=_json_default, allow_nan=False, **options)
+
+
+def _json_safe(value: Any, depth: int = 0) -> Any:
+    if depth > 100:
+        return str(value)
+    if hasattr(value, "tolist") and not isinstance(value, float | int):  # numpy scalars and arrays
+        value = value.tolist()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        out: dict[Any, Any] = {}
+        for key, item in value.items():
+            safe = _json_safe(item, depth + 1)
+            out[key] = safe
+            if safe is None and item is not None and isinstance(key, str):
+                out[f"{key}_nonfinite"] = True
+        return out
+    if isinstance(value, list | tuple | set | frozenset):
+        return [_json_safe(item, depth + 1) for item in value]
+    return value
+
+
 def _finite(value: float) -> float | None:
     return value if math.isfinite(value) else None
 
@@ -173,7 +203,7 @@ def write_json_atomic(path: str | Path, data: Any) -> None:
     """Write JSON to ``path`` through a temporary file, so a crash never leaves half a file."""
     path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=2, default=_json_default) + "\n", encoding="utf-8")
+    tmp.write_text(dumps_json(data, indent=2) + "\n", encoding="utf-8")
     tmp.replace(path)
 
 
@@ -184,7 +214,7 @@ class EventLog:
         self.stream = stream
 
     def write(self, event: dict[str, Any]) -> None:
-        self.stream.write(json.dumps(event, default=_json_default, separators=(",", ":")) + "\n")
+        self.stream.write(dumps_json(event, separators=(",", ":")) + "\n")
 
 
 class _Episode:

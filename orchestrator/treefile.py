@@ -18,7 +18,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-from hrc.errors import Diagnostic, Location, TreeError, did_you_mean
+from hrc.errors import Diagnostic, Location, TreeError, did_you_mean, shown
 from hrc.source import YMap, YSeq, load_yaml_file, load_yaml_text, location_of
 
 from .ports import KEY_PATTERN, REQUIRED, TYPE_NAMES, parse_key, type_matches
@@ -64,8 +64,12 @@ def tree_keys(registry: Registry | None = None) -> tuple[str, ...]:
 class _Reader:
     """Reads one tree file and, recursively, the files it includes."""
 
-    def __init__(self, registry: Registry) -> None:
+    def __init__(self, registry: Registry, allow_outside: bool = False) -> None:
         self.registry = registry
+        # Includes stay inside the main tree's folder and the shipped trees (set by read_file or
+        # read_tree_text) unless the caller allows any file (hrc --allow-include-outside).
+        self.allow_outside = allow_outside
+        self.roots: list[str] = [os.path.realpath(builtin_trees_dir())]
         self.keys = tree_keys(registry)
         self.diagnostics: list[Diagnostic] = []
         self.loaded: dict[str, TreeSpec] = {}  # real path -> spec, so a diamond include loads once
@@ -101,7 +105,7 @@ class _Reader:
         for key in doc:
             if key not in self.keys:
                 hint = did_you_mean(str(key), self.keys) or "sections are: " + ", ".join(self.keys)
-                self.error(doc.key_locs[key], f"unknown section '{key}'", hint)
+                self.error(doc.key_locs[key], f"unknown section '{shown(key)}'", hint)
         version = doc.get("version")
         if "version" not in doc:
             self.error(top, "missing 'version'", "start the file with 'version: 1'")
@@ -109,7 +113,7 @@ class _Reader:
         elif version not in SUPPORTED_VERSIONS or isinstance(version, bool):
             self.error(
                 doc.where("version"),
-                f"unsupported version {version!r}",
+                f"unsupported version {shown(repr(version))}",
                 "this hrc reads tree format version " + ", ".join(str(v) for v in SUPPORTED_VERSIONS),
             )
         name = self.string(doc, "name", default=Path(display).stem)
@@ -135,7 +139,7 @@ class _Reader:
             return default
         value = doc[key]
         if not isinstance(value, str):
-            self.error(doc.where(key), f"'{key}' must be text, got {value!r}")
+            self.error(doc.where(key), f"'{shown(key)}' must be text, got {shown(repr(value))}")
             return default
         return value
 
@@ -150,7 +154,7 @@ class _Reader:
             if not isinstance(key, str) or parse_key(key) != key:
                 self.error(
                     board.key_locs[key],
-                    f"bad blackboard key {key!r}",
+                    f"bad blackboard key {shown(repr(key))}",
                     f"keys are letters, digits, '_' and '.', matching {KEY_PATTERN}",
                 )
                 continue
@@ -180,17 +184,24 @@ class _Reader:
             return
         for item, loc in zip(items, locs, strict=True):
             if not isinstance(item, str) or not item:
-                self.error(loc, f"an include is a relative file path, got {item!r}")
+                self.error(loc, f"an include is a relative file path, got {shown(repr(item))}")
                 continue
             path = (base / item) if not os.path.isabs(item) else Path(item)
             real = os.path.realpath(path)
             if real in stack:
                 chain = [*stack[stack.index(real) :], real]
-                shown = " -> ".join(os.path.basename(p) for p in chain)
-                self.error(loc, f"include cycle: {shown}", "a file cannot include itself, directly or not")
+                files = " -> ".join(os.path.basename(p) for p in chain)
+                self.error(loc, f"include cycle: {files}", "a file cannot include itself, directly or not")
+                continue
+            if not self.allow_outside and not any(_inside(real, root) for root in self.roots):
+                self.error(
+                    loc,
+                    f"include '{shown(item)}' is outside the tree's folder and the shipped trees; refused",
+                    "move the file next to the tree, or pass --allow-include-outside",
+                )
                 continue
             if not path.is_file():
-                self.error(loc, f"included file '{item}' not found (looked for {path})")
+                self.error(loc, f"included file '{shown(item)}' not found (looked for {shown(str(path))})")
                 continue
             included = self.read_file(path, _display(path), stack)
             if included is None:
@@ -208,7 +219,7 @@ class _Reader:
         if existing is not None:
             self.error(
                 subtree.loc,
-                f"subtree '{subtree.name}' is defined twice (also at {existing.loc})",
+                f"subtree '{shown(subtree.name)}' is defined twice (also at {existing.loc})",
                 "rename one of them",
             )
             return
@@ -225,20 +236,23 @@ class _Reader:
         for name, body in subtrees.items():
             loc = subtrees.key_locs[name]
             if not isinstance(name, str) or parse_key(name) != name or "." in name:
-                self.error(loc, f"bad subtree name {name!r}", "use letters, digits and '_'")
+                self.error(loc, f"bad subtree name {shown(repr(name))}", "use letters, digits and '_'")
                 continue
             if not isinstance(body, YMap):
                 self.error(
-                    subtrees.where(name), f"subtree '{name}' must be a mapping with 'root' (and 'ports')"
+                    subtrees.where(name),
+                    f"subtree '{shown(name)}' must be a mapping with 'root' (and 'ports')",
                 )
                 continue
             for key in body:
                 if key not in _SUBTREE_KEYS:
                     hint = did_you_mean(str(key), _SUBTREE_KEYS) or "a subtree has: doc, ports, root"
-                    self.error(body.key_locs[key], f"unknown key '{key}' in subtree '{name}'", hint)
+                    self.error(
+                        body.key_locs[key], f"unknown key '{shown(key)}' in subtree '{shown(name)}'", hint
+                    )
             root = None
             if "root" not in body:
-                self.error(loc, f"subtree '{name}' has no 'root'")
+                self.error(loc, f"subtree '{shown(name)}' has no 'root'")
             else:
                 root = self.node(body["root"], body.where("root"))
             doc_value = body.get("doc")
@@ -259,14 +273,15 @@ class _Reader:
         for pname, pbody in ports.items():
             loc = ports.key_locs[pname]
             if not isinstance(pname, str) or parse_key(pname) != pname:
-                self.error(loc, f"bad port name {pname!r}")
+                self.error(loc, f"bad port name {shown(repr(pname))}")
                 continue
             port = SubtreePort(name=pname, loc=loc)
             if pbody is None:  # a port with nothing said about it: an input without a default
                 pbody = YMap.empty(loc)
             if not isinstance(pbody, YMap):
                 self.error(
-                    ports.where(pname), f"port '{pname}' must be a mapping like {{doc: ..., default: ...}}"
+                    ports.where(pname),
+                    f"port '{shown(pname)}' must be a mapping like {{doc: ..., default: ...}}",
                 )
                 continue
             for key, value in pbody.items():
@@ -276,16 +291,18 @@ class _Reader:
                         did_you_mean(str(key), _SUBTREE_PORT_KEYS)
                         or "a port has: doc, default, direction, type"
                     )
-                    self.error(pbody.key_locs[key], f"unknown key '{key}' in port '{pname}'", hint)
+                    self.error(
+                        pbody.key_locs[key], f"unknown key '{shown(key)}' in port '{shown(pname)}'", hint
+                    )
                 elif key == "direction":
                     if value not in ("in", "out"):
-                        self.error(vloc, f"direction must be 'in' or 'out', got {value!r}")
+                        self.error(vloc, f"direction must be 'in' or 'out', got {shown(repr(value))}")
                     else:
                         port.direction = value
                 elif key == "type":
-                    if value not in _TYPES_BY_NAME:
+                    if not isinstance(value, str) or value not in _TYPES_BY_NAME:
                         hint = "types are: " + ", ".join(_TYPES_BY_NAME)
-                        self.error(vloc, f"unknown port type {value!r}", hint)
+                        self.error(vloc, f"unknown port type {shown(repr(value))}", hint)
                     else:
                         port.type = _TYPES_BY_NAME[value]
                 elif key == "default":
@@ -293,11 +310,12 @@ class _Reader:
                 elif key == "doc":
                     port.doc = str(value)
             if port.direction == "out" and port.default is not REQUIRED:
-                self.error(loc, f"output port '{pname}' cannot have a default")
+                self.error(loc, f"output port '{shown(pname)}' cannot have a default")
             elif port.default not in (REQUIRED, None) and not type_matches(port.type, port.default):
                 self.error(
                     pbody.where("default"),
-                    f"default {port.default!r} of port '{pname}' is not of its type {TYPE_NAMES[port.type]}",
+                    f"default {shown(repr(port.default))} of port '{shown(pname)}'"
+                    f" is not of its type {TYPE_NAMES[port.type]}",
                 )
             subtree.ports[pname] = port
 
@@ -308,7 +326,7 @@ class _Reader:
         if not isinstance(value, YMap):
             self.error(
                 location_of(value, loc),
-                f"expected a node, got {value!r}",
+                f"expected a node, got {shown(repr(value))}",
                 "a node is a node type, alone ('always_success') or with its ports ('wait: {seconds: 1}')",
             )
             return None
@@ -319,9 +337,9 @@ class _Reader:
                 return None
             rest = ", ".join(repr(k) for k in keys[1:])
             hint = (
-                f"if {rest} is a port of '{keys[0]}', indent it under '{keys[0]}:'"
+                f"if {rest} is a port of '{shown(keys[0])}', indent it under '{keys[0]}:'"
                 if len(keys) == 2
-                else f"if {rest} are ports of '{keys[0]}', indent them under '{keys[0]}:'"
+                else f"if {rest} are ports of '{shown(keys[0])}', indent them under '{keys[0]}:'"
             )
             self.error(
                 value.loc,
@@ -345,7 +363,9 @@ class _Reader:
             kloc, vloc = body.key_locs[key], body.where(key)
             if key == "name":
                 if not isinstance(item, str) or not item or "/" in item or "#" in item:
-                    self.error(vloc, f"a node name is non-empty text without '/' or '#', got {item!r}")
+                    self.error(
+                        vloc, f"a node name is non-empty text without '/' or '#', got {shown(repr(item))}"
+                    )
                 else:
                     spec.name = item
             elif key == "children":
@@ -375,6 +395,10 @@ class _Reader:
         return out
 
 
+def _inside(real: str, root: str) -> bool:
+    return real == root or real.startswith(root.rstrip(os.sep) + os.sep)
+
+
 def _display(path: Path) -> str:
     """How a file is named in diagnostics: relative to the working directory when inside it."""
     try:
@@ -383,20 +407,28 @@ def _display(path: Path) -> str:
         return str(path)
 
 
-def read_tree(path: str | Path, registry: Registry | None = None) -> tuple[TreeSpec | None, list[Diagnostic]]:
+def read_tree(
+    path: str | Path, registry: Registry | None = None, allow_outside: bool = False
+) -> tuple[TreeSpec | None, list[Diagnostic]]:
     """Parse a tree file and its includes without validating it against the registry (whose
     sections it reads)."""
-    reader = _Reader(registry or Registry.default())
+    reader = _Reader(registry or Registry.default(), allow_outside)
     path = Path(path)
+    reader.roots.append(os.path.realpath(path.parent))
     spec = reader.read_file(path, _display(path), [])
     return spec, reader.diagnostics
 
 
 def read_tree_text(
-    text: str, file: str = "<string>", base_dir: str | Path = ".", registry: Registry | None = None
+    text: str,
+    file: str = "<string>",
+    base_dir: str | Path = ".",
+    registry: Registry | None = None,
+    allow_outside: bool = False,
 ) -> tuple[TreeSpec | None, list[Diagnostic]]:
     """Parse a tree from a string; includes are resolved relative to ``base_dir``."""
-    reader = _Reader(registry or Registry.default())
+    reader = _Reader(registry or Registry.default(), allow_outside)
+    reader.roots.append(os.path.realpath(base_dir))
     try:
         doc = load_yaml_text(text, file)
     except TreeError as exc:
@@ -414,14 +446,18 @@ def _checked(spec: TreeSpec | None, diagnostics: list[Diagnostic], registry: Reg
     return spec
 
 
-def load_tree(path: str | Path, registry: Registry | None = None, blackboard_keys: Any = ()) -> TreeSpec:
+def load_tree(
+    path: str | Path, registry: Registry | None = None, blackboard_keys: Any = (), allow_outside: bool = False
+) -> TreeSpec:
     """Read and validate a tree file; raises :class:`~hrc.orchestrator.errors.TreeError` listing all problems.
 
     ``path`` may also be the name of a shipped tree. ``blackboard_keys`` names keys the caller
     will provide (``hrc run --set``, ``run(blackboard=...)``) so that reading them is not an error.
+    Includes must lie in the tree's folder (or below) or among the shipped trees unless
+    ``allow_outside`` (``hrc --allow-include-outside``).
     """
     registry = registry or Registry.default()
-    spec, diagnostics = read_tree(find_tree(str(path)), registry)
+    spec, diagnostics = read_tree(find_tree(str(path)), registry, allow_outside)
     return _checked(spec, diagnostics, registry, blackboard_keys)
 
 
@@ -431,8 +467,9 @@ def load_tree_text(
     base_dir: str | Path = ".",
     registry: Registry | None = None,
     blackboard_keys: Any = (),
+    allow_outside: bool = False,
 ) -> TreeSpec:
     """Read and validate a tree given as a string (handy in tests); see :func:`load_tree`."""
     registry = registry or Registry.default()
-    spec, diagnostics = read_tree_text(text, file, base_dir, registry)
+    spec, diagnostics = read_tree_text(text, file, base_dir, registry, allow_outside)
     return _checked(spec, diagnostics, registry, blackboard_keys)

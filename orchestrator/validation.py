@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from hrc.errors import Diagnostic, Location, did_you_mean
+from hrc.errors import Diagnostic, Location, did_you_mean, shown
 
 from .ports import KeyMap, Port, describe, parse_key, parse_ref, type_matches
 from .registry import NodeType, Registry
@@ -71,13 +71,15 @@ class _Validator:
         tree = self.tree
         for name, subtree in tree.subtrees.items():
             if name in self.registry:
-                self.error(subtree.loc, f"subtree '{name}' has the name of a node type", "rename the subtree")
+                self.error(
+                    subtree.loc, f"subtree '{shown(name)}' has the name of a node type", "rename the subtree"
+                )
         for section in self.registry.sections():
             if section.key in tree.sections:
                 section.check(tree.sections[section.key], tree, self.registry, self)
         scopes: dict[str | None, _Scope] = {}
         for name, subtree in tree.subtrees.items():
-            scope = _Scope(f"subtree '{name}'", set(subtree.ports))
+            scope = _Scope(f"subtree '{shown(name)}'", set(subtree.ports))
             if subtree.root is not None:
                 self.node(subtree.root, scope)
             self.check_keys(scope)
@@ -99,7 +101,8 @@ class _Validator:
             if first is not None:
                 self.error(
                     spec.loc,
-                    f"duplicate node name '{spec.name}' in the {scope.label} (first at line {first.line})",
+                    f"duplicate node name '{shown(spec.name)}' in the {scope.label}"
+                    f" (first at line {first.line})",
                     "node names identify nodes in logs and reports; make them unique",
                 )
             else:
@@ -109,7 +112,7 @@ class _Validator:
         if node_type is None and subtree is None:
             candidates = [*self.registry.names(), *self.tree.subtrees]
             hint = did_you_mean(spec.type, candidates, SYNONYMS) or "run 'hrc list' to see the node types"
-            self.error(spec.loc, f"unknown node type '{spec.type}'", hint)
+            self.error(spec.loc, f"unknown node type '{shown(spec.type)}'", hint)
         elif subtree is not None:
             self.instance(spec, subtree, scope)
         else:
@@ -124,35 +127,37 @@ class _Validator:
         if spec.broken_children:
             return  # the child that could not be read is reported already
         if kind == "leaf" and form is not None:
-            self.error(spec.loc, f"'{spec.type}' is a leaf and takes no children")
+            self.error(spec.loc, f"'{shown(spec.type)}' is a leaf and takes no children")
         elif kind == "decorator":
             if form in ("list", "children"):
                 self.error(
                     spec.loc,
-                    f"'{spec.type}' is a decorator: it takes one 'child:', not a list",
+                    f"'{shown(spec.type)}' is a decorator: it takes one 'child:', not a list",
                     "wrap several nodes in a sequence under 'child:'",
                 )
             elif form is None:
-                self.error(spec.loc, f"'{spec.type}' needs a 'child:'")
+                self.error(spec.loc, f"'{shown(spec.type)}' needs a 'child:'")
         elif kind == "composite" and node_type.max_children == 1:  # one `child:`, like a decorator's
             if form in ("list", "children"):
                 self.error(
                     spec.loc,
-                    f"'{spec.type}' takes one 'child:', not a list",
+                    f"'{shown(spec.type)}' takes one 'child:', not a list",
                     "wrap several nodes in a sequence under 'child:'",
                 )
             elif form is None:
-                self.error(spec.loc, f"'{spec.type}' needs a 'child:'")
+                self.error(spec.loc, f"'{shown(spec.type)}' needs a 'child:'")
         elif kind == "composite":
             if node_type.max_children is not None and n > node_type.max_children:
                 self.error(
-                    spec.loc, f"'{spec.type}' takes at most {node_type.max_children} children, got {n}"
+                    spec.loc, f"'{shown(spec.type)}' takes at most {node_type.max_children} children, got {n}"
                 )
             elif form == "child":
-                self.error(spec.loc, f"'{spec.type}' is a composite: give it 'children:' (a list)")
+                self.error(spec.loc, f"'{shown(spec.type)}' is a composite: give it 'children:' (a list)")
             elif n == 0 and form != "child":
                 self.error(
-                    spec.loc, f"'{spec.type}' has no children", "give it a list of nodes under 'children:'"
+                    spec.loc,
+                    f"'{shown(spec.type)}' has no children",
+                    "give it a list of nodes under 'children:'",
                 )
 
     def ports(self, spec: NodeSpec, node_type: NodeType, scope: _Scope) -> None:
@@ -163,16 +168,22 @@ class _Validator:
             if port is None:
                 names = [p.name for p in node_type.ports]
                 hint = did_you_mean(pname, names) or (
-                    f"'{spec.type}' has ports: {', '.join(names)}" if names else f"'{spec.type}' has no ports"
+                    f"'{shown(spec.type)}' has ports: {', '.join(names)}"
+                    if names
+                    else f"'{shown(spec.type)}' has no ports"
                 )
-                self.error(spec.param_key_locs[pname], f"unknown port '{pname}' for '{spec.type}'", hint)
+                self.error(
+                    spec.param_key_locs[pname],
+                    f"unknown port '{shown(pname)}' for '{shown(spec.type)}'",
+                    hint,
+                )
                 continue
             self.port_value(spec, port, value, spec.param_locs[pname], scope)
         missing = [p for p in node_type.ports if p.required and p.name not in spec.params]
         for port in missing:
             self.error(
                 spec.loc,
-                f"'{spec.type}' is missing port '{port.name}' ({port.type_name})",
+                f"'{shown(spec.type)}' is missing port '{port.name}' ({port.type_name})",
                 f"{port.name}: {port.doc}" if port.doc else None,
             )
         if node_type.check_tree is not None:
@@ -180,7 +191,9 @@ class _Validator:
         if node_type.check is not None:
             for pname, problem in node_type.check(spec.params, len(spec.children)):
                 loc = spec.param_locs.get(pname, spec.loc)
-                self.error(loc, f"bad value {describe(spec.params.get(pname))} for port '{pname}'", problem)
+                self.error(
+                    loc, f"bad value {describe(spec.params.get(pname))} for port '{shown(pname)}'", problem
+                )
 
     def apply_shorthand(self, spec: NodeSpec, node_type: NodeType) -> bool:
         assert spec.shorthand is not None
@@ -190,7 +203,7 @@ class _Validator:
             names = ", ".join(p.name for p in node_type.ports) or "none"
             self.error(
                 loc,
-                f"'{spec.type}' takes its ports as a mapping, not a bare value {value!r}",
+                f"'{shown(spec.type)}' takes its ports as a mapping, not a bare value {shown(repr(value))}",
                 f"write '{spec.type}: {{port: value}}'; its ports are: {names}",
             )
             return False
@@ -209,7 +222,7 @@ class _Validator:
             if not isinstance(value, dict) or None in parsed:
                 self.error(
                     loc,
-                    f"port '{port.name}' of '{spec.type}' maps names to blackboard keys; "
+                    f"port '{port.name}' of '{shown(spec.type)}' maps names to blackboard keys; "
                     f"got {describe(value)}",
                     'write it like {emotion: "{emotion}"}',
                 )
@@ -229,12 +242,16 @@ class _Validator:
             return
         ref = parse_ref(value)
         if ref == "":
-            self.error(loc, f"malformed reference {value!r}", "a reference is '{key}' with no spaces inside")
+            self.error(
+                loc,
+                f"malformed reference {shown(repr(value))}",
+                "a reference is '{key}' with no spaces inside",
+            )
         elif ref is not None:
             if port.static:
                 self.error(
                     loc,
-                    f"port '{port.name}' of '{spec.type}' takes a literal value, not a reference",
+                    f"port '{port.name}' of '{shown(spec.type)}' takes a literal value, not a reference",
                     "it shapes the tree when it is built, before any key has a value",
                 )
             else:
@@ -243,49 +260,65 @@ class _Validator:
             problem = port.check_literal(value)
             if problem:
                 self.error(
-                    loc, f"bad value {describe(value)} for port '{port.name}' of '{spec.type}'", problem
+                    loc,
+                    f"bad value {describe(value)} for port '{port.name}' of '{shown(spec.type)}'",
+                    problem,
                 )
 
     def instance(self, spec: NodeSpec, subtree: SubtreeDef, scope: _Scope) -> None:
         scope.uses.append((subtree.name, spec.loc))
         if spec.children_form is not None:
-            self.error(spec.loc, f"subtree instance '{spec.type}' takes no children")
+            self.error(spec.loc, f"subtree instance '{shown(spec.type)}' takes no children")
         if spec.shorthand is not None:
             value, loc = spec.shorthand
-            self.error(loc, f"subtree '{spec.type}' takes its ports as a mapping, not {value!r}")
+            self.error(
+                loc, f"subtree '{shown(spec.type)}' takes its ports as a mapping, not {shown(repr(value))}"
+            )
         for pname, value in spec.params.items():
             loc = spec.param_locs[pname]
             port = subtree.ports.get(pname)
             if port is None:
                 names = list(subtree.ports)
                 hint = did_you_mean(pname, names) or (
-                    f"subtree '{subtree.name}' has ports: {', '.join(names)}" if names else "it has no ports"
+                    f"subtree '{shown(subtree.name)}' has ports: {', '.join(names)}"
+                    if names
+                    else "it has no ports"
                 )
                 self.error(
-                    spec.param_key_locs[pname], f"unknown port '{pname}' for subtree '{subtree.name}'", hint
+                    spec.param_key_locs[pname],
+                    f"unknown port '{shown(pname)}' for subtree '{shown(subtree.name)}'",
+                    hint,
                 )
                 continue
             if port.direction == "out":
                 key = parse_key(value) if isinstance(value, str) else None
                 if key is None:
-                    self.error(loc, f"output port '{pname}' names a blackboard key; got {describe(value)}")
+                    self.error(
+                        loc, f"output port '{shown(pname)}' names a blackboard key; got {describe(value)}"
+                    )
                 else:
                     scope.writes.add(key)
                 continue
             ref = parse_ref(value)
             if ref == "":
                 self.error(
-                    loc, f"malformed reference {value!r}", "a reference is '{key}' with no spaces inside"
+                    loc,
+                    f"malformed reference {shown(repr(value))}",
+                    "a reference is '{key}' with no spaces inside",
                 )
             elif ref is not None:
                 scope.reads.append((ref, loc))
             elif not type_matches(port.type, value):
-                self.error(loc, f"bad value {describe(value)} for port '{pname}' of subtree '{subtree.name}'")
+                self.error(
+                    loc,
+                    f"bad value {describe(value)} for port '{shown(pname)}'"
+                    f" of subtree '{shown(subtree.name)}'",
+                )
         for port in subtree.ports.values():
             if port.required and port.name not in spec.params:
                 self.error(
                     spec.loc,
-                    f"subtree '{subtree.name}' is missing port '{port.name}'",
+                    f"subtree '{shown(subtree.name)}' is missing port '{port.name}'",
                     port.doc or f"declared at line {port.loc.line}",
                 )
 
@@ -299,7 +332,7 @@ class _Validator:
             where = "under 'blackboard:'" if scope.label == "tree" else "as a port of the subtree"
             self.error(
                 loc,
-                f"key '{key}' is read here but nothing in the {scope.label} gives it a value",
+                f"key '{shown(key)}' is read here but nothing in the {scope.label} gives it a value",
                 hint or f"give it an initial value {where}, or write it with an output port (e.g. 'set')",
             )
 
@@ -321,7 +354,7 @@ class _Validator:
                         found = True
                         self.error(
                             loc,
-                            f"subtree '{used}' instantiates itself: {' -> '.join(cycle)}",
+                            f"subtree '{shown(used)}' instantiates itself: {' -> '.join(cycle)}",
                             "trees are finite: use for_each or repeat to do something several times",
                         )
                 elif state.get(used) is None and used in graph:

@@ -28,7 +28,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from hrc.errors import PolicyError
+from hrc.errors import PolicyError, nonfinite, shown
 
 
 @dataclass(frozen=True)
@@ -53,7 +53,10 @@ class Param:
         else:
             ok = isinstance(value, self.type)
         if not ok:
-            return f"expected {self.type.__name__}, got {value!r}"
+            return f"expected {self.type.__name__}, got {shown(repr(value))}"
+        bad = nonfinite(value)
+        if bad is not None:  # a NaN learning rate or an infinite temperature is never meant
+            return f"expected a finite number, got {bad}"
         if self.choices is not None and value not in self.choices:
             return "expected one of " + ", ".join(repr(c) for c in self.choices)
         if self.minimum is not None and value < self.minimum:

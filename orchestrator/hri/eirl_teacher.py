@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from hrc.errors import Diagnostic, TreeError
+from hrc.errors import Diagnostic, TreeError, is_finite
 from hrc.source import YMap
 
 from .participant import Participant
@@ -78,7 +78,9 @@ def read_teacher(doc: YMap, file: str) -> TeacherProfile:
         ("judge_time_s", 1.5, None),
     ):
         value = doc.get(key, default)
-        ok = isinstance(value, int | float) and not isinstance(value, bool) and value >= 0
+        ok = (
+            isinstance(value, int | float) and not isinstance(value, bool) and is_finite(value) and value >= 0
+        )
         if not ok or (top is not None and value > top):
             bound = f"between 0 and {top}" if top is not None else ">= 0"
             problems.append(Diagnostic(doc.where(key), f"'{key}' must be a number {bound}, got {value!r}"))

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from hrc.errors import Diagnostic, TreeError
+from hrc.errors import Diagnostic, TreeError, is_finite, shown
 from hrc.source import YMap
 
 from .participant import EMOTIONS, Participant
@@ -77,13 +77,19 @@ def read_profile(doc: YMap, file: str) -> EraoProfile:
         )
     for key in _NUMBERS:
         value = prefs.get(key)
-        if not isinstance(value, int | float) or isinstance(value, bool) or value < 0:
-            problems.append(Diagnostic(prefs.where(key), f"'{key}' must be a number >= 0, got {value!r}"))
-        values[key] = float(value) if isinstance(value, int | float) else 0.0
+        if not isinstance(value, int | float) or isinstance(value, bool) or not is_finite(value) or value < 0:
+            problems.append(
+                Diagnostic(prefs.where(key), f"'{key}' must be a number >= 0, got {shown(repr(value))}")
+            )
+            value = 0.0
+        values[key] = float(value)
     for key in ("speed_tolerance", "reach_tolerance", "wait_tolerance_s"):
         if values[key] == 0.0:
             problems.append(Diagnostic(prefs.where(key), f"'{key}' must be > 0"))
-    emotions = doc.get("emotions") or {}
+    emotions = doc.get("emotions") or YMap.empty(doc.where("emotions"))
+    if not isinstance(emotions, YMap):
+        problems.append(Diagnostic(doc.where("emotions"), "'emotions' must map discomforts to emotions"))
+        emotions = YMap.empty(doc.where("emotions"))
     for discomfort in DISCOMFORTS:
         if emotions.get(discomfort) not in EMOTIONS:
             where = emotions.where(discomfort) if isinstance(emotions, YMap) else doc.loc
@@ -91,13 +97,29 @@ def read_profile(doc: YMap, file: str) -> EraoProfile:
                 Diagnostic(
                     where,
                     f"emotions.{discomfort} must be one of {', '.join(EMOTIONS)}, got "
-                    f"{emotions.get(discomfort)!r}",
+                    f"{shown(repr(emotions.get(discomfort)))}",
                 )
             )
-    body_doc = doc.get("body") or {}
-    body_keys = ("reach_speed", "retract_speed", "reaction_time_s")
-    body = {k: float(body_doc[k]) for k in body_keys if k in body_doc}
-    order = tuple(doc.get("order") or ())
+    body_doc = doc.get("body") or YMap.empty(doc.where("body"))
+    body: dict[str, float] = {}
+    if not isinstance(body_doc, YMap):
+        problems.append(Diagnostic(doc.where("body"), "'body' must be a mapping like {reach_speed: 0.25}"))
+        body_doc = YMap.empty(doc.where("body"))
+    for k in ("reach_speed", "retract_speed", "reaction_time_s"):
+        if k not in body_doc:
+            continue
+        value = body_doc[k]
+        if not isinstance(value, int | float) or isinstance(value, bool) or not is_finite(value) or value < 0:
+            problems.append(
+                Diagnostic(body_doc.where(k), f"'body.{k}' must be a number >= 0, got {shown(repr(value))}")
+            )
+        else:
+            body[k] = float(value)
+    order_doc = doc.get("order") or ()
+    if not isinstance(order_doc, list | tuple) or not all(isinstance(part, str) for part in order_doc):
+        problems.append(Diagnostic(doc.where("order"), "'order' must be a list of part names"))
+        order_doc = ()
+    order = tuple(order_doc)
     if problems:
         raise TreeError(problems)
     return EraoProfile(

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from hrc.errors import Location, did_you_mean
+from hrc.errors import Location, did_you_mean, shown
 from hrc.policies.policy import Decision, Policy
 from hrc.policies.registry import policy_kinds
 from hrc.policies.store import load_state, save_state
@@ -144,10 +144,14 @@ class PoliciesSection(Section[dict[str, PolicySpec]]):
         for name, body in value.items():
             where = value.key_locs[name]
             if not isinstance(name, str) or parse_key(name) != name:
-                report.error(where, f"bad policy name {name!r}", "use letters, digits, '_' and '.'")
+                report.error(
+                    where, f"bad policy name {shown(repr(name))}", "use letters, digits, '_' and '.'"
+                )
                 continue
             if not isinstance(body, YMap) or not isinstance(body.get("kind"), str):
-                report.error(value.where(name), f"policy '{name}' needs a 'kind', e.g. {{kind: erao, ...}}")
+                report.error(
+                    value.where(name), f"policy '{shown(name)}' needs a 'kind', e.g. {{kind: erao, ...}}"
+                )
                 continue
             params = {k: v for k, v in body.items() if k != "kind"}
             specs[name] = PolicySpec(
@@ -166,7 +170,7 @@ class PoliciesSection(Section[dict[str, PolicySpec]]):
                 hint = did_you_mean(policy.kind, list(kinds)) or "installed kinds: " + ", ".join(
                     sorted(kinds)
                 )
-                report.error(policy.kind_loc, f"unknown policy kind '{policy.kind}'", hint)
+                report.error(policy.kind_loc, f"unknown policy kind '{shown(policy.kind)}'", hint)
                 continue
             declared = {p.name: p for p in cls.params}
             for pname, param_value in policy.params.items():
@@ -174,18 +178,20 @@ class PoliciesSection(Section[dict[str, PolicySpec]]):
                 if param is None:
                     hint = (
                         did_you_mean(pname, list(declared))
-                        or f"'{policy.kind}' has: {', '.join(declared) or 'none'}"
+                        or f"'{shown(policy.kind)}' has: {', '.join(declared) or 'none'}"
                     )
                     report.error(
                         policy.param_locs[pname],
-                        f"unknown parameter '{pname}' of policy kind '{policy.kind}'",
+                        f"unknown parameter '{shown(pname)}' of policy kind '{shown(policy.kind)}'",
                         hint,
                     )
                     continue
                 problem = param.check(param_value)
                 if problem:
                     report.error(
-                        policy.param_locs[pname], f"bad value {describe(param_value)} for '{pname}'", problem
+                        policy.param_locs[pname],
+                        f"bad value {describe(param_value)} for '{shown(pname)}'",
+                        problem,
                     )
 
     def schema(self) -> dict[str, Any]:
@@ -216,7 +222,7 @@ def check_policy_named(name: object, loc: Location, tree: TreeSpec, report: Repo
     declared = policy_specs(tree)
     if isinstance(name, str) and name not in declared:
         hint = did_you_mean(name, list(declared)) or "declare it under 'policies:'"
-        report.error(loc, f"no policy '{name}' is declared", hint)
+        report.error(loc, f"no policy '{shown(name)}' is declared", hint)
 
 
 def run_policies(runner: Runner) -> dict[str, PolicySlot]:
