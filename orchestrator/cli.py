@@ -24,7 +24,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError, did_you_mean, shown
+from hrc.errors import HrcError, InputError, LocatedError, TreeError, UsageError, did_you_mean, escape, shown
 from hrc.policies.registry import policy_kinds, problems
 from hrc.policies.store import PolicyStateError
 from hrc.source import load_yaml_text
@@ -136,11 +136,15 @@ def _parse_set(items: Sequence[str]) -> dict[str, Any]:
     for item in items:
         key, sep, text = item.partition("=")
         if not sep or parse_key(key) != key:
-            raise UsageError(f"--set expects KEY=VALUE with a key like 'part', got {item!r}")
+            raise UsageError(f"--set expects KEY=VALUE with a key like 'part', got {shown(repr(item))}")
         try:
             out[key] = load_yaml_text(text, f"--set {key}") if text.strip() else ""
         except TreeError as exc:
-            raise UsageError(f"--set {key}: {exc.diagnostics[0].message}") from None
+            where = exc.diagnostics[0].location
+            at = f"column {where.col}" if where.line == 1 else f"line {where.line}, column {where.col}"
+            raise UsageError(
+                f"--set {key}: {escape(exc.diagnostics[0].message)} (at {at} of the value)"
+            ) from None
     return out
 
 

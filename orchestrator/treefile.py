@@ -331,19 +331,20 @@ class _Reader:
             )
             return None
         if len(value) != 1:
-            keys = [str(k) for k in value]
+            keys = [shown(k) for k in value]  # escaped and cut: they come from the file
             if not keys:
                 self.error(value.loc, "empty node", "write a node type, e.g. 'always_success'")
                 return None
-            rest = ", ".join(repr(k) for k in keys[1:])
+            rest = ", ".join(f"'{k}'" for k in keys[1:6]) + (", ..." if len(keys) > 6 else "")
             hint = (
-                f"if {rest} is a port of '{shown(keys[0])}', indent it under '{keys[0]}:'"
+                f"if {rest} is a port of '{keys[0]}', indent it under '{keys[0]}:'"
                 if len(keys) == 2
-                else f"if {rest} are ports of '{shown(keys[0])}', indent them under '{keys[0]}:'"
+                else f"if {rest} are ports of '{keys[0]}', indent them under '{keys[0]}:'"
             )
             self.error(
                 value.loc,
-                f"a node has exactly one key, its type; found {len(keys)}: {', '.join(keys)}",
+                f"a node has exactly one key, its type; found {len(keys)}: {', '.join(keys[:6])}"
+                + (", ..." if len(keys) > 6 else ""),
                 hint,
             )
             return None

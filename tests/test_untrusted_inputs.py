@@ -52,7 +52,7 @@ def test_a_control_character_in_an_include_or_a_participant_file_exits_2(tmp_pat
 def test_a_bad_set_value_exits_2(capsys, value):
     code, _, err = hrc(capsys, "run", "--set", f"part={value}")
     assert code == 2 and err.startswith("hrc: error: --set part:"), err
-    assert "Traceback" not in err
+    assert "(at column " in err and "Traceback" not in err and "\x07" not in err
 
 
 def test_an_integer_of_5000_digits_is_refused_where_it_is():
