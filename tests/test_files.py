@@ -62,7 +62,7 @@ def test_a_device_a_directory_or_a_symlink_as_report_is_refused_before_the_run(c
     assert (tmp_path / "link").is_symlink() and elsewhere.read_text() == "keep me"
     assert stat.S_ISCHR(os.lstat("/dev/full").st_mode)
     code, _, err = hrc(capsys, "run", str(tree), "--report", "")
-    assert code == 2 and "file name is empty" in err
+    assert code == 2 and "--report needs a file name" in err  # the CLI names the option
 
 
 def test_a_symlink_or_fifo_at_the_target_or_planted_for_the_temporary_file_is_never_followed(
