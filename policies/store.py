@@ -48,7 +48,11 @@ def _encode(state: dict[str, Any]) -> dict[str, np.ndarray]:
             arrays[key] = value
         else:
             plain[key] = value
-    arrays["__plain__"] = np.frombuffer(json.dumps(plain).encode(), dtype=np.uint8)
+    try:  # strict JSON: a NaN saved here could never be loaded again (the reader refuses it)
+        text = json.dumps(plain, allow_nan=False)
+    except (TypeError, ValueError) as exc:
+        raise PolicyStateError(f"the policy's state cannot be saved: {exc}") from None
+    arrays["__plain__"] = np.frombuffer(text.encode(), dtype=np.uint8)
     return arrays
 
 

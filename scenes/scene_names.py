@@ -21,7 +21,7 @@ import mujoco
 
 from hrc.errors import SceneError
 
-from .catalog import find_scene, shipped_scenes
+from .catalog import check_scene_file, find_scene, shipped_scenes
 
 #: The robot a world opens with unless told otherwise (``MujocoWorld(robot=...)``).
 DEFAULT_ROBOT = "panda"
@@ -59,6 +59,7 @@ def parts_of(spec: mujoco.MjSpec) -> list[str]:
 
 @functools.lru_cache(maxsize=32)
 def _names_of(path: Path, mtime_ns: int) -> SceneNames:
+    check_scene_file(path)
     try:
         spec = mujoco.MjSpec.from_file(str(path))
     except Exception as exc:  # MuJoCo's parser raises a bare ValueError with its own message

@@ -6,6 +6,7 @@ from __future__ import annotations
 import io
 import os
 import zipfile
+from pathlib import Path
 
 import numpy as np
 import numpy.lib.format as npformat
@@ -139,3 +140,33 @@ def test_a_state_file_over_the_byte_cap_or_a_device_is_refused(tmp_path, monkeyp
     with pytest.raises(PolicyStateError, match="character device"):
         store.load_state("/dev/zero", EraoLayer(layer="high"))  # type: ignore[arg-type]
 
+
+
+def test_a_scene_that_is_a_device_or_too_big_is_refused_before_mujoco_reads_it(tmp_path):
+    from hrc.errors import FileError
+    from hrc.scenes import catalog
+    from hrc.scenes.scene_names import describe_scene
+
+    with pytest.raises(FileError, match="/dev/zero: it is a character device"):
+        catalog.check_scene_file(Path("/dev/zero"))
+    big = tmp_path / "big.xml"
+    big.write_bytes(b"<mujoco>" + b" " * (catalog.MAX_SCENE_BYTES + 1) + b"</mujoco>")
+    with pytest.raises(FileError, match="larger than"):
+        describe_scene(big)
+
+
+def test_a_state_with_a_nan_plain_value_is_refused_when_saved_not_when_loaded(tmp_path):
+    from hrc.errors import PolicyStateError
+    from hrc.policies.baselines import Fixed
+    from hrc.policies.store import save_state
+
+    class Odd(Fixed):
+        kind = "fixed"
+
+        def state(self):
+            return {"mean": float("nan")}
+
+    target = tmp_path / "p.npz"
+    with pytest.raises(PolicyStateError, match="cannot be saved"):
+        save_state(target, Odd())
+    assert not target.exists()
