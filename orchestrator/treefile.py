@@ -401,11 +401,13 @@ def _inside(real: str, root: str) -> bool:
 
 
 def _display(path: Path) -> str:
-    """How a file is named in diagnostics: relative to the working directory when inside it."""
+    """How a file is named in diagnostics: relative to the working directory when inside it,
+    else as given absolutely (``/dev/zero``, not ``../../dev/zero``)."""
+    absolute = Path(os.path.abspath(path))
     try:
-        return os.path.relpath(path)
+        return str(absolute.relative_to(Path.cwd()))
     except ValueError:
-        return str(path)
+        return str(absolute)
 
 
 def read_tree(

@@ -26,8 +26,7 @@ def test_a_device_a_fifo_proc_or_a_folder_as_tree_file_is_refused_at_once(tmp_pa
         os.mkfifo(path)  # no writer: a blocking open would hang; it is opened non-blocking
     code = main(["validate", path])
     err = capsys.readouterr().err
-    shown = os.path.relpath(path)  # as diagnostics name a file: relative to the working directory
-    assert code == 2 and f"{shown}:1:1: error: cannot read file:" in err and "refused" in err, err
+    assert code == 2 and f"{path}:1:1: error: cannot read file:" in err and "refused" in err, err
 
 
 def test_read_bytes_reads_at_most_the_cap_plus_one(tmp_path):
