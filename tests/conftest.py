@@ -34,6 +34,18 @@ def pytest_configure(config: pytest.Config) -> None:
     config.pluginmanager.register(_RootIsNotATestPackage(), "hrc-root-is-not-a-test-package")
 
 
+def fake_site(folder: Path, dist: str, entry_points: str, modules: dict[str, str] | None = None) -> Path:
+    """A folder that, on PYTHONPATH, looks like an installed distribution ``dist`` with these
+    entry points (``entry_points.txt`` text) and modules (file name -> source)."""
+    info = folder / f"{dist.replace('-', '_')}-0.1.dist-info"
+    info.mkdir(parents=True)
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {dist}\nVersion: 0.1\n")
+    (info / "entry_points.txt").write_text(entry_points)
+    for name, source in (modules or {}).items():
+        (folder / name).write_text(source)
+    return folder
+
+
 def tree_text(body: str) -> str:
     """A tree file around ``body`` (the root node, indented as under 'root:')."""
     return "version: 1\nname: t\nroot:\n" + textwrap.indent(textwrap.dedent(body).strip("\n"), "  ") + "\n"

@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import fake_site
 
 from hrc.errors import RegistryError
 from hrc.orchestrator import Input, Node, Registry, Status, load_tree_text, run
@@ -106,14 +107,8 @@ def test_registering_a_node_type_in_code():
 
 
 def test_a_broken_plugin_is_reported_and_does_not_break_the_others(tmp_path):
-    site = tmp_path / "site"
-    (site / "broken_plugin-0.1.dist-info").mkdir(parents=True)
-    (site / "broken_plugin-0.1.dist-info" / "METADATA").write_text(
-        "Metadata-Version: 2.1\nName: broken-plugin\nVersion: 0.1\n"
-    )
-    (site / "broken_plugin-0.1.dist-info" / "entry_points.txt").write_text(
-        "[hrc_orchestrator.nodes]\nghost = no_such_module:Ghost\n"
-    )
+    ghost = "[hrc_orchestrator.nodes]\nghost = no_such_module:Ghost\n"
+    site = fake_site(tmp_path / "site", "broken-plugin", ghost)
     out = hrc(["list"], site, tmp_path)
     assert out.returncode == 0
     assert "plug-in node type 'ghost' from broken-plugin" in out.stderr and "No module named" in out.stderr

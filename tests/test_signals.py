@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import fake_site
 
 from hrc.orchestrator import cli, load_tree_text
 from hrc.orchestrator.cli import main
@@ -124,17 +125,11 @@ class SignalAtOpen(Section):
 
 
 def plugin_site(tmp_path: Path) -> Path:
-    site = tmp_path / "site"
-    (site / "signal_plugin-0.1.dist-info").mkdir(parents=True)
-    (site / "signal_plugin-0.1.dist-info" / "METADATA").write_text(
-        "Metadata-Version: 2.1\nName: signal-plugin\nVersion: 0.1\n"
-    )
-    (site / "signal_plugin-0.1.dist-info" / "entry_points.txt").write_text(
+    entry_points = (
         "[hrc_orchestrator.policies]\nsignal_on_save = signal_plugin:SignalOnSave\n"
         "[hrc_orchestrator.sections]\nsignal_at_open = signal_plugin:SignalAtOpen\n"
     )
-    (site / "signal_plugin.py").write_text(PLUGIN)
-    return site
+    return fake_site(tmp_path / "site", "signal-plugin", entry_points, {"signal_plugin.py": PLUGIN})
 
 
 def run_with_plugin(tmp_path: Path, *args: str) -> subprocess.CompletedProcess:
