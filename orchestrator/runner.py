@@ -133,6 +133,12 @@ class EpisodeResult:
         }
         if self.error is not None:
             out["error"] = self.error
+        if self.failed_node is not None:  # which node failed the episode, and why
+            out["failure"] = {
+                "node": self.failed_node,
+                "reason": self.failure_reason,
+                "message": self.failure_message,
+            }
         out.update(self.record)
         return out
 

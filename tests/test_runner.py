@@ -203,3 +203,23 @@ def test_carry_names_only_keys_of_the_blackboard_section():
     assert found[1].startswith("c.yaml:6:21: error: carry names 'count' twice")
     with pytest.raises(TreeError, match="'carry' must be a list"):
         load_tree_text(CARRIED.replace("carry: [seen]", "carry: seen"))
+
+
+def test_a_failed_episodes_report_names_the_node_its_reason_and_message():
+    from conftest import run_yaml
+
+    result = run_yaml(
+        """
+        version: 1
+        name: t
+        root:
+          sequence:
+            - always_success
+            - always_failure: {name: broken, reason: part_missing}
+        """
+    )
+    entry = result.report()["episodes"][0]
+    assert entry["status"] == "FAILURE"
+    expected = {"node": "/sequence/broken", "reason": "part_missing", "message": "part_missing"}
+    assert entry["failure"] == expected
+    assert "failure" not in run_yaml("version: 1\nname: t\nroot: always_success\n").report()["episodes"][0]
