@@ -24,7 +24,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from hrc.errors import Location, did_you_mean
+from hrc.errors import Location, did_you_mean, shown
 from hrc.source import YMap, YSeq
 
 from .ports import Port, parse_key, parse_ref
@@ -91,11 +91,11 @@ class SceneCheck:
             hint = did_you_mean(scene, lookup.shipped)
             self.report.error(
                 loc,
-                f"unknown scene '{scene}' (shipped scenes: {shipped})",
+                f"unknown scene '{shown(scene)}' (shipped scenes: {shipped})",
                 hint or "give a shipped scene's name or the path of an MJCF file",
             )
         else:
-            self.report.error(loc, f"cannot read scene '{scene}': {lookup.problem}")
+            self.report.error(loc, f"cannot read scene '{shown(scene)}': {lookup.problem}")
         return False
 
     # -- what subtree ports feed ---------------------------------------------------------------
@@ -188,9 +188,9 @@ class SceneCheck:
         candidates = [*known, *(k for k in use.keywords if k)]
         hint = did_you_mean(name, candidates)
         if hint is None:
-            shown = ", ".join(candidates[:12]) + (", ..." if len(candidates) > 12 else "")
-            hint = f"the {_PLURAL[use.kind]} of '{self.scene}': {shown or 'none'}"
-        self.report.error(loc, f"no {use.kind} '{name}' in scene '{self.scene}'", hint)
+            listed = ", ".join(candidates[:12]) + (", ..." if len(candidates) > 12 else "")
+            hint = f"the {_PLURAL[use.kind]} of '{self.scene}': {listed or 'none'}"
+        self.report.error(loc, f"no {use.kind} '{shown(name)}' in scene '{self.scene}'", hint)
 
 
 def check_scene(tree: TreeSpec, registry: Registry, report: Reporter, lookup: SceneLookup | None) -> None:

@@ -164,3 +164,12 @@ def test_literals_that_set_append_and_for_each_write_to_a_key_a_part_port_reads_
         "t.yaml:8:23: error: no part 'rnig' in scene 'box_assembly'\n  hint: did you mean 'ring'?",
         "t.yaml:11:35: error: no part 'bse' in scene 'box_assembly'\n  hint: did you mean 'base'?",
     ]
+
+
+def test_a_long_or_escaped_name_is_shown_escaped_and_cut_in_the_scene_error():
+    from conftest import errors_of
+
+    name = "\\e[2J" + "x" * 80  # YAML's escape for ESC, as a terminal-clearing name would be written
+    errors = errors_of(f'version: 1\nname: t\nscene: workcell_demo\nroot:\n  pick: {{part: "{name}"}}\n')
+    (error,) = [e for e in errors if "no part" in e]
+    assert "\\x1b[2J" in error and "\x1b" not in error and "xxx…'" in error and "x" * 80 not in error
