@@ -2,7 +2,7 @@
 
 Tree files are read with PyYAML's *safe* composer only: no Python-object tags, no custom tags,
 nothing is ever evaluated. The composed node graph is turned into plain Python values —
-:class:`YMap` (a dict) and :class:`YSeq` (a list) carry the :class:`~hrc.orchestrator.errors.Location`
+:class:`YMap` (a dict) and :class:`YSeq` (a list) carry the :class:`~hrc.errors.Location`
 of themselves, of their keys and of their items — so that later stages can point at the exact
 line of a bad value.
 
@@ -210,7 +210,7 @@ class _Converter:
 def load_yaml_text(text: str, file: str) -> Any:
     """Parse one YAML document from ``text``; ``file`` names it in diagnostics.
 
-    Raises :class:`~hrc.orchestrator.errors.TreeError` on a syntax error or a refused document.
+    Raises :class:`~hrc.errors.TreeError` on a syntax error or a refused document.
     An empty document is ``None``.
     """
     if len(text.encode("utf-8", errors="replace")) > MAX_FILE_BYTES:

@@ -2,7 +2,7 @@
 
 :func:`load_tree` reads a file and the files it includes, then validates the whole tree
 against the node registry (:mod:`hrc.orchestrator.validation`). Every problem found is collected
-and raised together as one :class:`~hrc.orchestrator.errors.TreeError`::
+and raised together as one :class:`~hrc.errors.TreeError`::
 
     from hrc.orchestrator import load_tree
     tree = load_tree("trees/assembly_demo.yaml")   # raises TreeError listing every problem
@@ -452,7 +452,7 @@ def _checked(spec: TreeSpec | None, diagnostics: list[Diagnostic], registry: Reg
 def load_tree(
     path: str | Path, registry: Registry | None = None, blackboard_keys: Any = (), allow_outside: bool = False
 ) -> TreeSpec:
-    """Read and validate a tree file; raises :class:`~hrc.orchestrator.errors.TreeError` listing all problems.
+    """Read and validate a tree file; raises :class:`~hrc.errors.TreeError` listing all problems.
 
     ``path`` may also be the name of a shipped tree. ``blackboard_keys`` names keys the caller
     will provide (``hrc run --set``, ``run(blackboard=...)``) so that reading them is not an error.
