@@ -345,3 +345,26 @@ def test_a_signal_while_the_report_is_written_lets_it_finish(tmp_path, monkeypat
     data = json.loads(report.read_text())  # the whole report, though the signal came in the middle
     assert data["episodes"][0]["probe"] == [1, 2, 3] and data["summary"]["succeeded"] == 1
     assert signal.getsignal(signal.SIGTERM) is before  # the previous handler is back
+
+
+def test_an_experiments_file_write_finishes_before_a_signal_stops_the_experiment(tmp_path, monkeypatch):
+    import signal as signals
+
+    from hrc.orchestrator import experiments
+    from hrc.orchestrator.stopping import STOP, Stopped
+
+    real = experiments.write_bytes
+
+    def signalled_mid_write(path, data, **kwargs):
+        STOP._handler(signals.SIGTERM, None)  # as the handler does when SIGTERM arrives now
+        real(path, data, **kwargs)
+
+    monkeypatch.setattr(experiments, "write_bytes", signalled_mid_write)
+    fig, ax = experiments.figure(2, 2)
+    ax.plot([0, 1], [0, 1])
+    try:
+        with pytest.raises(Stopped, match="terminated"), STOP.interruptible():  # experiments run immediate
+            experiments.save_figure(fig, tmp_path / "plot.png")
+    finally:
+        STOP.requested = None
+    assert (tmp_path / "plot.png").read_bytes().startswith(b"\x89PNG")  # written whole, then stopped

@@ -26,7 +26,9 @@ from typing import Any
 
 from hrc.errors import FileError, UsageError
 from hrc.files import write_bytes
+from hrc.orchestrator.runner import write_json_atomic
 from hrc.orchestrator.spec import TreeSpec
+from hrc.orchestrator.stopping import STOP
 from hrc.orchestrator.world import World, open_world
 
 #: Experiment name -> the module that has its ``run`` and ``summary`` (imported lazily).
@@ -90,7 +92,15 @@ def figure(width: float, height: float, ncols: int = 1) -> tuple[Any, Any]:
 
 
 def save_figure(fig: Any, path: Path) -> None:
-    """Write ``fig`` as a PNG to ``path`` through :func:`hrc.files.write_bytes` (atomic, safe)."""
+    """Write ``fig`` as a PNG to ``path`` through :func:`hrc.files.write_bytes` (atomic, safe); a
+    signal waits until the file is written."""
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png")
-    write_bytes(path, buffer.getvalue(), what="plot")
+    with STOP.deferred():
+        write_bytes(path, buffer.getvalue(), what="plot")
+
+
+def save_figures(path: Path, figures: dict[str, Any]) -> None:
+    """Write an experiment's ``figures.json`` (strict JSON, atomic); a signal waits until it is written."""
+    with STOP.deferred():
+        write_json_atomic(path, figures)

@@ -42,11 +42,11 @@ from typing import Any
 
 import numpy as np
 
-from hrc.orchestrator.experiments import figure, headline, save_figure, scene_world
+from hrc.orchestrator.experiments import figure, headline, save_figure, save_figures, scene_world
 from hrc.orchestrator.hri.eirl_teacher import TeachingParticipant
 from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
 from hrc.orchestrator.hri.policyset import PoliciesSection, policy_specs, run_policies
-from hrc.orchestrator.runner import Runner, write_json_atomic
+from hrc.orchestrator.runner import Runner
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
 from hrc.policies.eirl import DeviationQ
@@ -124,7 +124,7 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
     _plot_times(out / "handling_time.png", figures["handling_time_by_step"])
     _plot_queries(out / "queries.png", figures["queries_by_occurrence"])
     figures["wall_time_s"] = round(time.perf_counter() - wall_start, 3)
-    write_json_atomic(out / "figures.json", figures)
+    save_figures(out / "figures.json", figures)
     return figures
 
 

@@ -64,11 +64,12 @@ import numpy as np
 
 from hrc.errors import UsageError
 from hrc.files import write_bytes
-from hrc.orchestrator.experiments import figure, headline, save_figure, scene_world
+from hrc.orchestrator.experiments import figure, headline, save_figure, save_figures, scene_world
 from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
 from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs, run_policies
-from hrc.orchestrator.runner import Runner, RunResult, merge_outcomes, write_json_atomic
+from hrc.orchestrator.runner import Runner, RunResult, merge_outcomes
 from hrc.orchestrator.spec import TreeSpec
+from hrc.orchestrator.stopping import STOP
 from hrc.orchestrator.treefile import load_tree
 from hrc.policies.erao import EMOTIONS, NEGATIVE, PAPER_ACTIONS, PLEASANT, EraoLayer, pretrain
 from hrc.policies.store import save_state
@@ -128,7 +129,8 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
     )
     pretrained = out / "profiles" / "pretrained"
     for name, layer in {HIGH: high, **lows}.items():
-        save_state(pretrained / f"{name}.npz", layer)
+        with STOP.deferred():  # a signal waits until the layer is saved
+            save_state(pretrained / f"{name}.npz", layer)
     _plot_pretrain(out / "pretrain.png", curves)
     step("pre-training")
 
@@ -147,8 +149,9 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
             # every session starts from the pre-trained tables: a new person meets the robot
             folder = out / "profiles" / profile / f"seed_{s}"
             folder.mkdir(parents=True, exist_ok=True)
-            for file in pretrained.glob("*.npz"):
-                write_bytes(folder / file.name, file.read_bytes(), what="policy state")
+            with STOP.deferred():  # a signal waits until the pre-trained layers are copied
+                for file in pretrained.glob("*.npz"):
+                    write_bytes(folder / file.name, file.read_bytes(), what="policy state")
             snapshots: dict[int, np.ndarray] = {}
 
             def on_erao(result: Any, ref: list, profile: str = profile, snaps: dict = snapshots) -> None:
@@ -218,7 +221,7 @@ def run(out: Path, quick: bool, seed: int, progress: Callable[[str, float], None
         + [f for p in per_profile.values() for f in p["figures"]],
     }
     figures["wall_time_s"] = round(time.perf_counter() - wall_start, 3)
-    write_json_atomic(out / "figures.json", figures)
+    save_figures(out / "figures.json", figures)
     step("figures")
     return figures
 
