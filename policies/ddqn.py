@@ -127,6 +127,12 @@ class Ddqn(Policy):
         Param("classes", list, list(CLASSES), "each feature's number of classes (1..n; 0: none)"),
         Param("init_sd", float, 0.3, "sd of the initial weights (the tutorial's 0.3)", minimum=0.0),
         Param("init_bias", float, 0.1, "the initial biases (the tutorial's 0.1)"),
+        Param(
+            "frozen",
+            bool,
+            False,
+            "test mode (the paper's tests 'using the learned parameters θ'): greedy, learns nothing",
+        ),
     )
 
     def __init__(self, rng: np.random.Generator | None = None, **config: Any):
@@ -147,7 +153,9 @@ class Ddqn(Policy):
         self._networks(options)
         s = self.encode(observation)
         q = self.q_eval.forward(s)[0]
-        explored = bool(self.rng.random() < self.config["epsilon"])  # Algorithm 1: probability epsilon
+        explored = not self.config["frozen"] and bool(
+            self.rng.random() < self.config["epsilon"]
+        )  # Algorithm 1: with probability epsilon
         if explored:
             i = int(self.rng.integers(len(self.options)))  # ... a random intention
         else:
@@ -173,6 +181,8 @@ class Ddqn(Policy):
             )
         if not isinstance(reward, int | float | np.number) or not math.isfinite(reward):
             raise PolicyError(f"reward must be a finite number, got {reward!r}")
+        if self.config["frozen"]:
+            return {"frozen": True}  # a test: θ, θ⁻ and the memory stay as they are
         s = self.encode(decision.observation)[0]
         done = next_observation is None
         s_next = np.zeros(self.inputs) if done else self.encode(next_observation)[0]
@@ -338,18 +348,20 @@ class Ddqn(Policy):
 
 
 def feedback_reward(sentiment: float | None, reward: float = 10.0) -> float:
-    """Eq. 2: +reward when the feedback's sentiment is above 0.5 or there is none, -reward below.
+    """Eq. 2: +reward when the feedback's sentiment is above 0.5 or there is none, -reward otherwise.
 
     The printed Eq. 2 shows 10 in both cases; the text says the behaviour is judged correct when
     the evaluation is positive and the robot is "rewarded or penalised", so the second case is
-    read as -10. A sentiment of exactly 0.5 is neither above nor below: it is read as approval,
-    like silence (the paper: no feedback is "tacit approval").
+    read as -10. A sentiment of exactly 0.5 (a sentence the analyser finds neutral, such as "not
+    that" or "that's it" for VADER) is feedback that is not positive — the text: "judged as
+    positive feedback when the result is higher than 0.5" — so it is -reward; only silence is
+    "tacit approval".
 
     >>> feedback_reward(0.9), feedback_reward(None), feedback_reward(0.1), feedback_reward(0.5)
-    (10.0, 10.0, -10.0, 10.0)
+    (10.0, 10.0, -10.0, -10.0)
     """
     if sentiment is None:
         return float(reward)  # Eq. 2: "or nonexistent"
     if not isinstance(sentiment, int | float) or not 0.0 <= sentiment <= 1.0:
         raise PolicyError(f"a feedback sentiment must be a number in [0, 1] or None, got {sentiment!r}")
-    return float(reward) if sentiment >= 0.5 else -float(reward)  # Eq. 2
+    return float(reward) if sentiment > 0.5 else -float(reward)  # Eq. 2: "higher than 0.5"

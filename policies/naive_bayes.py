@@ -43,6 +43,7 @@ class NaiveBayes(Policy):
         Param("epsilon", float, 0.1, "the chance of a random intention, as the ddqn's", minimum=0.0),
         Param("features", list, list(FEATURES), "the observation's keys"),
         Param("classes", list, list(CLASSES), "each feature's number of classes (1..n; 0: none)"),
+        Param("frozen", bool, False, "test mode: the most probable intention always, learns nothing"),
     )
 
     def __init__(self, rng: np.random.Generator | None = None, **config: Any):
@@ -70,7 +71,7 @@ class NaiveBayes(Policy):
     def act(self, observation: Mapping[str, Any], options: Sequence[str]) -> Decision:
         self._tables(options)
         p = self.posterior(observation)
-        explored = bool(self.rng.random() < self.config["epsilon"])
+        explored = not self.config["frozen"] and bool(self.rng.random() < self.config["epsilon"])
         if explored:
             j = int(self.rng.integers(len(self.options)))
         else:
@@ -91,7 +92,7 @@ class NaiveBayes(Policy):
             raise PolicyError(
                 f"naive_bayes asked to learn a decision {decision.option!r} it cannot have made"
             )
-        if reward <= 0:
+        if self.config["frozen"] or reward <= 0:
             return {"learned": False}  # a rejection names no intention: nothing to count
         j = self.options.index(decision.option)
         self.prior[j] += 1

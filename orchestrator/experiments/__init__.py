@@ -42,7 +42,7 @@ from typing import Any
 from hrc.errors import Diagnostic, FileError, Location, TreeError, UsageError, shown
 from hrc.files import read_bytes, write_bytes
 from hrc.orchestrator.hri.participant import Participant, open_participant, profiles_dir
-from hrc.orchestrator.runner import write_json_atomic
+from hrc.orchestrator.runner import EpisodeResult, Runner, write_json_atomic
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.stopping import STOP
 from hrc.orchestrator.world import World, open_world
@@ -52,6 +52,7 @@ from hrc.source import MAX_FILE_BYTES
 EXPERIMENTS: dict[str, str] = {
     "erao": "hrc.orchestrator.experiments.erao",
     "eirl": "hrc.orchestrator.experiments.eirl",
+    "mrlc": "hrc.orchestrator.experiments.mrlc",
 }
 
 Progress = Callable[[str, float], None]
@@ -181,11 +182,49 @@ def summary(name: str, figures: dict[str, Any]) -> list[str]:
     return lines
 
 
-def scene_world(tree: TreeSpec, physics: str = "kinematic") -> World:
-    """The world of the experiment's shipped tree, in its own scene."""
+def scene_world(tree: TreeSpec, physics: str = "kinematic", period_s: float | None = None) -> World:
+    """The world of the experiment's shipped tree, in its own scene (``period_s``: the control
+    period, the world's default when None)."""
     if tree.scene is None:
         raise UsageError(f"{tree.file}: the experiment's tree names no 'scene:'")
-    return open_world(tree.scene, physics=physics)
+    if period_s is None:
+        return open_world(tree.scene, physics=physics)
+    return open_world(tree.scene, physics=physics, control_period_s=period_s)
+
+
+def drive(
+    runner: Runner,
+    seed: int,
+    go_on: Callable[[EpisodeResult], bool],
+    start: Callable[[], None] | None = None,
+    most: int = 10_000,
+) -> None:
+    """Run episodes of one run until ``go_on`` says stop, as :meth:`Runner.run` runs them (the
+    same seeds, sessions and signal handling), but for as long as the experiment needs.
+    ``start`` runs once the run's sessions have started (its policies exist), before the first
+    episode. An episode that does not finish (an error, a stop) raises."""
+    with STOP.deferred():  # a stop (a signal) is raised in the tick loop only
+        for session in runner.sessions:
+            session.start_run(seed)
+        try:
+            if start is not None:
+                start()
+            index = 0
+            while STOP.requested is None:
+                result = runner.run_episode(index, seed)
+                if result.stop_reason != "finished":
+                    raise RuntimeError(
+                        f"{runner.tree.name}: episode {index} {result.stop_reason}: {result.error}"
+                    )
+                index += 1
+                if not go_on(result):
+                    break
+                if index > most:
+                    raise RuntimeError(f"{runner.tree.name}: the phase did not end in {most} episodes")
+        finally:
+            runner.world.close()
+            for session in runner.sessions:
+                session.end_run()
 
 
 def headline(figures: dict[str, Any], keys: Sequence[str]) -> list[str]:

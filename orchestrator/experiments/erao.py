@@ -62,7 +62,15 @@ import numpy as np
 from hrc.errors import UsageError
 from hrc.files import write_bytes
 from hrc.orchestrator.carry import CarrySection
-from hrc.orchestrator.experiments import Setup, figure, headline, save_figure, save_figures, scene_world
+from hrc.orchestrator.experiments import (
+    Setup,
+    drive,
+    figure,
+    headline,
+    save_figure,
+    save_figures,
+    scene_world,
+)
 from hrc.orchestrator.hri.erao_participant import EraoParticipant
 from hrc.orchestrator.hri.participant import PARTICIPANT, Participant
 from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs, run_policies
@@ -275,7 +283,7 @@ def _learn(
                 snapshots.append((clock, _layer(runner, HIGH).q.copy()))
             return len(snapshots) < len(minutes)
 
-        _drive(runner, seed, after)
+        drive(runner, seed, after)
     felt = [e for ep in episodes for e in ep.record.get("felt", [])]
     seen = [e for ep in episodes for e in ep.record.get("emotions", [])]
     ends = np.cumsum([ep.sim_time_s for ep in episodes])
@@ -321,7 +329,7 @@ def _test(
     situations = CarrySection.replaced(tree, ["emotion"])
     with log_path.open("w", encoding="utf-8") as log:
         runner = _runner(situations, reinjected, folder, log, {**settings, "emotion": script[0]})
-        _drive(runner, seed + 1000, lambda result: not reinjected.finished)
+        drive(runner, seed + 1000, lambda result: not reinjected.finished)
     records = reinjected.records
     negative = sum(r["felt"] in NEGATIVE for r in records)
     within = sum(r["within_stated"] for r in records)
@@ -438,31 +446,6 @@ def _runner(
         log=log,
         blackboard=blackboard,
     )
-
-
-def _drive(runner: Runner, seed: int, go_on: Callable[[EpisodeResult], bool]) -> None:
-    """Run episodes (birdhouses) of one run until ``go_on`` says stop, as :meth:`Runner.run` runs
-    them (the same seeds, sessions and signal handling), but for as long as the experiment needs."""
-    with STOP.deferred():  # a stop (a signal) is raised in the tick loop only
-        for session in runner.sessions:
-            session.start_run(seed)
-        try:
-            index = 0
-            while STOP.requested is None:
-                result = runner.run_episode(index, seed)
-                if result.stop_reason != "finished":
-                    raise RuntimeError(
-                        f"{runner.tree.name}: episode {index} {result.stop_reason}: {result.error}"
-                    )
-                index += 1
-                if not go_on(result):
-                    break
-                if index > 10_000:
-                    raise RuntimeError(f"{runner.tree.name}: the phase did not end in 10000 birdhouses")
-        finally:
-            runner.world.close()
-            for session in runner.sessions:
-                session.end_run()
 
 
 def _copy_states(source: Path, folder: Path) -> Path:

@@ -152,6 +152,12 @@ class Reward(Node):
             "policies", list, [], "the policies to reward (empty: every policy with a decision awaiting one)"
         ),
         Input("observe", KeyMap, {}, "the observation after the decision (names to keys), for the update"),
+        Input(
+            "final",
+            bool,
+            False,
+            "true: the decision ended the episode, so there is no next observation (no bootstrap)",
+        ),
     )
 
     def update(self) -> Status:
@@ -165,7 +171,8 @@ class Reward(Node):
             reward = float(self.input("value"))
         slots = _slots(self.context)
         names = self.input("policies") or list(slots)
-        next_observation = _observe(self.context, self.input("observe")) if self.input("observe") else None
+        observe = self.input("observe") if not self.input("final") else {}
+        next_observation = _observe(self.context, observe) if observe else None
         delivered = []
         for name in names:
             slot = slots.get(name)

@@ -36,6 +36,7 @@ from hrc.policies.ddqn import feedback_reward
 
 from ..node import Node, PortError
 from ..ports import REQUIRED, Input, Key, KeyMap, Output, Port
+from .assignment import ASSIGNMENT
 from .participant import PARTICIPANT
 
 _WORDS = re.compile(r"[a-z0-9']+")
@@ -71,6 +72,26 @@ def keyword_class(utterance: str | None, keywords: Mapping[str, int]) -> int:
             candidate = (-len(key), at, int(number))
             best = candidate if best is None or candidate < best else best
     return 0 if best is None else best[2]
+
+
+def own_motions(assignment: Any, intention: str) -> list[str]:
+    """The motions a person who means ``intention`` does themselves first: the leading motions of
+    its Motion whose names start with ``user `` (none without an assignment, or for an intention
+    it does not list).
+
+    >>> from hrc.orchestrator.hri.assignment import Assignment
+    >>> a = Assignment({"take": ("get",)}, {"get": ("user picks up a block", "robot grabs it")})
+    >>> own_motions(a, "take"), own_motions(a, "stop"), own_motions(None, "take")
+    (['user picks up a block'], [], [])
+    """
+    if assignment is None or intention not in assignment.intentions:
+        return []
+    out = []
+    for motion in assignment.motion(intention):
+        if not motion.startswith("user "):
+            break
+        out.append(motion)
+    return out
 
 
 @cache
@@ -130,6 +151,12 @@ class Perceive(Node):
         Port("body", Key, REQUIRED, "the key that receives the body gesture read (0: none)", "out"),
         Port("hand", Key, REQUIRED, "the key that receives the hand gesture read (0: none)", "out"),
         Output("utterance", "the key that receives what they said (text)"),
+        Output(
+            "user_motions",
+            "the key that receives the motions the person does themselves before the robot acts: "
+            "those of their intention's Motion (the tree's 'assignment:') that start with 'user ', "
+            "up to its first robot motion",
+        ),
     )
 
     def update(self) -> Status:
@@ -157,6 +184,7 @@ class Perceive(Node):
         self.output("body", body)
         self.output("hand", hand)
         self.output("utterance", shown["utterance"])
+        self.output("user_motions", own_motions(self.context.get(ASSIGNMENT), meant))
         self.context.record[_MEANT] = meant
         entry = {
             "meant": meant,
