@@ -138,8 +138,7 @@ subtrees:
           - sequence:
               children:
                 - check: {key: motion, op: "==", value: user picks up a block}
-                - tower_state: {next_block: block, person_holds: in_hand}
-                - check: {key: in_hand, op: "==", value: null}
+                - tower_state: {next_block: block}
                 - check: {key: block, op: exists}
                 - person_fetch: {part: "{block}"}
           - always_failure: {reason: unreachable}

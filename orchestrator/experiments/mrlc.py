@@ -16,7 +16,9 @@ it (``feedback_positive``).
     scratch; at each budget of ``budgets`` (full: 400, 550, 700, 850, 1000 steps) its
     parameters are copied and tested ``tests`` times (full: 100) with learning frozen. The
     paper had one group of two people per budget; here every person is tested at every budget
-    (the budgets are nested in one learning run, the tests never feed it).
+    (the budgets are nested in one learning run, the tests never feed it). The same runs again
+    with each of ``other_encodings`` as the state (``one_hot``: one block per modality instead of
+    the paper's s = [m1, m2, m3]), to show what the state's form costs (``encodings``).
 (b) **A new user** (Table 5, Fig. 10): per seed, the learner learns one person (B) for
     ``new_user_pretrain`` steps (full: 800); then, for each of ``new_users`` other people (C),
     from that same learner, it is tested at once (0) and after each of ``new_user_budgets``
@@ -93,6 +95,7 @@ SETTINGS: dict[str, dict[str, Any]] = {
         "compare_budgets": (50, 100),
         "compare_pairs": 1,
         "dynamic_tests": 2,
+        "other_encodings": ("one_hot",),
         "period_s": 0.05,
     },
     "full": {
@@ -104,6 +107,7 @@ SETTINGS: dict[str, dict[str, Any]] = {
         "compare_budgets": (300, 500, 700),
         "compare_pairs": 5,
         "dynamic_tests": 20,
+        "other_encodings": ("one_hot",),
         "period_s": 0.05,
     },
 }
@@ -113,10 +117,11 @@ LEARNERS = ("ddqn", "naive_bayes")
 # -- one learning run, one test phase ------------------------------------------------------------
 
 
-def variant(tree: TreeSpec, kind: str | None = None, frozen: bool = False) -> TreeSpec:
-    """The tree with its policy of ``kind`` (the tree's own when None), learning or frozen."""
+def variant(tree: TreeSpec, kind: str | None = None, frozen: bool = False, **params: Any) -> TreeSpec:
+    """The tree with its policy of ``kind`` (the tree's own when None), learning or frozen, with
+    ``params`` over the tree's own."""
     spec = policy_specs(tree)[POLICY]
-    params = dict(spec.params) if kind in (None, spec.kind) else {}
+    params = {**(dict(spec.params) if kind in (None, spec.kind) else {}), **params}
     if frozen:
         params["frozen"] = True
     return PoliciesSection.replaced(
@@ -212,9 +217,14 @@ def test(
 # -- the protocols, one job each (run in worker processes) --------------------------------------
 
 
-def _budgets_job(person: ParticipantFile, seed: int, settings: Mapping[str, Any]) -> dict[str, Any]:
-    """(a): one person, one seed: learn to every budget, test each."""
+def _budgets_job(
+    person: ParticipantFile, seed: int, settings: Mapping[str, Any], encoding: str | None = None
+) -> dict[str, Any]:
+    """(a): one person, one seed: learn to every budget, test each (``encoding``: the ddqn's state
+    encoding instead of the tree's)."""
     tree = load_tree(TREE)
+    if encoding is not None:
+        tree = variant(tree, encoding=encoding)
     period = settings["period_s"]
     learned = learn(tree, person, seed, settings["budgets"], period_s=period)
     tests = {
@@ -227,6 +237,7 @@ def _budgets_job(person: ParticipantFile, seed: int, settings: Mapping[str, Any]
     return {
         "person": person.name,
         "seed": seed,
+        "encoding": encoding or policy_specs(tree)[POLICY].params.get("encoding", "numbers"),
         "learning_success": learned["learning_success"],
         "tests": {str(b): t for b, t in tests.items()},
         "last_state": learned["snapshots"][last],
@@ -307,6 +318,8 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     for person in people:
         for s in seeds:
             jobs.append(("budgets", _budgets_job, (person, s, settings)))
+            for encoding in settings["other_encodings"]:
+                jobs.append(("encoding", _budgets_job, (person, s, settings, encoding)))
     for i, s in enumerate(seeds):
         first = people[i % len(people)]
         others = [
@@ -323,6 +336,7 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     results = _run_jobs(jobs, progress, 0.0, 0.9)
 
     budgets_runs = [r for name, r in results if name == "budgets"]
+    encoding_runs = [r for name, r in results if name == "encoding"]
     new_user_runs = [r for name, r in results if name == "new_user"]
     compare_runs = [r for name, r in results if name == "compare"]
 
@@ -387,12 +401,21 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
         "hyperparameters": _hyperparameters(tree, settings),
         "per_participant": per_participant,
         "success_rate": _pooled_budgets(budgets_runs, settings["budgets"]),
+        "encodings": {
+            encoding: {
+                "success_rate": _pooled_budgets(mine, settings["budgets"]),
+                "per_participant": _per_participant(mine, settings["budgets"]),
+            }
+            for encoding in settings["other_encodings"]
+            if (mine := [r for r in encoding_runs if r["encoding"] == encoding])
+        },
         "new_user": new_user,
         "comparison": comparison,
         "dynamic_check": dynamic_check,
         "paper": PAPER,
         "sessions": {
             "budgets": [_without_state(r) for r in budgets_runs],
+            "encoding": [_without_state(r) for r in encoding_runs],
             "new_user": [_without_state(r) for r in new_user_runs],
             "compare": [_without_state(r) for r in compare_runs],
         },
@@ -423,6 +446,9 @@ def summary(figures: dict[str, Any]) -> list[str]:
     for key, paper in PAPER.items():
         if key in figures:
             lines.append(f"  {key}: {figures[key]:.3f} (paper {paper:.3f})")
+    for encoding, other in figures.get("encodings", {}).items():
+        cells = ", ".join(f"{b}: {v['mean']:.2f}" for b, v in other["success_rate"].items())
+        lines.append(f"  success rate with a {encoding} state: {cells}")
     for name, p in figures.get("per_participant", {}).items():
         cells = ", ".join(f"{b}: {v['mean']:.2f} ± {v['sd']:.2f}" for b, v in p["success"].items())
         lines.append(f"  {name}: {cells}")
@@ -576,7 +602,13 @@ def _plot_fig9(path: Path, figures: Mapping[str, Any], budgets: Sequence[int]) -
     pooled = figures["success_rate"]
     mean = [pooled[str(b)]["mean"] for b in budgets]
     sd = [pooled[str(b)]["sd"] for b in budgets]
-    ax.errorbar(budgets, mean, yerr=sd, color="C0", marker="o", capsize=3, label="DDQN (all participants)")
+    ax.errorbar(budgets, mean, yerr=sd, color="C0", marker="o", capsize=3, label="DDQN, s = [m1, m2, m3]")
+    for k, (encoding, other) in enumerate(figures["encodings"].items()):
+        cells = [other["success_rate"][str(b)] for b in budgets]
+        ax.errorbar(
+            budgets, [c["mean"] for c in cells], yerr=[c["sd"] for c in cells], color=f"C{k + 2}",
+            marker="s", capsize=3, label=f"DDQN, {encoding} state",
+        )  # fmt: skip
     ax.plot([850, 1000], [PAPER["success_rate_at_850"], PAPER["success_rate_at_1000"]], "k^", label="paper")
     ax.set(
         xlabel="learning steps", ylabel="test success rate", ylim=(0, 1), title="Fig. 9: success vs learning"

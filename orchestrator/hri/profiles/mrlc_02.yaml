@@ -5,7 +5,7 @@ intentions:
   stop: {weight: 0.05}
   give_block: {weight: 1.5, when: {robot_holding: false, person_holding: false}}
   pick_block: {weight: 0.5, when: {robot_holding: false, person_holding: false}}
-  take_from_user: {weight: 1, when: {robot_holding: false, person_holding: true}}
+  take_from_user: {weight: 1, when: {robot_holding: false, person_holding: false}}  # they pick a block up first
   put_aside: {weight: 0.1, when: {robot_holding: true}}
   put_on_tower: {weight: 1, when: {robot_holding: true}}
 habits:
