@@ -6,6 +6,7 @@ every decision is rewarded once its next state is perceived — the last one as 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
@@ -20,7 +21,7 @@ from hrc.policies import registry
 from hrc.policies.policy import Decision, Param, Policy
 from hrc.policies.registry import policy_kinds
 from hrc.scenes.world import MujocoWorld
-from hrc.skills.tower import TowerLayout
+from hrc.skills.tower import TowerLayout, tower_blocks
 from hrc.source import load_yaml_text
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
@@ -150,7 +151,7 @@ def test_the_person_picks_the_block_up_first_so_the_robot_only_takes_it(by_speec
     assert len(fetched) == len(takes)  # Motion_user: the person picked each of them up themselves
 
 
-def test_a_misunderstood_person_is_not_rewarded_and_the_tower_stops_at_the_cap(monkeypatch):
+def test_a_misunderstood_person_is_never_rewarded_and_builds_the_tower_alone(monkeypatch):
     # a robot that always hands a block over, to a person who only ever asks the robot to pick one
     monkeypatch.setattr(registry, "_cache", dict(policy_kinds()))
     tree = load_tree("jenga_tower")
@@ -164,3 +165,63 @@ def test_a_misunderstood_person_is_not_rewarded_and_the_tower_stops_at_the_cap(m
     assert all(not r["right"] and r["reward"] == -10.0 for r in rounds)
     # the person put each block they were handed on the tower themselves: it still got built
     assert result.ok and len(rounds) == 12
+    on_tower = tower_blocks(world, TowerLayout(world.site_pos("place_tower")))
+    assert sorted(on_tower) == list(range(12))
+
+
+# -- Table 2 through the shipped tree's own branches ---------------------------------------------
+SETUP = {  # what the world is like when the intention comes
+    "stop": "    - force_success:\n        child:\n          timeout:\n            seconds: 0.4\n"
+    "            child: {move_to: {target: place_aside, speed: 1.0}}\n",
+    "give_block": "",
+    "pick_block": "",
+    "take_from_user": "    - person_fetch: {part: jenga_12}\n",
+    "put_aside": "    - pick: {part: jenga_1}\n",
+    "put_on_tower": "    - pick: {part: jenga_1}\n    - stack: {part: jenga_1}\n"
+    "    - pick: {part: jenga_2}\n",
+}
+
+
+@pytest.fixture(scope="module")
+def dynamic():
+    return MujocoWorld("jenga", physics="dynamic")
+
+
+@pytest.mark.parametrize("intention", list(SETUP))
+def test_each_branch_of_the_shipped_tree_does_what_table_2_says_with_physics(dynamic, intention):
+    from hrc.orchestrator import load_tree_text, run
+
+    shipped = (Path(load_tree("jenga_tower").file)).read_text()
+    head = shipped[: shipped.index("\nroot:\n")]
+    text = f"{head}\nroot:\n  sequence:\n{SETUP[intention]}    - intention: {{intention: {intention}}}\n"
+    w = dynamic
+    result = run(load_tree_text(text), world=w)
+    episode = result.episodes[0]
+    assert result.ok, (episode.outcomes, episode.error)
+    assert w.min_limit_margin >= 0.0
+    gripped = [p for p in w.parts if w.in_gripper(p)]
+    in_hand = [p for p in w.parts if w.in_person_hand(p)]
+    layout = TowerLayout(w.site_pos("place_tower"))
+    if intention == "stop":  # braked to rest from a moving arm, nothing picked up
+        assert np.abs(w.data.qvel[w.scene.robot.arm_qvel]).max() < 0.01 and gripped == in_hand == []
+        (stop,) = [s for s in episode.record["skills"] if s["type"] == "stop"]
+        assert stop["from_speed_rad_s"] > 0.3
+    elif intention == "give_block":  # the first block of the pile is in the person's hand
+        assert in_hand == ["jenga_1"] and gripped == []
+    elif intention == "pick_block":
+        assert gripped == ["jenga_1"] and w.part_pos("jenga_1")[2] > 0.1
+    elif intention == "take_from_user":  # the block they held out is in the gripper
+        assert gripped == ["jenga_12"] and in_hand == []
+    elif intention == "put_aside":
+        assert gripped == [] and w.on_place("jenga_1", "place_aside", tolerance=0.01)
+    else:  # beside the first block, on the tower that still stands
+        assert gripped == []
+        for n, block in enumerate(("jenga_1", "jenga_2")):
+            centre, _ = layout.slot(n)
+            assert np.linalg.norm(w.part_pos(block) - centre) < 0.004, block
+    motions = [e["type"] for e in episode.record.get("skills", [])]
+    expected = {
+        "stop": "stop", "give_block": "handover", "pick_block": "pick", "take_from_user": "receive",
+        "put_aside": "place", "put_on_tower": "stack",
+    }[intention]  # fmt: skip
+    assert motions[-1] == expected, motions

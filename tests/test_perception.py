@@ -11,7 +11,7 @@ import pytest
 from hrc.errors import TreeError
 from hrc.orchestrator import load_tree_text
 from hrc.orchestrator.hri.mrlc_participant import MrlcParticipant, read_profile
-from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
+from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant, profiles_dir
 from hrc.orchestrator.hri.perception import keyword_class, sentiment
 from hrc.orchestrator.runner import Runner
 from hrc.orchestrator.world import MemoryWorld
@@ -209,3 +209,17 @@ def test_a_boolean_when_asks_whether_the_situation_value_is_there():
     person.reset(seed=6)
     meant = {person.intend({"robot_holding": "jenga_3", "person_holding": None}) for _ in range(200)}
     assert meant == {"stop", "put_aside", "put_on_tower"}
+
+
+def test_how_vader_reads_the_shipped_users_sentences_as_docs_participants_says():
+    from hrc.source import load_yaml_file
+
+    positive, negative = [], []
+    for k in range(1, 11):
+        doc = load_yaml_file(profiles_dir() / f"mrlc_{k:02d}.yaml")
+        positive += [feedback_reward(sentiment(p)) for p in doc["feedback"]["positive"]]
+        negative += [(sentiment(p), feedback_reward(sentiment(p))) for p in doc["feedback"]["negative"]]
+    assert len(positive) == len(negative) == 30
+    assert positive.count(-10.0) == 8  # praise that reads neutral (0.5) or negative
+    assert sum(score == 0.5 for score, _ in negative) == 11
+    assert [score for score, r in negative if r > 0] == [pytest.approx(0.6, abs=0.02)]  # "no no"

@@ -96,7 +96,7 @@ SETTINGS: dict[str, dict[str, Any]] = {
         "compare_pairs": 1,
         "dynamic_tests": 2,
         "other_encodings": ("one_hot",),
-        "period_s": 0.05,
+        "period_s": 0.1,
     },
     "full": {
         "budgets": (400, 550, 700, 850, 1000),
@@ -106,9 +106,9 @@ SETTINGS: dict[str, dict[str, Any]] = {
         "new_users": 4,
         "compare_budgets": (300, 500, 700),
         "compare_pairs": 5,
-        "dynamic_tests": 20,
+        "dynamic_tests": 100,
         "other_encodings": ("one_hot",),
-        "period_s": 0.05,
+        "period_s": 0.1,
     },
 }
 LEARNERS = ("ddqn", "naive_bayes")

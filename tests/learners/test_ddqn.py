@@ -160,3 +160,21 @@ def test_naive_bayes_state_round_trips(tmp_path):
     load_state(tmp_path / "nb.npz", again)
     seen = {"speech": 2, "body": 1, "hand": 3}
     assert again.posterior(seen).tolist() == nb.posterior(seen).tolist()
+
+
+def test_frozen_learners_are_greedy_and_learn_nothing():
+    for cls in (Ddqn, NaiveBayes):
+        learner = cls(np.random.default_rng(1), epsilon=1.0)
+        seen = {"speech": 4, "body": 2, "hand": 1}
+        for _ in range(20):  # learn something first, exploring every time (epsilon 1)
+            learner.learn(learner.act(seen, INTENTIONS), 10.0, seen)
+        state = learner.state()
+        frozen = cls(np.random.default_rng(2), epsilon=1.0, frozen=True)
+        frozen.load(state)
+        choices = {frozen.act(seen, INTENTIONS).option for _ in range(30)}
+        assert len(choices) == 1 and not frozen.act(seen, INTENTIONS).explored  # epsilon ignored
+        decision = frozen.act(seen, INTENTIONS)
+        for _ in range(5):
+            frozen.learn(decision, -10.0, seen)
+        for key, value in frozen.state().items():
+            np.testing.assert_array_equal(np.asarray(value), np.asarray(state[key]), err_msg=key)
