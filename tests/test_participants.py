@@ -283,3 +283,16 @@ def test_the_profiles_body_moves_the_simulated_hand():
     Runner(tree, world=world, provide={PARTICIPANT: open_participant("cautious")})
     assert world.person.params.reach_speed == 0.25 != default_reach  # cautious.yaml: body.reach_speed
     assert world.person.params.reaction_time_s == 0.5
+
+
+def test_the_interactive_participant_means_says_shows_and_answers_at_the_terminal():
+    out = io.StringIO()
+    typed = "3\nplease take a block\npoint to the pile\n6\nthat's it, good job\n\n"
+    person = InteractiveParticipant(stdin=io.StringIO(typed), stdout=out)
+    meant = person.intend({"robot_holding": None, "person_holding": None})
+    assert meant == "pick_block" and "robot_holding: nothing" in out.getvalue()
+    shown = person.express(meant)
+    assert shown == {"utterance": "please take a block", "body": 2, "hand": 5}
+    assert person.recognised("hand", 5) == 5
+    assert person.feedback(meant, "pick_block") == "that's it, good job"
+    assert person.feedback(meant, "stop") is None  # an empty line: silence

@@ -34,6 +34,21 @@ PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
 #: The seven emotions the ERAO paper recognises, in its order.
 EMOTIONS = ("anger", "disgust", "fear", "happiness", "neutral", "sadness", "surprise")
 
+#: MRLC's intentions (Table 2) and gestures (Fig. 3 body, Fig. 4 hand; class 0: none), as the
+#: interactive participant offers them.
+INTENTIONS = ("stop", "give_block", "pick_block", "take_from_user", "put_aside", "put_on_tower")
+GESTURES = {
+    "body": ("none", "cross arms", "point to the pile", "point to the tower", "raise a hand"),
+    "hand": (
+        "none",
+        "fingers bent up",
+        "fingers bent down",
+        "open palm",
+        "index finger up",
+        "pick up a block",
+    ),
+}
+
 
 @runtime_checkable
 class PersonBodyWorld(Protocol):
@@ -141,7 +156,9 @@ def check_participant(participant: Participant, node_types: set[str]) -> None:
 
 
 class InteractiveParticipant(Participant):
-    """A real person at the terminal: they type which part they want and how they feel."""
+    """A real person at the terminal: they type which part they want and how they feel, how a
+    deviation should be handled, and (MRLC) what they mean, say and show and what they think of
+    what the robot did. Their gestures are read as typed."""
 
     name = "interactive"
 
@@ -166,6 +183,14 @@ class InteractiveParticipant(Participant):
                 return answer
             self.stdout.write(f"please type a number from 1 to {len(options)}, or a name from the list\n")
 
+    def _line(self, question: str) -> str:
+        self.stdout.write(question + "\n> ")
+        self.stdout.flush()
+        line = self.stdin.readline()
+        if line == "":
+            raise ParticipantError("the interactive participant closed the input")
+        return line.strip()
+
     def request(self, parts: Sequence[str]) -> str | None:
         if not parts:
             return None
@@ -183,6 +208,25 @@ class InteractiveParticipant(Participant):
         cards = [f"[ {option} ]  Execute" for option in options]
         picked = self._ask("What should the robot do? Pick a card:", cards)
         return options[cards.index(picked)]
+
+    def intend(self, situation: Mapping[str, Any]) -> str:
+        shown = ", ".join(f"{k}: {v if v is not None else 'nothing'}" for k, v in situation.items())
+        return self._ask(f"\n({shown}) What do you want the robot to do now?", list(INTENTIONS))
+
+    def express(self, intention: str) -> dict[str, Any]:
+        utterance = self._line("What do you say to the robot?")
+        shown = {}
+        for modality, names in GESTURES.items():
+            picked = self._ask(f"Which {modality} gesture do you make?", list(names))
+            shown[modality] = names.index(picked)
+        return {"utterance": utterance, **shown}
+
+    def recognised(self, modality: str, true_class: int) -> int:
+        return true_class  # typed, so read as it is
+
+    def feedback(self, meant: str, done: str) -> str | None:
+        said = self._line(f"The robot did: {done}. What do you say to it? (nothing: press Enter)")
+        return said or None
 
     def judge(self, situation: Mapping[str, Any], done: str) -> bool:
         step = situation.get("step", "the step")
