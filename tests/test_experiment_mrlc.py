@@ -23,7 +23,7 @@ TINY = {
     "compare_pairs": 1,
     "dynamic_tests": 1,
     "other_encodings": ("one_hot",),
-    "period_s": 0.05,
+    "period_s": 0.1,
 }
 
 

@@ -147,7 +147,7 @@ def learn(
     seed: int,
     budgets: Sequence[int],
     start: Mapping[str, Any] | None = None,
-    period_s: float = 0.05,
+    period_s: float = 0.1,
 ) -> dict[str, Any]:
     """Towers with ``person`` until the policy has learned ``max(budgets)`` steps (from ``start``,
     a policy state, or from scratch); returns its state at each budget (``snapshots``) and what
@@ -189,7 +189,7 @@ def test(
     state: Mapping[str, Any],
     tests: int,
     physics: str = "kinematic",
-    period_s: float = 0.05,
+    period_s: float = 0.1,
 ) -> dict[str, Any]:
     """``tests`` rounds with the policy frozen at ``state``; success = it acted on what the person meant."""
     runner = _runner(variant(tree, frozen=True), person, physics, period_s)
