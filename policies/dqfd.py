@@ -1,0 +1,414 @@
+"""TLPC: a deep Q-network learned from demonstrations predicts the next part (DQfD).
+
+From "Teaching, Learning, and Prediction-Collaboration" with deep Q-learning (TLPC,
+papers/001_cbd8fd6eb62a2964, Section IV.B), in the style of DQfD (Hester et al. 2018, the
+paper's ref. [20]). The person demonstrates orderings of parts; each ordering becomes
+transitions in a demonstration buffer kept apart from the robot's own experience; the network is
+pre-trained on them with four losses; the robot then fetches the part it predicts comes next,
+and the person's accept (+) or reject (-) is learned from online, with a brief re-training after
+each::
+
+    dqfd = Dqfd(np.random.default_rng(0), max_length=6)
+    parts = ["R", "O", "B", "M", "T"]
+    dqfd.demonstrate(["R", "O", "B", "O", "T"], parts)     # Eq. 5-6: transitions into β
+    dqfd.demonstrate(["R", "O", "M", "O", "T"], parts)
+    dqfd.pretrain(500)                                      # Eqs. 7-8 + L2 on β
+    d = dqfd.act({"sequence": ["R", "O"]}, parts)           # B or M: the larger Q
+    dqfd.learn(d, -1.0, {"sequence": ["R", "O"]})           # rejected: the state stays
+
+The state (Eq. 3-4) is the (LT x NA) matrix whose i-th row is the one-hot vector of the i-th part
+of the sequence so far (rows past its end are zero); the network sees it flattened. The actions
+are the options of the ``choose`` node, one per part (the paper's 14 parts; the ``lettered_blocks``
+scene's 15): the option's index is the one-hot position, so a part's option name is the part.
+
+Readings where the paper is silent (each at its line below):
+
+- Eq. 5's reward ``r`` of a demonstration transition is ``demo_reward`` (+1), ``d`` is set on the
+  ordering's last part; the paper's "positive rewards for actions that align with the
+  demonstration data, and negative ones for those that do not" is ``simulate()``: every action
+  in every demonstrated state, +``demo_reward`` if some demonstration continues the sequence with
+  it and -``demo_reward`` if none does, into the robot's own buffer.
+- The losses are DQfD's: J = J_DQ + λ1 J_n + λ2 J_E + λ3 J_L2, with λ1 = λ2 = 1, λ3 = 1e-5, the
+  margin 0.8, n = 10 and gamma = 0.99 of Hester et al.; J_E (Eq. 8) only on demonstration samples;
+  the double-Q targets (action by the main network, value by the target network, the paper's ref.
+  [18]) for the 1-step and the n-step return (computed along the demonstration; cut at its end).
+- "Physical experience weighted differently": an accept or reject is stored with its reward
+  times ``physical_weight`` (2: a person's verdict counts twice a simulated one; the paper gives no
+  value). After a rejection the next state is the same sequence (the part went back).
+- Mini-batches draw ``demo_fraction`` of their samples from β and the rest from the robot's own
+  buffer (DQfD samples both by priority; uniform here), Adam with learning rate ``learning_rate``
+  (1e-3, Adam's default, Kingma and Ba 2015), the target network replaced every
+  ``target_update`` learning steps.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .nets import Adam, Mlp
+from .policy import Decision, Param, Policy, PolicyError
+
+Array = NDArray[np.float64]
+
+
+def encode(sequence: Sequence[str], options: Sequence[str], max_length: int) -> Array:
+    """Eq. 3-4: the (LT x NA) matrix of ``sequence``, row i the one-hot vector of its i-th part.
+
+    >>> encode(["R", "O"], ["R", "O", "B"], 3).tolist()
+    [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]]
+    """
+    if len(sequence) > max_length:
+        raise PolicyError(f"a sequence of {len(sequence)} parts is longer than max_length {max_length}")
+    s = np.zeros((max_length, len(options)))
+    for i, part in enumerate(sequence):
+        if part not in options:
+            raise PolicyError(f"part {part!r} of the sequence is not an option ({', '.join(options)})")
+        s[i, list(options).index(part)] = 1.0  # Eq. 4: s_i = [0, ..., 1, ..., 0]
+    return s
+
+
+def margin_loss(q: Array, expert: int, margin: float) -> float:
+    """Eq. 8: J(Q) = max_a [Q(s, a) + l(a_E, a)] - Q(s, a_E), l = ``margin`` where a != a_E, else 0.
+
+    >>> margin_loss(np.array([1.0, 2.0, 0.5]), 0, 0.8)   # max(1, 2.8, 1.3) - 1
+    1.8
+    """
+    lifted = np.asarray(q, float) + margin
+    lifted[expert] = q[expert]
+    return float(np.max(lifted) - q[expert])
+
+
+def n_step_return(rewards: Sequence[float], gamma: float) -> float:
+    """sum_k gamma^k r_{t+k} over the rewards given (the n-step return's discounted rewards).
+
+    >>> n_step_return([1.0, 1.0, 1.0], 0.5)
+    1.75
+    """
+    return float(sum(gamma**k * r for k, r in enumerate(rewards)))
+
+
+class Dqfd(Policy):
+    """TLPC's DQN from demonstrations: the sequence so far -> the next part."""
+
+    kind = "dqfd"
+    state_version = 1
+    params = (
+        Param("max_length", int, 15, "LT: the longest sequence (Eq. 3's rows)", minimum=1),
+        Param("hidden", int, 64, "neurons of the hidden layer", minimum=1),
+        Param("learning_rate", float, 1e-3, "Adam's learning rate (Adam's default)", minimum=0.0),
+        Param("gamma", float, 0.99, "discount of future reward (DQfD's 0.99)", minimum=0.0),
+        Param("n_step", int, 10, "n of the n-step return (DQfD's 10)", minimum=1),
+        Param("lambda_n", float, 1.0, "weight of the n-step TD loss (DQfD's λ1 = 1)", minimum=0.0),
+        Param("lambda_e", float, 1.0, "weight of Eq. 8's margin loss (DQfD's λ2 = 1)", minimum=0.0),
+        Param("lambda_l2", float, 1e-5, "weight of the L2 loss (DQfD's λ3 = 1e-5)", minimum=0.0),
+        Param("margin", float, 0.8, "Eq. 8's l(a_E, a) for a != a_E (DQfD's 0.8)", minimum=0.0),
+        Param("huber_delta", float, 1.0, "Eq. 7's δ", minimum=0.0),
+        Param("demo_reward", float, 1.0, "Eq. 5's r of a demonstrated transition", minimum=0.0),
+        Param(
+            "physical_weight",
+            float,
+            2.0,
+            "factor on the reward of an accept or reject (physical experience; the paper gives none)",
+            minimum=0.0,
+        ),
+        Param("batch_size", int, 32, "transitions per learning step", minimum=1),
+        Param("demo_fraction", float, 0.5, "share of each batch drawn from the demonstrations", minimum=0.0),
+        Param("target_update", int, 100, "learning steps between target <- main", minimum=1),
+        Param("retrain_steps", int, 20, "learning steps after each accept or reject", minimum=0),
+        Param("epsilon", float, 0.0, "chance of fetching a random part", minimum=0.0),
+        Param("memory_size", int, 5000, "transitions the robot's own buffer keeps", minimum=1),
+        Param("frozen", bool, False, "test mode: greedy, learns nothing"),
+    )
+
+    def __init__(self, rng: np.random.Generator | None = None, **config: Any):
+        super().__init__(rng, **config)
+        c = self.config
+        for name in ("gamma", "demo_fraction", "epsilon"):
+            if c[name] > 1:
+                raise PolicyError(f"parameter '{name}' of policy kind 'dqfd' must be <= 1")
+        self.options: tuple[str, ...] = ()
+        self.demos: list[list[str]] = []  # the demonstrated orderings (for simulate())
+        self.learn_steps = 0
+
+    # -- the buffers ---------------------------------------------------------------------------
+
+    def _setup(self, options: Sequence[str]) -> None:
+        options = tuple(options)
+        if self.options:
+            if options != self.options:
+                raise PolicyError(f"dqfd was created for parts {list(self.options)}, not {list(options)}")
+            return
+        if len(options) < 2 or len(set(options)) != len(options):
+            raise PolicyError(f"dqfd needs two or more distinct parts, got {list(options)}")
+        self.options = options
+        inputs = self.config["max_length"] * len(options)
+        self.q = Mlp([inputs, self.config["hidden"], len(options)], self.rng, init="he")
+        self.q_target = self.q.clone()
+        self.optimiser = Adam(self.q, lr=self.config["learning_rate"])
+        # β (Eq. 6): s, a, r, s', done, the n-step return and its bootstrap state, n-step done
+        self.beta: list[tuple[Array, int, float, Array, bool, float, Array, bool, int]] = []
+        self.own: list[tuple[Array, int, float, Array, bool, float, Array, bool, int]] = []
+
+    def _flat(self, sequence: Sequence[str]) -> Array:
+        return encode(sequence, self.options, self.config["max_length"]).reshape(-1)
+
+    def demonstrate(self, sequence: Sequence[str], options: Sequence[str]) -> int:
+        """Eq. 5-6: the transitions of one demonstrated ordering into β; returns how many."""
+        self._setup(options)
+        seq = list(sequence)
+        if not seq:
+            raise PolicyError("a demonstration needs at least one part")
+        self._flat(seq)  # checks every part and the length
+        self.demos.append(seq)
+        r, gamma, n = self.config["demo_reward"], self.config["gamma"], self.config["n_step"]
+        for j in range(len(seq)):
+            s, s_next = self._flat(seq[:j]), self._flat(seq[: j + 1])
+            done = j + 1 == len(seq)  # Eq. 5's d: the ordering ends here
+            k = min(n, len(seq) - j)  # the n-step return, cut at the ordering's end
+            ret = n_step_return([r] * k, gamma)
+            s_n, done_n = self._flat(seq[: j + k]), j + k == len(seq)
+            a = self.options.index(seq[j])  # v(mu_{j+1}): the demonstrated next part
+            self.beta.append((s, a, r, s_next, done, ret, s_n, done_n, k))  # Eq. 6: beta = beta U {tau_j}
+        return len(seq)
+
+    def simulate(self) -> int:
+        """The "simulated environment": every part in every demonstrated state, +demo_reward where a
+        demonstration goes on with it, -demo_reward where none does, into the robot's own buffer."""
+        if not self.demos:
+            raise PolicyError("dqfd has no demonstrations to simulate from")
+        r = self.config["demo_reward"]
+        added = 0
+        prefixes = {tuple(d[:j]) for d in self.demos for j in range(len(d))}
+        for prefix in sorted(prefixes):
+            nexts = {
+                d[len(prefix)]
+                for d in self.demos
+                if tuple(d[: len(prefix)]) == prefix and len(d) > len(prefix)
+            }
+            ends = {
+                d[len(prefix)]
+                for d in self.demos
+                if tuple(d[: len(prefix)]) == prefix and len(d) == len(prefix) + 1
+            }
+            s = self._flat(list(prefix))
+            for a, part in enumerate(self.options):
+                if part in nexts:
+                    nxt = [*prefix, part]
+                    done = part in ends and not any(
+                        len(d) > len(nxt) and tuple(d[: len(nxt)]) == tuple(nxt) for d in self.demos
+                    )
+                    self._own((s, a, r, self._flat(nxt), done, r, self._flat(nxt), done, 1))
+                elif len(prefix) < self.config["max_length"]:
+                    self._own((s, a, -r, s, False, -r, s, False, 1))  # not demonstrated: the state stays
+                added += 1
+        return added
+
+    def _own(self, t: tuple[Array, int, float, Array, bool, float, Array, bool, int]) -> None:
+        self.own.append(t)
+        if len(self.own) > self.config["memory_size"]:
+            self.own.pop(0)
+
+    # -- choosing ----------------------------------------------------------------------------------
+
+    def act(self, observation: Mapping[str, Any], options: Sequence[str]) -> Decision:
+        self._setup(options)
+        sequence = _sequence(observation)
+        q = self.q.forward(self._flat(sequence))[0]
+        explored = not self.config["frozen"] and bool(self.rng.random() < self.config["epsilon"])
+        a = int(self.rng.integers(len(self.options))) if explored else int(np.argmax(q))
+        return Decision(
+            option=self.options[a],
+            options=self.options,
+            observation={"sequence": list(sequence)},
+            values={o: float(v) for o, v in zip(self.options, q, strict=True)},
+            explored=explored,
+        )
+
+    # -- learning ----------------------------------------------------------------------------------
+
+    def pretrain(self, steps: int) -> list[float]:
+        """``steps`` learning steps on β (and the robot's own buffer, if any): the losses."""
+        if not self.beta:
+            raise PolicyError("dqfd has no demonstrations to pre-train on")
+        return [self.train_step() for _ in range(int(steps))]
+
+    def learn(
+        self, decision: Decision, reward: float, next_observation: Mapping[str, Any] | None = None
+    ) -> dict[str, Any]:
+        if not self.options or decision.option not in self.options:
+            raise PolicyError(f"dqfd asked to learn a decision {decision.option!r} it cannot have made")
+        if not isinstance(reward, int | float | np.number) or not math.isfinite(reward):
+            raise PolicyError(f"reward must be a finite number, got {reward!r}")
+        if self.config["frozen"]:
+            return {"frozen": True}
+        s = self._flat(_sequence(decision.observation))
+        done = next_observation is None
+        s_next = s if done else self._flat(_sequence(next_observation))
+        r = float(reward) * self.config["physical_weight"]  # physical experience weighted differently
+        a = self.options.index(decision.option)
+        self._own((s, a, r, s_next, done, r, s_next, done, 1))
+        losses = [self.train_step() for _ in range(self.config["retrain_steps"])]  # brief re-training
+        return {"loss": float(np.mean(losses)) if losses else None, "learn_steps": self.learn_steps}
+
+    def train_step(self) -> float:
+        """One mini-batch step of J = J_DQ + λ1 J_n + λ2 J_E + λ3 J_L2; returns J before the step."""
+        c = self.config
+        size = c["batch_size"]
+        n_demo = size if not self.own else min(size, round(size * c["demo_fraction"]))
+        if not self.beta:
+            n_demo = 0
+        batch = [self.beta[i] for i in self.rng.integers(len(self.beta), size=n_demo)] if n_demo else []
+        if size - n_demo and self.own:
+            batch += [self.own[i] for i in self.rng.integers(len(self.own), size=size - n_demo)]
+        if not batch:
+            raise PolicyError("dqfd has nothing to learn from yet")
+        is_demo = np.array([k < n_demo for k in range(len(batch))])
+        s = np.stack([t[0] for t in batch])
+        a = np.array([t[1] for t in batch])
+        r = np.array([t[2] for t in batch])
+        s1 = np.stack([t[3] for t in batch])
+        d1 = np.array([t[4] for t in batch])
+        ret = np.array([t[5] for t in batch])
+        sn = np.stack([t[6] for t in batch])
+        dn = np.array([t[7] for t in batch])
+        k = np.array([t[8] for t in batch])
+        rows = np.arange(len(batch))
+        y1 = r + np.where(d1, 0.0, c["gamma"] * self._double_q(s1))  # 1-step double-Q target
+        yn = ret + np.where(dn, 0.0, c["gamma"] ** k * self._double_q(sn))  # n-step double-Q target
+        q, cache = self.q.forward_cached(s)
+        qa = q[rows, a]
+        grad = np.zeros_like(q)
+        j_dq, g1 = huber_loss(qa, y1, c["huber_delta"])  # Eq. 7
+        j_n, gn = huber_loss(qa, yn, c["huber_delta"])  # Eq. 7 on the n-step return
+        grad[rows, a] += (g1 + c["lambda_n"] * gn) / len(batch)
+        j_e = 0.0
+        for i in np.flatnonzero(is_demo):  # Eq. 8 on the demonstrations only
+            lifted = q[i] + c["margin"]
+            lifted[a[i]] = q[i, a[i]]
+            best = int(np.argmax(lifted))
+            j_e += float(lifted[best] - q[i, a[i]])
+            grad[i, best] += c["lambda_e"] / len(batch)
+            grad[i, a[i]] -= c["lambda_e"] / len(batch)
+        j_e /= len(batch)
+        l2, g_l2 = self.q.l2()
+        grads = self.q.backward(cache, grad).plus(g_l2.scaled(c["lambda_l2"]))
+        self.optimiser.step(grads)
+        self.learn_steps += 1
+        if self.learn_steps % c["target_update"] == 0:
+            self.q_target.copy_from(self.q)
+        return float((j_dq + c["lambda_n"] * j_n) / len(batch) + c["lambda_e"] * j_e + c["lambda_l2"] * l2)
+
+    def _double_q(self, s: Array) -> Array:
+        """Q_target(s, argmax_a Q(s, a)): the action by the main network, its value by the target."""
+        best = np.argmax(self.q.forward(s), axis=1)
+        return self.q_target.forward(s)[np.arange(len(best)), best]
+
+    # -- state -------------------------------------------------------------------------------------
+
+    def state(self) -> dict[str, Any]:
+        if not self.options:
+            return {"options": []}
+        out: dict[str, Any] = {
+            "options": list(self.options),
+            "learn_steps": self.learn_steps,
+            "demos": [" ".join(d) for d in self.demos],
+            **self.q.state("q."),
+            **self.q_target.state("q_target."),
+            **self.optimiser.state("adam."),
+        }
+        for name, buffer in (("beta", self.beta), ("own", self.own)):
+            out.update(_pack(name, buffer, self.q.sizes[0]))
+        return out
+
+    def load(self, state: Mapping[str, Any]) -> None:
+        options = list(state.get("options", []))
+        if not options:
+            return
+        if not all(isinstance(o, str) and " " not in o for o in options):
+            raise PolicyError(f"dqfd state's options must be part names without spaces, got {options}")
+        self.options = ()
+        self._setup(options)
+        self.q.load(state, "q.")
+        self.q_target.load(state, "q_target.")
+        self.optimiser.load(state, "adam.")
+        steps = state.get("learn_steps")
+        if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 0:
+            raise PolicyError(f"dqfd state's 'learn_steps' must be a whole number >= 0, got {steps!r}")
+        self.learn_steps = int(steps)
+        demos = [str(d).split() for d in state.get("demos", [])]
+        for d in demos:
+            self._flat(d)
+        self.demos = demos
+        self.beta = _unpack("beta", state, self.q.sizes[0], len(options))
+        self.own = _unpack("own", state, self.q.sizes[0], len(options))
+
+
+def _sequence(observation: Mapping[str, Any] | None) -> list[str]:
+    seq = None if observation is None else observation.get("sequence")
+    if not isinstance(seq, list | tuple) or not all(isinstance(p, str) for p in seq):
+        raise PolicyError(f"dqfd needs an observation 'sequence': the parts so far, got {seq!r}")
+    return list(seq)
+
+
+def huber_loss(prediction: Array, target: Array, delta: float) -> tuple[float, Array]:
+    """Eq. 7 summed over the batch, and its gradient wrt the prediction f(x).
+
+    >>> huber_loss(np.array([0.5, 3.0]), np.array([0.0, 0.0]), 1.0)[0]   # 0.125 + (3 - 0.5)
+    2.625
+    """
+    diff = prediction - target
+    small = np.abs(diff) <= delta
+    loss = np.where(small, 0.5 * diff * diff, delta * np.abs(diff) - 0.5 * delta * delta)
+    return float(np.sum(loss)), np.where(small, diff, delta * np.sign(diff))
+
+
+_FIELDS = ("s", "a", "r", "s1", "d1", "ret", "sn", "dn", "k")
+
+
+def _pack(name: str, buffer: Sequence[tuple[Any, ...]], width: int) -> dict[str, Any]:
+    n = len(buffer)
+    cols = list(zip(*buffer, strict=True)) if buffer else [()] * len(_FIELDS)
+    out: dict[str, Any] = {}
+    for field, col in zip(_FIELDS, cols, strict=True):
+        if field in ("s", "s1", "sn"):
+            out[f"{name}.{field}"] = np.array(col, dtype=np.float64).reshape(n, width)
+        elif field in ("d1", "dn"):
+            out[f"{name}.{field}"] = np.array(col, dtype=bool).reshape(n)
+        elif field in ("a", "k"):
+            out[f"{name}.{field}"] = np.array(col, dtype=np.int64).reshape(n)
+        else:
+            out[f"{name}.{field}"] = np.array(col, dtype=np.float64).reshape(n)
+    return out
+
+
+def _unpack(
+    name: str, state: Mapping[str, Any], width: int, actions: int
+) -> list[tuple[Array, int, float, Array, bool, float, Array, bool, int]]:
+    cols = {}
+    for field in _FIELDS:
+        key = f"{name}.{field}"
+        if key not in state:
+            raise PolicyError(f"dqfd state lacks '{key}'")
+        cols[field] = np.asarray(state[key])
+    n = len(cols["a"])
+    for field, col in cols.items():
+        wide = field in ("s", "s1", "sn")
+        if col.shape != ((n, width) if wide else (n,)):
+            raise PolicyError(f"dqfd state's '{name}.{field}' has shape {col.shape}")
+        if col.dtype.kind == "f" and not np.all(np.isfinite(col)):
+            raise PolicyError(f"dqfd state's '{name}.{field}' has values that are not finite")
+    if n and (cols["a"].min() < 0 or cols["a"].max() >= actions):
+        raise PolicyError(f"dqfd state's '{name}.a' names parts that are not options")
+    return [
+        (
+            cols["s"][i].astype(np.float64), int(cols["a"][i]), float(cols["r"][i]),
+            cols["s1"][i].astype(np.float64), bool(cols["d1"][i]), float(cols["ret"][i]),
+            cols["sn"][i].astype(np.float64), bool(cols["dn"][i]), int(cols["k"][i]),
+        )
+        for i in range(n)
+    ]  # fmt: skip

@@ -1,0 +1,96 @@
+"""TLPC's DQN from demonstrations (papers/001, Eqs. 3-8), by hand, and what it learns."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hrc.policies.dqfd import Dqfd, encode, huber_loss, margin_loss, n_step_return
+from hrc.policies.policy import PolicyError
+from hrc.policies.store import load_state, save_state
+
+PARTS = ["R", "O", "B", "M", "T"]
+
+
+def test_eq3_to_5_robot_and_romot_by_hand():
+    # Eq. 3-4: RO as a (LT x NA) matrix, LT = 5, NA = 5 parts R O B M T
+    assert encode(["R", "O"], PARTS, 5).tolist() == [
+        [1, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0],
+        [0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0],
+    ]
+    d = Dqfd(np.random.default_rng(0), max_length=5, n_step=2, gamma=0.5)
+    assert d.demonstrate(list("ROBOT"), PARTS) == 5 and d.demonstrate(list("ROMOT"), PARTS) == 5
+    # Eq. 5: tau_2 of ROBOT = {sigma(RO), v(B), r, sigma(ROB), d = False}
+    s, a, r, s1, done, ret, sn, done_n, k = d.beta[2]
+    assert s.reshape(5, 5).tolist() == encode(list("RO"), PARTS, 5).tolist()
+    assert (a, r, done) == (PARTS.index("B"), 1.0, False)
+    assert s1.reshape(5, 5).tolist() == encode(list("ROB"), PARTS, 5).tolist()
+    # its 2-step return: r + 0.5 r, bootstrapped from ROBO
+    assert (ret, k, done_n) == (1.5, 2, False) and sn.reshape(5, 5)[3].tolist() == [0, 1, 0, 0, 0]
+    # the last transition ends the ordering: d is set, the n-step return is cut at the end
+    assert d.beta[4][4] is True and d.beta[4][5] == 1.0 and d.beta[4][8] == 1
+    assert d.beta[7][1] == PARTS.index("M")  # ROMOT's third part
+    with pytest.raises(PolicyError, match="not an option"):
+        d.demonstrate(list("RAT"), PARTS)
+
+
+def test_eq7_huber_on_both_sides_of_delta():
+    loss, grad = huber_loss(np.array([0.5]), np.array([0.0]), 1.0)  # |0.5| <= 1: 0.5 * 0.25
+    assert loss == 0.125 and grad.tolist() == [0.5]
+    loss, grad = huber_loss(np.array([-3.0]), np.array([0.0]), 1.0)  # |3| > 1: 1 * 3 - 0.5
+    assert loss == 2.5 and grad.tolist() == [-1.0]
+    loss, _ = huber_loss(np.array([2.0]), np.array([0.0]), 2.0)  # at delta: both pieces agree (2)
+    assert loss == 2.0
+
+
+def test_eq8_margin_loss_by_hand():
+    q = np.array([1.0, 2.0, 0.5])
+    assert margin_loss(q, 0, 0.8) == pytest.approx(1.8)  # max(1, 2 + 0.8, 0.5 + 0.8) - 1
+    assert margin_loss(q, 1, 0.8) == 0.0  # the expert's action is ahead by more than the margin
+    assert margin_loss(np.array([1.0, 0.5]), 0, 0.8) == pytest.approx(0.3)  # 0.5 + 0.8 - 1
+
+
+def test_the_n_step_return():
+    assert n_step_return([1.0, -1.0, 1.0], 0.9) == pytest.approx(1 - 0.9 + 0.81)
+
+
+def pretrained(seed: int = 0) -> Dqfd:
+    d = Dqfd(np.random.default_rng(seed), max_length=6, retrain_steps=30)
+    d.demonstrate(list("ROBOT"), PARTS)
+    d.demonstrate(list("ROMOT"), PARTS)
+    d.simulate()
+    d.pretrain(600)
+    return d
+
+
+def test_pretrained_on_demonstrations_it_predicts_each_next_part():
+    d = pretrained()
+    for prefix, expected in (("", {"R"}), ("R", {"O"}), ("RO", {"B", "M"}), ("ROB", {"O"}), ("ROBO", {"T"})):
+        assert d.act({"sequence": list(prefix)}, PARTS).option in expected, prefix
+
+
+def test_rejections_teach_it_the_other_branch():
+    d = pretrained(1)
+    first = d.act({"sequence": list("RO")}, PARTS).option
+    other = "M" if first == "B" else "B"
+    for _ in range(10):
+        decision = d.act({"sequence": list("RO")}, PARTS)
+        if decision.option == other:
+            break
+        d.learn(decision, -1.0, {"sequence": list("RO")})  # rejected: put back, the state stays
+    assert d.act({"sequence": list("RO")}, PARTS).option == other
+
+
+def test_state_round_trips_through_the_store(tmp_path):
+    d = pretrained()
+    d.learn(d.act({"sequence": ["R"]}, PARTS), 1.0, {"sequence": ["R", "O"]})
+    save_state(tmp_path / "dqfd.npz", d)
+    again = Dqfd(np.random.default_rng(5), max_length=6)
+    load_state(tmp_path / "dqfd.npz", again)
+    for prefix in ("", "RO", "ROM"):
+        obs = {"sequence": list(prefix)}
+        assert again.act(obs, PARTS).values == d.act(obs, PARTS).values
+    assert len(again.beta) == len(d.beta) and len(again.own) == len(d.own) and again.demos == d.demos
