@@ -8,7 +8,7 @@
     hrc show trees/assembly_demo.yaml --format btcpp > demo.xml    # open it in Groot2
     hrc list --json
     hrc schema --out hrc-tree.schema.json
-    hrc experiment erao --out results/erao --quick    # a paper's protocol: figures.json + PNGs (erao, eirl)
+    hrc experiment erao --out results/erao --quick   # a paper's protocol (erao, eirl, mrlc)
 
 Exit codes: 0 success; 1 an episode failed; 2 invalid input or usage, or a file that cannot be
 written; 130 interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM), 129 hung up (SIGHUP): the

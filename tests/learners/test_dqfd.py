@@ -94,3 +94,22 @@ def test_state_round_trips_through_the_store(tmp_path):
         obs = {"sequence": list(prefix)}
         assert again.act(obs, PARTS).values == d.act(obs, PARTS).values
     assert len(again.beta) == len(d.beta) and len(again.own) == len(d.own) and again.demos == d.demos
+
+
+def test_the_state_machine_baseline_follows_the_demonstrations_and_learns_nothing():
+    from hrc.policies.state_machine import StateMachine
+
+    sm = StateMachine()
+    sm.demonstrate(list("ROBOT"), PARTS)
+    sm.demonstrate(list("ROMOT"), PARTS)
+    at = {"sequence": list("RO")}
+    first = sm.act(at, PARTS)
+    assert first.option == "B"  # ROBOT was demonstrated first
+    sm.learn(first, -1.0, at)  # rejected: the next demonstration that matches
+    assert sm.act(at, PARTS).option == "M"
+    assert sm.act({"sequence": list("ROM")}, PARTS).option == "O"
+    # back at RO in a later collaboration: the same order as before, nothing was learned
+    assert sm.act({"sequence": ["R"]}, PARTS).option == "O"
+    assert sm.act(at, PARTS).option == "B"
+    # a sequence it was never shown: the first part not used yet
+    assert sm.act({"sequence": ["T"]}, PARTS).option == "R"
