@@ -1,0 +1,223 @@
+"""The person of the TLPC letter assembly (papers/001): they have orderings of the lettered parts
+in mind, demonstrate them, use some more often than others, may change their mind half-way, and
+accept the part the robot fetches only when it is the one they want next.
+
+A profile (``orchestrator/hri/profiles/<name>.yaml``, ``model: tlpc``)::
+
+    model: tlpc
+    name: tlpc_01
+    orderings:                   # words of the scene's letters, and how often they build each
+      ROBOT: 0.5
+      ROMOT: 0.3
+      BOAT: 0.2
+    demonstrate: [ROBOT, ROMOT, BOAT]   # what they show the robot, in order (default: orderings)
+    head_start: {0: 0.3, 1: 0.5, 2: 0.2} # parts they put down themselves while the robot learns
+    change_mind: 0.05            # chance, before each part, of going over to another of their
+                                 # orderings that begins with what is built so far
+    switch:                      # optional: from collaboration after + 1 on, these orderings
+      after: 6                   # replace theirs (a new habit the robot must adapt to)
+      orderings: {BEAT: 1.0}
+
+A collaboration is one ordering built from start to end. The person's wish is what the
+experiments judge against; the robot sees only the parts in the person's workspace. Docs:
+``docs/participants.md``::
+
+    person = open_participant("tlpc_01")
+    person.reset(seed=3)
+    person.begin()                 # 'ROBOT' (by weight), and their head start, e.g. 1
+    person.wanted(["R", "O"])      # 'B' (or, having changed their mind, 'M')
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from hrc.errors import Diagnostic, Location, TreeError, is_finite, shown
+from hrc.source import YMap
+
+from .participant import Participant
+
+KEYS = ("model", "name", "orderings", "demonstrate", "head_start", "change_mind", "switch")
+
+
+@dataclass(frozen=True)
+class TlpcProfile:
+    """A person of the letter assembly (see the module docstring for each field)."""
+
+    name: str
+    orderings: dict[str, float]
+    demonstrate: tuple[str, ...]
+    head_start: dict[int, float]
+    change_mind: float
+    switch_after: int | None
+    switch_to: dict[str, float]
+
+
+def _weights(
+    doc: Any, loc: Location, what: str, letters: str | None, problems: list[Diagnostic]
+) -> dict[str, float]:
+    if not isinstance(doc, YMap) or not doc:
+        problems.append(
+            Diagnostic(loc, f"{what} must map words to how often they build them, e.g. {{ROBOT: 0.5}}")
+        )
+        return {}
+    out: dict[str, float] = {}
+    for word, weight in doc.items():
+        here = doc.where(word)
+        if not isinstance(word, str) or not word.isalpha() or not word.isupper():
+            problems.append(Diagnostic(here, f"{what}: {shown(repr(word))} is not a word of capital letters"))
+            continue
+        if letters is not None and any(ch not in letters for ch in word):
+            bad = sorted({ch for ch in word if ch not in letters})
+            problems.append(Diagnostic(here, f"{what}.{word}: no part with the letter(s) {', '.join(bad)}"))
+            continue
+        ok = isinstance(weight, int | float) and not isinstance(weight, bool) and is_finite(weight)
+        if not ok or weight <= 0:
+            problems.append(
+                Diagnostic(here, f"{what}.{word} must be a number > 0, got {shown(repr(weight))}")
+            )
+            continue
+        out[word] = float(weight)
+    return out
+
+
+def read_profile(doc: YMap, file: str, letters: str | None = None) -> TlpcProfile:
+    """Check and read a TLPC profile (``letters``: the letters the parts have, when known)."""
+    problems: list[Diagnostic] = []
+    for key in doc:
+        if key not in KEYS:
+            problems.append(Diagnostic(doc.where(key), f"unknown key {shown(repr(key))} in a tlpc profile"))
+    orderings = _weights(doc.get("orderings"), doc.where("orderings"), "orderings", letters, problems)
+    shown_words = doc.get("demonstrate", list(orderings))
+    if (
+        not isinstance(shown_words, list)
+        or not all(isinstance(w, str) for w in shown_words)
+        or not shown_words
+    ):
+        problems.append(Diagnostic(doc.where("demonstrate"), "demonstrate must be a list of their orderings"))
+        shown_words = []
+    for w in shown_words:
+        if orderings and w not in orderings:
+            problems.append(
+                Diagnostic(doc.where("demonstrate"), f"demonstrate: {w!r} is not one of their orderings")
+            )
+    head = doc.get("head_start", YMap.empty(doc.where("head_start")))
+    head_start: dict[int, float] = {}
+    if not isinstance(head, YMap):
+        problems.append(Diagnostic(doc.where("head_start"), "head_start must map part counts to chances"))
+    else:
+        for n, p in head.items():
+            ok = isinstance(p, int | float) and not isinstance(p, bool) and is_finite(p) and 0 <= p <= 1
+            if isinstance(n, bool) or not isinstance(n, int) or n < 0 or not ok:
+                problems.append(
+                    Diagnostic(head.where(n), f"head_start: {n!r}: {p!r} is not a count >= 0 and a chance")
+                )
+                continue
+            head_start[n] = float(p)
+        if head_start and abs(sum(head_start.values()) - 1.0) > 1e-6:
+            problems.append(Diagnostic(doc.where("head_start"), "head_start's chances must add up to 1"))
+    change = doc.get("change_mind", 0.0)
+    if isinstance(change, bool) or not isinstance(change, int | float) or not 0 <= change <= 1:
+        problems.append(
+            Diagnostic(doc.where("change_mind"), f"change_mind must be a chance, got {shown(repr(change))}")
+        )
+        change = 0.0
+    switch = doc.get("switch")
+    after, switch_to = None, {}
+    if switch is not None:
+        if not isinstance(switch, YMap):
+            problems.append(
+                Diagnostic(doc.where("switch"), "switch must be {after: N, orderings: {WORD: w}}")
+            )
+        else:
+            after = switch.get("after")
+            if isinstance(after, bool) or not isinstance(after, int) or after < 0:
+                problems.append(
+                    Diagnostic(
+                        switch.where("after"), f"switch.after must be a whole number >= 0, got {after!r}"
+                    )
+                )
+                after = None
+            switch_to = _weights(
+                switch.get("orderings"), switch.where("orderings"), "switch.orderings", letters, problems
+            )
+    if problems:
+        raise TreeError(problems)
+    return TlpcProfile(
+        name=str(doc.get("name") or file),
+        orderings=orderings,
+        demonstrate=tuple(shown_words),
+        head_start=head_start or {0: 1.0},
+        change_mind=float(change),
+        switch_after=after,
+        switch_to=switch_to,
+    )
+
+
+class TlpcTeacher(Participant):
+    """A person who builds their orderings and accepts only the part they want next."""
+
+    def __init__(self, profile: TlpcProfile):
+        self.profile = profile
+        self.name = profile.name
+        self.rng = np.random.default_rng(0)
+        self.collaborations = 0  # collaborations begun in this run (the switch counts them)
+        self.word: str | None = None
+
+    @classmethod
+    def from_profile(cls, doc: YMap, file: str) -> TlpcTeacher:
+        return cls(read_profile(doc, file))
+
+    def reset(self, seed: int) -> None:
+        self.rng = np.random.default_rng(np.random.SeedSequence([seed, 23]))
+
+    def current_orderings(self) -> dict[str, float]:
+        """Their orderings now (the switch's, once ``switch.after`` collaborations have passed)."""
+        p = self.profile
+        if p.switch_after is not None and self.collaborations > p.switch_after:
+            return p.switch_to
+        return p.orderings
+
+    def begin(self) -> tuple[str, int]:
+        """A new collaboration: the ordering they build (by weight) and how many of its first parts
+        they put down themselves while the robot learns."""
+        self.collaborations += 1
+        self.word = self._draw(self.current_orderings())
+        counts = sorted(self.profile.head_start)
+        chances = np.array([self.profile.head_start[n] for n in counts])
+        head = counts[int(self.rng.choice(len(counts), p=chances / chances.sum()))]
+        return self.word, min(head, len(self.word))
+
+    def wanted(self, sequence: Sequence[str]) -> str | None:
+        """The letter they want next after ``sequence`` (None: their ordering is complete); before
+        it, with chance ``change_mind``, they go over to another ordering that begins with it."""
+        if self.word is None:
+            self.begin()
+        assert self.word is not None
+        built = "".join(sequence)
+        if self.rng.random() < self.profile.change_mind:
+            others = {
+                w: v
+                for w, v in self.current_orderings().items()
+                if w != self.word and w.startswith(built) and len(w) > len(built)
+            }
+            if others:
+                self.word = self._draw(others)
+        if not self.word.startswith(built) or len(built) >= len(self.word):
+            return None
+        return self.word[len(built)]
+
+    def accept(self, part: str, requested: str | None) -> bool:
+        return requested is not None and part == requested
+
+    def describe(self) -> dict[str, Any]:
+        return {"participant": self.name, "model": "tlpc"}
+
+    def _draw(self, weights: Mapping[str, float]) -> str:
+        words = list(weights)
+        w = np.array([weights[k] for k in words])
+        return words[int(self.rng.choice(len(words), p=w / w.sum()))]

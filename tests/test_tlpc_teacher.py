@@ -1,0 +1,62 @@
+"""The TLPC teacher (papers/001): orderings by weight, a head start, changing their mind, a new
+habit after a switch, and accepting only the part they want next; profiles checked with lines."""
+
+from __future__ import annotations
+
+import pytest
+
+from hrc.errors import TreeError
+from hrc.orchestrator.hri.tlpc_teacher import TlpcTeacher, read_profile
+from hrc.source import load_yaml_text
+
+PROFILE = """\
+model: tlpc
+name: tlpc_test
+orderings: {ROBOT: 3, ROMOT: 1}
+head_start: {0: 0.5, 2: 0.5}
+change_mind: 0.0
+switch: {after: 2, orderings: {BOAT: 1}}
+"""
+
+
+def teacher(text: str = PROFILE) -> TlpcTeacher:
+    return TlpcTeacher(read_profile(load_yaml_text(text, "tlpc_test.yaml"), "tlpc_test.yaml"))
+
+
+def test_they_build_their_orderings_by_weight_then_switch():
+    person = teacher()
+    person.reset(1)
+    words, heads = [], set()
+    for _ in range(2):
+        word, head = person.begin()
+        words.append(word)
+        heads.add(head)
+    assert set(words) <= {"ROBOT", "ROMOT"} and heads <= {0, 2}
+    assert person.begin()[0] == "BOAT"  # collaboration 3 > switch.after 2: the new habit
+    assert [person.wanted(list("BOAT"[:k])) for k in range(5)] == ["B", "O", "A", "T", None]
+    assert person.accept("A", "A") and not person.accept("M", "A") and not person.accept("A", None)
+
+
+def test_over_many_collaborations_the_weights_show():
+    person = teacher(PROFILE.replace("switch: {after: 2, orderings: {BOAT: 1}}\n", ""))
+    person.reset(2)
+    words = [person.begin()[0] for _ in range(400)]
+    assert abs(words.count("ROBOT") / 400 - 0.75) < 0.06
+
+
+def test_changing_their_mind_keeps_what_is_built():
+    person = teacher(PROFILE.replace("change_mind: 0.0", "change_mind: 1.0"))
+    person.reset(3)
+    person.word = "ROBOT"
+    assert person.wanted(["R", "O"]) == "M"  # ROMOT begins with RO: they go over to it
+    assert person.wanted(["R", "O", "M"]) == "O"  # ROBOT does not begin with ROM: they stay
+
+
+def test_a_bad_profile_names_the_file_the_line_and_the_value():
+    bad = "model: tlpc\norderings: {ROBOT: 1, robot: 1, ROMQT: -1}\nhead_start: {0: 0.4}\nchange_mind: 2\n"
+    with pytest.raises(TreeError) as error:
+        read_profile(load_yaml_text(bad, "bad.yaml"), "bad.yaml", letters="ROBTMAEHCILNSU")
+    text = str(error.value)
+    assert "bad.yaml:2:30: error: orderings: 'robot' is not a word of capital letters" in text
+    assert "no part with the letter(s) Q" in text
+    assert "head_start's chances must add up to 1" in text and "change_mind must be a chance" in text
