@@ -49,7 +49,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .nets import Mlp, RmsProp
-from .policy import Decision, Param, Policy, PolicyError
+from .policy import Decision, Param, Policy, PolicyError, first_options
 
 #: The paper's modalities and their number of classes (Table 1, Fig. 3, Fig. 4).
 FEATURES: tuple[str, ...] = ("speech", "body", "hand")
@@ -313,16 +313,9 @@ class Ddqn(Policy):
     def _networks(self, options: Sequence[str]) -> None:
         """q_eval and q_target for the first options (same structure, same start); afterwards,
         insist on the same options."""
-        options = tuple(options)
-        if self.options:
-            if options != self.options:
-                raise PolicyError(
-                    f"ddqn was created for intentions {list(self.options)}, now asked to choose among "
-                    f"{list(options)}; the intentions cannot change"
-                )
+        if not first_options(self.kind, self.options, options, "intentions"):
             return
-        if len(options) < 2 or len(set(options)) != len(options):
-            raise PolicyError(f"ddqn needs two or more distinct intentions, got {list(options)}")
+        options = tuple(options)
         c = self.config
         self.options = options
         self.q_eval = Mlp(

@@ -51,7 +51,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .nets import Adam, Mlp
-from .policy import Decision, Param, Policy, PolicyError
+from .policy import Decision, Param, Policy, PolicyError, first_options
 
 Array = NDArray[np.float64]
 
@@ -138,13 +138,9 @@ class Dqfd(Policy):
     # -- the buffers ---------------------------------------------------------------------------
 
     def _setup(self, options: Sequence[str]) -> None:
-        options = tuple(options)
-        if self.options:
-            if options != self.options:
-                raise PolicyError(f"dqfd was created for parts {list(self.options)}, not {list(options)}")
+        if not first_options(self.kind, self.options, options, "parts"):
             return
-        if len(options) < 2 or len(set(options)) != len(options):
-            raise PolicyError(f"dqfd needs two or more distinct parts, got {list(options)}")
+        options = tuple(options)
         self.options = options
         inputs = self.config["max_length"] * len(options)
         self.q = Mlp([inputs, self.config["hidden"], len(options)], self.rng, init="he")

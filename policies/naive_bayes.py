@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .ddqn import CLASSES, FEATURES, class_numbers, modalities
-from .policy import Decision, Param, Policy, PolicyError
+from .policy import Decision, Param, Policy, PolicyError, first_options
 
 
 class NaiveBayes(Policy):
@@ -124,13 +124,9 @@ class NaiveBayes(Policy):
         self.prior, self.counts = prior, counts
 
     def _tables(self, options: Sequence[str]) -> None:
-        options = tuple(options)
-        if self.options:
-            if options != self.options:
-                raise PolicyError(f"naive_bayes was created for {list(self.options)}, not {list(options)}")
+        if not first_options(self.kind, self.options, options, "intentions"):
             return
-        if len(options) < 2 or len(set(options)) != len(options):
-            raise PolicyError(f"naive_bayes needs two or more distinct intentions, got {list(options)}")
+        options = tuple(options)
         self.options = options
         self.prior = np.zeros(len(options))
         self.counts = [np.zeros((n + 1, len(options))) for n in self.classes]

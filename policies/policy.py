@@ -152,3 +152,27 @@ class Policy(abc.ABC):
     def describe(cls) -> dict[str, Any]:
         doc = (cls.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
         return {"kind": cls.kind, "doc": doc, "params": [p.describe() for p in cls.params]}
+
+
+def first_options(kind: str, current: tuple[str, ...], options: Sequence[str], what: str) -> bool:
+    """For a learner whose outputs are made for its first options: True when ``options`` are
+    new (two or more distinct names: the caller builds for them now), False when they are the
+    ones it has; raises :class:`PolicyError` when they differ from those (``what``: what the
+    options are, for the message, e.g. "intentions").
+
+    >>> first_options("ddqn", (), ["stop", "go"], "intentions")
+    True
+    >>> first_options("ddqn", ("stop", "go"), ("stop", "go"), "intentions")
+    False
+    """
+    options = tuple(options)
+    if current:
+        if options != current:
+            raise PolicyError(
+                f"{kind} was created for {what} {list(current)}, now asked to choose among "
+                f"{list(options)}; the {what} cannot change"
+            )
+        return False
+    if len(options) < 2 or len(set(options)) != len(options):
+        raise PolicyError(f"{kind} needs two or more distinct {what}, got {list(options)}")
+    return True
