@@ -53,10 +53,25 @@ def test_changing_their_mind_keeps_what_is_built():
 
 
 def test_a_bad_profile_names_the_file_the_line_and_the_value():
-    bad = "model: tlpc\norderings: {ROBOT: 1, robot: 1, ROMQT: -1}\nhead_start: {0: 0.4}\nchange_mind: 2\n"
+    bad = (
+        "model: tlpc\norderings: {ROBOT: 1, robot: 1, ROMQT: -1, ROOOT: 1}\n"
+        "head_start: {0: 0.4}\nchange_mind: 2\n"
+    )
     with pytest.raises(TreeError) as error:
-        read_profile(load_yaml_text(bad, "bad.yaml"), "bad.yaml", letters="ROBTMAEHCILNSU")
+        read_profile(load_yaml_text(bad, "bad.yaml"), "bad.yaml")
     text = str(error.value)
     assert "bad.yaml:2:30: error: orderings: 'robot' is not a word of capital letters" in text
-    assert "no part with the letter(s) Q" in text
+    assert "ROMQT: needs more parts with the letter(s) Q than there are (Q: 0)" in text
+    assert "ROOOT: needs more parts with the letter(s) O than there are (O: 2)" in text
     assert "head_start's chances must add up to 1" in text and "change_mind must be a chance" in text
+
+
+def test_the_shipped_teachers_load_by_name():
+    from hrc.orchestrator.hri.participant import open_participant, profiles_by_model
+
+    names = profiles_by_model()["tlpc"]
+    assert names == [f"tlpc_{k:02d}" for k in range(1, 6)]
+    for name in names:
+        person = open_participant(name)
+        assert isinstance(person, TlpcTeacher) and person.profile.demonstrate
+        assert len(person.profile.demonstrate) == 3  # three demonstrated orderings (the paper's)

@@ -30,6 +30,7 @@ experiments judge against; the robot sees only the parts in the person's workspa
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -71,10 +72,18 @@ def _weights(
         if not isinstance(word, str) or not word.isalpha() or not word.isupper():
             problems.append(Diagnostic(here, f"{what}: {shown(repr(word))} is not a word of capital letters"))
             continue
-        if letters is not None and any(ch not in letters for ch in word):
-            bad = sorted({ch for ch in word if ch not in letters})
-            problems.append(Diagnostic(here, f"{what}.{word}: no part with the letter(s) {', '.join(bad)}"))
-            continue
+        if letters is not None:
+            have, need = Counter(letters), Counter(word)
+            bad = sorted(ch for ch in need if need[ch] > have[ch])
+            if bad:
+                problems.append(
+                    Diagnostic(
+                        here,
+                        f"{what}.{word}: needs more parts with the letter(s) {', '.join(bad)} than there "
+                        f"are ({', '.join(f'{ch}: {have[ch]}' for ch in bad)})",
+                    )
+                )
+                continue
         ok = isinstance(weight, int | float) and not isinstance(weight, bool) and is_finite(weight)
         if not ok or weight <= 0:
             problems.append(
@@ -85,8 +94,13 @@ def _weights(
     return out
 
 
-def read_profile(doc: YMap, file: str, letters: str | None = None) -> TlpcProfile:
-    """Check and read a TLPC profile (``letters``: the letters the parts have, when known)."""
+#: The letters of the ``lettered_blocks`` scene's fifteen parts (O twice: ROBOT needs two).
+SCENE_LETTERS = "ROOBTMACEHILNSU"
+
+
+def read_profile(doc: YMap, file: str, letters: str | None = SCENE_LETTERS) -> TlpcProfile:
+    """Check and read a TLPC profile (``letters``: the letters of the parts, one per part; a word
+    may use each as often as there are parts with it)."""
     problems: list[Diagnostic] = []
     for key in doc:
         if key not in KEYS:
