@@ -86,7 +86,6 @@ subtrees:
                   name: hands_over
                   children:
                     - check: {key: motion, op: "==", value: robot hands the block to the user}
-                    - tower_state: {gripper_holds: held}
                     - check: {key: held, op: exists}
                     - handover: {part: "{held}"}
               - sequence:
