@@ -35,6 +35,11 @@ Readings where the paper is silent (each at its line below):
 - "Physical experience weighted differently": an accept or reject is stored with its reward
   times ``physical_weight`` (2: a person's verdict counts twice a simulated one; the paper gives no
   value). After a rejection the next state is the same sequence (the part went back).
+- The robot fetches only a part that lies in the secondary workspace (the observation's
+  ``available``, read from the scene) and, with ``avoid_rejected``, not one the person rejected
+  in the same state already: the paper's robot fetches again after a rejection and does not say
+  whether it may bring the same part twice. This is a mask on the greedy choice, not learning;
+  it is forgotten when the state changes.
 - Mini-batches draw ``demo_fraction`` of their samples from β and the rest from the robot's own
   buffer (DQfD samples both by priority; uniform here), Adam with learning rate ``learning_rate``
   (1e-3, Adam's default, Kingma and Ba 2015), the target network replaced every
@@ -122,6 +127,12 @@ class Dqfd(Policy):
         Param("retrain_steps", int, 20, "learning steps after each accept or reject", minimum=0),
         Param("epsilon", float, 0.0, "chance of fetching a random part", minimum=0.0),
         Param("memory_size", int, 5000, "transitions the robot's own buffer keeps", minimum=1),
+        Param(
+            "avoid_rejected",
+            bool,
+            True,
+            "never fetch again a part rejected in the same state, until the state changes",
+        ),
         Param("frozen", bool, False, "test mode: greedy, learns nothing"),
     )
 
@@ -134,6 +145,8 @@ class Dqfd(Policy):
         self.options: tuple[str, ...] = ()
         self.demos: list[list[str]] = []  # the demonstrated orderings (for simulate())
         self.learn_steps = 0
+        self._at: tuple[str, ...] | None = None  # the state the parts below were rejected in
+        self._rejected: set[str] = set()
 
     # -- the buffers ---------------------------------------------------------------------------
 
@@ -171,6 +184,10 @@ class Dqfd(Policy):
             a = self.options.index(seq[j])  # v(mu_{j+1}): the demonstrated next part
             self.beta.append((s, a, r, s_next, done, ret, s_n, done_n, k))  # Eq. 6: beta = beta U {tau_j}
         return len(seq)
+
+    def demonstrations(self) -> int:
+        """How many orderings it has been shown."""
+        return len(self.demos)
 
     def simulate(self) -> int:
         """The "simulated environment": every part in every demonstrated state, +demo_reward where a
@@ -212,11 +229,25 @@ class Dqfd(Policy):
     # -- choosing ----------------------------------------------------------------------------------
 
     def act(self, observation: Mapping[str, Any], options: Sequence[str]) -> Decision:
+        """The part with the largest Q for the sequence so far, among the parts the observation's
+        ``available`` lists (when given: the letters that lie in the secondary workspace) and,
+        with ``avoid_rejected``, not rejected in this state already."""
         self._setup(options)
         sequence = _sequence(observation)
         q = self.q.forward(self._flat(sequence))[0]
+        if tuple(sequence) != self._at:
+            self._at, self._rejected = tuple(sequence), set()
+        allowed = _allowed(self.options, observation.get("available"))
+        if self.config["avoid_rejected"]:
+            allowed &= np.array([o not in self._rejected for o in self.options])
+        if not allowed.any():  # everything was rejected or is gone: any part again
+            allowed = _allowed(self.options, observation.get("available"))
         explored = not self.config["frozen"] and bool(self.rng.random() < self.config["epsilon"])
-        a = int(self.rng.integers(len(self.options))) if explored else int(np.argmax(q))
+        choices = np.flatnonzero(allowed)
+        if explored:
+            a = int(self.rng.choice(choices))
+        else:
+            a = int(choices[np.argmax(q[choices])])
         return Decision(
             option=self.options[a],
             options=self.options,
@@ -240,9 +271,13 @@ class Dqfd(Policy):
             raise PolicyError(f"dqfd asked to learn a decision {decision.option!r} it cannot have made")
         if not isinstance(reward, int | float | np.number) or not math.isfinite(reward):
             raise PolicyError(f"reward must be a finite number, got {reward!r}")
+        sequence = _sequence(decision.observation)
+        same = next_observation is not None and _sequence(next_observation) == sequence
+        if reward < 0 and same and tuple(sequence) == self._at:
+            self._rejected.add(decision.option)  # not learning: which parts not to fetch again here
         if self.config["frozen"]:
             return {"frozen": True}
-        s = self._flat(_sequence(decision.observation))
+        s = self._flat(sequence)
         done = next_observation is None
         s_next = s if done else self._flat(_sequence(next_observation))
         r = float(reward) * self.config["physical_weight"]  # physical experience weighted differently
@@ -342,6 +377,17 @@ class Dqfd(Policy):
         self.demos = demos
         self.beta = _unpack("beta", state, self.q.sizes[0], len(options))
         self.own = _unpack("own", state, self.q.sizes[0], len(options))
+
+
+def _allowed(options: Sequence[str], available: Any) -> NDArray[np.bool_]:
+    """Which options may be chosen: those in ``available`` (a list of names), all when it is None
+    or names none of them."""
+    if available is None:
+        return np.ones(len(options), dtype=bool)
+    if not isinstance(available, list | tuple) or not all(isinstance(p, str) for p in available):
+        raise PolicyError(f"the observation's 'available' must be a list of parts, got {available!r}")
+    mask = np.array([o in available for o in options])
+    return mask if mask.any() else np.ones(len(options), dtype=bool)
 
 
 def _sequence(observation: Mapping[str, Any] | None) -> list[str]:

@@ -24,7 +24,7 @@ from __future__ import annotations
 import abc
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -152,6 +152,28 @@ class Policy(abc.ABC):
     def describe(cls) -> dict[str, Any]:
         doc = (cls.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
         return {"kind": cls.kind, "doc": doc, "params": [p.describe() for p in cls.params]}
+
+
+@runtime_checkable
+class LearnsFromDemonstrations(Protocol):
+    """A policy kind that a person can teach by demonstration (TLPC's ``dqfd``, its
+    ``state_machine`` baseline): the tree's ``demonstrate`` and ``pretrain`` nodes call these."""
+
+    def demonstrate(self, sequence: Sequence[str], options: Sequence[str]) -> int:
+        """Take one demonstrated sequence of ``options``; returns how many transitions it gave."""
+        ...
+
+    def demonstrations(self) -> int:
+        """How many sequences it has been shown."""
+        ...
+
+    def simulate(self) -> int:
+        """Explore the demonstrations' states in a simulated environment; returns the experiences added."""
+        ...
+
+    def pretrain(self, steps: int) -> list[float]:
+        """Learn ``steps`` steps from what it was shown; returns the loss of each."""
+        ...
 
 
 def first_options(kind: str, current: tuple[str, ...], options: Sequence[str], what: str) -> bool:

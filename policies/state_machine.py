@@ -15,8 +15,10 @@ demonstrations never changes::
     # rejected: the next fetch at RO is 'M' (ROMOT); at ROM and after, ROMOT alone matches
 
 A sequence that no demonstration begins with (the person went their own way) is no state of
-the machine: it fetches the first of the options not in the sequence yet (then the next, after
-each rejection).
+the machine: it fetches the first of the options still available (the observation's
+``available``: the parts that lie in the secondary workspace), then the next after each
+rejection; so it does too once every demonstrated transition of a state has been rejected. A
+demonstrated next part that is not available is skipped.
 """
 
 from __future__ import annotations
@@ -53,6 +55,18 @@ class StateMachine(Policy):
         self.demos.append(seq)
         return len(seq)
 
+    def demonstrations(self) -> int:
+        """How many orderings it has been shown."""
+        return len(self.demos)
+
+    def simulate(self) -> int:
+        """A state machine explores nothing: 0."""
+        return 0
+
+    def pretrain(self, steps: int) -> list[float]:
+        """A state machine has nothing to train: its states are the demonstrations."""
+        return []
+
     def candidates(self, sequence: Sequence[str]) -> list[str]:
         """The next part of each demonstration that begins with ``sequence``, in demonstration
         order, each part once."""
@@ -70,9 +84,16 @@ class StateMachine(Policy):
         state = tuple(seq)
         if state != self._at:
             self._at, self._rejected = state, 0  # a new state: its first transition again
-        nexts = [p for p in self.candidates(seq) if p in options]
-        if not nexts:  # no demonstrated state: the first part not used yet
-            nexts = [p for p in options if p not in seq] or list(options)
+        available = observation.get("available")
+        if available is None:
+            available = list(options)
+        elif not isinstance(available, list | tuple) or not all(isinstance(p, str) for p in available):
+            raise PolicyError(f"the observation's 'available' must be a list of parts, got {available!r}")
+        nexts = [p for p in self.candidates(seq) if p in options and p in available]
+        # then (no demonstrated state, or every demonstrated transition rejected) the parts left,
+        # in the options' order
+        nexts += [p for p in options if p in available and p not in nexts]
+        nexts = nexts or list(options)
         option = nexts[self._rejected % len(nexts)]
         return Decision(option=option, options=tuple(options), observation={"sequence": list(seq)})
 

@@ -102,7 +102,9 @@ class TowerState(_TowerNode):
         return Status.SUCCESS
 
 
-class _PersonNode(_TowerNode):
+class PersonNode(_TowerNode):
+    """A node that has the person's hand do something (Jenga's and the letter assembly's)."""
+
     protocols = (RobotWorld, PersonShareWorld)
 
     @property
@@ -134,7 +136,7 @@ class _PersonNode(_TowerNode):
         return None
 
 
-class PersonFetch(_PersonNode):
+class PersonFetch(PersonNode):
     """The person takes ``part`` from where it lies into their palm and holds it out to the robot;
     succeeds once they hold it out (they keep holding it until the robot ``receive``\\ s it)."""
 
@@ -156,7 +158,7 @@ class PersonFetch(_PersonNode):
         return self._timed_out(f"hold '{part}' out") or Status.RUNNING
 
 
-class PersonStack(_PersonNode):
+class PersonStack(PersonNode):
     """The person puts ``part`` on the tower in the next free slot the scene shows (or ``slot``):
     from their hand if they hold it, else from where it lies. Succeeds when the hand is free and
     the block rests in the slot; fails ``misplaced`` if it does not, ``tower_knocked`` if blocks

@@ -33,7 +33,7 @@ def test_they_build_their_orderings_by_weight_then_switch():
         heads.add(head)
     assert set(words) <= {"ROBOT", "ROMOT"} and heads <= {0, 2}
     assert person.begin()[0] == "BOAT"  # collaboration 3 > switch.after 2: the new habit
-    assert [person.wanted(list("BOAT"[:k])) for k in range(5)] == ["B", "O", "A", "T", None]
+    assert [person.wants_next(list("BOAT"[:k])) for k in range(5)] == ["B", "O", "A", "T", None]
     assert person.accept("A", "A") and not person.accept("M", "A") and not person.accept("A", None)
 
 
@@ -48,8 +48,8 @@ def test_changing_their_mind_keeps_what_is_built():
     person = teacher(PROFILE.replace("change_mind: 0.0", "change_mind: 1.0"))
     person.reset(3)
     person.word = "ROBOT"
-    assert person.wanted(["R", "O"]) == "M"  # ROMOT begins with RO: they go over to it
-    assert person.wanted(["R", "O", "M"]) == "O"  # ROBOT does not begin with ROM: they stay
+    assert person.wants_next(["R", "O"]) == "M"  # ROMOT begins with RO: they go over to it
+    assert person.wants_next(["R", "O", "M"]) == "O"  # ROBOT does not begin with ROM: they stay
 
 
 def test_a_bad_profile_names_the_file_the_line_and_the_value():

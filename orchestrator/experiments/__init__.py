@@ -34,14 +34,20 @@ from __future__ import annotations
 import hashlib
 import importlib
 import io
-from collections.abc import Callable, Sequence
+import multiprocessing
+import os
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from hrc.errors import Diagnostic, FileError, Location, TreeError, UsageError, shown
 from hrc.files import read_bytes, write_bytes
 from hrc.orchestrator.hri.participant import Participant, open_participant, profiles_dir
+from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs
 from hrc.orchestrator.runner import EpisodeResult, Runner, write_json_atomic
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.stopping import STOP
@@ -53,6 +59,7 @@ EXPERIMENTS: dict[str, str] = {
     "erao": "hrc.orchestrator.experiments.erao",
     "eirl": "hrc.orchestrator.experiments.eirl",
     "mrlc": "hrc.orchestrator.experiments.mrlc",
+    "tlpc": "hrc.orchestrator.experiments.tlpc",
 }
 
 Progress = Callable[[str, float], None]
@@ -259,3 +266,52 @@ def save_figures(path: Path, figures: dict[str, Any]) -> None:
     """Write an experiment's ``figures.json`` (strict JSON, atomic); a signal waits until it is written."""
     with STOP.deferred():
         write_json_atomic(path, figures)
+
+
+def policy_variant(tree: TreeSpec, policy: str, kind: str | None = None, **params: Any) -> TreeSpec:
+    """The tree with its policy ``policy`` of ``kind`` (the tree's own when None), with ``params``
+    over the tree's own (which a different kind does not keep)."""
+    spec = policy_specs(tree)[policy]
+    merged = {**(dict(spec.params) if kind in (None, spec.kind) else {}), **params}
+    return PoliciesSection.replaced(
+        tree, {policy: PolicySpec(policy, kind or spec.kind, spec.loc, spec.kind_loc, merged)}
+    )
+
+
+Job = tuple[str, Callable[..., dict[str, Any]], tuple[Any, ...]]
+
+
+def run_jobs(
+    jobs: Sequence[Job], progress: Progress, low: float, high: float
+) -> list[tuple[str, dict[str, Any]]]:
+    """Run ``(name, function, args)`` jobs on the machine's cores (in order when there is one);
+    results in job order, ``progress`` told from ``low`` to ``high`` as they finish."""
+    workers = min(len(jobs), os.cpu_count() or 1)
+    if workers <= 1:
+        results = []
+        for k, (name, fn, args) in enumerate(jobs):
+            results.append((name, fn(*args)))
+            progress(name, low + (high - low) * (k + 1) / len(jobs))
+        return results
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
+        futures = [(name, pool.submit(fn, *args)) for name, fn, args in jobs]
+        out = []
+        for k, (name, future) in enumerate(futures):
+            out.append((name, future.result()))
+            progress(name, low + (high - low) * (k + 1) / len(jobs))
+        return out
+
+
+def copy_state(state: Mapping[str, Any]) -> dict[str, Any]:
+    """A copy of a policy's state that later learning cannot change (its arrays copied)."""
+    return {k: (np.array(v, copy=True) if isinstance(v, np.ndarray) else v) for k, v in state.items()}
+
+
+def sd(values: Sequence[float]) -> float:
+    """The sample standard deviation (0 for fewer than two values)."""
+    return float(np.std(values, ddof=1)) if len(values) > 1 else 0.0
+
+
+def stats(values: Sequence[float]) -> dict[str, Any]:
+    """``{"mean", "sd", "n"}`` of ``values`` (at least one)."""
+    return {"mean": float(np.mean(values)), "sd": sd(values), "n": len(values)}

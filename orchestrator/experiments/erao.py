@@ -70,6 +70,7 @@ from hrc.orchestrator.experiments import (
     save_figure,
     save_figures,
     scene_world,
+    sd,
 )
 from hrc.orchestrator.hri.erao_participant import EraoParticipant
 from hrc.orchestrator.hri.participant import PARTICIPANT, Participant
@@ -192,9 +193,9 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
         "per_participant": per_participant,
         "targets_met": all(p["target_met"] for p in per_participant.values()),
         "pretrain_final_avg_reward": float(np.mean(settle_low)),
-        "pretrain_final_avg_reward_sd": _sd(settle_low),
+        "pretrain_final_avg_reward_sd": sd(settle_low),
         "pretrain_final_avg_reward_high": float(np.mean(settle_high)),
-        "pretrain_final_avg_reward_high_sd": _sd(settle_high),
+        "pretrain_final_avg_reward_high_sd": sd(settle_high),
         "paper_pretrain_band": [0.3, 0.4],
         "pooled": {
             "test_negative_rate_erao": pooled["erao"]["negative_rate"],
@@ -509,16 +510,11 @@ def _reward_table(tree: TreeSpec) -> dict[str, float]:
 # -- the figures -----------------------------------------------------------------------------------
 
 
-def _sd(values: Sequence[float]) -> float:
-    """The sample standard deviation (0 for a single value)."""
-    return float(np.std(values, ddof=1)) if len(values) > 1 else 0.0
-
-
 def _summarise(runs: list[dict[str, Any]], minutes: Sequence[float]) -> dict[str, Any]:
     """One participant's figures over seeds: mean and sd, and the target's verdict."""
 
     def stats(values: list[float]) -> tuple[float, float]:
-        return float(np.mean(values)), _sd(values)
+        return float(np.mean(values)), sd(values)
 
     out: dict[str, Any] = {}
     for policy in ("erao", "default"):
@@ -526,8 +522,8 @@ def _summarise(runs: list[dict[str, Any]], minutes: Sequence[float]) -> dict[str
             ("negative_rate", "test_negative_rate"),
             ("within_stated_rate", "test_within_stated_tolerances_rate"),
         ):
-            mean, sd = stats([r["test"][policy][key] for r in runs])
-            out[f"{name}_{policy}_mean"], out[f"{name}_{policy}_sd"] = mean, sd
+            mean, spread = stats([r["test"][policy][key] for r in runs])
+            out[f"{name}_{policy}_mean"], out[f"{name}_{policy}_sd"] = mean, spread
         out[f"test_negative_by_state_{policy}"] = {
             e: int(sum(r["test"][policy]["negative_by_state"][e] for r in runs)) for e in EMOTIONS
         }
@@ -538,7 +534,7 @@ def _summarise(runs: list[dict[str, Any]], minutes: Sequence[float]) -> dict[str
         values = [r["learning"]["negative_rate_per_window"][k] for r in runs]
         known = [v for v in values if v is not None]
         out[f"learning_negative_rate_to_{m:g}min_mean"] = float(np.mean(known)) if known else None
-        out[f"learning_negative_rate_to_{m:g}min_sd"] = _sd(known) if known else None
+        out[f"learning_negative_rate_to_{m:g}min_sd"] = sd(known) if known else None
     out["learning_birdhouses_mean"] = float(np.mean([r["learning"]["birdhouses"] for r in runs]))
     recognised = [
         r["learning"]["recognised_correctly"]

@@ -42,11 +42,8 @@ policy parameters, the protocol's settings); plots ``fig9_success.png``, ``fig10
 
 from __future__ import annotations
 
-import multiprocessing
-import os
 import time
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -56,15 +53,19 @@ from hrc.errors import UsageError
 from hrc.orchestrator.experiments import (
     ParticipantFile,
     Setup,
+    copy_state,
     drive,
     figure,
+    policy_variant,
+    run_jobs,
     save_figure,
     save_figures,
     scene_world,
+    stats,
 )
 from hrc.orchestrator.hri.mrlc_participant import MrlcParticipant
 from hrc.orchestrator.hri.participant import PARTICIPANT
-from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs, run_policies
+from hrc.orchestrator.hri.policyset import policy_specs, run_policies
 from hrc.orchestrator.runner import EpisodeResult, Runner
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
@@ -120,13 +121,7 @@ LEARNERS = ("ddqn", "naive_bayes")
 def variant(tree: TreeSpec, kind: str | None = None, frozen: bool = False, **params: Any) -> TreeSpec:
     """The tree with its policy of ``kind`` (the tree's own when None), learning or frozen, with
     ``params`` over the tree's own."""
-    spec = policy_specs(tree)[POLICY]
-    params = {**(dict(spec.params) if kind in (None, spec.kind) else {}), **params}
-    if frozen:
-        params["frozen"] = True
-    return PoliciesSection.replaced(
-        tree, {POLICY: PolicySpec(POLICY, kind or spec.kind, spec.loc, spec.kind_loc, params)}
-    )
+    return policy_variant(tree, POLICY, kind, **({"frozen": True} if frozen else {}), **params)
 
 
 def _runner(tree: TreeSpec, person: ParticipantFile, physics: str, period_s: float) -> Runner:
@@ -162,14 +157,14 @@ def learn(
         if start:
             policy.load(start)
         if 0 in budgets:
-            snapshots[0] = _copy(policy.state())
+            snapshots[0] = copy_state(policy.state())
         original = policy.learn
 
         def counted(decision: Any, reward: float, next_observation: Any = None) -> dict[str, Any]:
             info = original(decision, reward, next_observation)
             steps[0] += 1
             if steps[0] in budgets:
-                snapshots[steps[0]] = _copy(policy.state())
+                snapshots[steps[0]] = copy_state(policy.state())
             return info
 
         policy.learn = counted  # type: ignore[method-assign]
@@ -333,7 +328,7 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     for i, s in enumerate(seeds):  # seed k compares the learners on pair k (the paper's group D_k)
         for kind in LEARNERS:
             jobs.append(("compare", _compare_job, (pairs[i % len(pairs)], kind, s, settings)))
-    results = _run_jobs(jobs, progress, 0.0, 0.9)
+    results = run_jobs(jobs, progress, 0.0, 0.9)
 
     budgets_runs = [r for name, r in results if name == "budgets"]
     encoding_runs = [r for name, r in results if name == "encoding"]
@@ -365,7 +360,7 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     dyn_jobs_n: list[tuple[str, Callable[..., dict[str, Any]], tuple[Any, ...]]] = [
         (name, fn, (*args, n_dyn)) for name, fn, args in dyn_jobs
     ]
-    dynamic = dict(_run_jobs(dyn_jobs_n, progress, 0.9, 1.0))
+    dynamic = dict(run_jobs(dyn_jobs_n, progress, 0.9, 1.0))
     last_a, last_b, last_c = (
         max(settings["budgets"]), max(settings["new_user_budgets"]), max(settings["compare_budgets"])
     )  # fmt: skip
@@ -458,33 +453,6 @@ def summary(figures: dict[str, Any]) -> list[str]:
 # -- helpers -------------------------------------------------------------------------------------
 
 
-def _run_jobs(
-    jobs: Sequence[tuple[str, Callable[..., dict[str, Any]], tuple[Any, ...]]],
-    progress: Callable[[str, float], None],
-    low: float,
-    high: float,
-) -> list[tuple[str, dict[str, Any]]]:
-    """Run the jobs on the machine's cores (in order when there is one); results in job order."""
-    workers = min(len(jobs), os.cpu_count() or 1)
-    if workers <= 1:
-        results = []
-        for k, (name, fn, args) in enumerate(jobs):
-            results.append((name, fn(*args)))
-            progress(name, low + (high - low) * (k + 1) / len(jobs))
-        return results
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
-        futures = [(name, pool.submit(fn, *args)) for name, fn, args in jobs]
-        out = []
-        for k, (name, future) in enumerate(futures):
-            out.append((name, future.result()))
-            progress(name, low + (high - low) * (k + 1) / len(jobs))
-        return out
-
-
-def _copy(state: Mapping[str, Any]) -> dict[str, Any]:
-    return {k: (np.array(v, copy=True) if isinstance(v, np.ndarray) else v) for k, v in state.items()}
-
-
 def _test_seed(seed: int, k: int) -> int:
     return 10_000 + 1000 * seed + k  # a test's seeds are apart from every learning run's
 
@@ -500,14 +468,6 @@ def _counts(items: Any) -> dict[str, int]:
     return dict(sorted(out.items()))
 
 
-def _sd(values: Sequence[float]) -> float:
-    return float(np.std(values, ddof=1)) if len(values) > 1 else 0.0
-
-
-def _stats(values: Sequence[float]) -> dict[str, Any]:
-    return {"mean": float(np.mean(values)), "sd": _sd(values), "n": len(values)}
-
-
 def _short(kind: str) -> str:
     return "ddqn" if kind == "ddqn" else "naive_bayes"
 
@@ -521,11 +481,11 @@ def _per_participant(runs: Sequence[Mapping[str, Any]], budgets: Sequence[int]) 
     for name in dict.fromkeys(r["person"] for r in runs):
         mine = [r for r in runs if r["person"] == name]
         out[name] = {
-            "success": {str(b): _stats([r["tests"][str(b)]["success"] for r in mine]) for b in budgets},
+            "success": {str(b): stats([r["tests"][str(b)]["success"] for r in mine]) for b in budgets},
             "feedback_positive": {
-                str(b): _stats([r["tests"][str(b)]["feedback_positive"] for r in mine]) for b in budgets
+                str(b): stats([r["tests"][str(b)]["feedback_positive"] for r in mine]) for b in budgets
             },
-            "learning_success": _stats([r["learning_success"] for r in mine]),
+            "learning_success": stats([r["learning_success"] for r in mine]),
         }
     return out
 
@@ -536,7 +496,7 @@ def _pooled_budgets(runs: Sequence[Mapping[str, Any]], budgets: Sequence[int]) -
     seeds = sorted({r["seed"] for r in runs})
     for b in budgets:
         per_seed = [np.mean([r["tests"][str(b)]["success"] for r in runs if r["seed"] == s]) for s in seeds]
-        out[str(b)] = _stats([float(v) for v in per_seed])
+        out[str(b)] = stats([float(v) for v in per_seed])
     return out
 
 
@@ -549,12 +509,12 @@ def _new_user(runs: Sequence[Mapping[str, Any]], budgets: Sequence[int]) -> dict
     pooled = {}
     for b in budgets:
         per_seed = [np.mean([t[str(b)]["success"] for t in r["new_users"].values()]) for r in runs]
-        pooled[str(b)] = _stats([float(v) for v in per_seed])
+        pooled[str(b)] = stats([float(v) for v in per_seed])
     return {
         "budgets": list(budgets),
         "pooled": pooled,
         "per_participant": {
-            name: {b: _stats(v) for b, v in cells.items()} for name, cells in per_person.items()
+            name: {b: stats(v) for b, v in cells.items()} for name, cells in per_person.items()
         },
         "first_users": {str(r["seed"]): r["first"] for r in runs},
     }
@@ -573,7 +533,7 @@ def _comparison(runs: Sequence[Mapping[str, Any]], budgets: Sequence[int]) -> di
                     float(np.mean([r["tests"][u][str(b)]["success"] for r in mine if r["seed"] == s]))
                     for s in seeds
                 ]
-                cells[str(b)] = _stats(per_seed)
+                cells[str(b)] = stats(per_seed)
             out[kind][f"user_{u + 1}"] = cells
     out["pairs"] = sorted({tuple(r["users"]) for r in runs})
     return out

@@ -59,6 +59,9 @@ class Choose(TreeNode, py_trees.composites.Composite):
         self.decision_key = decision
         self.options = tuple(child.name for child in children)
         self.chosen: py_trees.behaviour.Behaviour | None = None
+        slot = _slots(context).get(policy)
+        if slot is not None:  # what a `demonstrate` node of the same policy shows it
+            slot.options = self.options
 
     def initialise(self) -> None:
         """The policy decides which child runs this time."""

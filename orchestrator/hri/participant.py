@@ -114,6 +114,21 @@ class Participant:
         """What they say after the robot acted on ``done`` when they meant ``meant``; None: silence."""
         raise ParticipantError(f"participant model {type(self).__name__} gives no spoken feedback")
 
+    def demonstration(self) -> list[str] | None:
+        """The next ordering the person demonstrates, as the letters of its parts in order (TLPC's
+        teaching phase); None: they have shown all they will."""
+        raise ParticipantError(f"participant model {type(self).__name__} does not demonstrate orderings")
+
+    def head_start(self) -> list[str]:
+        """A new collaboration begins: the letters of the parts the person puts down themselves
+        first, while the robot gets ready (TLPC's learning phase; empty: none)."""
+        raise ParticipantError(f"participant model {type(self).__name__} does not build orderings")
+
+    def wants_next(self, sequence: Sequence[str]) -> str | None:
+        """The letter the person wants next after ``sequence`` (the letters in their workspace);
+        None: their ordering is complete."""
+        raise ParticipantError(f"participant model {type(self).__name__} does not build orderings")
+
     def accept(self, part: str, requested: str | None) -> bool:
         """Whether the person accepts ``part`` when they asked for ``requested``."""
         return requested is None or part == requested
@@ -138,6 +153,10 @@ NEEDS: dict[str, tuple[str, ...]] = {
     "recover": ("choose", "judge"),
     "perceive": ("intend", "express", "recognised"),
     "spoken_feedback": ("feedback",),
+    "person_demonstrates": ("demonstration",),
+    "person_begins": ("head_start",),
+    "person_done": ("wants_next",),
+    "person_verdict": ("wants_next",),
 }
 
 
@@ -227,6 +246,19 @@ class InteractiveParticipant(Participant):
     def feedback(self, meant: str, done: str) -> str | None:
         said = self._line(f"The robot did: {done}. What do you say to it? (nothing: press Enter)")
         return said or None
+
+    def demonstration(self) -> list[str] | None:
+        word = self._line("Demonstrate an ordering: type its letters (e.g. ROBOT); press Enter when done")
+        return list(word.upper()) or None
+
+    def head_start(self) -> list[str]:
+        word = self._line("A new word: type the letters you put down yourself first (Enter: none)")
+        return list(word.upper())
+
+    def wants_next(self, sequence: Sequence[str]) -> str | None:
+        built = "".join(sequence) or "(empty)"
+        letter = self._line(f"Your workspace reads {built}. Which letter next? (Enter: the word is complete)")
+        return letter.upper()[:1] or None
 
     def judge(self, situation: Mapping[str, Any], done: str) -> bool:
         step = situation.get("step", "the step")

@@ -20,7 +20,7 @@ from ..ports import REQUIRED, Input, Key, Output, Port
 from .participant import PARTICIPANT, Participant
 
 
-def _participant(node: Node) -> Participant:
+def participant_of(node: Node) -> Participant:
     person = node.context.get(PARTICIPANT)
     if person is None:
         raise PortError(f"{node.path}: '{node.type_name}' needs a participant (hrc run --participant NAME)")
@@ -41,7 +41,7 @@ class RequestPart(Node):
     def update(self) -> Status:
         done = set(self.input("done") or [])
         remaining = [p for p in self.input("parts") if p not in done]
-        part = _participant(self).request(remaining)
+        part = participant_of(self).request(remaining)
         if part is None:
             return self.fail(FailureReason.NO_REQUEST, "the participant asks for nothing more")
         self.output("part", part)
@@ -67,7 +67,7 @@ class React(Node):
 
     def update(self) -> Status:
         experience = self.input("experience")
-        person = _participant(self)
+        person = participant_of(self)
         emotion = person.react(experience)
         felt = person.felt()
         felt = emotion if felt is None else felt

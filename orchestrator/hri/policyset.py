@@ -55,6 +55,8 @@ class PolicySlot:
     pending_path: str = ""
     decisions: int = 0
     rewards: list[float] = field(default_factory=list)
+    #: The options of the ``choose`` nodes that ask it (set when the episode's tree is built).
+    options: tuple[str, ...] = ()
 
 
 #: The run's policy slots by name, shared with the nodes of every episode.

@@ -25,7 +25,7 @@ experiments judge against; the robot sees only the parts in the person's workspa
     person = open_participant("tlpc_01")
     person.reset(seed=3)
     person.begin()                 # 'ROBOT' (by weight), and their head start, e.g. 1
-    person.wanted(["R", "O"])      # 'B' (or, having changed their mind, 'M')
+    person.wants_next(["R", "O"])      # 'B' (or, having changed their mind, 'M')
 """
 
 from __future__ import annotations
@@ -41,6 +41,10 @@ from hrc.errors import Diagnostic, Location, TreeError, is_finite, shown
 from hrc.source import YMap
 
 from .participant import Participant
+
+#: How long they hold a part handed to them before putting it down by their side (s): longer
+#: than any verdict takes; the tree has them put it into their workspace or back first.
+HOLD_TIME_S = 600.0
 
 KEYS = ("model", "name", "orderings", "demonstrate", "head_start", "change_mind", "switch")
 
@@ -181,6 +185,12 @@ class TlpcTeacher(Participant):
         self.rng = np.random.default_rng(0)
         self.collaborations = 0  # collaborations begun in this run (the switch counts them)
         self.word: str | None = None
+        self.shown = 0  # orderings demonstrated in this run
+        self._minded: str | None = None  # the sequence they last made up their mind at
+        #: What the next collaborations are, set by an experiment's test phase: (ordering, head
+        #: start) pairs taken in turn instead of drawing them; a head start of -1 is drawn from
+        #: 1 to len - 1 (a random partial state to jump into).
+        self.script: list[tuple[str, int]] = []
 
     @classmethod
     def from_profile(cls, doc: YMap, file: str) -> TlpcTeacher:
@@ -196,24 +206,43 @@ class TlpcTeacher(Participant):
             return p.switch_to
         return p.orderings
 
+    def demonstration(self) -> list[str] | None:
+        """The next of their ``demonstrate`` orderings, as letters (None once all are shown)."""
+        if self.shown >= len(self.profile.demonstrate):
+            return None
+        self.shown += 1
+        return list(self.profile.demonstrate[self.shown - 1])
+
+    def head_start(self) -> list[str]:
+        """:meth:`begin` a collaboration; the first letters of its ordering, put down by them."""
+        word, head = self.begin()
+        return list(word[:head])
+
     def begin(self) -> tuple[str, int]:
         """A new collaboration: the ordering they build (by weight) and how many of its first parts
         they put down themselves while the robot learns."""
         self.collaborations += 1
+        self._minded = None
+        if self.script:
+            self.word, head = self.script.pop(0)
+            if head < 0:
+                head = int(self.rng.integers(1, len(self.word))) if len(self.word) > 1 else 0
+            return self.word, min(head, len(self.word))
         self.word = self._draw(self.current_orderings())
         counts = sorted(self.profile.head_start)
         chances = np.array([self.profile.head_start[n] for n in counts])
         head = counts[int(self.rng.choice(len(counts), p=chances / chances.sum()))]
         return self.word, min(head, len(self.word))
 
-    def wanted(self, sequence: Sequence[str]) -> str | None:
+    def wants_next(self, sequence: Sequence[str]) -> str | None:
         """The letter they want next after ``sequence`` (None: their ordering is complete); before
-        it, with chance ``change_mind``, they go over to another ordering that begins with it."""
+        it, with chance ``change_mind``, they go over to another ordering that begins with it (once
+        per sequence: asked again at the same one, after a rejection, they want the same)."""
         if self.word is None:
             self.begin()
         assert self.word is not None
         built = "".join(sequence)
-        if self.rng.random() < self.profile.change_mind:
+        if built != self._minded and self.rng.random() < self.profile.change_mind:
             others = {
                 w: v
                 for w, v in self.current_orderings().items()
@@ -221,12 +250,18 @@ class TlpcTeacher(Participant):
             }
             if others:
                 self.word = self._draw(others)
+        self._minded = built
         if not self.word.startswith(built) or len(built) >= len(self.word):
             return None
         return self.word[len(built)]
 
     def accept(self, part: str, requested: str | None) -> bool:
         return requested is not None and part == requested
+
+    def body(self) -> Mapping[str, float]:
+        """They keep a part handed to them until they have put it into their workspace or back
+        (the hand's default puts a part down by their side after a second at rest)."""
+        return {"hold_time_s": HOLD_TIME_S}
 
     def describe(self) -> dict[str, Any]:
         return {"participant": self.name, "model": "tlpc"}
