@@ -296,3 +296,14 @@ def test_the_interactive_participant_means_says_shows_and_answers_at_the_termina
     assert person.recognised("hand", 5) == 5
     assert person.feedback(meant, "pick_block") == "that's it, good job"
     assert person.feedback(meant, "stop") is None  # an empty line: silence
+
+
+def test_the_interactive_participant_teaches_and_builds_words_at_the_terminal():
+    out = io.StringIO()
+    typed = "robot\n\nr\no\n\n"
+    person = InteractiveParticipant(stdin=io.StringIO(typed), stdout=out)
+    assert person.demonstration() == list("ROBOT")
+    assert person.demonstration() is None  # Enter: no more orderings
+    assert person.head_start() == ["R"]
+    assert person.wants_next(["R"]) == "O" and "reads R" in out.getvalue()
+    assert person.wants_next(list("RO")) is None  # Enter: the word is complete

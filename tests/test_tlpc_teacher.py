@@ -75,3 +75,39 @@ def test_the_shipped_teachers_load_by_name():
         person = open_participant(name)
         assert isinstance(person, TlpcTeacher) and person.profile.demonstrate
         assert len(person.profile.demonstrate) == 3  # three demonstrated orderings (the paper's)
+
+
+def test_they_demonstrate_their_orderings_in_turn_then_none():
+    person = teacher(
+        PROFILE.replace(
+            "orderings: {ROBOT: 3, ROMOT: 1}", "orderings: {ROBOT: 3, ROMOT: 1}\ndemonstrate: [ROMOT, ROBOT]"
+        )
+    )
+    assert [person.demonstration(), person.demonstration(), person.demonstration()] == [
+        list("ROMOT"), list("ROBOT"), None,
+    ]  # fmt: skip
+
+
+def test_a_script_fixes_the_next_collaborations_and_a_partial_start_is_drawn():
+    person = teacher()
+    person.reset(4)
+    person.script = [("ROMOT", 0), ("ROBOT", -1)]
+    assert person.head_start() == []
+    assert person.word == "ROMOT"
+    head = person.head_start()
+    assert person.word == "ROBOT" and 1 <= len(head) <= 4 and "ROBOT".startswith("".join(head))
+
+
+def test_they_make_up_their_mind_once_per_sequence():
+    person = teacher(PROFILE.replace("change_mind: 0.0", "change_mind: 0.5"))
+    for seed in range(20):
+        person.reset(seed)
+        person.word = "ROBOT"
+        person._minded = None
+        first = person.wants_next(["R", "O"])
+        # asked again at the same sequence (after a rejection), they want the same
+        assert all(person.wants_next(["R", "O"]) == first for _ in range(5))
+
+
+def test_they_keep_a_part_handed_to_them_until_they_decide():
+    assert teacher().body()["hold_time_s"] >= 60.0

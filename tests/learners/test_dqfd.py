@@ -113,3 +113,46 @@ def test_the_state_machine_baseline_follows_the_demonstrations_and_learns_nothin
     assert sm.act(at, PARTS).option == "B"
     # a sequence it was never shown: the first part not used yet
     assert sm.act({"sequence": ["T"]}, PARTS).option == "R"
+
+
+def test_it_fetches_only_available_parts_and_not_one_rejected_here_already():
+    d = pretrained(2)
+    at = {"sequence": list("RO")}
+    first = d.act(at, PARTS)
+    d.learn(first, -1.0, at)  # rejected, the state stays: not fetched again here
+    second = d.act(at, PARTS)
+    assert second.option != first.option
+    d.learn(second, -1.0, at)
+    left = [p for p in PARTS if p not in (first.option, second.option)]
+    assert d.act(at, PARTS).option in left
+    # a new state forgets what was rejected at RO
+    assert d.act({"sequence": list("ROB")}, PARTS).option == "O"
+    # only the parts the scene still has: T is the one left here
+    assert d.act({"sequence": list("ROB"), "available": ["T"]}, PARTS).option == "T"
+    with pytest.raises(PolicyError, match="available"):
+        d.act({"sequence": [], "available": "T"}, PARTS)
+
+
+def test_frozen_it_learns_nothing_but_still_moves_on_after_a_rejection():
+    d = pretrained(3)
+    d.config["frozen"] = True
+    at = {"sequence": list("RO")}
+    before = d.act(at, PARTS)
+    steps = d.learn_steps
+    assert d.learn(before, -1.0, at) == {"frozen": True} and d.learn_steps == steps
+    assert d.act(at, PARTS).option != before.option
+
+
+def test_the_state_machine_goes_through_the_other_parts_once_its_transitions_are_rejected():
+    from hrc.policies.state_machine import StateMachine
+
+    sm = StateMachine()
+    sm.demonstrate(list("BOAT"), [*PARTS, "A"])
+    at = {"sequence": ["B"], "available": ["R", "O", "M", "A"]}
+    seen = []
+    for _ in range(4):
+        decision = sm.act(at, [*PARTS, "A"])
+        seen.append(decision.option)
+        sm.learn(decision, -1.0, at)
+    assert seen == ["O", "R", "M", "A"]  # the demonstrated O, then the parts left in order
+    assert sm.demonstrations() == 1 and sm.simulate() == 0 and sm.pretrain(10) == []
