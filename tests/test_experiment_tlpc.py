@@ -50,7 +50,9 @@ def test_every_figure_is_keyed_by_learner_with_the_participants_beside_it(tiny_r
         assert set(cell) == {"dqfd", "no_demonstrations", "state_machine", "per_participant"}
         assert cell["per_participant"]["tlpc_01"]["dqfd"]["n"] == 1
     assert figures["hyperparameters"]["protocol"]["pretrain_steps"] == 300
-    assert figures["hyperparameters"]["policy"]["kind"] == "dqfd"
+    learners = figures["hyperparameters"]["learners"]
+    assert learners["dqfd"]["kind"] == "dqfd" and learners["dqfd"]["max_length"] == 8
+    assert learners["dqfd"]["margin"] == 0.8 and learners["state_machine"]["kind"] == "state_machine"
     for name in figures["figures"]:
         assert (out / name).read_bytes().startswith(PNG_MAGIC)
     sessions = figures["sessions"]

@@ -73,6 +73,7 @@ from hrc.orchestrator.hri.tlpc_teacher import TlpcTeacher
 from hrc.orchestrator.runner import EpisodeResult, Runner
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
+from hrc.policies.registry import policy_kinds
 
 TREE = "letter_assembly"
 POLICY = "next_part"  # the tree's choose policy
@@ -310,8 +311,7 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
         "participants": setup.provenance(),
         "hyperparameters": {
             "protocol": {**settings, "adapted_above": ADAPTED},
-            "policy": {"kind": policy_specs(tree)[POLICY].kind, **policy_specs(tree)[POLICY].params},
-            "learners": list(LEARNERS),
+            "learners": {learner: _config(tree, learner) for learner in LEARNERS},
         },
     }
     measures: dict[str, Callable[[Mapping[str, Any]], float | None]] = {
@@ -373,6 +373,13 @@ def summary(figures: dict[str, Any]) -> list[str]:
 
 
 # -- helpers -------------------------------------------------------------------------------------
+
+
+def _config(tree: TreeSpec, learner: str) -> dict[str, Any]:
+    """Every parameter of ``learner``'s policy as it runs (the tree's, over the kind's defaults)."""
+    spec = policy_specs(variant(tree, learner)[0])[POLICY]
+    policy = policy_kinds()[spec.kind](None, **spec.params)
+    return {"kind": spec.kind, **policy.config}
 
 
 def _measure(phase: str, part: str, key: str) -> Callable[[Mapping[str, Any]], float | None]:
