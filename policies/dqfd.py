@@ -18,8 +18,10 @@ each::
 
 The state (Eq. 3-4) is the (LT x NA) matrix whose i-th row is the one-hot vector of the i-th part
 of the sequence so far (rows past its end are zero); the network sees it flattened. The actions
-are the options of the ``choose`` node, one per part (the paper's 14 parts; the ``lettered_blocks``
-scene's 15): the option's index is the one-hot position, so a part's option name is the part.
+are the options of the ``choose`` node, one per part: the option's index is the one-hot
+position. ``trees/letter_assembly.yaml`` has the paper's action space of 14 for the
+``lettered_blocks`` scene's 15 parts: one option per letter, the two O parts one action (its
+``fetch`` branch takes whichever O is free).
 
 Readings where the paper is silent (each at its line below):
 

@@ -170,10 +170,11 @@
       <site name="block_U_grasp" class="grasp" pos="0 0 0" quat="0 1 0 0"/>
     </body>
 
-    <!-- the user's primary workspace (accepted parts), at the robot's reach -->
+    <!-- the user's primary workspace (accepted parts, a row along y), at the robot's reach -->
     <site name="place_primary" class="place" pos="0.74 0 0"/>
-    <!-- where a rejected part goes back (secondary workspace) -->
-    <site name="place_secondary" class="place" pos="0.34 -0.42 0"/>
+    <!-- the centre of the secondary workspace: the grid the parts start in; a rejected part
+         goes back onto its own spot there -->
+    <site name="place_secondary" class="place" pos="0.5 0 0"/>
   </worldbody>
 
   <!-- the person takes a part by activating its weld to the hand (set eq_data's relative pose
