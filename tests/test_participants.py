@@ -306,4 +306,5 @@ def test_the_interactive_participant_teaches_and_builds_words_at_the_terminal():
     assert person.demonstration() is None  # Enter: no more orderings
     assert person.head_start() == ["R"]
     assert person.wants_next(["R"]) == "O" and "reads R" in out.getvalue()
+    assert person.wants_next(["R"]) == "O"  # asked again at R (after a rejection): not asked twice
     assert person.wants_next(list("RO")) is None  # Enter: the word is complete

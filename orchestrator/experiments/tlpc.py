@@ -19,9 +19,10 @@ participant, seed and learner (``dqfd``: the tree's DQfD, taught and pre-trained
 2. **Test phases**, with the policy frozen (``frozen: true``: greedy; the state machine never
    learns) at two points — right after the pre-training alone (``after_pretraining``: before
    any collaboration; for ``no_demonstrations`` the untrained network) and after the
-   collaborations before the switch (``after_learning``): each demonstrated ordering built
-   once from the start and ``partial_starts`` times from a random partial state (the person
-   first lays down 1 to len - 1 of its parts themselves: the robot "jumps in").
+   collaborations before the switch (``after_learning``): ``tests`` collaborations from the
+   start and ``partial_starts`` from a random partial state (the person first lays down 1 to
+   len - 1 of its parts themselves: the robot "jumps in"), each on one of the person's
+   orderings drawn by its weight.
 
 Every verdict is judged by the letter the simulated person wants next — which the person model
 keeps and the learner never reads. The figures:
@@ -33,13 +34,17 @@ keeps and the learner never reads. The figures:
   word, in the same collaborations; each keyed ``dqfd``, ``no_demonstrations``,
   ``state_machine`` (mean over participants and seeds) with ``per_participant`` beside it (mean
   and sd over seeds), and the same for the ``after_learning`` test;
-- ``first_fetch_ceiling``: the share of first fetches that the best possible fixed prediction
-  gets right in the same tests (at a state two orderings share, e.g. RO of ROBOT and ROMOT, it
-  can be right for one of them only) — the ground truth's limit, not a learner's;
+- ``first_fetch_ceiling``, ``jump_in_ceiling``: the accept rate of the first fetches that a
+  predictor knowing the person's weights exactly would get in the same tests (at each state the
+  next letter of the largest weight; at a state two orderings share, e.g. RO of ROBOT and ROMOT,
+  it is right for one of them only) — the ground truth's limit for any fixed prediction, not a
+  learner's (a learner can pass it on a sample by luck);
 - ``adaptation_collaborations``: after the switch, the collaborations until one whose first
   fetches are accepted above 0.9 (null: not within ``after_switch``);
 - ``learning_curve``: the accept rate of the first fetches per collaboration (mean and sd),
   plotted in ``learning_curves.png``;
+- ``test_rejections_per_sequence``: rejections per collaboration in the test from the start;
+  ``never_adapted``: the sessions per learner that did not adapt after the switch;
 - ``failed_fetches``: fetches that did not reach the person's hand (a pick or handover that
   failed physically).
 """

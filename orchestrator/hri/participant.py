@@ -184,6 +184,7 @@ class InteractiveParticipant(Participant):
     def __init__(self, stdin: TextIO | None = None, stdout: TextIO | None = None):
         self.stdin = stdin or sys.stdin
         self.stdout = stdout or sys.stdout
+        self._wanted: tuple[tuple[str, ...], str | None] | None = None  # the last letter asked for
 
     def _ask(self, question: str, options: Sequence[str]) -> str:
         while True:
@@ -252,13 +253,19 @@ class InteractiveParticipant(Participant):
         return list(word.upper()) or None
 
     def head_start(self) -> list[str]:
+        self._wanted = None  # a new word
         word = self._line("A new word: type the letters you put down yourself first (Enter: none)")
         return list(word.upper())
 
     def wants_next(self, sequence: Sequence[str]) -> str | None:
+        """Asked once per sequence: asked again at the same one (the part was rejected, or the
+        tree checks twice), they want the same letter."""
+        if self._wanted is not None and self._wanted[0] == tuple(sequence):
+            return self._wanted[1]
         built = "".join(sequence) or "(empty)"
         letter = self._line(f"Your workspace reads {built}. Which letter next? (Enter: the word is complete)")
-        return letter.upper()[:1] or None
+        self._wanted = (tuple(sequence), letter.upper()[:1] or None)
+        return self._wanted[1]
 
     def judge(self, situation: Mapping[str, Any], done: str) -> bool:
         step = situation.get("step", "the step")

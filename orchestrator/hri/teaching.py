@@ -129,7 +129,7 @@ class PersonVerdict(Node):
         person = participant_of(self)
         wanted = person.wants_next(sequence)
         failed = self.input("handed") is None
-        accepted = not failed and bool(person.accept(letter, wanted))
+        accepted = not failed and wanted is not None and bool(person.accept(letter, wanted))
         verdicts = self.context.record.setdefault("verdicts", [])
         first = not verdicts or verdicts[-1]["sequence"] != "".join(sequence) or verdicts[-1]["accepted"]
         verdicts.append(
