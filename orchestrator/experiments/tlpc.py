@@ -103,10 +103,16 @@ def variant(tree: TreeSpec, learner: str, frozen: bool = False) -> tuple[TreeSpe
     return policy_variant(tree, POLICY, kind, **params), {"teach": learner != "no_demonstrations"}
 
 
-def _runner(tree: TreeSpec, blackboard: dict[str, Any], teacher: TlpcTeacher, period_s: float) -> Runner:
+def _runner(
+    tree: TreeSpec,
+    blackboard: dict[str, Any],
+    teacher: TlpcTeacher,
+    period_s: float,
+    physics: str = "kinematic",
+) -> Runner:
     return Runner(
         tree,
-        world=scene_world(tree, "kinematic", period_s),
+        world=scene_world(tree, physics, period_s),
         blackboard=blackboard,
         provide={PARTICIPANT: teacher},
         time_limit_s=3600.0,
@@ -184,10 +190,12 @@ def test(
     seed: int,
     state: Mapping[str, Any],
     settings: Mapping[str, Any],
+    physics: str = "kinematic",
+    period_s: float | None = None,
 ) -> dict[str, Any]:
     """The test phase: ``tests`` collaborations from the start, then ``partial_starts`` from a
     random partial state, each on one of the person's orderings drawn by its weight, with the
-    policy frozen at ``state``."""
+    policy frozen at ``state`` (in ``physics``, at ``period_s``: the settings' by default)."""
     teacher = _teacher(person)
     weights = teacher.profile.orderings
     rng = np.random.default_rng(np.random.SeedSequence([seed, 29]))
@@ -202,7 +210,7 @@ def test(
     ]
     spec, blackboard = variant(tree, learner, frozen=True)
     blackboard["teach"] = False  # a frozen test is never taught
-    runner = _runner(spec, blackboard, teacher, settings["period_s"])
+    runner = _runner(spec, blackboard, teacher, period_s or settings["period_s"], physics)
     runs: list[dict[str, Any]] = []
 
     def hook() -> None:
