@@ -43,9 +43,12 @@ Readings where the paper is silent (each at its line below):
   whether it may bring the same part twice. This is a mask on the greedy choice, not learning;
   it is forgotten when the state changes.
 - Mini-batches draw ``demo_fraction`` of their samples from β and the rest from the robot's own
-  buffer (DQfD samples both by priority; uniform here), Adam with learning rate ``learning_rate``
-  (1e-3, Adam's default, Kingma and Ba 2015), the target network replaced every
-  ``target_update`` learning steps.
+  buffer (DQfD samples both by priority; uniform here), and ``online_demo_fraction`` in the
+  re-training between fetches. Both are 0.5: DQfD keeps its demonstrations for good, while the
+  TLPC paper says the demonstration data "serves only as a starting point for the model", which
+  0 would read literally (docs/experiments.md measures both). Adam with learning rate
+  ``learning_rate`` (1e-3, Adam's default, Kingma and Ba 2015), the target network replaced
+  every ``target_update`` learning steps.
 """
 
 from __future__ import annotations
@@ -125,6 +128,13 @@ class Dqfd(Policy):
         ),
         Param("batch_size", int, 32, "transitions per learning step", minimum=1),
         Param("demo_fraction", float, 0.5, "share of each batch drawn from the demonstrations", minimum=0.0),
+        Param(
+            "online_demo_fraction",
+            float,
+            0.5,
+            "the same in the re-training between fetches (0: the demonstrations only a starting point)",
+            minimum=0.0,
+        ),
         Param("target_update", int, 100, "learning steps between target <- main", minimum=1),
         Param("retrain_steps", int, 20, "learning steps after each accept or reject", minimum=0),
         Param("epsilon", float, 0.0, "chance of fetching a random part", minimum=0.0),
@@ -141,7 +151,7 @@ class Dqfd(Policy):
     def __init__(self, rng: np.random.Generator | None = None, **config: Any):
         super().__init__(rng, **config)
         c = self.config
-        for name in ("gamma", "demo_fraction", "epsilon"):
+        for name in ("gamma", "demo_fraction", "online_demo_fraction", "epsilon"):
             if c[name] > 1:
                 raise PolicyError(f"parameter '{name}' of policy kind 'dqfd' must be <= 1")
         self.options: tuple[str, ...] = ()
@@ -285,14 +295,17 @@ class Dqfd(Policy):
         r = float(reward) * self.config["physical_weight"]  # physical experience weighted differently
         a = self.options.index(decision.option)
         self._own((s, a, r, s_next, done, r, s_next, done, 1))
-        losses = [self.train_step() for _ in range(self.config["retrain_steps"])]  # brief re-training
+        share = self.config["online_demo_fraction"]
+        losses = [self.train_step(share) for _ in range(self.config["retrain_steps"])]  # brief re-training
         return {"loss": float(np.mean(losses)) if losses else None, "learn_steps": self.learn_steps}
 
-    def train_step(self) -> float:
-        """One mini-batch step of J = J_DQ + λ1 J_n + λ2 J_E + λ3 J_L2; returns J before the step."""
+    def train_step(self, demo_fraction: float | None = None) -> float:
+        """One mini-batch step of J = J_DQ + λ1 J_n + λ2 J_E + λ3 J_L2 with ``demo_fraction`` of
+        the batch from β (the parameter's by default); returns J before the step."""
         c = self.config
         size = c["batch_size"]
-        n_demo = size if not self.own else min(size, round(size * c["demo_fraction"]))
+        share = c["demo_fraction"] if demo_fraction is None else demo_fraction
+        n_demo = size if not self.own else min(size, round(size * share))
         if not self.beta:
             n_demo = 0
         batch = [self.beta[i] for i in self.rng.integers(len(self.beta), size=n_demo)] if n_demo else []

@@ -96,10 +96,15 @@ SETTINGS: dict[str, dict[str, Any]] = {
 ADAPTED = 0.9
 
 
-def variant(tree: TreeSpec, learner: str, frozen: bool = False) -> tuple[TreeSpec, dict[str, Any]]:
-    """The tree for ``learner`` and the blackboard values it runs with."""
+def variant(
+    tree: TreeSpec, learner: str, frozen: bool = False, dqfd: Mapping[str, Any] | None = None
+) -> tuple[TreeSpec, dict[str, Any]]:
+    """The tree for ``learner`` and the blackboard values it runs with (``dqfd``: parameters of
+    the DQfD learners over the tree's)."""
     kind = "state_machine" if learner == "state_machine" else "dqfd"
-    params: dict[str, Any] = {"frozen": True} if frozen and kind == "dqfd" else {}
+    params: dict[str, Any] = dict(dqfd or {}) if kind == "dqfd" else {}
+    if frozen and kind == "dqfd":
+        params["frozen"] = True
     return policy_variant(tree, POLICY, kind, **params), {"teach": learner != "no_demonstrations"}
 
 
@@ -151,7 +156,7 @@ def learn(
     """The learning phase: teaching (unless ``no_demonstrations``), then the collaborations;
     returns them and the policy's state after the pre-training and before the switch."""
     teacher = _teacher(person)
-    spec, blackboard = variant(tree, learner)
+    spec, blackboard = variant(tree, learner, dqfd=settings.get("dqfd"))
     blackboard["pretrain_steps"] = settings["pretrain_steps"]
     runner = _runner(spec, blackboard, teacher, settings["period_s"])
     switch = teacher.profile.switch_after
@@ -208,7 +213,7 @@ def test(
     teacher.script = [(w, 0) for w in draw[: settings["tests"]]] + [
         (w, -1) for w in draw[settings["tests"] :]
     ]
-    spec, blackboard = variant(tree, learner, frozen=True)
+    spec, blackboard = variant(tree, learner, frozen=True, dqfd=settings.get("dqfd"))
     blackboard["teach"] = False  # a frozen test is never taught
     runner = _runner(spec, blackboard, teacher, period_s or settings["period_s"], physics)
     runs: list[dict[str, Any]] = []
@@ -324,7 +329,7 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
         "participants": setup.provenance(),
         "hyperparameters": {
             "protocol": {**settings, "adapted_above": ADAPTED},
-            "learners": {learner: _config(tree, learner) for learner in LEARNERS},
+            "learners": {learner: _config(tree, learner, settings.get("dqfd")) for learner in LEARNERS},
         },
     }
     measures: dict[str, Callable[[Mapping[str, Any]], float | None]] = {
@@ -388,9 +393,9 @@ def summary(figures: dict[str, Any]) -> list[str]:
 # -- helpers -------------------------------------------------------------------------------------
 
 
-def _config(tree: TreeSpec, learner: str) -> dict[str, Any]:
+def _config(tree: TreeSpec, learner: str, dqfd: Mapping[str, Any] | None) -> dict[str, Any]:
     """Every parameter of ``learner``'s policy as it runs (the tree's, over the kind's defaults)."""
-    spec = policy_specs(variant(tree, learner)[0])[POLICY]
+    spec = policy_specs(variant(tree, learner, dqfd=dqfd)[0])[POLICY]
     policy = policy_kinds()[spec.kind](None, **spec.params)
     return {"kind": spec.kind, **policy.config}
 

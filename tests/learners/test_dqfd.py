@@ -156,3 +156,17 @@ def test_the_state_machine_goes_through_the_other_parts_once_its_transitions_are
         sm.learn(decision, -1.0, at)
     assert seen == ["O", "R", "M", "A"]  # the demonstrated O, then the parts left in order
     assert sm.demonstrations() == 1 and sm.simulate() == 0 and sm.pretrain(10) == []
+
+
+def test_online_the_demonstrations_can_be_only_a_starting_point():
+    d = Dqfd(np.random.default_rng(4), max_length=6, retrain_steps=3, online_demo_fraction=0.0)
+    d.demonstrate(list("ROBOT"), PARTS)
+    d.simulate()
+    d.pretrain(5)
+    shares = []
+    original = d.train_step
+    d.train_step = lambda share=None: shares.append(share) or original(share)  # type: ignore[method-assign]
+    d.learn(d.act({"sequence": ["R"]}, PARTS), 1.0, {"sequence": ["R", "O"]})
+    assert shares == [0.0, 0.0, 0.0]
+    with pytest.raises(PolicyError, match="online_demo_fraction"):
+        Dqfd(online_demo_fraction=1.5)
