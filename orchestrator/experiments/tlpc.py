@@ -467,6 +467,6 @@ def _plot_curves(path: Path, curves: Mapping[str, Any], runs: Sequence[Mapping[s
     ax.set_xlabel("collaboration")
     ax.set_ylabel("first fetches accepted")
     ax.set_ylim(-0.05, 1.05)
-    ax.legend(loc="lower right")
+    ax.legend(loc="center left")
     ax.set_title("Accept rate of the robot's first fetch per state, during learning")
     save_figure(fig, path)
