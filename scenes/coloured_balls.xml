@@ -11,6 +11,8 @@
   <include file="common/workcell.xml"/>
 
   <worldbody>
+    <!-- where the head looks at rest: straight ahead from the head, at its height (pan 0, tilt 0) -->
+    <site name="head_rest" type="sphere" size="0.01" pos="1.2 0.35 0.61" group="4" rgba="0.3 0.8 1 0.3"/>
     <!-- cup of the red ball: a foot and three pegs the ball rests on -->
     <geom name="cup_red" class="fixture" type="cylinder" size="0.03 0.004" pos="0.5 -0.24 0.004" rgba="0.3 0.3 0.32 1"/>
     <geom name="cup_red_peg_1" class="fixture" type="sphere" size="0.006" pos="0.516 -0.24 0.014" rgba="0.3 0.3 0.32 1"/>

@@ -18,6 +18,7 @@ thin facade over parts that each do one thing::
 | :class:`TrajectoryController` | ``controller`` | the joint trajectory the arm follows |
 | :class:`Fingers` | ``fingers`` | the gripper's command and opening |
 | :class:`Head` | ``head`` | the pan-tilt head, and where to point it |
+| :class:`Face` | ``face`` | the face on the head, and its expression |
 | :class:`Lookups` | ``lookups`` | sites, bodies, parts by name |
 | :class:`Contacts` | ``contacts`` | what touches what |
 | :class:`PersonHand` | ``person_hand`` | the person's hand in handovers |
@@ -51,6 +52,7 @@ from .contacts import Contacts
 from .controller import Hold, JointTrajectory, TrajectoryController
 from .deviations import Deviations
 from .dynamic import DynamicPhysics
+from .face import Face
 from .fingers import Fingers
 from .head import Head
 from .kinematic import KinematicPhysics
@@ -112,6 +114,8 @@ class MujocoWorld:
         self.slips = Slips(self.scene)
         self.contacts = Contacts(self.scene)
         self.head = Head(self.lookups)
+        self.face = Face(self.lookups)
+        self._face_until: float | None = None
         parts = WorldParts(
             self.scene, self.lookups, self.controller, self.fingers, self.slips, self.contacts, self.head,
             self.control_period_s, self.substeps,
@@ -150,6 +154,8 @@ class MujocoWorld:
         mujoco.mj_forward(m, d)
         self.contacts.forget()
         self.monitor.reset()
+        self.face.show("neutral")
+        self._face_until = None
         self.events = []
 
     @property
@@ -166,6 +172,10 @@ class MujocoWorld:
                 self.hand.step(self.events)
         self.backend.after_person()
         self.monitor.measure()
+        if self._face_until is not None and self.time_s >= self._face_until - 1e-9:
+            self._face_until = None
+            self.face.show("neutral")
+            self.events.append({"event": "face", "expression": "neutral", "because": "held"})
         if self.recorder is not None:
             self.recorder.capture(self)
         if self.viewer is not None:
@@ -243,6 +253,21 @@ class MujocoWorld:
 
     def scratch_data(self) -> mujoco.MjData:
         return self.head.scratch_data()
+
+    # -- the face --------------------------------------------------------------------------------
+    @property
+    def has_face(self) -> bool:
+        return self.face.present
+
+    def show_face(self, expression: str, hold_s: float | None = None) -> None:
+        """Show ``expression`` (logged as a ``face`` event); back to neutral after ``hold_s``."""
+        self.face.show(expression)
+        self._face_until = None if hold_s is None or expression == "neutral" else self.time_s + hold_s
+        self.events.append({"event": "face", "expression": expression})
+
+    @property
+    def face_expression(self) -> str:
+        return self.face.expression
 
     # -- lookups -------------------------------------------------------------------------------
     def has_site(self, name: str) -> bool:

@@ -24,7 +24,8 @@ class Gaze(Skill):
 
     Fails with ``object_missing`` (no such target, or no head in the scene), ``unreachable`` (the
     target is outside the head's range) or ``timeout`` (the head did not settle within
-    ``max_time_s``). Records ``gaze_error_deg``.
+    ``max_time_s``). Once on it, it keeps looking for ``hold_s`` (an anticipatory gaze before the
+    arm moves). Records ``gaze_error_deg``.
     """
 
     type_name = "gaze"
@@ -33,6 +34,7 @@ class Gaze(Skill):
         Input("target", str, doc="what to look at: a site, body or part name", names="frame"),
         Input("tolerance_deg", float, 2.0, "how close the gaze must come (degrees)", minimum=0.1),
         Input("max_time_s", float, 3.0, "how long the head may take (s)", minimum=0.0),
+        Input("hold_s", float, 0.0, "how long to keep looking once on the target (s)", minimum=0.0),
     )
 
     def run(self) -> Run:
@@ -59,4 +61,5 @@ class Gaze(Skill):
                 raise SkillFailed(reason, f"the head is {error:.1f} degrees off '{name}'")
             yield
         self.measurements["gaze_error_deg"] = round(error, 3)
+        yield from self.wait(self.input("hold_s"))
         return Status.SUCCESS

@@ -16,7 +16,8 @@ class Point(Skill):
     """Point the tool's approach axis at a target (a site, body or part) from ``distance`` away.
 
     ``certain`` goes straight to the pointing pose; ``uncertain`` stops half-way, hesitates for
-    ``hesitation_s`` while already aiming at the target, then commits. Records ``ray_miss_m``, how
+    ``hesitation_s`` while already aiming at the target, then commits. The pointing pose is held
+    still for ``hold_s`` (paper 003's maintenance phase). Records ``ray_miss_m``, how
     far the pointing ray passes from the target's centre.
     """
 
@@ -27,6 +28,7 @@ class Point(Skill):
         Input("style", str, "certain", "certain or uncertain", choices=("certain", "uncertain")),
         Input("distance", float, 0.22, "distance of the tool from the target (m)", minimum=0.05),
         Input("hesitation_s", float, 0.8, "how long an uncertain point hesitates (s)", minimum=0.0),
+        Input("hold_s", float, 0.1, "how long to hold the pointing pose still (s)", minimum=0.0),
     )
 
     def run(self) -> Run:
@@ -49,7 +51,7 @@ class Point(Skill):
             yield from self.move_pose(halfway, looking_along(target - halfway, world.robot.approach_axis))
             yield from self.wait(self.input("hesitation_s"))
         yield from self.move_pose(pose, looking_along(target - pose, world.robot.approach_axis))
-        yield from self.wait(0.1)
+        yield from self.wait(self.input("hold_s"))
         tool, rot = world.tool_pose()
         self.measurements["ray_miss_m"] = round(ray_miss(tool, rot[:, world.robot.approach_axis], target), 4)
         return Status.SUCCESS

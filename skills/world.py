@@ -18,7 +18,8 @@ axes in the world, joint positions in rad, times in s of simulated time. ::
 
 The task nodes of :mod:`hrc.skills.task_nodes` need two more small protocols of the same world:
 :class:`DeviationWorld` (deviations injected into the parts) and :class:`PersonTaskWorld` (a step
-the person's hand does), and :class:`PersonShareWorld` the person's share of the Jenga tower.
+the person's hand does), :class:`PersonShareWorld` the person's share of the Jenga tower, and
+:class:`FaceWorld` the robot's face.
 """
 
 from __future__ import annotations
@@ -265,6 +266,30 @@ class PersonShareWorld(Protocol):
 
     def person_busy(self) -> bool:
         """The person's hand is still doing a scripted task."""
+        ...
+
+
+#: The expressions of the robot's face: paper 003's Table I (TD error -2..2), and doubt (Fig. 4).
+FACE_EXPRESSIONS = ("very_sad", "sad", "neutral", "happy", "very_happy", "doubt")
+
+
+@runtime_checkable
+class FaceWorld(Protocol):
+    """What the ``face`` node needs: a face on the robot's head that shows an expression (one of
+    ``FACE_EXPRESSIONS``) and goes back to neutral on its own after ``hold_s`` of simulated time."""
+
+    @property
+    def has_face(self) -> bool:
+        """The scene's robot has a face."""
+        ...
+
+    def show_face(self, expression: str, hold_s: float | None = None) -> None:
+        """Show ``expression`` now; back to neutral after ``hold_s`` (None: until told otherwise)."""
+        ...
+
+    @property
+    def face_expression(self) -> str:
+        """The expression the face shows now."""
         ...
 
 

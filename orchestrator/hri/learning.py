@@ -72,7 +72,7 @@ class Choose(TreeNode, py_trees.composites.Composite):
         decision = slot.policy.act(observation, self.options)
         if decision.option not in self.options:
             raise PortError(f"{self.path}: policy '{self.policy_name}' chose {decision.option!r}")
-        slot.pending, slot.pending_path = decision, self.path
+        slot.pending, slot.pending_path, slot.last_decision = decision, self.path, decision
         slot.decisions += 1
         self.context.emit(
             {"event": "decision", "policy": self.policy_name, "path": self.path, **decision.describe()}
@@ -185,6 +185,7 @@ class Reward(Node):
                 continue
             info = slot.policy.learn(slot.pending, reward, next_observation)
             slot.rewards.append(reward)
+            slot.last_update = dict(info or {})
             self.context.emit(
                 {
                     "event": "reward",

@@ -129,6 +129,17 @@ class Participant:
         None: their ordering is complete."""
         raise ParticipantError(f"participant model {type(self).__name__} does not build orderings")
 
+    def joystick_begin(self, t: float) -> None:
+        """A robot action begins at ``t`` (s): the person's feedback on it starts from neutral."""
+        raise ParticipantError(f"participant model {type(self).__name__} has no joystick")
+
+    def joystick(self, seen: Mapping[str, Any], t: float) -> float:
+        """The person's joystick at time ``t`` (s, 100 Hz samples within the action), in
+        [-100, 100], given what they ``seen`` of the robot so far (paper 003: ``step``, the step
+        of the sequence the robot is at, and the targets the robot's ``gaze``, ``pointing`` and
+        ``hand`` show, each None when they show none)."""
+        raise ParticipantError(f"participant model {type(self).__name__} has no joystick")
+
     def accept(self, part: str, requested: str | None) -> bool:
         """Whether the person accepts ``part`` when they asked for ``requested``."""
         return requested is None or part == requested
@@ -157,6 +168,7 @@ NEEDS: dict[str, tuple[str, ...]] = {
     "person_begins": ("head_start",),
     "person_done": ("wants_next",),
     "person_verdict": ("wants_next",),
+    "joystick": ("joystick_begin", "joystick"),
 }
 
 
@@ -185,6 +197,7 @@ class InteractiveParticipant(Participant):
         self.stdin = stdin or sys.stdin
         self.stdout = stdout or sys.stdout
         self._wanted: tuple[tuple[str, ...], str | None] | None = None  # the last letter asked for
+        self._stick: float | None = None  # the joystick's position in this action (None: not asked yet)
 
     def _ask(self, question: str, options: Sequence[str]) -> str:
         while True:
@@ -266,6 +279,32 @@ class InteractiveParticipant(Participant):
         letter = self._line(f"Your workspace reads {built}. Which letter next? (Enter: the word is complete)")
         self._wanted = (tuple(sequence), letter.upper()[:1] or None)
         return self._wanted[1]
+
+    def joystick_begin(self, t: float) -> None:
+        self._stick = None
+
+    def joystick(self, seen: Mapping[str, Any], t: float) -> float:
+        """The terminal's slider: once the robot shows which ball it means (its gaze or its
+        pointing), the person types where they put the stick (-100 to 100); it stays there until
+        the action ends. Before that, the stick is at 0."""
+        if self._stick is None:
+            ball = seen.get("gaze") or seen.get("pointing")
+            if not isinstance(ball, str):
+                return 0.0
+            step = seen.get("step")
+            while self._stick is None:
+                text = self._line(
+                    f"Step {step}: the robot shows {ball}. Joystick, -100 (wrong) to 100 (right); Enter: 0"
+                )
+                try:
+                    value = float(text) if text else 0.0
+                except ValueError:
+                    value = float("nan")
+                if -100.0 <= value <= 100.0:
+                    self._stick = value
+                else:
+                    self.stdout.write("please type a number from -100 to 100\n")
+        return self._stick
 
     def judge(self, situation: Mapping[str, Any], done: str) -> bool:
         step = situation.get("step", "the step")

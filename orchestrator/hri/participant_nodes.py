@@ -17,10 +17,11 @@ from hrc.errors import FailureReason
 
 from ..node import Node, PortError
 from ..ports import REQUIRED, Input, Key, Output, Port
+from ..tree_node import TreeNode
 from .participant import PARTICIPANT, Participant
 
 
-def participant_of(node: Node) -> Participant:
+def participant_of(node: TreeNode) -> Participant:
     person = node.context.get(PARTICIPANT)
     if person is None:
         raise PortError(f"{node.path}: '{node.type_name}' needs a participant (hrc run --participant NAME)")

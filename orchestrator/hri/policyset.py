@@ -57,6 +57,9 @@ class PolicySlot:
     rewards: list[float] = field(default_factory=list)
     #: The options of the ``choose`` nodes that ask it (set when the episode's tree is built).
     options: tuple[str, ...] = ()
+    #: The last decision it made and what its last update returned (the ``expression`` node reads them).
+    last_decision: Decision | None = None
+    last_update: dict[str, Any] = field(default_factory=dict)
 
 
 #: The run's policy slots by name, shared with the nodes of every episode.

@@ -1,8 +1,9 @@
-"""Leaves that work on the blackboard: ``set``, ``append``, ``check`` and ``wait_for``.
+"""Leaves that work on the blackboard: ``set``, ``append``, ``stamp``, ``check`` and ``wait_for``.
 
 ::
 
     - set: {key: attempts, value: 0}
+    - stamp: {key: started_at}                 # the simulated time now (s)
     - append: {key: handed_over, value: "{part}"}
     - check: {key: part, op: "in", value: [bolt, nut]}
     - wait_for: {key: person_ready}            # until the key holds a value
@@ -59,6 +60,20 @@ class Append(Node):
 
 
 @builtin
+class Stamp(Node):
+    """Write the simulated time now (s) to a blackboard key (when something began, say)."""
+
+    type_name = "stamp"
+    ports = (Port("key", Key, REQUIRED, "the key that receives the time", "out"),)
+
+    def update(self) -> Status:
+        now = round(self.now, 9)
+        self.output("key", now)
+        self.feedback_message = f"{self.key('key')} = {now:g} s"
+        return Status.SUCCESS
+
+
+@builtin
 class Check(Node):
     """Succeed when a condition on a blackboard key holds, fail otherwise (reason ``condition``)."""
 
@@ -90,4 +105,4 @@ class WaitFor(Node):
         return Status.RUNNING
 
 
-__all__ = ["Append", "Check", "SetValue", "WaitFor"]
+__all__ = ["Append", "Check", "SetValue", "Stamp", "WaitFor"]

@@ -13,7 +13,8 @@
       "person_hand" (palm "person_palm", site "person_hand_site"), sites "person_rest" and
       "handover_region"
     - a pan-tilt head for gaze: joints/actuators "head_pan" and "head_tilt", gaze axis = +x of
-      site "head_gaze", camera "head_camera" along that axis
+      site "head_gaze", camera "head_camera" along that axis; a face of geoms "head_mouth_1..5"
+      and "head_brow_left/right" that scenes/face.py shapes into an expression
     - default classes for the scenes: "part", "part_deco", "fixture", "grasp", "place", "target"
 -->
 <mujoco>
@@ -139,6 +140,15 @@
         <geom name="head_face" class="wc_visual" type="box" size="0.002 0.06 0.032" pos="0.046 0 0" rgba="0.1 0.12 0.15 1"/>
         <geom name="head_eye_left" class="wc_visual" type="sphere" size="0.011" pos="0.046 0.025 0.005" rgba="0.3 0.8 1 1"/>
         <geom name="head_eye_right" class="wc_visual" type="sphere" size="0.011" pos="0.046 -0.025 0.005" rgba="0.3 0.8 1 1"/>
+        <!-- the face (scenes/face.py moves these to show an expression): a mouth of five segments
+             and two brows, drawn in front of the face plate -->
+        <geom name="head_mouth_1" class="wc_visual" type="box" size="0.0015 0.0052 0.0022" pos="0.0485 -0.02 -0.017" rgba="0.95 0.95 0.95 1"/>
+        <geom name="head_mouth_2" class="wc_visual" type="box" size="0.0015 0.0052 0.0022" pos="0.0485 -0.01 -0.017" rgba="0.95 0.95 0.95 1"/>
+        <geom name="head_mouth_3" class="wc_visual" type="box" size="0.0015 0.0052 0.0022" pos="0.0485 0 -0.017" rgba="0.95 0.95 0.95 1"/>
+        <geom name="head_mouth_4" class="wc_visual" type="box" size="0.0015 0.0052 0.0022" pos="0.0485 0.01 -0.017" rgba="0.95 0.95 0.95 1"/>
+        <geom name="head_mouth_5" class="wc_visual" type="box" size="0.0015 0.0052 0.0022" pos="0.0485 0.02 -0.017" rgba="0.95 0.95 0.95 1"/>
+        <geom name="head_brow_left" class="wc_visual" type="box" size="0.0015 0.012 0.0018" pos="0.0485 0.025 0.022" rgba="0.95 0.95 0.95 1"/>
+        <geom name="head_brow_right" class="wc_visual" type="box" size="0.0015 0.012 0.0018" pos="0.0485 -0.025 0.022" rgba="0.95 0.95 0.95 1"/>
         <!-- the gaze frame sits where the pan and tilt axes cross, so that for a target at (dx, dy, dz)
              from it, pan = atan2(dy, dx) and tilt = atan2(-dz, hypot(dx, dy)) exactly -->
         <site name="head_gaze" type="box" size="0.06 0.002 0.002" pos="0 0 0" group="4" rgba="0.3 0.8 1 0.8"/>

@@ -1,0 +1,271 @@
+"""The teacher of the transparent TD learning task (papers/003): they have a sequence of five
+balls in mind and move a joystick in [-100, 100] while the robot acts, from what they see it do.
+
+What they react to is what the robot measurably shows (the tree's ``robot_cues``): the ball the
+head looks at (``gaze``), the ball the arm points at (``pointing``), the ball the hand hovers in
+front of while it hesitates (``hand``). The habits are those Sec. V-B measured:
+
+- without an anticipatory gaze they can tell the robot's choice only from the pointing gesture,
+  so their feedback comes at its end; with one, it starts during the gaze;
+- they react after a delay (``reaction_s``), move the stick to near full scale (``peak``), hold
+  it (``hold_s``), and let it go back to neutral (``release_s``): the stick is used as a +-1
+  signal, and most readings are near zero;
+- during an uncertain, hesitating movement their feedback is negative, weakly for a right choice
+  and strongly for a wrong one (``hesitation``);
+- with chance ``wrong_feedback`` per action they give the opposite of what the action deserves
+  (Sec. V-C counts wrong feedback; its cause there is partly the reward window, which the
+  experiment measures apart).
+
+A profile (``orchestrator/hri/profiles/<name>.yaml``, ``model: td_teacher``)::
+
+    model: td_teacher
+    name: td_01
+    sequence: [ball_red, ball_blue, ball_green, ball_yellow, ball_purple]
+    reaction_s: {mean: 0.45, sd: 0.1}
+    rise_s: 0.25
+    peak: [75, 100]
+    hold_s: {mean: 2.5, sd: 0.6}
+    release_s: 0.3
+    hesitation: {right: -10, wrong: -25}
+    wrong_feedback: 0.10
+
+The sequence is what the experiment judges the robot against; the robot never reads it. Docs:
+``docs/participants.md``::
+
+    teacher = open_participant("td_01")
+    teacher.reset(seed=0)
+    teacher.joystick_begin(0.0)
+    teacher.joystick({"step": 0, "gaze": "ball_red", "pointing": None, "hand": None}, 0.0)   # 0.0
+    teacher.joystick({"step": 0, "gaze": "ball_red", "pointing": None, "hand": None}, 1.0)   # ~ +90
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from hrc.errors import Diagnostic, Location, TreeError, is_finite, shown
+from hrc.source import YMap
+
+from .participant import Participant
+
+KEYS = (
+    "model",
+    "name",
+    "sequence",
+    "reaction_s",
+    "rise_s",
+    "peak",
+    "hold_s",
+    "release_s",
+    "hesitation",
+    "wrong_feedback",
+)
+
+
+@dataclass(frozen=True)
+class TdTeacherProfile:
+    """A teacher of the pointing sequence (see the module docstring for each field)."""
+
+    name: str
+    sequence: tuple[str, ...]
+    reaction_s: tuple[float, float]  # mean, sd
+    rise_s: float
+    peak: tuple[float, float]  # low, high
+    hold_s: tuple[float, float]  # mean, sd
+    release_s: float
+    hesitation: tuple[float, float]  # right, wrong
+    wrong_feedback: float
+
+
+def _number(
+    doc: YMap, key: str, default: float, low: float, high: float, problems: list[Diagnostic]
+) -> float:
+    value = doc.get(key, default)
+    ok = isinstance(value, int | float) and not isinstance(value, bool) and is_finite(value)
+    if not ok or not low <= value <= high:
+        problems.append(
+            Diagnostic(
+                doc.where(key), f"{key} must be a number from {low:g} to {high:g}, got {shown(repr(value))}"
+            )
+        )
+        return default
+    return float(value)
+
+
+def _mean_sd(
+    doc: YMap, key: str, default: tuple[float, float], problems: list[Diagnostic]
+) -> tuple[float, float]:
+    value = doc.get(key)
+    if value is None:
+        return default
+    if not isinstance(value, YMap):
+        problems.append(Diagnostic(doc.where(key), f"{key} must be {{mean: S, sd: S}} in seconds"))
+        return default
+    mean = _number(value, "mean", default[0], 0.0, 30.0, problems)
+    sd = _number(value, "sd", default[1], 0.0, 10.0, problems)
+    return mean, sd
+
+
+def read_profile(doc: YMap, file: str) -> TdTeacherProfile:
+    """Check and read a ``td_teacher`` profile; every problem is reported at its line."""
+    problems: list[Diagnostic] = []
+    for key in doc:
+        if key not in KEYS:
+            problems.append(
+                Diagnostic(doc.where(key), f"unknown key {shown(repr(key))} in a td_teacher profile")
+            )
+    seq = doc.get("sequence")
+    if not isinstance(seq, list) or not seq or not all(isinstance(b, str) and b for b in seq):
+        problems.append(
+            Diagnostic(
+                doc.where("sequence"), "sequence must be a list of the balls in order, e.g. [ball_red, ...]"
+            )
+        )
+        seq = []
+    peak = doc.get("peak", [75, 100])
+    if (
+        not isinstance(peak, list)
+        or len(peak) != 2
+        or not all(isinstance(p, int | float) and not isinstance(p, bool) and is_finite(p) for p in peak)
+        or not 0 < peak[0] <= peak[1] <= 100
+    ):
+        problems.append(
+            Diagnostic(doc.where("peak"), f"peak must be [low, high] within (0, 100], got {peak!r}")
+        )
+        peak = [75, 100]
+    hes = doc.get("hesitation", YMap.empty(doc.where("hesitation")))
+    if not isinstance(hes, YMap):
+        problems.append(Diagnostic(doc.where("hesitation"), "hesitation must be {right: F, wrong: F}"))
+        hes = YMap.empty(doc.where("hesitation"))
+    right = _number(hes, "right", -10.0, -100.0, 100.0, problems)
+    wrong = _number(hes, "wrong", -25.0, -100.0, 100.0, problems)
+    profile = TdTeacherProfile(
+        name=str(doc.get("name") or file),
+        sequence=tuple(seq),
+        reaction_s=_mean_sd(doc, "reaction_s", (0.45, 0.1), problems),
+        rise_s=_number(doc, "rise_s", 0.25, 0.0, 5.0, problems),
+        peak=(float(peak[0]), float(peak[1])),
+        hold_s=_mean_sd(doc, "hold_s", (2.0, 0.6), problems),
+        release_s=_number(doc, "release_s", 0.3, 0.0, 5.0, problems),
+        hesitation=(right, wrong),
+        wrong_feedback=_number(doc, "wrong_feedback", 0.0, 0.0, 1.0, problems),
+    )
+    if problems:
+        raise TreeError(problems)
+    return profile
+
+
+@dataclass
+class _Response:
+    """One move of the stick: from ``start`` (s) it goes from ``origin`` to ``target`` in
+    ``rise`` s, holds ``hold`` s (None: for as long as the cue lasts) and goes back to 0 in
+    ``release`` s."""
+
+    start: float
+    origin: float
+    target: float
+    rise: float
+    hold: float | None
+    release: float
+
+    def value(self, t: float) -> float:
+        dt = t - self.start
+        if dt <= 0.0:
+            return self.origin
+        if dt < self.rise:
+            return self.origin + (self.target - self.origin) * dt / self.rise
+        if self.hold is None or dt < self.rise + self.hold:
+            return self.target
+        back = dt - self.rise - self.hold
+        if back < self.release:
+            return self.target * (1.0 - back / self.release)
+        return 0.0
+
+
+class TdTeacher(Participant):
+    """A teacher who judges each pointing against their sequence and moves the joystick."""
+
+    def __init__(self, profile: TdTeacherProfile):
+        self.profile = profile
+        self.name = profile.name
+        self.rng = np.random.default_rng(0)
+        self.response: _Response | None = None
+        self.judged: tuple[str, str] | None = None  # (what they judge from, the ball)
+        self.flip = False
+        self.delay = profile.reaction_s[0]
+        self.peak = profile.peak[1]
+        self.hold = profile.hold_s[0]
+        self.last = 0.0
+
+    @classmethod
+    def from_profile(cls, doc: YMap, file: str) -> TdTeacher:
+        return cls(read_profile(doc, file))
+
+    def reset(self, seed: int) -> None:
+        self.rng = np.random.default_rng(np.random.SeedSequence([seed, 31]))
+
+    def correct(self, step: int) -> str:
+        """The ball they want at ``step`` (the sequence repeats past its end)."""
+        return self.profile.sequence[step % len(self.profile.sequence)]
+
+    def joystick_begin(self, t: float) -> None:
+        p = self.profile
+        self.response, self.judged, self.last = None, None, 0.0
+        self.flip = bool(self.rng.random() < p.wrong_feedback)
+        self.delay = max(0.05, float(self.rng.normal(*p.reaction_s)))
+        self.peak = float(self.rng.uniform(*p.peak))
+        self.hold = max(0.1, float(self.rng.normal(*p.hold_s)))
+
+    def joystick(self, seen: Mapping[str, Any], t: float) -> float:
+        step = seen.get("step")
+        if not isinstance(step, int) or isinstance(step, bool):
+            return self.last
+        want = self.correct(step)
+        cue: tuple[str, str] | None = None
+        for kind in ("pointing", "gaze", "hand"):  # the clearest cue they have
+            ball = seen.get(kind)
+            if isinstance(ball, str):
+                cue = (kind, ball)
+                break
+        if (
+            cue is not None
+            and cue != self.judged
+            and not (self.judged is not None and self.judged[0] != "hand" and cue[1] == self.judged[1])
+        ):  # something new to judge (a gaze then a pointing at the same ball is one judgement)
+            self.judged = cue
+            right = cue[1] == want
+            if cue[0] == "hand":
+                target, hold = self.profile.hesitation[0 if right else 1], None
+            else:
+                target, hold = (self.peak if right else -self.peak), self.hold
+            if self.flip:
+                target = -target
+            origin = self.response.value(t + self.delay) if self.response is not None else 0.0
+            self.response = _Response(
+                t + self.delay, origin, target, self.profile.rise_s, hold, self.profile.release_s
+            )
+        self.last = (
+            float(np.clip(self.response.value(t), -100.0, 100.0)) if self.response is not None else 0.0
+        )
+        return self.last
+
+    def describe(self) -> dict[str, Any]:
+        return {"participant": self.name, "model": "td_teacher"}
+
+
+def check_sequence(profile: TdTeacherProfile, balls: list[str], file: str) -> None:
+    """Raise a located :class:`TreeError` when the profile's sequence names a ball the scene lacks."""
+    bad = [b for b in profile.sequence if b not in balls]
+    if bad:
+        raise TreeError(
+            [
+                Diagnostic(
+                    Location(file, 1, 1),
+                    f"sequence: {', '.join(bad)} not among the balls ({', '.join(balls)})",
+                )
+            ]
+        )
