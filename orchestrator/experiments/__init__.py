@@ -60,6 +60,7 @@ EXPERIMENTS: dict[str, str] = {
     "eirl": "hrc.orchestrator.experiments.eirl",
     "mrlc": "hrc.orchestrator.experiments.mrlc",
     "tlpc": "hrc.orchestrator.experiments.tlpc",
+    "transparency": "hrc.orchestrator.experiments.transparency",
 }
 
 Progress = Callable[[str, float], None]

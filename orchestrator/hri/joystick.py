@@ -170,7 +170,10 @@ JOYSTICK = NodeType(
 
 class JoystickReward(Node):
     """The reward of an action from its joystick readings: Eq. 10 (``window: action``) or the
-    proposed window from the anticipatory signal (``window: anticipatory``), times ``scale``."""
+    proposed window from the anticipatory signal (``window: anticipatory``), times ``scale``.
+
+    The episode's record keeps each one (``joystick_rewards``: the window, the reward and the
+    readings), for the experiments' plots of the feedback over time."""
 
     type_name = "joystick_reward"
     ports = (
@@ -201,6 +204,17 @@ class JoystickReward(Node):
         else:
             reward = anticipatory_reward(samples, signal_at) * self.input("scale")
         self.output("reward", round(reward, 9))
+        t0 = samples[0][0] if samples else self.now
+        self.context.record.setdefault("joystick_rewards", []).append(
+            {
+                "t_start": t0,
+                "t_end": samples[-1][0] if samples else self.now,
+                "signal_at": signal_at,
+                "window": window,
+                "reward": round(reward, 9),
+                "readings": [round(float(f), 3) for _, f in samples],  # at rate_hz from t_start
+            }
+        )
         self.feedback_message = f"reward {reward:.3f} from {len(samples)} readings ({window})"
         return Status.SUCCESS
 

@@ -14,7 +14,9 @@ front of while it hesitates (``hand``). The habits are those Sec. V-B measured:
   and strongly for a wrong one (``hesitation``);
 - with chance ``wrong_feedback`` per action they give the opposite of what the action deserves
   (Sec. V-C counts wrong feedback; its cause there is partly the reward window, which the
-  experiment measures apart).
+  experiment measures apart);
+- the stick is one continuous signal: a move begun for one action is still held, or on its way
+  back, when the next action begins.
 
 A profile (``orchestrator/hri/profiles/<name>.yaml``, ``model: td_teacher``)::
 
@@ -213,8 +215,12 @@ class TdTeacher(Participant):
         return self.profile.sequence[step % len(self.profile.sequence)]
 
     def joystick_begin(self, t: float) -> None:
+        """A new action: something new to judge. The stick is where their last move left it
+        (still held, or on its way back to neutral): the feedback is continuous (Sec. VI-B: "the
+        feedback recorded during the gazing movement was strongly influenced by the previous
+        movement by the robot")."""
         p = self.profile
-        self.response, self.judged, self.last = None, None, 0.0
+        self.judged = None
         self.flip = bool(self.rng.random() < p.wrong_feedback)
         self.delay = max(0.05, float(self.rng.normal(*p.reaction_s)))
         self.peak = float(self.rng.uniform(*p.peak))
