@@ -260,10 +260,10 @@ class MujocoWorld:
         return self.face.present
 
     def show_face(self, expression: str, hold_s: float | None = None) -> None:
-        """Show ``expression`` (logged as a ``face`` event); back to neutral after ``hold_s``."""
+        """Show ``expression``; back to neutral after ``hold_s`` (that return is logged as a
+        ``face`` event with ``because: held``; the node that shows a face logs its own)."""
         self.face.show(expression)
         self._face_until = None if hold_s is None or expression == "neutral" else self.time_s + hold_s
-        self.events.append({"event": "face", "expression": expression})
 
     @property
     def face_expression(self) -> str:

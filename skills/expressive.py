@@ -42,8 +42,9 @@ from .world import FACE_EXPRESSIONS, FaceWorld, RobotWorld, require_robot_world
 class Face(Node):
     """Show a facial expression on the robot's head; back to neutral after ``hold_s`` (0: it stays).
 
-    Always succeeds at once (the face changes while the tree goes on); the world logs every
-    change as a ``face`` event with its time, the return to neutral included.
+    Always succeeds at once (the face changes while the tree goes on). Every change is a ``face``
+    event of the log with its time: this node's, and the world's return to neutral
+    (``because: held``).
     """
 
     type_name = "face"
@@ -66,6 +67,7 @@ class Face(Node):
         if not world.has_face:
             return self.fail(FailureReason.OBJECT_MISSING, "the scene's robot has no face")
         world.show_face(expression, hold if hold > 0 else None)
+        self.context.emit({"event": "face", "expression": expression, "hold_s": hold or None})
         self.feedback_message = f"face {expression}" + (f" for {hold:g} s" if hold > 0 else "")
         return Status.SUCCESS
 

@@ -1,0 +1,102 @@
+"""``hrc experiment transparency``: the paper-003 protocol end to end through the CLI (on a budget
+small enough for CI), every epoch judged by the teacher's sequence from the profile file."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from hrc.orchestrator.cli import main
+from hrc.orchestrator.experiments import transparency
+from hrc.orchestrator.hri.participant import profiles_dir
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+TINY = {"epochs": 6, "period_s": 0.05, "horizon_s": 16.0}
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    out, folder = tmp_path_factory.mktemp("transparency"), tmp_path_factory.mktemp("people")
+    person = folder / "td_01.yaml"  # the shipped teacher, making no sign errors
+    person.write_text(
+        (profiles_dir() / "td_01.yaml").read_text().replace("wrong_feedback: 0.05", "wrong_feedback: 0.0")
+    )
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setitem(transparency.SETTINGS, "quick", TINY)
+        argv = [
+            "experiment",
+            "transparency",
+            "--quick",
+            "--seeds",
+            "1",
+            "--out",
+            str(out),
+            "--participants",
+            str(person),
+        ]
+        code = main(argv)
+    return code, out, json.loads((out / "figures.json").read_text())
+
+
+def test_every_figure_is_keyed_by_condition_with_the_participants_beside_it(tiny_run):
+    code, out, figures = tiny_run
+    assert code == 0 and figures["seeds"] == [0]
+    for name in ("epochs_to_highest_accuracy", "test_accuracy", "wrong_reward_rate", "failed_sessions"):
+        cell = figures[name]
+        assert set(cell) == {*transparency.CONDITIONS, "per_participant"}
+        assert cell["per_participant"]["td_01"]["mechanical"]["n"] == 1
+    assert figures["epochs_to_highest_accuracy"]["transparent"]["n"] == 1
+    assert figures["hyperparameters"]["protocol"]["epochs"] == 6
+    learner = figures["hyperparameters"]["learner"]
+    assert learner["kind"] == "td_expressive" and learner["alpha"] == 0.8 and learner["gamma"] == 0.9
+    assert figures["participants"][0]["name"] == "td_01"
+    for name in figures["figures"]:
+        assert (out / name).read_bytes().startswith(PNG_MAGIC)
+    assert len(figures["sessions"]) == len(transparency.CONDITIONS)
+
+
+def test_a_teacher_who_never_errs_teaches_more_than_the_first_epoch_knew(tiny_run):
+    _, _, figures = tiny_run
+    for condition, points in figures["greedy_accuracy_by_epoch"].items():
+        assert len(points) == 6
+        assert points[-1]["mean"] > points[0]["mean"], condition
+
+
+def test_sessions_are_judged_by_the_profiles_sequence(tiny_run):
+    _, _, figures = tiny_run
+    sequence = ["ball_red", "ball_blue", "ball_green", "ball_yellow", "ball_purple"]
+    for s in figures["sessions"]:
+        assert s["sequence"] == sequence
+        right = [a["right"] for a in s["test"]]
+        assert right == [f"ball_{a['ball']}" == want for a, want in zip(s["test"], sequence, strict=True)]
+        assert s["test_accuracy"] == sum(right) / 5 and s["failed"] == (sum(right) < 5)
+        assert s["epochs_to_highest_accuracy"] == s["greedy_accuracy"].index(max(s["greedy_accuracy"])) + 1
+
+
+def test_the_anticipatory_gaze_comes_first_only_in_certain_transparent_actions(tiny_run):
+    _, _, figures = tiny_run
+    gaze = figures["anticipatory_gaze"]
+    assert gaze["mechanical"]["mechanical"]["share"] == 0.0
+    for condition in transparency.CONDITIONS[1:]:
+        assert gaze[condition]["uncertain"]["share"] == 0.0
+        if "certain" in gaze[condition]:
+            assert gaze[condition]["certain"]["share"] == 1.0
+
+
+def test_the_feedback_over_time_has_fig5s_panels(tiny_run):
+    _, _, figures = tiny_run
+    over = figures["feedback_over_time"]
+    assert set(over["mechanical"]) == {"mechanical"}
+    entry = over["transparent"]["uncertain"]
+    assert entry["hesitate_s"] == pytest.approx(0.0, abs=0.06) and entry["gaze_s"] > entry["hesitate_s"]
+    assert len(entry["right"]["mean"]) == 160 and entry["right"]["actions"] + entry["wrong"]["actions"] > 0
+
+
+def test_the_measures_by_hand():
+    assert (
+        transparency.greedy_accuracy(["red", "blue", "red"], ["ball_red", "ball_green", "ball_red"]) == 2 / 3
+    )
+    assert transparency.epochs_to_highest([0.2, 0.6, 1.0, 0.8, 1.0]) == 3
+    assert transparency.epochs_to_highest([0.4, 0.4]) == 1
+    assert transparency._order(0)[0] == "mechanical" and transparency._order(1)[-1] == "mechanical"
