@@ -227,6 +227,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="dynamic: contact physics; kinematic: trajectories followed exactly, for long runs",
     )
     p.add_argument("--video", metavar="FILE.mp4", help="render the run offscreen to an mp4 video")
+    p.add_argument(
+        "--camera", default="overview", help="the scene's camera the video is seen by (default overview)"
+    )
     p.add_argument("--viewer", action="store_true", help="watch the run in MuJoCo's viewer (needs a display)")
     p.add_argument(
         "--participant",
@@ -333,6 +336,8 @@ def _say(line: str) -> None:
 def _world_for(tree: TreeSpec, args: argparse.Namespace) -> World:
     """The world a run happens in: the tree's scene (or --scene) in MuJoCo, else a plain clock."""
     scene = args.scene or tree.scene
+    if args.camera != "overview" and not args.video:
+        raise UsageError("--camera picks the camera of a --video; give --video FILE.mp4 too")
     if scene is None:
         for flag, value in (("--video", args.video), ("--viewer", args.viewer)):
             if value:
@@ -351,7 +356,7 @@ def _world_for(tree: TreeSpec, args: argparse.Namespace) -> World:
         if args.video:
             if not args.video.endswith(".mp4"):
                 raise UsageError(f"--video writes an mp4 file, got {args.video!r}")
-            world.record_video(args.video)
+            world.record_video(args.video, camera=args.camera)
         if args.viewer:
             world.open_viewer()
     except HrcError as exc:  # the world says why it cannot record or show

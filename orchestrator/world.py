@@ -60,9 +60,10 @@ class World(Protocol):
 class WatchableWorld(World, Protocol):
     """A world a person can watch: a video of the run, or a viewer window (the MuJoCo world is one)."""
 
-    def record_video(self, path: str) -> None:
-        """Record the run from now on into the mp4 file ``path``; raises an :class:`InputError` when
-        this machine cannot render or encode (saying what to install)."""
+    def record_video(self, path: str, fps: int = 30, camera: str = "overview") -> None:
+        """Record the run from now on into the mp4 file ``path``, seen by ``camera``; raises an
+        :class:`InputError` when this machine cannot render or encode (saying what to install)
+        or the scene has no such camera."""
         ...
 
     def open_viewer(self) -> None:

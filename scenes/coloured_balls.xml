@@ -13,6 +13,9 @@
   <worldbody>
     <!-- where the head looks at rest: straight ahead from the head, at its height (pan 0, tilt 0) -->
     <site name="head_rest" type="sphere" size="0.01" pos="1.2 0.35 0.61" group="4" rgba="0.3 0.8 1 0.3"/>
+    <!-- what the teacher sees: from beside the person's head, the robot's face, arm and the balls
+         (hrc run pointing_sequence --video run.mp4 --camera teacher_view) -->
+    <camera name="teacher_view" pos="1.30 0.05 0.82" xyaxes="0.0635 0.9980 0 -0.4771 0.0304 0.8783" fovy="55"/>
     <!-- cup of the red ball: a foot and three pegs the ball rests on -->
     <geom name="cup_red" class="fixture" type="cylinder" size="0.03 0.004" pos="0.5 -0.24 0.004" rgba="0.3 0.3 0.32 1"/>
     <geom name="cup_red_peg_1" class="fixture" type="sphere" size="0.006" pos="0.516 -0.24 0.014" rgba="0.3 0.3 0.32 1"/>

@@ -419,7 +419,12 @@ class MujocoWorld:
         self.backend.tape = tape
 
     def record_video(self, path: str | Path, fps: int = 30, camera: str = "overview") -> None:
-        """Render every run of this world offscreen into an mp4 at ``path``."""
+        """Render every run of this world offscreen into an mp4 at ``path``, seen by ``camera``."""
+        cameras = [self.model.camera(i).name for i in range(self.model.ncam)]
+        if camera not in cameras:
+            raise SceneError(
+                f"scene '{self.scene_path.stem}' has no camera '{camera}'; its cameras: {', '.join(cameras)}"
+            )
         try:
             self.recorder = VideoRecorder(self, path, fps=fps, camera=camera)
         except VideoError as exc:

@@ -273,6 +273,8 @@ def test_video_is_rendered_offscreen(capsys, tmp_path):
         (["run", "assembly_demo", "--video", "x.mp4"], "--video needs a scene"),
         (["run", "--video", "x.avi"], "--video writes an mp4 file"),
         (["run", "--physics", "wobbly"], "invalid choice: 'wobbly'"),
+        (["run", "--video", "x.mp4", "--camera", "nope"], "has no camera 'nope'; its cameras: overview"),
+        (["run", "--camera", "top"], "--camera picks the camera of a --video"),
     ],
 )
 def test_bad_world_options_exit_2(capsys, args, message):
