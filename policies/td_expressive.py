@@ -27,7 +27,8 @@ nearest integer in [-2, 2] (very_sad, sad, neutral, happy, very_happy)::
 
 Selection is epsilon-decreasing (Sec. IV-A: "after each action, the probability to choose the
 best action increased"): epsilon = max(epsilon_min, epsilon_start * epsilon_decay ** n) after n
-actions. The paper gives no numbers for it; the defaults are ours and are ``Param``s. Ties among
+actions (``epsilon_schedule: linear``: epsilon_start * (1 - n / epsilon_horizon)). The paper
+gives no numbers for it; the defaults are ours and are ``Param``s. Ties among
 the best actions are broken at random (an all-zero row at the start is a uniform choice).
 """
 
@@ -84,6 +85,14 @@ class TdExpressive(Policy):
         Param("epsilon_start", float, 1.0, "exploration rate before the first action", minimum=0.0),
         Param("epsilon_decay", float, 0.95, "epsilon is multiplied by this after each action", minimum=0.0),
         Param("epsilon_min", float, 0.0, "the floor of epsilon", minimum=0.0),
+        Param(
+            "epsilon_schedule",
+            str,
+            "exponential",
+            "exponential: start * decay ** n; linear: start * (1 - n / horizon)",
+            choices=("exponential", "linear"),
+        ),
+        Param("epsilon_horizon", int, 100, "linear schedule: the actions until epsilon is 0", minimum=1),
         Param("frozen", bool, False, "true: greedy choices, and learn changes nothing (a test phase)"),
     )
 
@@ -103,7 +112,11 @@ class TdExpressive(Policy):
         c = self.config
         if c["frozen"]:
             return 0.0
-        return float(max(c["epsilon_min"], c["epsilon_start"] * c["epsilon_decay"] ** self.n_actions))
+        if c["epsilon_schedule"] == "linear":
+            eps = c["epsilon_start"] * max(0.0, 1.0 - self.n_actions / c["epsilon_horizon"])
+        else:
+            eps = c["epsilon_start"] * c["epsilon_decay"] ** self.n_actions
+        return float(max(c["epsilon_min"], eps))
 
     def expression(self, step: int) -> dict[str, Any]:
         """The movement and gaze the stored TD error of ``step`` calls for (Sec. III-F 1-2)."""

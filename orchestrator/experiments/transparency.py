@@ -31,6 +31,8 @@ learning), executed in the tree and judged the same way. The figures:
   by condition (mean, sd, n over teachers and seeds), ``per_participant`` beside it;
 - ``failed_sessions``: sessions whose test epoch does not point the whole sequence (the paper's
   "not able to learn the entire sequence"), per condition: count, n, share;
+- ``never_whole_sequence``: sessions whose greedy policy never had the whole sequence right
+  after any epoch (the same counts);
 - ``wrong_reward_rate``: the share of actions whose reward has the wrong sign for the action
   (positive for a wrong ball, negative or zero for a right one: Sec. V-C's wrong feedback, as
   the robot received it); ``wrong_feedback_given``: the same of the teacher's deliberate sign
@@ -226,6 +228,7 @@ def session(
         return len(epochs) < settings["epochs"]
 
     drive(runner, seed, go_on, start=hook)
+    given = list(teacher.flips)
     test = test_epoch(person, condition, seed, epochs[-1]["state"], settings)
     accuracies = [e["greedy_accuracy"] for e in epochs]
     for e in epochs:
@@ -241,6 +244,8 @@ def session(
         "highest_accuracy": max(accuracies),
         "test_accuracy": test["accuracy"],
         "failed": test["accuracy"] < 1.0,
+        "never_whole": max(accuracies) < 1.0,
+        "wrong_feedback_given": sum(given) / len(given),
         "test": test["actions"],
     }
 
@@ -323,8 +328,10 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     figures["epochs_to_highest_accuracy"] = _keyed(runs, people, lambda r: r["epochs_to_highest_accuracy"])
     figures["highest_accuracy"] = _keyed(runs, people, lambda r: r["highest_accuracy"])
     figures["test_accuracy"] = _keyed(runs, people, lambda r: r["test_accuracy"])
-    figures["failed_sessions"] = _failed(runs, people)
+    figures["failed_sessions"] = _failed(runs, people, "failed")
+    figures["never_whole_sequence"] = _failed(runs, people, "never_whole")
     figures["wrong_reward_rate"] = _keyed(runs, people, _wrong_rate)
+    figures["wrong_feedback_given"] = _keyed(runs, people, lambda r: r["wrong_feedback_given"])
     figures["greedy_accuracy_by_epoch"] = {
         c: [
             stats([r["greedy_accuracy"][k] for r in runs if r["condition"] == c])
@@ -430,9 +437,9 @@ def _keyed(
     return out
 
 
-def _failed(runs: Sequence[Mapping[str, Any]], people: Sequence[str]) -> dict[str, Any]:
+def _failed(runs: Sequence[Mapping[str, Any]], people: Sequence[str], key: str) -> dict[str, Any]:
     def count(rs: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
-        flags = [1.0 if r["failed"] else 0.0 for r in rs]
+        flags = [1.0 if r[key] else 0.0 for r in rs]
         n = len(flags)
         return {"failed": int(sum(flags)), "n": n, "share": sum(flags) / n if n else None, "sd": sd(flags)}
 

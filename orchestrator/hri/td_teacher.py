@@ -202,6 +202,9 @@ class TdTeacher(Participant):
         self.peak = profile.peak[1]
         self.hold = profile.hold_s[0]
         self.last = 0.0
+        #: For each action begun, whether they gave it the wrong sign on purpose (their
+        #: ``wrong_feedback``): what an experiment compares the rewards' wrong signs with.
+        self.flips: list[bool] = []
 
     @classmethod
     def from_profile(cls, doc: YMap, file: str) -> TdTeacher:
@@ -222,6 +225,7 @@ class TdTeacher(Participant):
         p = self.profile
         self.judged = None
         self.flip = bool(self.rng.random() < p.wrong_feedback)
+        self.flips.append(self.flip)
         self.delay = max(0.05, float(self.rng.normal(*p.reaction_s)))
         self.peak = float(self.rng.uniform(*p.peak))
         self.hold = max(0.1, float(self.rng.normal(*p.hold_s)))

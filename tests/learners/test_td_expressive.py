@@ -98,6 +98,15 @@ def test_epsilon_decreases_after_each_action():
     assert policy.epsilon == pytest.approx(0.25)
 
 
+def test_the_linear_schedule_reaches_zero_at_its_horizon():
+    policy = TdExpressive(np.random.default_rng(0), epsilon_schedule="linear", epsilon_horizon=4)
+    seen = []
+    for step in range(5):
+        seen.append(policy.epsilon)
+        policy.act({"step": step}, BALLS)
+    assert seen == pytest.approx([1.0, 0.75, 0.5, 0.25, 0.0])
+
+
 def test_greedy_after_learning_and_frozen_learns_nothing():
     policy = TdExpressive(np.random.default_rng(0), epsilon_start=0.0)
     for step, ball in enumerate(["blue", "red", "red", "green", "purple"]):
