@@ -88,6 +88,7 @@ def test_the_feedback_over_time_has_fig5s_panels(tiny_run):
     _, _, figures = tiny_run
     over = figures["feedback_over_time"]
     assert set(over["mechanical"]) == {"mechanical"}
+    assert over["mechanical"]["mechanical"]["gaze_s"] is None  # it never looks at a ball
     entry = over["transparent"]["uncertain"]
     assert entry["hesitate_s"] == pytest.approx(0.0, abs=0.06) and entry["gaze_s"] > entry["hesitate_s"]
     assert len(entry["right"]["mean"]) == 160 and entry["right"]["actions"] + entry["wrong"]["actions"] > 0

@@ -162,7 +162,7 @@ def actions_of(
     out = []
     for k, (decision, reward) in enumerate(zip(decisions, rewards, strict=True)):
         t0, t1 = reward["t_start"], reward["t_end"]
-        mine = [s for s in skills if t0 - 1e-9 <= s["t_start"] <= t1 + 1e-9]
+        mine = [s for s in skills if t0 - 1e-9 <= s["t_start"] < t1 - 1e-9]  # not what follows it
 
         def onset(kind: str, mine: list[dict[str, Any]] = mine, t0: float = t0) -> float | None:
             starts = [s["t_start"] - t0 for s in mine if s["type"] == kind]
