@@ -93,7 +93,12 @@ class TdExpressive(Policy):
             choices=("exponential", "linear"),
         ),
         Param("epsilon_horizon", int, 100, "linear schedule: the actions until epsilon is 0", minimum=1),
-        Param("frozen", bool, False, "true: greedy choices, and learn changes nothing (a test phase)"),
+        Param(
+            "frozen",
+            bool,
+            False,
+            "true: greedy choices (ties drawn), and learn changes nothing (a test phase)",
+        ),
     )
 
     def __init__(self, rng: np.random.Generator | None = None, **config: Any):
@@ -128,9 +133,14 @@ class TdExpressive(Policy):
             "gaze": "anticipatory" if certain else "none",
         }
 
-    def greedy(self) -> list[str]:
-        """The best action of each step (ties: the first), e.g. to judge what it has learned."""
-        return [self.actions[int(np.argmax(row))] for row in self.q] if self.actions else []
+    def greedy(self) -> list[str | None]:
+        """The best action of each step, None where several share the best value (nothing learned
+        apart there, e.g. an untried row of zeros), to judge what it has learned."""
+        out: list[str | None] = []
+        for row in self.q if self.actions else []:
+            best = np.flatnonzero(row == row.max())
+            out.append(self.actions[int(best[0])] if len(best) == 1 else None)
+        return out
 
     # -- the policy interface ---------------------------------------------------------------
     def _step(self, observation: Mapping[str, Any] | None, what: str, final: bool = False) -> int:
@@ -154,7 +164,7 @@ class TdExpressive(Policy):
             index = int(self.rng.integers(len(self.actions)))
         else:
             best = np.flatnonzero(row == row.max())
-            index = int(best[0] if self.config["frozen"] else self.rng.choice(best))
+            index = int(self.rng.choice(best))  # a tie is no knowledge: drawn, frozen or not
         if not self.config["frozen"]:
             self.n_actions += 1
         return Decision(

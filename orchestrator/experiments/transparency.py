@@ -22,8 +22,9 @@ next, so the order only changes which random draws a session gets.
 
 **Learning phase**: the epochs. After each, the greedy policy (the best ball of each step) is
 judged against the teacher's sequence — the profile's, which the learner never reads:
-``greedy_accuracy``. **Test phase**: one more epoch with the policy frozen (greedy, no
-learning), executed in the tree and judged the same way. The figures:
+``greedy_accuracy`` (a step whose best value several balls share counts as not learned).
+**Test phase**: one more epoch with the policy frozen (greedy, ties drawn, no learning),
+executed in the tree and judged the same way. The figures:
 
 - ``epochs_to_highest_accuracy``: the first epoch at which the greedy accuracy reaches the
   highest it reaches in the session (the paper's "number of epochs needed to reach the highest
@@ -133,13 +134,16 @@ def _runner(tree: TreeSpec, blackboard: dict[str, Any], teacher: TdTeacher, peri
     )
 
 
-def greedy_accuracy(best: Sequence[str], sequence: Sequence[str]) -> float:
-    """The share of steps whose best option (a ball's colour) is the ball the teacher wants.
+def greedy_accuracy(best: Sequence[str | None], sequence: Sequence[str]) -> float:
+    """The share of steps whose one best option (a ball's colour) is the ball the teacher wants
+    (None, a tie, counts as not learned).
 
-    >>> greedy_accuracy(["red", "blue", "red"], ["ball_red", "ball_green", "ball_red"])
-    0.6666666666666666
+    >>> greedy_accuracy(["red", "blue", None], ["ball_red", "ball_green", "ball_red"])
+    0.3333333333333333
     """
-    return sum(f"ball_{b}" == want for b, want in zip(best, sequence, strict=True)) / len(sequence)
+    return sum(b is not None and f"ball_{b}" == want for b, want in zip(best, sequence, strict=True)) / len(
+        sequence
+    )
 
 
 def epochs_to_highest(accuracies: Sequence[float]) -> int:

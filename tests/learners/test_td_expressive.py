@@ -113,6 +113,8 @@ def test_greedy_after_learning_and_frozen_learns_nothing():
         policy.act({"step": step}, BALLS)
         policy.q[step, BALLS.index(ball)] = 1.0
     assert policy.greedy() == ["blue", "red", "red", "green", "purple"]
+    policy.q[4] = 0.0
+    assert policy.greedy()[4] is None  # a tie: nothing learned there
     frozen = TdExpressive(np.random.default_rng(0), frozen=True)
     frozen.load(policy.state())
     d = frozen.act({"step": 0}, BALLS)
