@@ -35,7 +35,7 @@ from hrc.orchestrator import Context, Input, Node, NodeType, Output, TreeNode
 from hrc.orchestrator.registry import BuildArgs
 
 from .poses import looking_along, ray_miss
-from .skill import Run, Skill, SkillFailed
+from .skill import Run, Skill, target_point
 from .world import FACE_EXPRESSIONS, FaceWorld, RobotWorld, require_robot_world
 
 
@@ -99,12 +99,7 @@ class Hesitate(Skill):
 
     def run(self) -> Run:
         world, name = self.world, self.input("target")
-        try:
-            target = world.grasp_point(name) if name in world.parts else world.frame(name)[0]
-        except KeyError:
-            raise SkillFailed(
-                FailureReason.OBJECT_MISSING, f"nothing named '{name}' in the scene to hesitate over"
-            ) from None
+        target = self.target_point(name, "to hesitate over")
         base = world.body_pose(world.robot_base)[0]
         towards = np.array([target[0] - base[0], target[1] - base[1], 0.0])
         towards /= np.linalg.norm(towards) or 1.0
@@ -123,10 +118,6 @@ class Hesitate(Skill):
         return Status.SUCCESS
 
 
-def _centre(world: RobotWorld, name: str) -> np.ndarray:
-    return world.grasp_point(name) if name in world.parts else world.frame(name)[0]
-
-
 #: Slower than this (m/s), the tool is seen to have arrived: at the end of a pointing gesture, or
 #: hovering; faster, it is on its way and shows nothing.
 SETTLED_M_S = 0.08
@@ -141,7 +132,7 @@ def seen_cues(
     horizontally, the tool at least 0.2 m above the table (each None when there is none). The
     pointing and the hovering show only once the tool has slowed below :data:`SETTLED_M_S`: on
     its way the arm passes over and aims across other targets."""
-    centres = {t: _centre(world, t) for t in targets}
+    centres = {t: target_point(world, t) for t in targets}
     gaze = pointing = hand = None
     if world.has_head:
         origin, axis = world.head_gaze()

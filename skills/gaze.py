@@ -41,12 +41,7 @@ class Gaze(Skill):
         world, name = self.world, self.input("target")
         if not world.has_head:
             raise SkillFailed(FailureReason.OBJECT_MISSING, "the scene has no pan-tilt head")
-        try:
-            target = world.grasp_point(name) if name in world.parts else world.frame(name)[0]
-        except KeyError:
-            raise SkillFailed(
-                FailureReason.OBJECT_MISSING, f"nothing named '{name}' in the scene to look at"
-            ) from None
+        target = self.target_point(name, "to look at")
         self.measurements["target"] = name
         pan, tilt, clipped = world.head_aim(target)
         world.set_head(pan, tilt)

@@ -5,11 +5,10 @@ from __future__ import annotations
 import numpy as np
 from py_trees.common import Status
 
-from hrc.errors import FailureReason
 from hrc.orchestrator import Input
 
 from .poses import looking_along, ray_miss
-from .skill import Run, Skill, SkillFailed
+from .skill import Run, Skill
 
 
 class Point(Skill):
@@ -33,12 +32,7 @@ class Point(Skill):
 
     def run(self) -> Run:
         world, name = self.world, self.input("target")
-        try:
-            target = world.grasp_point(name) if name in world.parts else world.frame(name)[0]
-        except KeyError:
-            raise SkillFailed(
-                FailureReason.OBJECT_MISSING, f"nothing named '{name}' in the scene to point at"
-            ) from None
+        target = self.target_point(name, "to point at")
         base = world.body_pose(world.robot_base)[0]
         back = np.array([base[0] - target[0], base[1] - target[1], 0.0])
         back = back / (np.linalg.norm(back) or 1.0)

@@ -46,6 +46,11 @@ Run = Generator[None, None, Status]
 Wait = Generator[None, None, None]
 
 
+def target_point(world: RobotWorld, name: str) -> np.ndarray:
+    """A target's point: a part's grasp point, else the site's or body's position (KeyError: none)."""
+    return world.grasp_point(name) if name in world.parts else world.frame(name)[0]
+
+
 class SkillFailed(HrcError):
     """Raised inside a skill's ``run`` to fail with a reason::
 
@@ -236,6 +241,16 @@ class Skill(Node):
                 FailureReason.GRIPPER_FULL,
                 f"the gripper holds '{self.carrying}'; place or hand it over first",
             )
+
+    def target_point(self, name: str, what: str) -> np.ndarray:
+        """Where ``name`` is: a part's grasp point, else the site's or body's position; fails with
+        ``object_missing`` naming ``what`` the skill wanted it for ("to point at") when there is none."""
+        try:
+            return target_point(self.world, name)
+        except KeyError:
+            raise SkillFailed(
+                FailureReason.OBJECT_MISSING, f"nothing named '{name}' in the scene {what}"
+            ) from None
 
     def require_part(self, part: str) -> None:
         """Fail with ``object_missing`` unless ``part`` is in the scene."""

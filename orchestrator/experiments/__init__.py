@@ -316,3 +316,8 @@ def sd(values: Sequence[float]) -> float:
 def stats(values: Sequence[float]) -> dict[str, Any]:
     """``{"mean", "sd", "n"}`` of ``values`` (at least one)."""
     return {"mean": float(np.mean(values)), "sd": sd(values), "n": len(values)}
+
+
+def stats_or_none(values: Sequence[float]) -> dict[str, Any]:
+    """:func:`stats`, or ``{"mean": None, "sd": None, "n": 0}`` of no values."""
+    return stats(values) if values else {"mean": None, "sd": None, "n": 0}

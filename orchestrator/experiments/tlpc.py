@@ -71,6 +71,7 @@ from hrc.orchestrator.experiments import (
     save_figures,
     scene_world,
     stats,
+    stats_or_none,
 )
 from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import policy_specs, run_policies
@@ -416,10 +417,10 @@ def _keyed(
     out: dict[str, Any] = {}
     for learner in LEARNERS:
         values = [measure(r) for r in runs if r["learner"] == learner]
-        out[learner] = _stats_or_none([v for v in values if v is not None])
+        out[learner] = stats_or_none([v for v in values if v is not None])
     out["per_participant"] = {
         name: {
-            learner: _stats_or_none(
+            learner: stats_or_none(
                 [
                     v
                     for r in runs
@@ -431,10 +432,6 @@ def _keyed(
         for name in people
     }
     return out
-
-
-def _stats_or_none(values: Sequence[float]) -> dict[str, Any]:
-    return stats(values) if values else {"mean": None, "sd": None, "n": 0}
 
 
 def _curves(runs: Sequence[Mapping[str, Any]]) -> dict[str, Any]:

@@ -73,6 +73,7 @@ from hrc.orchestrator.experiments import (
     scene_world,
     sd,
     stats,
+    stats_or_none,
 )
 from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import policy_specs, run_policies
@@ -192,6 +193,19 @@ def actions_of(
     return out
 
 
+def record_decisions(runner: Runner, into: list[Decision]) -> None:
+    """Have the run's policy append every decision it makes to ``into`` (once its run started)."""
+    policy = run_policies(runner)[POLICY].policy
+    act = policy.act
+
+    def recording(observation: Mapping[str, Any], options: Sequence[str]) -> Decision:
+        decision = act(observation, options)
+        into.append(decision)
+        return decision
+
+    policy.act = recording  # type: ignore[method-assign]
+
+
 def session(
     person: ParticipantFile, condition: str, seed: int, settings: Mapping[str, Any]
 ) -> dict[str, Any]:
@@ -205,15 +219,7 @@ def session(
     epochs: list[dict[str, Any]] = []
 
     def hook() -> None:
-        policy = run_policies(runner)[POLICY].policy
-        act = policy.act
-
-        def recording(observation: Mapping[str, Any], options: Sequence[str]) -> Decision:
-            decision = act(observation, options)
-            decisions.append(decision)
-            return decision
-
-        policy.act = recording  # type: ignore[method-assign]
+        record_decisions(runner, decisions)
 
     def go_on(result: EpisodeResult) -> bool:
         policy = run_policies(runner)[POLICY].policy
@@ -266,16 +272,8 @@ def test_epoch(
     found: list[dict[str, Any]] = []
 
     def hook() -> None:
-        policy = run_policies(runner)[POLICY].policy
-        policy.load(state)
-        act = policy.act
-
-        def recording(observation: Mapping[str, Any], options: Sequence[str]) -> Decision:
-            decision = act(observation, options)
-            decisions.append(decision)
-            return decision
-
-        policy.act = recording  # type: ignore[method-assign]
+        run_policies(runner)[POLICY].policy.load(state)
+        record_decisions(runner, decisions)
 
     def go_on(result: EpisodeResult) -> bool:
         found.extend(actions_of(result, decisions, teacher.profile.sequence))
@@ -420,20 +418,16 @@ def _share(flags: Sequence[bool]) -> dict[str, Any]:
     return {"share": (sum(flags) / len(flags)) if flags else None, "n": len(flags)}
 
 
-def _stats_or_none(values: Sequence[float]) -> dict[str, Any]:
-    return stats(values) if values else {"mean": None, "sd": None, "n": 0}
-
-
 def _keyed(
     runs: Sequence[Mapping[str, Any]], people: Sequence[str], measure: Callable[[Mapping[str, Any]], float]
 ) -> dict[str, Any]:
     """{condition: mean and sd over teachers and seeds, per_participant: {name: {condition: ...}}}."""
     out: dict[str, Any] = {
-        c: _stats_or_none([measure(r) for r in runs if r["condition"] == c]) for c in CONDITIONS
+        c: stats_or_none([measure(r) for r in runs if r["condition"] == c]) for c in CONDITIONS
     }
     out["per_participant"] = {
         name: {
-            c: _stats_or_none([measure(r) for r in runs if r["condition"] == c and r["person"] == name])
+            c: stats_or_none([measure(r) for r in runs if r["condition"] == c and r["person"] == name])
             for c in CONDITIONS
         }
         for name in people
