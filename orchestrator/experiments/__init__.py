@@ -52,6 +52,7 @@ from hrc.orchestrator.runner import EpisodeResult, Runner, write_json_atomic
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.stopping import STOP
 from hrc.orchestrator.world import World, open_world
+from hrc.policies.registry import policy_kinds
 from hrc.source import MAX_FILE_BYTES
 
 #: Experiment name -> the module that has its ``run`` and ``summary`` (imported lazily).
@@ -277,6 +278,13 @@ def policy_variant(tree: TreeSpec, policy: str, kind: str | None = None, **param
     return PoliciesSection.replaced(
         tree, {policy: PolicySpec(policy, kind or spec.kind, spec.loc, spec.kind_loc, merged)}
     )
+
+
+def policy_config(tree: TreeSpec, policy: str) -> dict[str, Any]:
+    """Every parameter of the tree's policy ``policy`` as it runs (the tree's over its kind's
+    defaults) and its ``kind``: what ``figures.json``'s ``hyperparameters`` record of a learner."""
+    spec = policy_specs(tree)[policy]
+    return {"kind": spec.kind, **policy_kinds()[spec.kind](None, **spec.params).config}
 
 
 Job = tuple[str, Callable[..., dict[str, Any]], tuple[Any, ...]]

@@ -65,6 +65,7 @@ from hrc.orchestrator.experiments import (
     copy_state,
     drive,
     figure,
+    policy_config,
     policy_variant,
     run_jobs,
     save_figure,
@@ -74,12 +75,11 @@ from hrc.orchestrator.experiments import (
     stats_or_none,
 )
 from hrc.orchestrator.hri.participant import PARTICIPANT
-from hrc.orchestrator.hri.policyset import policy_specs, run_policies
+from hrc.orchestrator.hri.policyset import run_policies
 from hrc.orchestrator.hri.tlpc_teacher import TlpcTeacher
 from hrc.orchestrator.runner import EpisodeResult, Runner
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
-from hrc.policies.registry import policy_kinds
 
 TREE = "letter_assembly"
 POLICY = "next_part"  # the tree's choose policy
@@ -330,7 +330,10 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
         "participants": setup.provenance(),
         "hyperparameters": {
             "protocol": {**settings, "adapted_above": ADAPTED},
-            "learners": {learner: _config(tree, learner, settings.get("dqfd")) for learner in LEARNERS},
+            "learners": {
+                learner: policy_config(variant(tree, learner, dqfd=settings.get("dqfd"))[0], POLICY)
+                for learner in LEARNERS
+            },
         },
     }
     measures: dict[str, Callable[[Mapping[str, Any]], float | None]] = {
@@ -392,13 +395,6 @@ def summary(figures: dict[str, Any]) -> list[str]:
 
 
 # -- helpers -------------------------------------------------------------------------------------
-
-
-def _config(tree: TreeSpec, learner: str, dqfd: Mapping[str, Any] | None) -> dict[str, Any]:
-    """Every parameter of ``learner``'s policy as it runs (the tree's, over the kind's defaults)."""
-    spec = policy_specs(variant(tree, learner, dqfd=dqfd)[0])[POLICY]
-    policy = policy_kinds()[spec.kind](None, **spec.params)
-    return {"kind": spec.kind, **policy.config}
 
 
 def _measure(phase: str, part: str, key: str) -> Callable[[Mapping[str, Any]], float | None]:

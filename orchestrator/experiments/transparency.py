@@ -66,6 +66,7 @@ from hrc.orchestrator.experiments import (
     copy_state,
     drive,
     figure,
+    policy_config,
     policy_variant,
     run_jobs,
     save_figure,
@@ -76,13 +77,12 @@ from hrc.orchestrator.experiments import (
     stats_or_none,
 )
 from hrc.orchestrator.hri.participant import PARTICIPANT
-from hrc.orchestrator.hri.policyset import policy_specs, run_policies
+from hrc.orchestrator.hri.policyset import run_policies
 from hrc.orchestrator.hri.td_teacher import TdTeacher
 from hrc.orchestrator.runner import EpisodeResult, Runner
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
 from hrc.policies.policy import Decision
-from hrc.policies.registry import policy_kinds
 
 TREE = "pointing_sequence"
 POLICY = "pointer"  # the tree's choose policy
@@ -320,7 +320,9 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
                 "order": {s: _order(s) for s in setup.seeds},
             },
             "tree_blackboard": dict(tree.blackboard),
-            "learner": _config(tree, settings),
+            "learner": policy_config(
+                policy_variant(tree, POLICY, None, **dict(settings.get("td_expressive") or {})), POLICY
+            ),
         },
         "paper": {
             "epochs_to_highest_accuracy": {"mechanical": [8.2, 3.5], "transparent": [9.2, 3.8]},
@@ -395,13 +397,6 @@ def summary(figures: dict[str, Any]) -> list[str]:
 
 
 # -- helpers -------------------------------------------------------------------------------------
-
-
-def _config(tree: TreeSpec, settings: Mapping[str, Any]) -> dict[str, Any]:
-    spec = policy_specs(policy_variant(tree, POLICY, None, **dict(settings.get("td_expressive") or {})))[
-        POLICY
-    ]
-    return {"kind": spec.kind, **policy_kinds()[spec.kind](None, **spec.params).config}
 
 
 def _kind(condition: str, action: Mapping[str, Any]) -> str:
