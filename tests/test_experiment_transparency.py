@@ -47,6 +47,8 @@ def test_every_figure_is_keyed_by_condition_with_the_participants_beside_it(tiny
         assert set(cell) == {*transparency.CONDITIONS, "per_participant"}
         assert cell["per_participant"]["td_01"]["mechanical"]["n"] == 1
     assert figures["epochs_to_highest_accuracy"]["transparent"]["n"] == 1
+    failed = figures["failed_sessions"]["mechanical"]
+    assert failed["mean"] == failed["share"] == failed["failed"] / failed["n"]
     assert figures["hyperparameters"]["protocol"]["epochs"] == 6
     learner = figures["hyperparameters"]["learner"]
     assert learner["kind"] == "td_expressive" and learner["alpha"] == 0.8 and learner["gamma"] == 0.9

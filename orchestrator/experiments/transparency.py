@@ -31,7 +31,8 @@ executed in the tree and judged the same way. The figures:
   accuracy"; it may be lost again, which ``test_accuracy`` and ``failed_sessions`` show), keyed
   by condition (mean, sd, n over teachers and seeds), ``per_participant`` beside it;
 - ``failed_sessions``: sessions whose test epoch does not point the whole sequence (the paper's
-  "not able to learn the entire sequence"), per condition: count, n, share;
+  "not able to learn the entire sequence"), per condition: ``failed`` (the count), ``n``, and
+  ``mean`` (= ``share``) and ``sd`` of the per-session 0 / 1;
 - ``never_whole_sequence``: sessions whose greedy policy never had the whole sequence right
   after any epoch (the same counts);
 - ``wrong_reward_rate``: the share of actions whose reward has the wrong sign for the action
@@ -434,7 +435,8 @@ def _failed(runs: Sequence[Mapping[str, Any]], people: Sequence[str], key: str) 
     def count(rs: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
         flags = [1.0 if r[key] else 0.0 for r in rs]
         n = len(flags)
-        return {"failed": int(sum(flags)), "n": n, "share": sum(flags) / n if n else None, "sd": sd(flags)}
+        share = sum(flags) / n if n else None
+        return {"failed": int(sum(flags)), "n": n, "share": share, "mean": share, "sd": sd(flags)}
 
     out: dict[str, Any] = {c: count([r for r in runs if r["condition"] == c]) for c in CONDITIONS}
     out["per_participant"] = {
