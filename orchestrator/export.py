@@ -261,8 +261,9 @@ BTCPP_BUILTINS = {
 }
 
 # Names BT.CPP gives a meaning of its own: a plug-in type called so is written in the explicit
-# form `<Action ID="...">` so that it is not read as BT.CPP's node.
-_BTCPP_RESERVED = {
+# form `<Action ID="...">` so that it is not read as BT.CPP's node. The node IDs are every one
+# that BT.CPP 4.10.0's BehaviorTreeFactory registers (src/bt_factory.cpp).
+BTCPP_RESERVED = {
     *BTCPP_BUILTINS.values(),
     "root",
     "BehaviorTree",
@@ -296,6 +297,10 @@ _BTCPP_RESERVED = {
     "LoopDouble",
     "LoopString",
     "LoopBool",
+    "AsyncSequence",
+    "AsyncFallback",
+    "SequenceStar",
+    "TryCatch",
 }
 _XML_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
 
@@ -394,7 +399,7 @@ class _BtcppWriter:
     @staticmethod
     def element_name(type_name: str, model_tag: str, attrs: dict[str, str]) -> str:
         """``<type .../>``, or ``<Action ID="type" .../>`` when the name cannot be an element's."""
-        if _XML_NAME.fullmatch(type_name) and type_name not in _BTCPP_RESERVED:
+        if _XML_NAME.fullmatch(type_name) and type_name not in BTCPP_RESERVED:
             return type_name
         attrs["ID"] = type_name
         return model_tag

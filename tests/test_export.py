@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import tarfile
 import textwrap
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -11,7 +12,7 @@ import pytest
 
 from hrc.orchestrator import Input, MemoryWorld, Node, Output, Registry, Status, load_tree, load_tree_text
 from hrc.orchestrator.build import build_tree, new_context
-from hrc.orchestrator.export import to_btcpp, to_dot, to_text
+from hrc.orchestrator.export import BTCPP_RESERVED, to_btcpp, to_dot, to_text
 from hrc.orchestrator.spec import NodeSpec, TreeSpec
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
@@ -449,3 +450,56 @@ def test_dot_tooltips_name_each_node_by_its_path_in_the_event_log():
     built = build_tree(tree, new_context(MemoryWorld(), tree, seed=0))
     assert sorted(paths) == sorted(b.path for b in built.iterate())
     assert "/reactive_sequence/fetch#2/set" in paths
+
+
+#: Every node ID BehaviorTree.CPP 4.10.0's factory registers (src/bt_factory.cpp, the
+#: BehaviorTreeFactory constructor), besides the XML's own element names.
+BTCPP_4_10_BUILTINS = {
+    "AlwaysFailure", "AlwaysSuccess", "AsyncFallback", "AsyncSequence", "Delay", "Fallback",
+    "ForceFailure", "ForceSuccess", "IfThenElse", "Inverter", "KeepRunningUntilFailure", "LoopBool",
+    "LoopDouble", "LoopInt", "LoopString", "Parallel", "ParallelAll", "Precondition",
+    "ReactiveFallback", "ReactiveSequence", "Repeat", "RetryUntilSuccessful", "RunOnce", "Script",
+    "ScriptCondition", "Sequence", "SequenceStar", "SequenceWithMemory", "SetBlackboard",
+    "SkipUnlessUpdated", "Sleep", "SubTree", "Switch2", "Switch3", "Switch4", "Switch5", "Switch6",
+    "Timeout", "TryCatch", "UnsetBlackboard", "WaitValueUpdate", "WasEntryUpdated", "WhileDoElse",
+}  # fmt: skip
+BTCPP_SOURCE = Path(__file__).resolve().parents[2] / "shared" / "tools" / "btcpp" / "btcpp-4.10.0.tar.gz"
+
+
+def test_btcpp_reserved_names_are_every_builtin_of_btcpp_4_10():
+    assert BTCPP_4_10_BUILTINS <= BTCPP_RESERVED
+    assert {
+        "root",
+        "BehaviorTree",
+        "TreeNodesModel",
+        "Action",
+        "Condition",
+        "Control",
+        "Decorator",
+    } <= BTCPP_RESERVED
+
+
+def test_the_list_of_btcpp_builtins_is_the_sources():
+    if not BTCPP_SOURCE.is_file():
+        pytest.skip(f"the BehaviorTree.CPP 4.10.0 source is not at {BTCPP_SOURCE}")
+    with tarfile.open(BTCPP_SOURCE) as archive:
+        member = next(m for m in archive.getmembers() if m.name.endswith("src/bt_factory.cpp"))
+        source = archive.extractfile(member).read().decode()  # type: ignore[union-attr]
+    assert set(re.findall(r'registerNodeType<[^;]*?>\("([A-Za-z0-9_]+)"', source)) == BTCPP_4_10_BUILTINS
+
+
+@pytest.mark.parametrize("name", ["TryCatch", "AsyncSequence", "AsyncFallback", "SequenceStar"])
+def test_a_plugin_type_named_like_a_btcpp_4_10_builtin_is_written_by_id(name):
+    class Named(Node):
+        """A plug-in type that has the name of a BT.CPP 4.10 built-in."""
+
+        type_name = name
+
+        def update(self) -> Status:
+            return Status.SUCCESS
+
+    registry = Registry.default().copy()
+    registry.register(Named, "test")
+    tree = load(f"version: 1\nname: named\nroot:\n  sequence: [{name}]\n", registry=registry)
+    (sequence,) = behavior_trees(btcpp(tree, registry))["named"]
+    assert (sequence[0].tag, sequence[0].attrib) == ("Action", {"ID": name})
