@@ -431,7 +431,7 @@ class _BtcppWriter:
                         pending.append(subtree.root)
         return [s for s in self.tree.subtrees.values() if s.name in used]
 
-    def model(self, parent: ET.Element) -> None:
+    def model(self, parent: ET.Element, subtrees: list[SubtreeDef]) -> None:
         models = ET.SubElement(parent, "TreeNodesModel")
         for name in sorted(self.models):
             node_type = self.models[name]
@@ -439,6 +439,15 @@ class _BtcppWriter:
             for port in node_type.ports:
                 tag = "output_port" if port.direction == "out" else "input_port"
                 ET.SubElement(element, tag, _port_model(port)).text = port.doc or None
+        for subtree in subtrees:  # BT.CPP's SubTree models: each port's direction, default and doc
+            element = ET.SubElement(models, "SubTree", {"ID": subtree.name})
+            for port in subtree.ports.values():
+                attrs = {"name": port.name}
+                if port.direction == "in" and port.default is not REQUIRED:
+                    attrs["default"] = _attr(port.default)
+                if port.doc:
+                    attrs["description"] = port.doc
+                ET.SubElement(element, "output_port" if port.direction == "out" else "input_port", attrs)
 
 
 def _model_tag(node_type: NodeType) -> str:
@@ -470,7 +479,9 @@ def to_btcpp(tree: TreeSpec, registry: Registry | None = None) -> str:
     in seconds become ``msec``); every other type is written as an element of its own name and
     declared with its ports in ``<TreeNodesModel>``. Key-naming ports are written ``{key}``.
     A subtree becomes a ``<BehaviorTree>`` of its own and each instance a ``<SubTree ID=..>``
-    whose attributes remap its ports; an input port left at its default is written with it.
+    whose attributes remap its ports; an input port left at its default is written with it. Each
+    subtree's ports are declared in ``<TreeNodesModel>`` as a ``<SubTree ID=..>`` model (direction,
+    default and doc as ``description``), so Groot2 knows them.
     """
     registry = registry or Registry.default()
     writer = _BtcppWriter(tree, registry)
@@ -485,6 +496,6 @@ def to_btcpp(tree: TreeSpec, registry: Registry | None = None) -> str:
         element = ET.SubElement(root, "BehaviorTree", {"ID": subtree.name})
         if subtree.root is not None:
             writer.node(subtree.root, element)
-    writer.model(root)
+    writer.model(root, subtrees)
     ET.indent(root, space="  ")
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"

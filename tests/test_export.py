@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 import re
+import subprocess
 import tarfile
 import textwrap
 import xml.etree.ElementTree as ET
@@ -239,8 +241,14 @@ def behavior_trees(root: ET.Element) -> dict[str, ET.Element]:
 
 
 def models(root: ET.Element) -> dict[str, ET.Element]:
+    """The node models of ``<TreeNodesModel>`` (not the SubTree models)."""
     (model,) = root.findall("TreeNodesModel")
-    return {m.get("ID"): m for m in model}
+    return {m.get("ID"): m for m in model if m.tag != "SubTree"}
+
+
+def subtree_models(root: ET.Element) -> dict[str, ET.Element]:
+    (model,) = root.findall("TreeNodesModel")
+    return {m.get("ID"): m for m in model if m.tag == "SubTree"}
 
 
 def test_btcpp_root_trees_and_subtree_instances():
@@ -441,6 +449,23 @@ def test_every_shipped_tree_exports():
         assert ET.fromstring(to_btcpp(tree)).get("BTCPP_format") == "4"
 
 
+#: The BehaviorTree.CPP 4.10.0 conformance checker (``../shared/tools/btcpp/build.sh`` builds it).
+BTCPP_CHECK = Path(os.environ.get("BTCPP_BUILD", "/tmp/btcpp-build")) / "btcpp_check"
+
+
+@pytest.mark.parametrize("path", sorted(TREES.glob("*.yaml")), ids=lambda p: p.stem)
+def test_btcpp_4_10_builds_and_ticks_every_shipped_tree_with_its_subtree_models(path, tmp_path):
+    if not os.access(BTCPP_CHECK, os.X_OK):
+        pytest.skip(
+            f"the BehaviorTree.CPP checker is not built at {BTCPP_CHECK} (../shared/tools/btcpp/build.sh)"
+        )
+    xml = tmp_path / f"{path.stem}.xml"
+    xml.write_text(to_btcpp(load_tree(path)))
+    out = subprocess.run([str(BTCPP_CHECK), "--tick", "--quiet", str(xml)], capture_output=True, text=True)
+    assert out.returncode == 0 and "OK: createTree" in out.stdout, out.stdout + out.stderr
+    assert "NOTE:" not in out.stdout  # every SubTree it is passed ports for has its model
+
+
 def test_dot_tooltips_name_each_node_by_its_path_in_the_event_log():
     tree = load(
         EVERY_BUILTIN.replace("- fetch: {part: bolt", "- fetch: {part: nut}\n    - fetch: {part: bolt")
@@ -503,3 +528,30 @@ def test_a_plugin_type_named_like_a_btcpp_4_10_builtin_is_written_by_id(name):
     tree = load(f"version: 1\nname: named\nroot:\n  sequence: [{name}]\n", registry=registry)
     (sequence,) = behavior_trees(btcpp(tree, registry))["named"]
     assert (sequence[0].tag, sequence[0].attrib) == ("Action", {"ID": name})
+
+
+def test_btcpp_declares_each_used_subtrees_ports_as_a_subtree_model():
+    tree = load(
+        """\
+        version: 1
+        name: models
+        subtrees:
+          fetch:
+            ports:
+              part: {type: string, doc: the part to fetch}
+              speed: {type: number, default: 0.5}
+              got: {direction: out, doc: the part fetched}
+            root: {set: {key: got, value: "{part}"}}
+          unused:
+            root: always_success
+        root:
+          fetch: {part: base, got: last}
+        """
+    )
+    declared = subtree_models(btcpp(tree))
+    assert list(declared) == ["fetch"]  # the subtrees the tree uses
+    assert [(p.tag, p.attrib) for p in declared["fetch"]] == [
+        ("input_port", {"name": "part", "description": "the part to fetch"}),
+        ("input_port", {"name": "speed", "default": "0.5"}),
+        ("output_port", {"name": "got", "description": "the part fetched"}),
+    ]
