@@ -441,13 +441,13 @@ class _BtcppWriter:
                 ET.SubElement(element, tag, _port_model(port)).text = port.doc or None
         for subtree in subtrees:  # BT.CPP's SubTree models: each port's direction, default and doc
             element = ET.SubElement(models, "SubTree", {"ID": subtree.name})
-            for port in subtree.ports.values():
-                attrs = {"name": port.name}
-                if port.direction == "in" and port.default is not REQUIRED:
-                    attrs["default"] = _attr(port.default)
-                if port.doc:
-                    attrs["description"] = port.doc
-                ET.SubElement(element, "output_port" if port.direction == "out" else "input_port", attrs)
+            for sport in subtree.ports.values():
+                attrs = {"name": sport.name}
+                if sport.direction == "in" and sport.default is not REQUIRED:
+                    attrs["default"] = _attr(sport.default)
+                if sport.doc:
+                    attrs["description"] = sport.doc
+                ET.SubElement(element, "output_port" if sport.direction == "out" else "input_port", attrs)
 
 
 def _model_tag(node_type: NodeType) -> str:
