@@ -162,3 +162,16 @@ def test_the_face_is_drawn_on_the_head(expression):
     drawn = world.data.geom_xpos[mouth][:, 2]
     assert np.allclose(drawn - drawn[2], heights - middle, atol=1e-9)
     world.close()
+
+
+def test_a_condition_that_is_neither_fails_at_once_saying_so():
+    tree = load_tree("pointing_sequence")
+    runner = Runner(
+        tree,
+        world=scene_world(tree, "kinematic", PERIOD_S),
+        blackboard={"condition": "mechancal"},
+        provide={PARTICIPANT: open_participant("td_01")},
+    )
+    result = runner.run(episodes=1).episodes[0]
+    assert not result.ok and result.sim_time_s == 0.0
+    assert "condition is 'mechancal', not in ['mechanical', 'transparent']" in (result.failure_message or "")

@@ -33,75 +33,78 @@ policies:
   pointer: {kind: td_expressive}
 
 root:
-  for_each:
-    items: [1, 2, 3, 4, 5]        # the step after each action; 5 is the epoch's final state
-    as: next
-    index: step                   # the state: the step of the sequence the robot is at
-    child:
-      sequence:
-        name: action
-        children:
-          - joystick:             # the teacher's joystick, read at 100 Hz while the robot acts
-              sees: {step: "{step}", gaze: "{seen_gaze}", pointing: "{seen_pointing}", hand: "{seen_hand}"}
-              samples: feedback
-              child:
-                robot_cues:       # what the teacher can see of the robot, measured each tick
-                  targets: [ball_red, ball_green, ball_blue, ball_yellow, ball_purple]
-                  gaze: seen_gaze
-                  pointing: seen_pointing
-                  hand: seen_hand
+  sequence:
+    - check: {key: condition, op: in, value: [mechanical, transparent]}   # a typo fails here, not later
+    - check: {key: reward_window, op: in, value: [action, anticipatory]}
+    - for_each:
+        items: [1, 2, 3, 4, 5]    # the step after each action; 5 is the epoch's final state
+        as: next
+        index: step               # the state: the step of the sequence the robot is at
+        child:
+          sequence:
+            name: action
+            children:
+              - joystick:             # the teacher's joystick, read at 100 Hz while the robot acts
+                  sees: {step: "{step}", gaze: "{seen_gaze}", pointing: "{seen_pointing}", hand: "{seen_hand}"}
+                  samples: feedback
                   child:
-                    sequence:
-                      children:
-                        - choose:
-                            policy: pointer
-                            observe: {step: "{step}"}
-                            decision: chosen
-                            children:
-                              - set: {name: red, key: ball, value: ball_red}
-                              - set: {name: green, key: ball, value: ball_green}
-                              - set: {name: blue, key: ball, value: ball_blue}
-                              - set: {name: yellow, key: ball, value: ball_yellow}
-                              - set: {name: purple, key: ball, value: ball_purple}
-                        - expression: {policy: pointer, movement: movement}
-                        - selector:
-                            children:
-                              - sequence:
-                                  name: mechanical          # it only points: no gaze, a neutral face
-                                  children:
-                                    - check: {key: condition, op: "==", value: mechanical}
-                                    - stamp: {key: signal_at}
-                                    - point: {target: "{ball}", hold_s: "{point_hold_s}"}
-                              - sequence:
-                                  name: certain             # TD >= 0: anticipatory gaze, then the pointing
-                                  children:
-                                    - check: {key: movement, op: "==", value: certain}
-                                    - stamp: {key: signal_at}
-                                    - gaze: {target: "{ball}", hold_s: "{gaze_hold_s}"}
-                                    - point: {target: "{ball}", hold_s: "{point_hold_s}"}
-                              - sequence:
-                                  name: uncertain           # TD < 0: Fig. 3's thoughtful movement, final gaze, pointing
-                                  children:
-                                    - face: {expression: doubt}
-                                    - hesitate: {target: "{ball}", duration_s: "{hesitation_s}"}
-                                    - face: {expression: neutral}
-                                    - stamp: {key: signal_at}
-                                    - gaze: {target: "{ball}", hold_s: "{gaze_hold_s}"}
-                                    - point: {target: "{ball}", hold_s: "{point_hold_s}"}
-          - joystick_reward:
-              samples: "{feedback}"
-              window: "{reward_window}"
-              signal_at: "{signal_at}"
-              sign: "{reward_sign}"
-              reward: r
-          - reward: {value: "{r}", observe: {step: "{next}"}}
-          - selector:
-              children:
-                - check: {key: condition, op: "==", value: mechanical}
-                - sequence:
-                    name: show_td                 # Table I, right after the TD error is computed
-                    children:
-                      - expression: {policy: pointer, face: face}
-                      - face: {expression: "{face}", hold_s: "{face_hold_s}"}
-          - gaze: {target: head_rest}             # back to rest: the head ahead, the arm home
-          - go_home: {}
+                    robot_cues:       # what the teacher can see of the robot, measured each tick
+                      targets: [ball_red, ball_green, ball_blue, ball_yellow, ball_purple]
+                      gaze: seen_gaze
+                      pointing: seen_pointing
+                      hand: seen_hand
+                      child:
+                        sequence:
+                          children:
+                            - choose:
+                                policy: pointer
+                                observe: {step: "{step}"}
+                                decision: chosen
+                                children:
+                                  - set: {name: red, key: ball, value: ball_red}
+                                  - set: {name: green, key: ball, value: ball_green}
+                                  - set: {name: blue, key: ball, value: ball_blue}
+                                  - set: {name: yellow, key: ball, value: ball_yellow}
+                                  - set: {name: purple, key: ball, value: ball_purple}
+                            - expression: {policy: pointer, movement: movement}
+                            - selector:
+                                children:
+                                  - sequence:
+                                      name: mechanical          # it only points: no gaze, a neutral face
+                                      children:
+                                        - check: {key: condition, op: "==", value: mechanical}
+                                        - stamp: {key: signal_at}
+                                        - point: {target: "{ball}", hold_s: "{point_hold_s}"}
+                                  - sequence:
+                                      name: certain             # TD >= 0: anticipatory gaze, then the pointing
+                                      children:
+                                        - check: {key: movement, op: "==", value: certain}
+                                        - stamp: {key: signal_at}
+                                        - gaze: {target: "{ball}", hold_s: "{gaze_hold_s}"}
+                                        - point: {target: "{ball}", hold_s: "{point_hold_s}"}
+                                  - sequence:
+                                      name: uncertain           # TD < 0: Fig. 3's thoughtful movement, final gaze, pointing
+                                      children:
+                                        - face: {expression: doubt}
+                                        - hesitate: {target: "{ball}", duration_s: "{hesitation_s}"}
+                                        - face: {expression: neutral}
+                                        - stamp: {key: signal_at}
+                                        - gaze: {target: "{ball}", hold_s: "{gaze_hold_s}"}
+                                        - point: {target: "{ball}", hold_s: "{point_hold_s}"}
+              - joystick_reward:
+                  samples: "{feedback}"
+                  window: "{reward_window}"
+                  signal_at: "{signal_at}"
+                  sign: "{reward_sign}"
+                  reward: r
+              - reward: {value: "{r}", observe: {step: "{next}"}}
+              - selector:
+                  children:
+                    - check: {key: condition, op: "==", value: mechanical}
+                    - sequence:
+                        name: show_td                 # Table I, right after the TD error is computed
+                        children:
+                          - expression: {policy: pointer, face: face}
+                          - face: {expression: "{face}", hold_s: "{face_hold_s}"}
+              - gaze: {target: head_rest}             # back to rest: the head ahead, the arm home
+              - go_home: {}
