@@ -34,6 +34,7 @@ from hrc.errors import FailureReason
 from hrc.orchestrator import Context, Input, Node, NodeType, Output, TreeNode
 from hrc.orchestrator.registry import BuildArgs
 
+from .gaze import gaze_error_deg
 from .poses import looking_along, ray_miss
 from .skill import Run, Skill, target_point
 from .world import FACE_EXPRESSIONS, FaceWorld, RobotWorld, require_robot_world
@@ -135,13 +136,7 @@ def seen_cues(
     centres = {t: target_point(world, t) for t in targets}
     gaze = pointing = hand = None
     if world.has_head:
-        origin, axis = world.head_gaze()
-        angles = {
-            t: float(
-                np.degrees(np.arccos(np.clip(axis @ ((c - origin) / np.linalg.norm(c - origin)), -1, 1)))
-            )
-            for t, c in centres.items()
-        }
+        angles = {t: gaze_error_deg(world, c) for t, c in centres.items()}
         best = min(angles, key=lambda t: angles[t])
         gaze = best if angles[best] <= gaze_deg else None
     tool, rot = world.tool_pose()

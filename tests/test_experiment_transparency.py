@@ -10,6 +10,7 @@ import pytest
 from hrc.orchestrator.cli import main
 from hrc.orchestrator.experiments import transparency
 from hrc.orchestrator.hri.participant import profiles_dir
+from hrc.orchestrator.treefile import load_tree
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 TINY = {"epochs": 6, "period_s": 0.05, "horizon_s": 16.0}
@@ -103,3 +104,20 @@ def test_the_measures_by_hand():
     assert transparency.epochs_to_highest([0.2, 0.6, 1.0, 0.8, 1.0]) == 3
     assert transparency.epochs_to_highest([0.4, 0.4]) == 1
     assert transparency._order(0)[0] == "mechanical" and transparency._order(1)[-1] == "mechanical"
+
+
+def test_a_teacher_wanting_a_ball_the_scene_lacks_is_refused_at_its_line(tmp_path, capsys):
+    person = tmp_path / "bad.yaml"
+    text = (profiles_dir() / "td_01.yaml").read_text().replace("ball_green", "ball_orange")
+    person.write_text(text)
+    line = next(k for k, ln in enumerate(text.splitlines(), 1) if ln.startswith("sequence:"))
+    argv = ["experiment", "transparency", "--quick", "--seeds", "1", "--out", str(tmp_path / "out")]
+    code = main([*argv, "--participants", str(person)])
+    err = capsys.readouterr().err
+    assert code == 2 and f"bad.yaml:{line}:" in err and "ball_orange" in err and "Traceback" not in err
+
+
+def test_the_experiments_balls_are_the_trees():
+    tree = load_tree(transparency.TREE)
+    cues = next(n for n in tree.root.walk() if n.type == "robot_cues")
+    assert tuple(cues.params["targets"]) == transparency.BALLS

@@ -42,8 +42,6 @@ def seen(step=0, gaze=None, pointing=None, hand=None):
 def test_eq10_is_the_mean_of_the_readings_over_the_action():
     # 0, 50, 100, 100 at 100 Hz: (0 + 50 + 100 + 100) / 4 = 62.5
     assert eq10_reward([[0.0, 0.0], [0.01, 50.0], [0.02, 100.0], [0.03, 100.0]]) == 62.5
-    # a window of it: 50 and 100
-    assert eq10_reward([[0.0, 0.0], [0.01, 50.0], [0.02, 100.0], [0.03, 100.0]], 0.01, 0.02) == 75.0
     assert eq10_reward([]) == 0.0
 
 

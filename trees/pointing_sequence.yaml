@@ -35,7 +35,6 @@ policies:
 root:
   sequence:
     - check: {key: condition, op: in, value: [mechanical, transparent]}   # a typo fails here, not later
-    - check: {key: reward_window, op: in, value: [action, anticipatory]}
     - for_each:
         items: [1, 2, 3, 4, 5]    # the step after each action; 5 is the epoch's final state
         as: next

@@ -79,7 +79,7 @@ from hrc.orchestrator.experiments import (
 )
 from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import run_policies
-from hrc.orchestrator.hri.td_teacher import TdTeacher
+from hrc.orchestrator.hri.td_teacher import TdTeacher, check_sequence
 from hrc.orchestrator.runner import EpisodeResult, Runner
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
@@ -98,6 +98,8 @@ CONDITIONS = (
 )
 #: The kinds of action Fig. 5 tells apart.
 KINDS = ("mechanical", "certain", "uncertain")
+#: The balls of the tree's scene (``coloured_balls``), which a teacher's sequence must name.
+BALLS = ("ball_red", "ball_green", "ball_blue", "ball_yellow", "ball_purple")
 RATE_HZ = 100.0  # the joystick's (the tree's joystick node reads at it)
 BIN_S = 0.1
 
@@ -123,6 +125,7 @@ def _teacher(person: ParticipantFile) -> TdTeacher:
         raise UsageError(
             f"the transparency experiment needs td_teacher participants, got {type(teacher).__name__}"
         )
+    check_sequence(teacher.profile, BALLS)
     return teacher
 
 
@@ -300,6 +303,8 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     wall_start = time.perf_counter()
     settings = SETTINGS[setup.mode]
     tree = load_tree(TREE)
+    for person in setup.participants:  # a sequence of balls the scene lacks: refused before any run
+        _teacher(person)
     jobs = [
         (condition, session, (person, condition, s, settings))
         for person in setup.participants

@@ -59,19 +59,13 @@ from .policyset import POLICIES, check_policy_named
 WINDOWS = ("action", "anticipatory")
 
 
-def eq10_reward(
-    samples: Sequence[Sequence[float]], start: float | None = None, end: float | None = None
-) -> float:
-    """Eq. 10: the mean of the joystick readings ``[t, f_t]`` with ``start <= t <= end`` (all of
-    them when not given); 0 when there are none.
+def eq10_reward(samples: Sequence[Sequence[float]]) -> float:
+    """Eq. 10: the mean of the joystick readings ``[t, f_t]`` over the action; 0 when there are none.
 
     >>> eq10_reward([[0.0, 0.0], [0.01, 50.0], [0.02, 100.0], [0.03, 100.0]])
     62.5
     """
-    values = [
-        f for t, f in samples if (start is None or t >= start - 1e-9) and (end is None or t <= end + 1e-9)
-    ]
-    return float(np.mean(values)) if values else 0.0
+    return float(np.mean([f for _, f in samples])) if samples else 0.0
 
 
 def anticipatory_reward(
@@ -109,24 +103,23 @@ class Joystick(TreeNode, py_trees.decorators.Decorator):
         self.context = context
         self.sees, self.period, self.out = sees, 1.0 / rate, out
         self.samples: list[list[float]] = []
-        self.next_t = 0.0
+        self.start = 0.0
 
     def initialise(self) -> None:
         now = self.context.now()
         participant_of(self).joystick_begin(now)
-        self.samples, self.next_t = [], now  # read after the child's first tick: what it shows now
+        self.samples, self.start = [], now  # read after the child's first tick: what it shows now
 
     def _read(self) -> None:
         data = self.context.blackboard.data
         seen = {name: data.get(key) for name, key in self.sees.items()}
         person = participant_of(self)
         now = self.context.now()
-        while self.next_t <= now + 1e-9:
-            value = float(person.joystick(seen, self.next_t))
+        while (t := self.start + len(self.samples) * self.period) <= now + 1e-9:  # no drift
+            value = float(person.joystick(seen, t))
             if not -100.0 <= value <= 100.0:
                 raise PortError(f"{self.path}: the joystick read {value!r}, outside [-100, 100]")
-            self.samples.append([round(self.next_t, 6), value])
-            self.next_t += self.period
+            self.samples.append([round(t, 6), value])
         if self.out is not None:
             data[self.out] = self.samples
 

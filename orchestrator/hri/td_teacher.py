@@ -43,7 +43,7 @@ The sequence is what the experiment judges the robot against; the robot never re
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -81,6 +81,7 @@ class TdTeacherProfile:
     release_s: float
     hesitation: tuple[float, float]  # right, wrong
     wrong_feedback: float
+    sequence_at: Location | None = None  # where the profile file gives the sequence
 
 
 def _number(
@@ -148,6 +149,7 @@ def read_profile(doc: YMap, file: str) -> TdTeacherProfile:
     profile = TdTeacherProfile(
         name=str(doc.get("name") or file),
         sequence=tuple(seq),
+        sequence_at=doc.where("sequence"),
         reaction_s=_mean_sd(doc, "reaction_s", (0.45, 0.1), problems),
         rise_s=_number(doc, "rise_s", 0.25, 0.0, 5.0, problems),
         peak=(float(peak[0]), float(peak[1])),
@@ -267,15 +269,11 @@ class TdTeacher(Participant):
         return {"participant": self.name, "model": "td_teacher"}
 
 
-def check_sequence(profile: TdTeacherProfile, balls: list[str], file: str) -> None:
-    """Raise a located :class:`TreeError` when the profile's sequence names a ball the scene lacks."""
+def check_sequence(profile: TdTeacherProfile, balls: Sequence[str]) -> None:
+    """Raise a :class:`TreeError` at the profile's ``sequence:`` when it names a ball that is not
+    one of ``balls`` (the scene's): such a teacher would call every pointing wrong."""
     bad = [b for b in profile.sequence if b not in balls]
     if bad:
-        raise TreeError(
-            [
-                Diagnostic(
-                    Location(file, 1, 1),
-                    f"sequence: {', '.join(bad)} not among the balls ({', '.join(balls)})",
-                )
-            ]
-        )
+        where = profile.sequence_at or Location(profile.name, 1, 1)
+        message = f"sequence: {', '.join(bad)} not among the balls ({', '.join(balls)})"
+        raise TreeError([Diagnostic(where, message)])
