@@ -46,7 +46,7 @@ from .ports import REQUIRED, Port, parse_key, parse_ref
 from .registry import NodeType, Registry
 from .spec import NodeSpec, SubtreeDef, TreeSpec
 
-__all__ = ["to_btcpp", "to_dot", "to_text"]
+__all__ = ["to_btcpp", "to_dot", "to_json", "to_text"]
 
 
 # -- the expanded tree shared by the text and Graphviz views -------------------------------------
@@ -179,6 +179,34 @@ def to_text(tree: TreeSpec, registry: Registry | None = None) -> str:
         lines.append(_line(item))
         _draw(item, "", lines)
     return "\n".join(lines) + "\n"
+
+
+# -- JSON (the live monitor's tree) ----------------------------------------------------------------
+def _item_json(item: _Item) -> dict[str, Any]:
+    return {
+        "path": item.path,
+        "type": item.type,
+        "kind": item.kind,
+        "name": item.name,
+        "ports": {} if item.kind == "definition" else {k: _show(v) for k, v in item.params.items()},
+        "doc": item.doc,
+        "children": [_item_json(child) for child in item.children],
+    }
+
+
+def to_json(tree: TreeSpec, registry: Registry | None = None) -> dict[str, Any]:
+    """The tree as JSON-ready data, subtree instances expanded as in :func:`to_text`: each node
+    with its ``path`` exactly as the event log writes it, so that a tool can colour the node a
+    ``status`` event names (the live monitor does)::
+
+        {"name": "demo", "file": "demo.yaml", "roots": [{"path": "/main", "type": "sequence",
+         "kind": "composite", "name": "main", "ports": {}, "doc": "...", "children": [...]}]}
+
+    ``ports`` holds each port's value as the text view shows it (``{part}``, ``0.2``).
+    """
+    registry = registry or Registry.default()
+    roots = [_item_json(item) for item in _top_items(tree, registry)]
+    return {"name": tree.name, "file": tree.file, "roots": roots}
 
 
 # -- Graphviz -----------------------------------------------------------------------------------

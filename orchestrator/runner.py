@@ -23,6 +23,7 @@ In a user's own test::
 from __future__ import annotations
 
 import json
+import logging
 import math
 import time
 from collections.abc import Callable, Mapping
@@ -48,6 +49,7 @@ REPORT_FORMAT = "hrc-report/1"
 DEFAULT_TIME_LIMIT_S = 600.0
 _RUNNING, _SUCCESS, _FAILURE, _INVALID = Status.RUNNING, Status.SUCCESS, Status.FAILURE, Status.INVALID
 S = TypeVar("S", bound=Session)
+_logger = logging.getLogger(__name__)
 
 
 def _json_default(value: Any) -> Any:
@@ -289,10 +291,19 @@ class _Episode:
     Nodes built while the episode runs (recover's handlers) report through the same context.
     """
 
-    def __init__(self, root: TreeNode, context: Context, log: EventLog | None):
+    def __init__(
+        self,
+        root: TreeNode,
+        context: Context,
+        log: EventLog | None,
+        listener: Callable[[dict[str, Any]], None] | None = None,
+    ):
         self.root = root
         self.context = context
         self.log = log
+        self.listener = listener
+        #: Whether events are made at all: a log is open or a listener listens.
+        self.recording = log is not None or listener is not None
         self.tick_index = 0
         self.counts: dict[str, list[int]] = {}
         self.reasons: dict[str, dict[str, int]] = {}
@@ -314,13 +325,23 @@ class _Episode:
         return self.error_path if error is self.error else None
 
     def emit(self, event: dict[str, Any]) -> None:
+        if not self.recording:
+            return
+        full = {
+            "t": round(self.context.world.time_s, 9),
+            "tick": self.tick_index,
+            "episode": self.context.episode,
+            **event,
+        }
         if self.log is not None:
-            head = {
-                "t": round(self.context.world.time_s, 9),
-                "tick": self.tick_index,
-                "episode": self.context.episode,
-            }
-            self.log.write({**head, **event})
+            self.log.write(full)
+        if self.listener is not None:
+            try:
+                self.listener(full)
+            except Exception as exc:  # a listener's bug never reaches the tree: it stops listening
+                _logger.warning("the event listener failed and was detached: %s: %s", type(exc).__name__, exc)
+                self.listener = None
+                self.recording = self.log is not None
 
     def _changed(self, node: TreeNode, old: Status, new: Status) -> None:
         if new is not _RUNNING:
@@ -340,7 +361,7 @@ class _Episode:
                     by_reason[reason] = by_reason.get(reason, 0) + 1
             else:
                 counts[2] += 1
-        if self.log is not None:
+        if self.recording:
             event = {
                 "event": "status",
                 "path": node.path,
@@ -396,6 +417,20 @@ class Runner:
     ``on_episode`` is called with each :class:`EpisodeResult` as it completes (the CLI prints
     progress with it). ``profile_dir`` is where sections keep learned state across runs (the
     policies' files); ``provide`` gives the sections values by key, e.g. the participant.
+
+    Two hooks let a tool watch the run as it goes (the live monitor, :mod:`hrc.orchestrator.monitor`,
+    is one), both called on the thread that runs the tree:
+
+    - ``on_event(event)`` receives every event, with its ``t``/``tick``/``episode`` head, as the
+      event log would write it — also when no log is open. It must not keep the dictionary's
+      values to change them, and should return quickly: it runs inside the tick. One that raises
+      is detached (a warning is logged) and the run goes on.
+    - ``on_tick(context)`` is called after every tick of the tree, with the episode's
+      :class:`~hrc.orchestrator.node.Context` (its ``world``, its ``blackboard``); it may block
+      (pacing the run to the wall clock), and a signal interrupts it as it does a tick.
+
+    Without them nothing of either is done: no event is made when there is no log and no
+    ``on_event``.
     """
 
     def __init__(
@@ -409,6 +444,8 @@ class Runner:
         on_episode: Callable[[EpisodeResult], None] | None = None,
         profile_dir: str | Path | None = None,
         provide: Mapping[ContextKey[Any], object] | None = None,
+        on_event: Callable[[dict[str, Any]], None] | None = None,
+        on_tick: Callable[[Context], None] | None = None,
     ):
         if not time_limit_s > 0:
             raise ValueError(f"time_limit_s must be > 0, got {time_limit_s!r}")
@@ -423,6 +460,8 @@ class Runner:
         self.log = EventLog(log) if log is not None else None
         self.blackboard = blackboard or {}
         self.on_episode = on_episode
+        self.on_event = on_event
+        self.on_tick = on_tick
         self.profile_dir = Path(profile_dir) if profile_dir is not None else None
         setup = RunSetup(tree, world, self.profile_dir, dict(provide or {}))
         self.sessions: list[Session] = []  # the run-time parts of the tree's sections
@@ -485,9 +524,12 @@ class Runner:
         stop_reason, error = "finished", None
         try:
             root = build_tree(self.tree, context, self.registry)
-            episode = _Episode(root, context, self.log)
+            episode = _Episode(root, context, self.log, self.on_event)
             context.emit = episode.emit
-            episode.emit({"event": "episode_start", "seed": eseed, "tree": self.tree.name})
+            if episode.recording:  # the initial values, for a replay of the log
+                start = {"event": "episode_start", "seed": eseed, "tree": self.tree.name}
+                episode.emit({**start, "blackboard": context.blackboard.snapshot()})
+            on_tick = self.on_tick
             with STOP.interruptible():  # a signal stops the tree here, even in a blocked tick
                 for node in root.iterate():
                     try:
@@ -499,6 +541,8 @@ class Runner:
                 limit = self.time_limit_s - 1e-9
                 while True:
                     episode.tick()
+                    if on_tick is not None:
+                        on_tick(context)
                     if root.status is _SUCCESS or root.status is _FAILURE:
                         break
                     if world.time_s >= limit:
@@ -542,9 +586,10 @@ class Runner:
             record=context.record,
         )
         if episode is not None:
-            end = {"event": "episode_end", "status": status, "stop_reason": stop_reason}
+            end: dict[str, Any] = {"event": "episode_end", "status": status, "stop_reason": stop_reason}
             if error:
                 end["error"] = error
+            end["blackboard"] = result.blackboard  # the final values, for a replay of the log
             episode.emit(end)
         return result
 

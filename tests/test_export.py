@@ -555,3 +555,27 @@ def test_btcpp_declares_each_used_subtrees_ports_as_a_subtree_model():
         ("input_port", {"name": "speed", "default": "0.5"}),
         ("output_port", {"name": "got", "description": "the part fetched"}),
     ]
+
+
+def test_json_has_every_node_with_the_path_the_event_log_gives_it():
+    import io
+    import json
+
+    from hrc.orchestrator import run
+    from hrc.orchestrator.export import to_json
+
+    tree = load_tree("assembly_demo")
+    data = to_json(tree)
+    assert data["name"] == "assembly_demo" and len(data["roots"]) == 1
+
+    def paths(item: dict) -> list[str]:
+        return [item["path"], *(p for child in item["children"] for p in paths(child))]
+
+    in_tree = paths(data["roots"][0])
+    assert len(in_tree) == len(set(in_tree))
+    log = io.StringIO()
+    run(tree, log=log)
+    logged = {json.loads(line).get("path") for line in log.getvalue().splitlines()} - {None}
+    assert logged and logged <= set(in_tree)
+    fetch = next(i for i in data["roots"][0]["children"][1]["children"][0]["children"])
+    assert fetch["kind"] == "subtree" and fetch["ports"]["part"] == "{part}"

@@ -163,6 +163,42 @@ def test_log_to_a_file(tmp_path):
     assert [json.loads(x)["event"] for x in lines] == ["episode_start", "status", "episode_end"]
 
 
+def test_the_log_carries_the_blackboard_at_each_episodes_start_and_end():
+    log = io.StringIO()
+    run(load("set: {key: n, value: 2}", blackboard="{n: 1}"), log=log, registry=REG)
+    events = [json.loads(line) for line in log.getvalue().splitlines()]
+    assert events[0]["blackboard"] == {"n": 1} and events[-1]["blackboard"] == {"n": 2}
+
+
+def test_a_listener_gets_every_event_the_log_writes_without_a_log_too():
+    from hrc.orchestrator import Runner
+
+    tree = load("timeout: {seconds: 0.04, child: running}")
+    log = io.StringIO()
+    run(tree, log=log, registry=REG)
+    heard: list[dict] = []
+    ticks: list[tuple[int, float]] = []
+    Runner(
+        tree, registry=REG, on_event=heard.append, on_tick=lambda c: ticks.append((c.episode, c.now()))
+    ).run()
+    assert heard == [json.loads(line) for line in log.getvalue().splitlines()]
+    assert ticks == [(0, 0.0), (0, 0.02), (0, 0.04)]  # once after every tick, in the episode's context
+
+
+def test_a_listener_that_raises_is_detached_and_the_run_goes_on(caplog):
+    from hrc.orchestrator import Runner
+
+    calls = []
+
+    def broken(event: dict) -> None:
+        calls.append(event["event"])
+        raise RuntimeError("boom")
+
+    result = Runner(load("wait: {seconds: 0.1}"), registry=REG, on_event=broken).run()
+    assert result.ok and calls == ["episode_start"]
+    assert "the event listener failed and was detached: RuntimeError: boom" in caplog.text
+
+
 def test_a_bad_argument_is_refused_up_front():
     import pytest
 
