@@ -9,6 +9,8 @@
     hrc list --json
     hrc schema --out hrc-tree.schema.json
     hrc experiment erao --out results/erao --quick   # a paper's protocol (erao, eirl, mrlc)
+    hrc run box_assembly --monitor --monitor-speed 1  # watch it in a browser (prints the URL)
+    hrc replay events.jsonl --monitor                # a logged run, with a timeline to scrub
 
 Exit codes: 0 success; 1 an episode failed; 2 invalid input or usage, or a file that cannot be
 written; 130 interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM), 129 hung up (SIGHUP): the
@@ -22,9 +24,10 @@ import json
 import logging
 import os
 import sys
+import threading
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hrc.errors import (
     HrcError,
@@ -52,6 +55,10 @@ from .stopping import STOP, Stopped
 from .treefile import load_tree, shipped_trees
 from .validation import blackboard_keys
 from .world import MemoryWorld, WatchableWorld, World, WorldError, open_world
+
+if TYPE_CHECKING:  # the monitor loads when asked for: its server needs the optional packages
+    from .monitor import Hub, LiveWatcher
+    from .monitor.server import MonitorServer
 
 DEFAULT_TREE = "pick_and_handover"
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -248,6 +255,24 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="let the tree include files outside its folder and the shipped trees",
     )
+    _monitor_options(p, run=True)
+
+    p = sub.add_parser(
+        "replay", help="show a run's event log (hrc run --log) in the live monitor, with a timeline"
+    )
+    p.add_argument("log", metavar="EVENTS.jsonl", help="an event log written by 'hrc run --log'")
+    p.add_argument(
+        "--tree",
+        metavar="TREE",
+        help="the tree the run used, a file or a shipped tree's name (default: the log's tree, "
+        "if it is a shipped one; else the tree is drawn from the log's node paths)",
+    )
+    p.add_argument(
+        "--allow-include-outside",
+        action="store_true",
+        help="let the tree include files outside its folder and the shipped trees",
+    )
+    _monitor_options(p, run=False)
 
     p = sub.add_parser("validate", help="check tree files without running them")
     p.add_argument("files", nargs="+", metavar="FILE")
@@ -291,6 +316,147 @@ def build_parser() -> argparse.ArgumentParser:
         help="the participant profile files to run on (default: the experiment's shipped profiles)",
     )
     return parser
+
+
+def _port(text: str) -> int:
+    value = _int(text)
+    if not 0 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"expected a port from 0 (any free port) to 65535, got {value}")
+    return value
+
+
+def _speed(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {shown(repr(text))}") from None
+    if not 0.01 <= value <= 1000:
+        raise argparse.ArgumentTypeError(
+            f"expected a speed from 0.01 to 1000 (1: real time), got {shown(text)}"
+        )
+    return value
+
+
+def _monitor_options(p: argparse.ArgumentParser, run: bool) -> None:
+    """The live monitor's options of ``run`` and ``replay``."""
+    group = p.add_argument_group("live monitor (pip install 'hrc-orchestrator[monitor]')")
+    group.add_argument(
+        "--monitor",
+        action="store_true",
+        help=(
+            "serve a web page that shows the run as it goes"
+            if run
+            else "serve the log on a web page with a timeline, until Ctrl-C"
+        )
+        + "; its URL is printed on a line of its own",
+    )
+    group.add_argument(
+        "--monitor-host",
+        default="127.0.0.1",
+        metavar="HOST",
+        help="the address to serve on (default 127.0.0.1, this machine only); any other gets a "
+        "random token in the URL, and a request without it is refused",
+    )
+    group.add_argument(
+        "--monitor-port", type=_port, default=0, metavar="PORT", help="the port (default 0: any free one)"
+    )
+    if not run:
+        return
+    group.add_argument(
+        "--monitor-speed",
+        type=_speed,
+        metavar="X",
+        help="pace the run to X simulated seconds per wall second (1: real time; default: unpaced)",
+    )
+    group.add_argument(
+        "--monitor-start-on-connect",
+        action="store_true",
+        help="start the run only once a page has connected",
+    )
+    group.add_argument(
+        "--monitor-wait",
+        action="store_true",
+        help="keep serving after the run until Ctrl-C (hrc then exits with the run's code)",
+    )
+
+
+def _check_monitor_options(args: argparse.Namespace, run: bool) -> None:
+    """Refuse a monitor option without --monitor (it would be ignored)."""
+    if args.monitor:
+        return
+    given = [("--monitor-host", args.monitor_host != "127.0.0.1"), ("--monitor-port", args.monitor_port != 0)]
+    if run:
+        given += [
+            ("--monitor-speed", args.monitor_speed is not None),
+            ("--monitor-start-on-connect", args.monitor_start_on_connect),
+            ("--monitor-wait", args.monitor_wait),
+        ]
+    for flag, used in given:
+        if used:
+            raise UsageError(f"{flag} is an option of the live monitor; give --monitor too")
+
+
+def _serve(hub: Hub, args: argparse.Namespace) -> MonitorServer:
+    """Start the monitor's server for ``hub`` and print its URL on a line of its own."""
+    from .monitor import start_server
+
+    server = start_server(hub, args.monitor_host, args.monitor_port)
+    _say(server.url)
+    return server
+
+
+def _wait_for_a_signal() -> None:
+    """Block until SIGINT, SIGTERM or SIGHUP while the monitor serves (outside a run's handling)."""
+    forever = threading.Event()
+    try:
+        with STOP.handling(immediate=True):
+            while True:
+                forever.wait(1.0)
+    except (Stopped, KeyboardInterrupt):
+        pass
+
+
+class _LiveMonitor:
+    """The live monitor of one ``hrc run --monitor``: its hub, the runner's hooks, its server."""
+
+    def __init__(self) -> None:
+        self.hub: Hub | None = None
+        self.watcher: LiveWatcher | None = None
+        self.server: MonitorServer | None = None
+
+    def open(self, tree: TreeSpec, world: World, args: argparse.Namespace) -> None:
+        from .monitor import LiveWatcher, live_hub
+
+        self.hub = live_hub(tree, world)
+        self.watcher = LiveWatcher(self.hub, speed=args.monitor_speed)
+        self.server = _serve(self.hub, args)
+
+    def hooks(self) -> dict[str, Any]:
+        """The runner's ``on_event`` and ``on_tick``, or nothing without a monitor."""
+        if self.watcher is None:
+            return {}
+        return {"on_event": self.watcher.on_event, "on_tick": self.watcher.on_tick}
+
+    def wait_for_a_page(self) -> None:
+        """Block until a page has connected, or a signal came (the run then stops before it starts)."""
+        if self.hub is None or self.server is None:
+            return
+        print(f"hrc: the run starts once a page has opened {self.server.url}", file=sys.stderr)
+        while not self.hub.connected.wait(0.2) and STOP.requested is None:
+            pass
+
+    def finish(self) -> None:
+        """The run has ended: the pages are told; the renderer is released on this thread."""
+        if self.hub is not None:
+            self.hub.finish()
+        if self.watcher is not None:
+            self.watcher.close()
+
+    def close(self) -> None:
+        self.finish()
+        if self.server is not None:
+            self.server.close()
+            self.server = None
 
 
 def _print_diagnostics(exc: LocatedError) -> None:
@@ -367,13 +533,25 @@ def _world_for(tree: TreeSpec, args: argparse.Namespace) -> World:
 
 def cmd_run(args: argparse.Namespace) -> int:
     """``hrc run``, with SIGINT, SIGTERM and SIGHUP deferred but in the tick loop: a signal at any
-    moment halts the tree or stops the run before its next episode, and the report is written."""
-    with STOP.handling(immediate=False):
-        code = _run(args)
-        return STOP.requested.exit_code if STOP.requested is not None else code
+    moment halts the tree or stops the run before its next episode, and the report is written.
+    With ``--monitor-wait`` the monitor then serves on until a signal, and the run's code is kept."""
+    monitor = _LiveMonitor()
+    try:
+        with STOP.handling(immediate=False):
+            code = _run(args, monitor)
+            stopped = STOP.requested is not None
+            code = STOP.requested.exit_code if STOP.requested is not None else code
+        if monitor.server is not None and args.monitor_wait and not stopped:
+            url = monitor.server.url
+            print(f"hrc: the run has ended; the monitor serves on at {url} until Ctrl-C", file=sys.stderr)
+            _wait_for_a_signal()
+        return code
+    finally:
+        monitor.close()
 
 
-def _run(args: argparse.Namespace) -> int:
+def _run(args: argparse.Namespace, monitor: _LiveMonitor) -> int:
+    _check_monitor_options(args, run=True)
     overrides = _parse_set(args.set)
     tree = load_tree(args.tree, blackboard_keys=overrides, allow_outside=args.allow_include_outside)
     if tree.root is None:
@@ -393,6 +571,8 @@ def _run(args: argparse.Namespace) -> int:
         if args.log is not None:
             log_stream = open_stream(args.log, "log")
         world = _world_for(tree, args)
+        if args.monitor:
+            monitor.open(tree, world, args)  # prints the page's URL
         runner = Runner(
             tree,
             world=world,
@@ -402,11 +582,16 @@ def _run(args: argparse.Namespace) -> int:
             on_episode=on_episode,
             profile_dir=args.profile_dir,
             provide={PARTICIPANT: open_participant(args.participant)} if args.participant else None,
+            **monitor.hooks(),
         )
+        if args.monitor_start_on_connect:
+            monitor.wait_for_a_page()
         try:
             result = runner.run(args.episodes, args.seed)
         except PolicyStateError as exc:
             raise UsageError(str(exc)) from None
+        finally:
+            monitor.finish()
     finally:
         if log_stream is not None:
             try:
@@ -434,6 +619,61 @@ def _run(args: argparse.Namespace) -> int:
         except OSError as exc:
             raise UsageError(f"cannot write {args.report}: {exc.strerror}") from None
     return result.exit_code
+
+
+def _replay_tree(
+    log_file: str, log_tree: str | None, paths: set[str], args: argparse.Namespace
+) -> TreeSpec | None:
+    """The tree a replayed log ran: ``--tree``, else the shipped tree of the log's name, else None
+    (the page draws the tree from the log's node paths)."""
+    if args.tree is None and log_tree not in shipped_trees():
+        named = f"tree '{log_tree}' is not a shipped tree" if log_tree else "the log names no tree"
+        print(
+            f"hrc: warning: {log_file}: {named}; the page draws it from the log's node paths (nodes that"
+            " never ran are missing): give --tree FILE for the whole tree",
+            file=sys.stderr,
+        )
+        return None
+    tree = load_tree(args.tree or str(log_tree), allow_outside=args.allow_include_outside)
+    if tree.root is None:
+        raise UsageError(f"{tree.file} has no 'root': give the tree the run used with --tree FILE")
+    root = "/" + tree.root.label
+    if paths and not any(p == root or p.startswith(root + "/") for p in paths):
+        under = "/" + min(paths).split("/")[1]
+        if args.tree is None:  # the shipped tree of that name has changed since the run
+            print(
+                f"hrc: warning: {log_file}: its nodes are under '{under}', the shipped {tree.name}'s root is"
+                f" '{root}'; the page draws the tree from the log's node paths: give --tree FILE",
+                file=sys.stderr,
+            )
+            return None
+        raise UsageError(
+            f"{log_file} is not a run of {tree.file}: its nodes are under '{under}', the tree's root is"
+            f" '{root}'; give the tree the run used with --tree FILE"
+        )
+    return tree
+
+
+def cmd_replay(args: argparse.Namespace) -> int:
+    """``hrc replay``: check a run's event log, and with ``--monitor`` serve it until a signal."""
+    from .monitor import read_log, replay_hub
+
+    _check_monitor_options(args, run=False)
+    log = read_log(args.log)
+    tree = _replay_tree(log.file, log.tree, log.paths, args)
+    if not args.monitor:
+        print(
+            f"{log.file}: {len(log.events)} events, {log.episodes} episode{'s' if log.episodes != 1 else ''}"
+            f" of {log.tree or 'an unnamed tree'}; give --monitor to watch it in a browser"
+        )
+        return EXIT_OK
+    server = _serve(replay_hub(log, tree), args)
+    try:
+        print("hrc: serving the replay until Ctrl-C", file=sys.stderr)
+        _wait_for_a_signal()
+    finally:
+        server.close()
+    return EXIT_OK
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
@@ -558,6 +798,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
 
 COMMANDS = {
     "run": cmd_run,
+    "replay": cmd_replay,
     "validate": cmd_validate,
     "show": cmd_show,
     "list": cmd_list,

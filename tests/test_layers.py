@@ -25,6 +25,7 @@ LAYER_OF = {
     "hrc.__main__": "apps",
     "hrc.orchestrator.cli": "apps",
     "hrc.orchestrator.experiments": "apps",
+    "hrc.orchestrator.monitor": "apps",
 }
 
 #: Layer -> the layers it may import (its own included).
