@@ -32,6 +32,7 @@ import json
 import secrets
 import socket
 import threading
+import time
 from importlib import resources
 
 import uvicorn
@@ -268,7 +269,10 @@ class MonitorServer:
         """Tell the pages, stop serving and wait for the server's thread (a few seconds at most)."""
         self.hub.closing = True
         if self.thread.is_alive():
-            self.thread.join(timeout=POLL_S * 10)  # the pages' streams see `closing` and end
+            for _ in range(10):  # the pages' streams see `closing`, say so and close (half a second)
+                if self.hub.clients <= 0:
+                    break
+                time.sleep(POLL_S)
             self.server.should_exit = True
             self.thread.join(timeout=10)
         with contextlib.suppress(OSError):
