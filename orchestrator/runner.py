@@ -71,6 +71,18 @@ def dumps_json(data: Any, **options: Any) -> str:
         return json.dumps(_json_safe(data), default=_json_default, allow_nan=False, **options)
 
 
+#: One compact encoder for every event (json.dumps with options makes a new one per call).
+_EVENT_ENCODER = json.JSONEncoder(separators=(",", ":"), default=_json_default, allow_nan=False)
+
+
+def dumps_event(event: dict[str, Any]) -> str:
+    """An event as one line of the event log: compact, strict JSON (see :func:`dumps_json`)."""
+    try:
+        return _EVENT_ENCODER.encode(event)
+    except ValueError:  # a non-finite number, in the rare event that has one
+        return dumps_json(event, separators=(",", ":"))
+
+
 def _json_safe(value: Any, depth: int = 0) -> Any:
     if depth > 100:
         return str(value)
@@ -276,7 +288,7 @@ class EventLog:
         return self.stream.error
 
     def write(self, event: dict[str, Any]) -> None:
-        self.stream.write(dumps_json(event, separators=(",", ":")) + "\n")
+        self.stream.write(dumps_event(event) + "\n")
 
 
 class _Episode:

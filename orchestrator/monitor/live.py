@@ -19,12 +19,10 @@ import time
 from typing import Any
 
 from hrc.orchestrator.node import Context
-from hrc.orchestrator.runner import dumps_json
+from hrc.orchestrator.runner import dumps_event
 
 from .camera import Camera
 from .hub import Hub
-
-_COMPACT = {"separators": (",", ":")}
 
 
 class LiveWatcher:
@@ -49,7 +47,7 @@ class LiveWatcher:
         self._next_frame = 0.0
 
     def on_event(self, event: dict[str, Any]) -> None:
-        self.hub.push(dumps_json(event, **_COMPACT))
+        self.hub.push(dumps_event(event))
 
     def on_tick(self, context: Context) -> None:
         if context is not self._context:  # a new episode
@@ -82,7 +80,7 @@ class LiveWatcher:
             "event": "blackboard",
             "values": context.blackboard.snapshot(),
         }
-        self.hub.push(dumps_json(event, **_COMPACT))
+        self.hub.push(dumps_event(event))
 
     def _render(self, world: object) -> None:
         if world is not self._camera_world:
