@@ -59,6 +59,7 @@
   function nodeRow(item, runtime) {
     const row = make("div", "node" + (runtime ? " runtime" : ""));
     row.dataset.path = item.path;
+    row.dataset.kind = item.kind || "";
     row.dataset.status = "INVALID";
     row.dataset.seen = "";
     row.title = item.path + (item.doc ? "\n" + item.doc : "");
