@@ -405,11 +405,14 @@ def _serve(hub: Hub, args: argparse.Namespace) -> MonitorServer:
     return server
 
 
-def _wait_for_a_signal() -> None:
-    """Block until SIGINT, SIGTERM or SIGHUP while the monitor serves (outside a run's handling)."""
+def _wait_for_a_signal(message: str) -> None:
+    """Say ``message`` (stderr), then block until SIGINT, SIGTERM or SIGHUP while the monitor
+    serves; outside a run's handling. The handlers are in place before the message is out, so a
+    signal sent once it is seen always ends the wait."""
     forever = threading.Event()
     try:
         with STOP.handling(immediate=True):
+            print(message, file=sys.stderr, flush=True)
             while True:
                 forever.wait(1.0)
     except (Stopped, KeyboardInterrupt):
@@ -543,8 +546,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             code = STOP.requested.exit_code if STOP.requested is not None else code
         if monitor.server is not None and args.monitor_wait and not stopped:
             url = monitor.server.url
-            print(f"hrc: the run has ended; the monitor serves on at {url} until Ctrl-C", file=sys.stderr)
-            _wait_for_a_signal()
+            _wait_for_a_signal(f"hrc: the run has ended; the monitor serves on at {url} until Ctrl-C")
         return code
     finally:
         monitor.close()
@@ -669,8 +671,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
         return EXIT_OK
     server = _serve(replay_hub(log, tree), args)
     try:
-        print("hrc: serving the replay until Ctrl-C", file=sys.stderr)
-        _wait_for_a_signal()
+        _wait_for_a_signal("hrc: serving the replay until Ctrl-C")
     finally:
         server.close()
     return EXIT_OK

@@ -376,3 +376,32 @@ def test_the_page_has_no_html_from_the_run():
     # every text of the run reaches the page as textContent: innerHTML would let a log inject markup
     script = (Path(__file__).parents[1] / "orchestrator" / "monitor" / "static" / "monitor.js").read_text()
     assert "innerHTML" not in script and "insertAdjacentHTML" not in script and "eval(" not in script
+
+
+def test_monitor_wait_serves_after_the_run_until_a_signal_and_keeps_the_runs_code(tmp_path):
+    import signal
+    import subprocess
+
+    tree = tmp_path / "fails.yaml"
+    tree.write_text("version: 1\nname: fails\nroot: {always_failure: {reason: nope}}\n")
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "hrc", "run", str(tree), "--monitor", "--monitor-wait", "--quiet"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert proc.stdout is not None and proc.stderr is not None
+        url = proc.stdout.readline().strip()
+        assert proc.stdout.readline().startswith("fails: 0/1 episodes succeeded")
+        said = proc.stderr.readline()
+        assert said == f"hrc: the run has ended; the monitor serves on at {url} until Ctrl-C\n"
+        with urllib.request.urlopen(url, timeout=30) as answer:  # still serving after the run
+            assert answer.status == 200
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=60) == 1  # the run's code: its episode failed
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        _, err = proc.communicate()
+    assert "Traceback" not in err

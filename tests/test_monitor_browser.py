@@ -82,6 +82,17 @@ def url_of(proc: subprocess.Popen[str]) -> str:
     return line
 
 
+def until_said(proc: subprocess.Popen[str], line: str) -> None:
+    """Read hrc's stderr up to ``line`` (the process must be running)."""
+    assert proc.stderr is not None
+    seen = []
+    for text in proc.stderr:
+        if text.startswith(line):
+            return
+        seen.append(text)
+    raise AssertionError(f"hrc never said {line!r}: {''.join(seen)}")
+
+
 def test_the_page_shows_the_tree_and_a_node_changing_status_during_a_run(browser, tmp_path: Path):
     tree = tmp_path / "watched.yaml"
     tree.write_text(TREE)
@@ -145,6 +156,7 @@ def test_the_timeline_scrubs_through_a_replayed_run(browser, tmp_path: Path):
         assert "assembly_demo" in (page.locator("#title").text_content() or "")
         page.close()
     finally:
+        until_said(proc, "hrc: serving the replay until Ctrl-C")  # then a signal ends it
         proc.send_signal(signal.SIGINT)
         assert proc.wait(timeout=WAIT_MS / 1000) == 0
         proc.communicate()

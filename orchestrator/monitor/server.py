@@ -150,7 +150,7 @@ async def _stream(ws: WebSocket) -> None:
     reader = asyncio.create_task(_read_commands(ws, hub))
     try:
         cursor = await _send_history(ws, hub)
-        frame_seq, finished = 0, hub.finished
+        frame_seq, finished, camera_error = 0, hub.finished, hub.info.get("camera_error")
         while not reader.done() and not hub.closing:
             news = hub.since(cursor)
             if news is None:  # the history was folded under this page: start it again
@@ -164,6 +164,9 @@ async def _stream(ws: WebSocket) -> None:
             if frame is not None and seq != frame_seq:
                 await ws.send_bytes(frame)
                 frame_seq = seq
+            if hub.info.get("camera_error") != camera_error:  # rendering failed on the run's thread
+                camera_error = hub.info.get("camera_error")
+                await ws.send_text(json.dumps({"type": "state", "camera_error": camera_error}))
             if hub.finished and not finished:
                 finished = True
                 await ws.send_text(json.dumps({"type": "state", "finished": True}))

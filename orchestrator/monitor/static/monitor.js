@@ -328,9 +328,10 @@
       if (msg.type === "hello") hello(msg);
       else if (msg.type === "events") receive(msg);
       else if (msg.type === "state") {
+        if (msg.camera_error) { state.info.camera_error = msg.camera_error; setupCamera(); }
         if (msg.finished) state.finished = true;
         if (msg.closing) state.closing = true;
-        if (state.info.mode !== "replay") connection(state.closing ? "closed" : "ended");
+        if (state.info.mode !== "replay" && (msg.finished || msg.closing)) connection(state.closing ? "closed" : "ended");
       }
     };
     socket.onclose = (e) => {
