@@ -405,3 +405,29 @@ def test_monitor_wait_serves_after_the_run_until_a_signal_and_keeps_the_runs_cod
             proc.kill()
         _, err = proc.communicate()
     assert "Traceback" not in err
+
+
+def test_a_signal_while_waiting_for_a_page_stops_the_run_before_it_starts(tmp_path):
+    import signal
+    import subprocess
+
+    tree = tmp_path / "t.yaml"
+    tree.write_text(TREE)
+    report = tmp_path / "report.json"
+    args = ["run", str(tree), "--monitor", "--monitor-start-on-connect", "--report", str(report)]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "hrc", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    try:
+        assert proc.stdout is not None and proc.stderr is not None
+        url = proc.stdout.readline().strip()
+        assert proc.stderr.readline() == f"hrc: the run starts once a page has opened {url}\n"
+        proc.send_signal(signal.SIGTERM)
+        assert proc.wait(timeout=60) == 143
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        _, err = proc.communicate()
+    assert "Traceback" not in err
+    summary = json.loads(report.read_text())["summary"]
+    assert summary["episodes"] == 0 and summary["stopped_by"] == "terminated"
