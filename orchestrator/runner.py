@@ -49,6 +49,9 @@ REPORT_FORMAT = "hrc-report/1"
 DEFAULT_TIME_LIMIT_S = 600.0
 _RUNNING, _SUCCESS, _FAILURE, _INVALID = Status.RUNNING, Status.SUCCESS, Status.FAILURE, Status.INVALID
 S = TypeVar("S", bound=Session)
+#: A status's name in a status event: what it was, and what it became (INVALID there: halted).
+_NAME_FROM = {status: status.name for status in Status}
+_NAME_TO = {**_NAME_FROM, _INVALID: "HALTED"}
 _logger = logging.getLogger(__name__)
 
 
@@ -339,12 +342,17 @@ class _Episode:
     def emit(self, event: dict[str, Any]) -> None:
         if not self.recording:
             return
-        full = {
-            "t": round(self.context.world.time_s, 9),
-            "tick": self.tick_index,
-            "episode": self.context.episode,
-            **event,
-        }
+        self._deliver(
+            {
+                "t": round(self.context.world.time_s, 9),
+                "tick": self.tick_index,
+                "episode": self.context.episode,
+                **event,
+            }
+        )
+
+    def _deliver(self, full: dict[str, Any]) -> None:
+        """Write an event, head and all, to the log and hand it to the listener."""
         if self.log is not None:
             self.log.write(full)
         if self.listener is not None:
@@ -373,19 +381,22 @@ class _Episode:
                     by_reason[reason] = by_reason.get(reason, 0) + 1
             else:
                 counts[2] += 1
-        if self.recording:
+        if self.recording:  # the event made whole at once: this is the most frequent one
             event = {
+                "t": round(self.context.world.time_s, 9),
+                "tick": self.tick_index,
+                "episode": self.context.episode,
                 "event": "status",
                 "path": node.path,
                 "type": node.type_name,
-                "from": old.name,
-                "to": new.name if new is not _INVALID else "HALTED",
+                "from": _NAME_FROM[old],
+                "to": _NAME_TO[new],
             }
             if node.feedback_message:
                 event["feedback"] = node.feedback_message
             if new is _FAILURE and node.reason:
                 event["reason"] = node.reason
-            self.emit(event)
+            self._deliver(event)
 
     def _failed(self, node: TreeNode) -> None:
         """Keep the node that explains the failures: a parent that fails in the same tick as a

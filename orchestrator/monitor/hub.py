@@ -2,13 +2,17 @@
 
 The run thread (the runner's hooks, :mod:`.live`) pushes; the server's websocket handlers (one
 per page) read from their own cursor. Everything goes through one lock, held for a list append
-or a slice, so neither side waits on the other. Events are kept as JSON text, encoded once on the
-run thread (so a value the tree changes later cannot change what was sent) and joined into
-messages without being decoded again::
+or a slice, so neither side waits on the other. Events leave the hub as JSON text, joined into
+messages without being decoded again. An event whose values are all plain scalars (a ``status``
+event: most of them) may be pushed as it is (:meth:`Hub.push_event`) and is encoded only when a
+page first asks for it, since nothing can change it later: a run that no page watches does not
+pay for its encoding. Any other event is pushed as text, encoded at once on the run thread, so
+that a value the tree changes later cannot change what is shown::
 
     hub = Hub()
-    hub.push('{"t":0.0,"tick":1,"episode":0,"event":"status",...}')
-    texts, cursor = hub.since(0)          # every event so far, and where to go on from
+    hub.push('{"t":0.0,"tick":1,"episode":0,"event":"skill",...}')
+    hub.push_event({"t": 0.0, "tick": 1, "episode": 0, "event": "status", ...})
+    texts, cursor = hub.since(0)          # every event so far, as text, and where to go on from
 
 A page that joins late gets the history so far. The history is capped (``max_events``): past
 it, the oldest half is dropped and folded into ``base``, the node statuses and the blackboard as
@@ -21,6 +25,8 @@ import json
 import threading
 from dataclasses import dataclass, field
 from typing import Any
+
+from hrc.orchestrator.runner import dumps_event
 
 #: Events kept before the oldest half is folded away (a few hundred bytes each).
 MAX_EVENTS = 200_000
@@ -60,7 +66,7 @@ class Hub:
         if max_events < 2:
             raise ValueError(f"max_events must be >= 2, got {max_events!r}")
         self._lock = threading.Lock()
-        self._events: list[str] = []
+        self._events: list[str | dict[str, Any]] = []  # text, or a scalar-only event not yet encoded
         self._offset = 0  # the index, in the whole stream, of _events[0]
         self.max_events = max_events
         self.base = Base()
@@ -81,6 +87,14 @@ class Hub:
             if len(self._events) > self.max_events:
                 self._trim()
 
+    def push_event(self, event: dict[str, Any]) -> None:
+        """Add one event whose values are plain scalars (str, int, float, bool, None), to be
+        encoded when a page asks for it."""
+        with self._lock:
+            self._events.append(event)
+            if len(self._events) > self.max_events:
+                self._trim()
+
     def push_many(self, texts: list[str]) -> None:
         """Add events (a replayed log's)."""
         for text in texts:
@@ -88,8 +102,8 @@ class Hub:
 
     def _trim(self) -> None:
         cut = len(self._events) // 2
-        for text in self._events[:cut]:
-            self.base.fold(json.loads(text))
+        for item in self._events[:cut]:
+            self.base.fold(json.loads(item) if isinstance(item, str) else item)
         del self._events[:cut]
         self._offset += cut
 
@@ -113,10 +127,20 @@ class Hub:
         with self._lock:
             self.clients -= 1
 
+    def _texts(self, start: int) -> list[str]:
+        """The kept events from index ``start`` of the list, as text (encoding, once, those not
+        yet encoded); under the lock."""
+        events = self._events
+        for i in range(start, len(events)):
+            item = events[i]
+            if not isinstance(item, str):
+                events[i] = dumps_event(item)
+        return events[start:]  # type: ignore[return-value]  # every item is text now
+
     def start(self) -> tuple[dict[str, Any], list[str], int, int]:
         """For a page that joins: ``(base, events, index of the first, cursor)``."""
         with self._lock:
-            return self.base.describe(), list(self._events), self._offset, self._offset + len(self._events)
+            return self.base.describe(), self._texts(0), self._offset, self._offset + len(self._events)
 
     def since(self, cursor: int) -> tuple[list[str], int] | None:
         """The events after ``cursor`` and the new cursor; None when the events after ``cursor``
@@ -125,7 +149,7 @@ class Hub:
             if cursor < self._offset:
                 return None
             end = self._offset + len(self._events)
-            return self._events[cursor - self._offset :], end
+            return self._texts(cursor - self._offset), end
 
     def frame(self) -> tuple[bytes | None, int]:
         """The latest frame and its number (0: none yet)."""

@@ -5,7 +5,8 @@
     Runner(tree, world, on_event=watcher.on_event, on_tick=watcher.on_tick).run(episodes, seed)
     watcher.close()
 
-``on_event`` encodes each event as JSON once and hands it to the hub: that is all the monitor
+``on_event`` hands each event to the hub: a ``status`` event (plain scalars only) as it is, to be
+encoded when a page asks for it, any other encoded as JSON at once. That is all the monitor
 costs a run that no page watches (benchmarks/monitor.py measures it: ``monitor_overhead_ratio``).
 ``on_tick`` does nothing then either, unless the run is paced (``speed``); while a page is
 connected it also snapshots the blackboard (``blackboard_hz`` times per wall second, as a
@@ -23,6 +24,9 @@ from hrc.orchestrator.runner import dumps_event
 
 from .camera import Camera
 from .hub import Hub
+
+#: The types of a value that no one can change after the event was made.
+_SCALARS = frozenset({str, int, float, bool, type(None)})
 
 
 class LiveWatcher:
@@ -47,7 +51,11 @@ class LiveWatcher:
         self._next_frame = 0.0
 
     def on_event(self, event: dict[str, Any]) -> None:
-        self.hub.push(dumps_event(event))
+        for value in event.values():
+            if type(value) not in _SCALARS:  # a list, a dict, an array: frozen as text now
+                self.hub.push(dumps_event(event))
+                return
+        self.hub.push_event(event)
 
     def on_tick(self, context: Context) -> None:
         if context is not self._context:  # a new episode
