@@ -6,8 +6,8 @@
   same episode without it. The median of interleaved repetitions of each. The requirement is at
   most 1.05.
 - ``monitor_overhead_ratio_no_scene``: the same for ``assembly_demo`` on the plain clock
-  (``MemoryWorld``): no physics, so the share of the events (each encoded as JSON once, as an
-  event log would) is as large as it gets; 20 episodes a repetition.
+  (``MemoryWorld``): no physics, so the share of the events (each made as for an event log, all
+  but the status events encoded as JSON at once) is as large as it gets; 20 episodes a repetition.
 - ``monitor_overhead_ratio_cpu``: as ``monitor_overhead_ratio``, in the process's CPU time (every
   thread's, the server's too) instead of wall time: steadier on a machine that is busy with
   other work, where wall times of a run swing by more than the monitor costs.
