@@ -76,6 +76,19 @@ class YSeq(list):
         return self.item_locs[index] if 0 <= index < len(self.item_locs) else self.loc
 
 
+def plain(value: Any) -> Any:
+    """``value`` with its mappings and sequences as plain ``dict`` and ``list`` (no locations).
+
+    >>> plain(load_yaml_text("a: [1, {b: 2}]", "f.yaml"))
+    {'a': [1, {'b': 2}]}
+    """
+    if isinstance(value, dict):
+        return {k: plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [plain(v) for v in value]
+    return value
+
+
 def location_of(value: Any, default: Location) -> Location:
     """The location of a mapping or sequence value, or ``default`` for a scalar."""
     return getattr(value, "loc", default)

@@ -34,19 +34,24 @@ The text and Graphviz views expand every subtree instance in place; the XML keep
 from __future__ import annotations
 
 import json
+import math
 import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import yaml
 
-from .build import _child_paths
-from .ports import REQUIRED, Port, parse_key, parse_ref
-from .registry import NodeType, Registry
-from .spec import NodeSpec, SubtreeDef, TreeSpec
+from hrc.errors import Diagnostic, Location, TreeError
 
-__all__ = ["to_btcpp", "to_dot", "to_text"]
+from .btcpp_rules import JSON_PREFIX, reads_as_key
+from .build import _child_paths
+from .ports import REQUIRED, TYPE_NAMES, Key, KeyMap, Port, parse_key, parse_ref
+from .registry import NodeType, Registry
+from .spec import NodeSpec, SubtreeDef, SubtreePort, TreeSpec
+
+__all__ = ["to_btcpp", "to_dot", "to_text", "to_yaml"]
 
 
 # -- the expanded tree shared by the text and Graphviz views -------------------------------------
@@ -302,24 +307,74 @@ BTCPP_RESERVED = {
     "SequenceStar",
     "TryCatch",
 }
-_XML_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
+_XML_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*")
 
 #: C++ type names shown in Groot2 for hrc port types; the others take any type.
-_CPP_TYPES = {str: "std::string", int: "int", float: "double", bool: "bool"}
-_ANY_CPP_TYPE = "BT::AnyTypeAllowed"
+CPP_TYPES = {str: "std::string", int: "int", float: "double", bool: "bool"}
+ANY_CPP_TYPE = "BT::AnyTypeAllowed"
+
+#: The marks of what hrc adds to a BT.CPP file so that the file reads back as the same tree. The
+#: main tree's root is ``<Sequence name="hrc_start">`` of the Script that writes the starting
+#: blackboard (``<Script name="hrc_blackboard">``) and then the tree's own root; a node that
+#: BT.CPP's check of a ReactiveSequence cannot see through (``<Action ID="...">``) is wrapped in a one-child
+#: ``<Sequence name="hrc_wrap">``, which passes its child's status through; ``<hrc>`` holds the
+#: tree file's other parts (scene, sections, description, keys declared without a value) as YAML.
+START_SEQUENCE = "hrc_start"
+START_WRITER = "hrc_blackboard"
+ID_WRAPPER = "hrc_wrap"
+SETTINGS = "hrc"
+_SCRIPT_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
-def _attr(value: Any) -> str:
-    """An XML attribute value: strings as they are, everything else as compact JSON."""
-    if isinstance(value, str):
-        return value
+def _json(value: Any) -> str:
     return json.dumps(value, separators=(",", ":"), ensure_ascii=False, default=str)
+
+
+def number_text(text: str) -> bool:
+    """Whether BT.CPP 4.9.1+ would store ``text``, given to a subtree port, as a number."""
+    if not text or text != text.strip():
+        return False
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _plain_string(text: str) -> bool:
+    """Whether YAML reads ``text``, unquoted, as that string (not a number, bool or null)."""
+    return _RESOLVER.resolve(yaml.ScalarNode, text, (True, False)) == _YAML_STR
+
+
+def literal_text(value: Any, port_type: Any = object) -> str:
+    """A literal port value as BT.CPP keeps it: never taken for a ``{key}``.
+
+    Numbers and booleans are written as themselves, strings as they are, lists and mappings as
+    BT.CPP's JSON form (``json:[1,2]``). A string that a port of any type would read back as
+    something else (``"7"``, ``"true"``, ``"json:..."``) is written as JSON too (``json:"7"``).
+
+    >>> literal_text({"emotion": "{emotion}"}), literal_text(0.5), literal_text("7"), literal_text("7", str)
+    ('json:{"emotion":"{emotion}"}', '0.5', 'json:"7"', '7')
+    """
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, str):
+        if parse_ref(value) is not None or port_type in (str, Key):
+            return value
+        if not _plain_string(value) or value.startswith(JSON_PREFIX) or reads_as_key(value):
+            return JSON_PREFIX + _json(value)
+        return value
+    return JSON_PREFIX + _json(value)
 
 
 def _key_attr(value: Any) -> str:
     """The value of a key-naming port, braced as BT.CPP writes a blackboard entry."""
     key = parse_key(value) if isinstance(value, str) else None
-    return "{" + key + "}" if key else _attr(value)
+    return "{" + key + "}" if key else literal_text(value)
 
 
 def _millis(seconds: Any) -> str | None:
@@ -354,11 +409,13 @@ def _builtin_attrs(spec: NodeSpec, node_type: NodeType) -> tuple[str, dict[str, 
         msec = _millis(params.get("seconds"))
         # a wait of "{key}" seconds stays a `wait`: Sleep's msec would read the key as milliseconds
         return None if msec is None else (BTCPP_BUILTINS[spec.type], {"msec": msec})
-    if spec.type == "always_failure":
-        return "AlwaysFailure", {}  # BT.CPP has no failure reasons
-    if not node_type.ports:
+    if not params:  # always_failure with a reason stays itself: BT.CPP has no failure reasons
         return BTCPP_BUILTINS[spec.type], {}
     return None
+
+
+def _refused(loc: Location, message: str, hint: str) -> TreeError:
+    return TreeError([Diagnostic(loc, message, hint)])
 
 
 class _BtcppWriter:
@@ -367,7 +424,7 @@ class _BtcppWriter:
         self.registry = registry
         self.models: dict[str, NodeType] = {}  # the types written as themselves
 
-    def node(self, spec: NodeSpec, parent: ET.Element) -> None:
+    def node(self, spec: NodeSpec, parent: ET.Element, parent_tag: str = "") -> None:
         node_type = self.registry.get(spec.type)
         subtree = self.tree.subtrees.get(spec.type) if node_type is None else None
         attrs: dict[str, str] = {}
@@ -377,7 +434,7 @@ class _BtcppWriter:
             ports = self.instance_ports(spec, subtree)
         elif node_type is None:
             tag = self.element_name(spec.type, "Action", attrs)
-            ports = {k: _attr(v) for k, v in spec.params.items()}
+            ports = {k: literal_text(v) for k, v in spec.params.items()}
         else:
             mapped = _builtin_attrs(spec, node_type) if spec.type in BTCPP_BUILTINS else None
             if mapped is not None:
@@ -388,13 +445,33 @@ class _BtcppWriter:
                 ports = {}
                 for pname, value in spec.params.items():
                     port = node_type.port(pname)
-                    ports[pname] = _key_attr(value) if port is not None and port.names_key else _attr(value)
+                    ports[pname] = self.port_text(spec, pname, port, value)
         if spec.name is not None:
             attrs["name"] = spec.name
         attrs.update(ports)
+        if parent_tag == "ReactiveSequence" and tag != spec.type and tag != "SubTree" and "ID" in attrs:
+            # BT.CPP's check of a ReactiveSequence's children looks their element names up as
+            # node IDs: `Action` is none. A one-child Sequence passes the child's status through.
+            parent = ET.SubElement(parent, "Sequence", {"name": ID_WRAPPER})
         element = ET.SubElement(parent, tag, attrs)
         for child in spec.children:
-            self.node(child, element)
+            self.node(child, element, tag)
+
+    @staticmethod
+    def port_text(spec: NodeSpec, pname: str, port: Port | None, value: Any) -> str:
+        if port is not None and port.names_key:
+            return _key_attr(value)
+        if port is not None and port.type is KeyMap:  # names to keys: kept literal as JSON
+            return JSON_PREFIX + _json(value)
+        text = literal_text(value, port.type if port is not None else object)
+        if isinstance(value, str) and parse_ref(value) is None and reads_as_key(text):
+            raise _refused(
+                spec.param_locs.get(pname, spec.loc),
+                f"port '{pname}' of '{spec.type}' is the text {value!r}, which BehaviorTree.CPP reads"
+                " as a blackboard key",
+                "write the key as {key} with no spaces around it, or a text that is not in braces",
+            )
+        return text
 
     @staticmethod
     def element_name(type_name: str, model_tag: str, attrs: dict[str, str]) -> str:
@@ -404,17 +481,48 @@ class _BtcppWriter:
         attrs["ID"] = type_name
         return model_tag
 
-    @staticmethod
-    def instance_ports(spec: NodeSpec, subtree: SubtreeDef) -> dict[str, str]:
+    def instance_ports(self, spec: NodeSpec, subtree: SubtreeDef) -> dict[str, str]:
         ports: dict[str, str] = {}
         for pname, port in subtree.ports.items():
             if pname in spec.params:
-                value = spec.params[pname]
-                ports[pname] = _key_attr(value) if port.direction == "out" else _attr(value)
+                value, loc = spec.params[pname], spec.param_locs.get(pname, spec.loc)
             elif port.direction == "in" and port.default is not REQUIRED:
                 # BT.CPP has no port defaults for subtrees: an unset port would have no value
-                ports[pname] = _attr(port.default)
+                value, loc = port.default, port.loc
+            else:
+                continue
+            if port.direction == "out":
+                ports[pname] = _key_attr(value)
+            else:
+                ports[pname] = self.subtree_literal(value, subtree, port, loc)
         return ports
+
+    def subtree_literal(self, value: Any, subtree: SubtreeDef, port: SubtreePort, loc: Location) -> str:
+        """A literal for a subtree port, typed as BT.CPP 4.9.1+ types it: a number-like text is
+        stored as an int (no dot) or a double, anything else as a string."""
+        if isinstance(value, str) and parse_ref(value) is None and number_text(value):
+            raise _refused(
+                loc,
+                f"the text {value!r} given to port '{port.name}' of subtree '{subtree.name}' would be read"
+                " by BehaviorTree.CPP (4.9.1 and later) as a number, not a text",
+                "pass it through the blackboard: give it a key under 'blackboard:' and pass '{key}'",
+            )
+        if isinstance(value, int) and not isinstance(value, bool) and self.wants_float(subtree, port):
+            return repr(float(value))  # `1` would be an int, refused by a double port
+        return literal_text(value, port.type)
+
+    def wants_float(self, subtree: SubtreeDef, port: SubtreePort) -> bool:
+        """Whether the subtree reads ``port`` as a number with a fraction (its type, or a reader's)."""
+        if port.type is float:
+            return True
+        ref = "{" + port.name + "}"
+        for spec in subtree.root.walk() if subtree.root is not None else ():
+            node_type = self.registry.get(spec.type)
+            for pname, value in spec.params.items():
+                inner = node_type.port(pname) if node_type is not None else None
+                if value == ref and inner is not None and inner.type is float:
+                    return True
+        return False
 
     def used_subtrees(self) -> list[SubtreeDef]:
         """The subtrees the main tree instantiates, directly or not (all of them when it has no root)."""
@@ -431,6 +539,43 @@ class _BtcppWriter:
                         pending.append(subtree.root)
         return [s for s in self.tree.subtrees.values() if s.name in used]
 
+    def start(self, parent: ET.Element) -> ET.Element:
+        """The Script that writes the starting blackboard, first in the hrc_start Sequence (or
+        ``parent`` itself when no key starts with a value)."""
+        values = {k: v for k, v in self.tree.blackboard.items() if v is not None}
+        if not values:
+            return parent
+        script: list[str] = []
+        for key, value in values.items():
+            text = _script_value(value)
+            if not _SCRIPT_KEY.fullmatch(key) or text is None:
+                raise _refused(
+                    self.tree.blackboard_locs.get(key, Location(self.tree.file, 1, 1)),
+                    f"BehaviorTree.CPP's Script cannot write the starting value of key {key!r}"
+                    + (" (a key of letters, digits and '_')" if text is not None else f" ({value!r})"),
+                    "name the key with letters, digits and '_' only, and give it a finite value",
+                )
+            script.append(f"{key} := {text}")
+        sequence = ET.SubElement(parent, "Sequence", {"name": START_SEQUENCE})
+        ET.SubElement(sequence, "Script", {"name": START_WRITER, "code": "; ".join(script)})
+        return sequence
+
+    def settings(self, parent: ET.Element) -> None:
+        """``<hrc>``: what the tree file says besides its trees, as YAML, when it says anything."""
+        data: dict[str, Any] = {}
+        if self.tree.description:
+            data["description"] = self.tree.description
+        if self.tree.scene is not None:
+            data["scene"] = self.tree.scene
+        unset = {k: None for k, v in self.tree.blackboard.items() if v is None}
+        if unset:
+            data["blackboard"] = unset
+        data.update(self.tree.section_sources)
+        if not data:
+            return
+        text = yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100, default_flow_style=None)
+        ET.SubElement(parent, SETTINGS, {"version": str(self.tree.version)}).text = "\n" + text
+
     def model(self, parent: ET.Element, subtrees: list[SubtreeDef]) -> None:
         models = ET.SubElement(parent, "TreeNodesModel")
         for name in sorted(self.models):
@@ -443,11 +588,27 @@ class _BtcppWriter:
             element = ET.SubElement(models, "SubTree", {"ID": subtree.name})
             for sport in subtree.ports.values():
                 attrs = {"name": sport.name}
+                if sport.type is not object:
+                    attrs["type"] = CPP_TYPES.get(sport.type, ANY_CPP_TYPE)
                 if sport.direction == "in" and sport.default is not REQUIRED:
-                    attrs["default"] = _attr(sport.default)
+                    attrs["default"] = self.subtree_literal(sport.default, subtree, sport, sport.loc)
                 if sport.doc:
                     attrs["description"] = sport.doc
                 ET.SubElement(element, "output_port" if sport.direction == "out" else "input_port", attrs)
+            if subtree.doc:
+                ET.SubElement(element, "description").text = subtree.doc
+
+
+def _script_value(value: Any) -> str | None:
+    """``value`` as a literal of BT.CPP's scripting language, or None when it has none."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int | float):
+        return literal_text(value) if math.isfinite(value) else None
+    if isinstance(value, str) and "'" not in value and not value.startswith(JSON_PREFIX):
+        return f"'{value}'"
+    # JSON, with the Script's string quote escaped: a text with a quote is JSON too
+    return "'" + (JSON_PREFIX + _json(value)).replace("'", "\\u0027") + "'"
 
 
 def _model_tag(node_type: NodeType) -> str:
@@ -457,9 +618,14 @@ def _model_tag(node_type: NodeType) -> str:
 
 
 def _port_model(port: Port) -> dict[str, str]:
-    attrs = {"name": port.name, "type": _CPP_TYPES.get(port.type, _ANY_CPP_TYPE)}
+    attrs = {"name": port.name, "type": CPP_TYPES.get(port.type, ANY_CPP_TYPE)}
     if not port.required and port.default is not None:
-        attrs["default"] = _key_attr(port.default) if port.names_key else _attr(port.default)
+        if port.names_key:
+            attrs["default"] = _key_attr(port.default)
+        elif port.type is KeyMap:
+            attrs["default"] = JSON_PREFIX + _json(port.default)
+        else:
+            attrs["default"] = literal_text(port.default, port.type)
     return attrs
 
 
@@ -472,16 +638,23 @@ def _unique_id(name: str, taken: set[str]) -> str:
 
 
 def to_btcpp(tree: TreeSpec, registry: Registry | None = None) -> str:
-    """BehaviorTree.CPP v4 XML of the tree, as Groot2 opens it.
+    """BehaviorTree.CPP v4 XML of the tree, as Groot2 opens it and BT.CPP 4.10 reads it.
 
     Built-ins map to the BT.CPP built-in of the same semantics (``selector`` is ``Fallback``,
     ``parallel: {success: one}`` is ``Parallel success_count="1" failure_count="N"``, times
     in seconds become ``msec``); every other type is written as an element of its own name and
-    declared with its ports in ``<TreeNodesModel>``. Key-naming ports are written ``{key}``.
+    declared with its ports in ``<TreeNodesModel>``. Key-naming ports are written ``{key}``;
+    lists, mappings and key mappings as BT.CPP's ``json:`` values, which it keeps literal.
     A subtree becomes a ``<BehaviorTree>`` of its own and each instance a ``<SubTree ID=..>``
-    whose attributes remap its ports; an input port left at its default is written with it. Each
-    subtree's ports are declared in ``<TreeNodesModel>`` as a ``<SubTree ID=..>`` model (direction,
-    default and doc as ``description``), so Groot2 knows them.
+    whose attributes remap its ports; an input port left at its default is written with it, and
+    a number is written as the type its readers expect (``1.0`` for a double). Each subtree's ports
+    are declared as a ``<SubTree ID=..>`` model (direction, default, doc as ``description``).
+    The starting blackboard is written by a leading ``Script``; the rest of the file (scene,
+    sections) is kept in ``<hrc>``, which BT.CPP ignores (see :data:`START_SEQUENCE`), so that
+    :func:`hrc.orchestrator.btcpp_import.read_btcpp` reads the file back as the same tree.
+
+    Raises :class:`~hrc.errors.TreeError`, located at the value, for what BT.CPP cannot hold as
+    hrc means it (a number-like text given to a subtree port).
     """
     registry = registry or Registry.default()
     writer = _BtcppWriter(tree, registry)
@@ -491,11 +664,81 @@ def to_btcpp(tree: TreeSpec, registry: Registry | None = None) -> str:
     root = ET.Element("root", {"BTCPP_format": "4"})
     if tree.root is not None:
         root.set("main_tree_to_execute", main_id)
-        writer.node(tree.root, ET.SubElement(root, "BehaviorTree", {"ID": main_id}))
+        main = ET.SubElement(root, "BehaviorTree", {"ID": main_id})
+        writer.node(tree.root, writer.start(main))
     for subtree in subtrees:
         element = ET.SubElement(root, "BehaviorTree", {"ID": subtree.name})
         if subtree.root is not None:
             writer.node(subtree.root, element)
     writer.model(root, subtrees)
+    writer.settings(root)
     ET.indent(root, space="  ")
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+# -- YAML ---------------------------------------------------------------------------------------
+def _node_data(spec: NodeSpec, registry: Registry) -> Any:
+    body: dict[str, Any] = {}
+    if spec.name is not None:
+        body["name"] = spec.name
+    body.update(spec.params)
+    if spec.children:
+        node_type = registry.get(spec.type)
+        one = node_type is not None and (node_type.kind == "decorator" or node_type.max_children == 1)
+        if one and len(spec.children) == 1:
+            body["child"] = _node_data(spec.children[0], registry)
+        else:
+            body["children"] = [_node_data(c, registry) for c in spec.children]
+    return {spec.type: body} if body else spec.type
+
+
+def _subtree_data(subtree: SubtreeDef, registry: Registry) -> dict[str, Any]:
+    data: dict[str, Any] = {}
+    if subtree.doc:
+        data["doc"] = subtree.doc
+    ports: dict[str, Any] = {}
+    for port in subtree.ports.values():
+        entry: dict[str, Any] = {}
+        if port.direction != "in":
+            entry["direction"] = port.direction
+        if port.type is not object:
+            entry["type"] = TYPE_NAMES[port.type]
+        if port.default is not REQUIRED:
+            entry["default"] = port.default
+        if port.doc:
+            entry["doc"] = port.doc
+        ports[port.name] = entry or None
+    if ports:
+        data["ports"] = ports
+    if subtree.root is not None:
+        data["root"] = _node_data(subtree.root, registry)
+    return data
+
+
+def to_yaml(tree: TreeSpec, registry: Registry | None = None) -> str:
+    """The tree as a YAML tree file (format version 1): what ``hrc convert FILE.xml --to yaml`` writes.
+
+    Shorthands come out in their long form and included subtrees are written into the file, so
+    the YAML reads back as the same tree (same nodes, ports and sections; same event log)::
+
+        from hrc.orchestrator import load_tree
+        from hrc.orchestrator.export import to_yaml
+
+        print(to_yaml(load_tree("groot_tree.xml")))
+    """
+    registry = registry or Registry.default()
+    data: dict[str, Any] = {"version": tree.version, "name": tree.name}
+    if tree.description:
+        data["description"] = tree.description
+    if tree.scene is not None:
+        data["scene"] = tree.scene
+    data.update(tree.section_sources)
+    if tree.blackboard:
+        data["blackboard"] = dict(tree.blackboard)
+    if tree.subtrees:
+        data["subtrees"] = {name: _subtree_data(s, registry) for name, s in tree.subtrees.items()}
+    if tree.root is not None:
+        data["root"] = _node_data(tree.root, registry)
+    head = f"# {tree.name}: converted by hrc from {Path(tree.file).name}\n"
+    body = yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100, default_flow_style=None)
+    return head + body

@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING, Any
 
 from hrc.errors import RegistryError
 
+from .btcpp_rules import btcpp_name, model_name_problem, port_name_problem
 from .carry import CarrySection
 from .node import Context
 from .ports import Port
@@ -136,12 +137,17 @@ class Registry:
             node_type = NodeType.from_class(node_type, source or "builtin")
         if node_type.kind not in KINDS:
             raise RegistryError(f"node type '{node_type.name}': kind must be one of {KINDS}")
+        problem = model_name_problem(node_type.name)
+        if problem is not None:  # the name is also the type's element in BehaviorTree.CPP XML
+            raise RegistryError(
+                f"node type name {node_type.name!r}: {problem}; did you mean '{btcpp_name(node_type.name)}'?"
+            )
         if node_type.name in self._types:
             other = self._types[node_type.name].source
             raise RegistryError(f"node type '{node_type.name}' is already registered (by {other})")
         seen: set[str] = set()
         for port in node_type.ports:
-            if port.name in RESERVED_PORTS or port.name in seen:
+            if port.name in RESERVED_PORTS or port.name in seen or port_name_problem(port.name):
                 raise RegistryError(f"node type '{node_type.name}': bad or repeated port name '{port.name}'")
             seen.add(port.name)
         self._types[node_type.name] = node_type

@@ -90,6 +90,8 @@ class TreeSpec:
     #: The values of the registered sections (``carry``, ``policies``, ...) by key; read one
     #: with its section's ``of(tree)`` (:class:`hrc.orchestrator.section.Section`).
     sections: dict[str, object] = field(default_factory=dict)
+    #: Each section as the file wrote it (plain YAML data), for exporters that carry it along.
+    section_sources: dict[str, Any] = field(default_factory=dict)
     includes: list[str] = field(default_factory=list)  # every file included, directly or not
     extra_keys: tuple[str, ...] = ()  # keys the caller promised to provide (`--set`, the API)
 

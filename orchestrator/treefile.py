@@ -19,8 +19,10 @@ from pathlib import Path
 from typing import Any
 
 from hrc.errors import Diagnostic, Location, TreeError, did_you_mean, shown
-from hrc.source import YMap, YSeq, load_yaml_file, load_yaml_text, location_of
+from hrc.source import YMap, YSeq, load_yaml_file, load_yaml_text, location_of, plain
 
+from .btcpp_import import load_btcpp_file
+from .btcpp_rules import btcpp_name, model_name_problem, port_name_problem
 from .ports import KEY_PATTERN, REQUIRED, TYPE_NAMES, parse_key, type_matches
 from .registry import Registry
 from .section import top_level_keys
@@ -41,7 +43,7 @@ def builtin_trees_dir() -> Path:
 def find_tree(name_or_path: str) -> Path:
     """A tree file by path, or a shipped tree by name (``assembly_demo`` or ``assembly_demo.yaml``)."""
     path = Path(name_or_path)
-    if path.exists() or (path.suffix in (".yaml", ".yml") and os.sep in name_or_path):
+    if path.exists() or (path.suffix in (".yaml", ".yml", ".xml") and os.sep in name_or_path):
         return path
     shipped = builtin_trees_dir()
     for candidate in (shipped / name_or_path, shipped / f"{name_or_path}.yaml"):
@@ -83,7 +85,10 @@ class _Reader:
         if real in self.loaded:
             return self.loaded[real]
         try:
-            doc = load_yaml_file(path, display)
+            if path.suffix.lower() == ".xml":  # BehaviorTree.CPP v4, as Groot2 saves it
+                doc = load_btcpp_file(path, display, self.registry)
+            else:
+                doc = load_yaml_file(path, display)
         except TreeError as exc:
             self.diagnostics.extend(exc.diagnostics)
             return None
@@ -116,7 +121,16 @@ class _Reader:
                 f"unsupported version {shown(repr(version))}",
                 "this hrc reads tree format version " + ", ".join(str(v) for v in SUPPORTED_VERSIONS),
             )
-        name = self.string(doc, "name", default=Path(display).stem)
+        name = self.string(doc, "name")
+        problem = model_name_problem(name) if name else None
+        if name and problem is not None:  # the name is the tree's ID in BehaviorTree.CPP XML
+            self.error(
+                doc.where("name"),
+                f"tree name {shown(repr(name))}: {problem}",
+                f"did you mean '{btcpp_name(name)}'?",
+            )
+        if not name:  # a file's stem is the name, with what BT.CPP refuses in a name made '_'
+            name = btcpp_name(Path(display).stem)
         spec = TreeSpec(
             file=display,
             name=name or Path(display).stem,
@@ -167,6 +181,7 @@ class _Reader:
         for section in self.registry.sections():
             if doc.get(section.key) is None:
                 continue
+            spec.section_sources[section.key] = plain(doc[section.key])
             value = section.read(doc[section.key], doc.where(section.key), spec, self)
             if value is not None:
                 spec.sections[section.key] = value
@@ -274,6 +289,12 @@ class _Reader:
             loc = ports.key_locs[pname]
             if not isinstance(pname, str) or parse_key(pname) != pname:
                 self.error(loc, f"bad port name {shown(repr(pname))}")
+                continue
+            problem = port_name_problem(pname)
+            if problem is not None:  # BT.CPP would drop the port (a dot) or refuse the file
+                self.error(
+                    loc, f"port name {shown(repr(pname))}: {problem}", f"did you mean '{btcpp_name(pname)}'?"
+                )
                 continue
             port = SubtreePort(name=pname, loc=loc)
             if pbody is None:  # a port with nothing said about it: an input without a default
