@@ -267,6 +267,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", choices=("text", "dot", "btcpp"), default="text")
     p.add_argument("--out", metavar="FILE", help="write to FILE instead of the terminal")
 
+    p = sub.add_parser(
+        "convert", help="convert a tree between YAML and BehaviorTree.CPP v4 XML (Groot2's format)"
+    )
+    p.add_argument("tree", help="a tree file (.yaml or .xml) or the name of a shipped tree")
+    p.add_argument("--to", choices=("yaml", "btcpp"), required=True, help="the format to write")
+    p.add_argument("--out", metavar="FILE", help="write to FILE instead of the terminal")
+    p.add_argument(
+        "--allow-include-outside",
+        action="store_true",
+        help="let the tree include files outside its folder and the shipped trees",
+    )
+
     p = sub.add_parser("list", help="list the node types and their ports")
     p.add_argument("--json", action="store_true", help="machine-readable output")
 
@@ -461,6 +473,16 @@ def cmd_show(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_convert(args: argparse.Namespace) -> int:
+    """``hrc convert FILE --to yaml|btcpp``: the tree validated, then written in the other format."""
+    from . import export
+
+    tree = load_tree(args.tree, allow_outside=args.allow_include_outside)
+    render = {"yaml": export.to_yaml, "btcpp": export.to_btcpp}[args.to]
+    _write_text(args.out, render(tree))
+    return EXIT_OK
+
+
 def cmd_list(args: argparse.Namespace) -> int:
     registry = Registry.default()
     kinds = policy_kinds()
@@ -560,6 +582,7 @@ COMMANDS = {
     "run": cmd_run,
     "validate": cmd_validate,
     "show": cmd_show,
+    "convert": cmd_convert,
     "list": cmd_list,
     "schema": cmd_schema,
     "experiment": cmd_experiment,
