@@ -40,7 +40,7 @@ import yaml
 
 from hrc.errors import Diagnostic, FileError, Location, TreeError, did_you_mean
 from hrc.files import read_bytes
-from hrc.source import MAX_FILE_BYTES, YMap, YSeq, load_yaml_text
+from hrc.source import MAX_DEPTH, MAX_FILE_BYTES, YMap, YSeq, load_yaml_text
 
 from .btcpp_rules import JSON_PREFIX
 from .export import BTCPP_BUILTINS, BTCPP_RESERVED, ID_WRAPPER, SETTINGS, START_SEQUENCE, START_WRITER
@@ -105,6 +105,8 @@ def _parse_xml(data: bytes, file: str) -> _Element:
             if found is not None:
                 attr_locs[name] = loc_of(offset + found.end())
         element = _Element(tag, dict(attrs), loc_of(offset), attr_locs)
+        if len(stack) >= MAX_DEPTH:  # as for YAML: no tree is that deep, and reading it would recurse
+            raise _Refused(offset, f"elements nested deeper than {MAX_DEPTH}")
         (stack[-1].children if stack else top).append(element)
         stack.append(element)
 
@@ -126,7 +128,8 @@ def _parse_xml(data: bytes, file: str) -> _Element:
     try:
         parser.Parse(data, True)
     except _Refused as exc:
-        raise TreeError([Diagnostic(loc_of(exc.offset), exc.message, "remove the <!DOCTYPE ...>")]) from None
+        hint = "remove the <!DOCTYPE ...>" if "DTD" in exc.message else None
+        raise TreeError([Diagnostic(loc_of(exc.offset), exc.message, hint)]) from None
     except xml.parsers.expat.ExpatError as exc:
         where = Location(file, exc.lineno, exc.offset + 1)
         message = xml.parsers.expat.ErrorString(exc.code)

@@ -343,6 +343,10 @@ BAD_IMPORTS = [
 ]
 
 
+DEEP = H + "<Inverter>" * 100 + "<AlwaysSuccess/>" + "</Inverter>" * 100 + T
+BAD_IMPORTS.append((DEEP, "1:", "deeper than"))
+
+
 @pytest.mark.parametrize(("text", "where", "words"), BAD_IMPORTS, ids=[w for _, _, w in BAD_IMPORTS])
 def test_import_refuses_what_has_no_meaning_in_hrc_at_its_place(tmp_path, capsys, text, where, words):
     path = xml_file(tmp_path, text)

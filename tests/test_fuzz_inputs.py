@@ -27,9 +27,13 @@ from hypothesis import strategies as st
 from hrc.errors import HrcError, InputError, LocatedError
 from hrc.orchestrator.cli import _parse_set
 from hrc.orchestrator.hri.participant import open_participant, profiles_dir
-from hrc.orchestrator.treefile import builtin_trees_dir, load_tree_text
+from hrc.orchestrator.treefile import builtin_trees_dir, load_tree, load_tree_text
 
 TREES = {p.name: p.read_text(encoding="utf-8") for p in sorted(builtin_trees_dir().glob("*.yaml"))}
+XML_TREES = {
+    p.name: p.read_text(encoding="utf-8")
+    for p in sorted((Path(__file__).resolve().parent / "data" / "btcpp").glob("*.xml"))
+}
 PROFILES = {p.name: p.read_text(encoding="utf-8") for p in sorted(profiles_dir().glob("*.yaml"))}
 
 QUICK = settings(
@@ -147,6 +151,40 @@ def assert_located(exc: BaseException, file: str) -> None:
         assert str(d).isprintable() or all(line.isprintable() for line in str(d).split("\n")), d
 
 
+XML_TEXT = [
+    "<", ">", "</", "/>", "&", "&amp;", "&#0;", "<!DOCTYPE x>", '"', "'", "=", "json:", "json:{", "{", "}",
+    "<Sequence>", "</Sequence>", "<SubTree ID='x'/>", "_skipIf='1' ", " msec='x' ", "<hrc>", "\x00",
+]  # fmt: skip
+
+
+@st.composite
+def xml_mutation(draw: st.DrawFn, text: str) -> str:
+    """``text`` with a few pieces of XML (or of nothing) inserted, replaced or deleted."""
+    for _ in range(draw(st.integers(1, 4))):
+        at = draw(st.integers(0, len(text)))
+        piece = draw(st.one_of(st.sampled_from(XML_TEXT), st.sampled_from(NASTY_TEXT), st.text(max_size=6)))
+        cut = draw(st.integers(0, 12))
+        text = text[:at] + piece + text[at + cut :]
+    return text
+
+
+def mutated_xml() -> st.SearchStrategy[tuple[str, str]]:
+    names = st.sampled_from(sorted(XML_TREES))
+    return names.flatmap(lambda n: st.tuples(st.just(n), xml_mutation(XML_TREES[n])))
+
+
+_XML_DIR = tempfile.TemporaryDirectory(prefix="hrc-fuzz-xml-")
+
+
+def check_xml_tree(name: str, text: str) -> None:
+    path = Path(_XML_DIR.name) / name
+    path.write_text(text, encoding="utf-8", errors="surrogatepass")
+    try:
+        load_tree(path)
+    except HrcError as exc:
+        assert_located(exc, name)
+
+
 def check_tree(name: str, text: str) -> None:
     try:
         load_tree_text(text, name, base_dir=builtin_trees_dir())
@@ -192,6 +230,14 @@ def test_mutated_trees_load_or_say_where(case: tuple[str, str]) -> None:
     check_tree(*case)
 
 
+@settings(QUICK, max_examples=100)
+@given(
+    st.sampled_from(sorted(XML_TREES)).flatmap(lambda n: st.tuples(st.just(n), xml_mutation(XML_TREES[n])))
+)
+def test_mutated_xml_trees_load_or_say_where(case: tuple[str, str]) -> None:
+    check_xml_tree(*case)
+
+
 @settings(QUICK, max_examples=60)
 @given(mutated(PROFILES))
 def test_mutated_profiles_load_or_say_where(case: tuple[str, str]) -> None:
@@ -209,6 +255,13 @@ def test_set_values_parse_or_are_refused(text: str) -> None:
 @given(mutated(TREES))
 def test_fuzz_trees_long(case: tuple[str, str]) -> None:
     check_tree(*case)
+
+
+@pytest.mark.fuzz
+@settings(LONG, max_examples=5_000)
+@given(mutated_xml())
+def test_fuzz_xml_trees_long(case: tuple[str, str]) -> None:
+    check_xml_tree(*case)
 
 
 @pytest.mark.fuzz
