@@ -344,7 +344,7 @@ BAD_IMPORTS = [
 
 
 DEEP = H + "<Inverter>" * 100 + "<AlwaysSuccess/>" + "</Inverter>" * 100 + T
-BAD_IMPORTS.append((DEEP, "1:", "deeper than"))
+BAD_IMPORTS.append((DEEP, "1:665", "deeper than"))
 
 
 @pytest.mark.parametrize(("text", "where", "words"), BAD_IMPORTS, ids=[w for _, _, w in BAD_IMPORTS])
