@@ -56,14 +56,28 @@ class World(Protocol):
         return {"world": type(self).__name__, "control_period_s": self.control_period_s}
 
 
+#: The names of ``record_video``'s ``quality`` (``hrc run --video-quality``), fastest first.
+VIDEO_QUALITIES = ("fast", "default", "high")
+
+
 @runtime_checkable
 class WatchableWorld(World, Protocol):
     """A world a person can watch: a video of the run, or a viewer window (the MuJoCo world is one)."""
 
-    def record_video(self, path: str, fps: int = 30, camera: str = "overview") -> None:
-        """Record the run from now on into the mp4 file ``path``, seen by ``camera``; raises an
-        :class:`InputError` when this machine cannot render or encode (saying what to install)
-        or the scene has no such camera."""
+    def record_video(
+        self,
+        path: str,
+        fps: int = 30,
+        camera: str = "overview",
+        quality: str = "default",
+        size: tuple[int, int] = (640, 480),
+        on_frame: Callable[[float], None] | None = None,
+    ) -> None:
+        """Record the run from now on into the mp4 file ``path``, seen by ``camera``, ``size``
+        (width, height) pixels at ``fps`` frames per simulated second, drawn at ``quality``
+        (``fast``, ``default`` or ``high``: the world says what each means); ``on_frame(time_s)``
+        is called after each frame. Raises an :class:`InputError` when this machine cannot render
+        or encode (saying what to install), the scene has no such camera, or a setting is bad."""
         ...
 
     def open_viewer(self) -> None:

@@ -37,7 +37,7 @@ held parts carried rigidly — for long learning runs), then moves the person's 
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -65,7 +65,7 @@ from .physics import Physics, WorldParts
 from .robot import load_robot_spec
 from .scene_model import SceneModel
 from .slips import Slips
-from .video import VideoError, VideoRecorder, Viewer  # imageio and the viewer load on first use
+from .video import VideoError, VideoRecorder, VideoSettings, Viewer  # imageio, the viewer: on use
 
 #: The physics backends by the name ``physics=`` takes.
 BACKENDS: dict[str, type[Physics]] = {"dynamic": DynamicPhysics, "kinematic": KinematicPhysics}
@@ -418,15 +418,27 @@ class MujocoWorld:
     def tape(self, tape: list[tuple[np.ndarray, ...]] | None) -> None:
         self.backend.tape = tape
 
-    def record_video(self, path: str | Path, fps: int = 30, camera: str = "overview") -> None:
-        """Render every run of this world offscreen into an mp4 at ``path``, seen by ``camera``."""
+    def record_video(
+        self,
+        path: str | Path,
+        fps: int = 30,
+        camera: str = "overview",
+        quality: str = "default",
+        size: tuple[int, int] = (640, 480),
+        on_frame: Callable[[float], None] | None = None,
+    ) -> None:
+        """Render every run of this world offscreen into an mp4 at ``path``, seen by ``camera``,
+        ``size`` (width, height) pixels at ``fps`` frames per simulated second, drawn at
+        ``quality`` (a name of :data:`~hrc.scenes.video.QUALITIES`); ``on_frame(time_s)`` is
+        called after each frame. :attr:`recorder` has the frames' count and timings."""
         cameras = [self.model.camera(i).name for i in range(self.model.ncam)]
         if camera not in cameras:
             raise SceneError(
                 f"scene '{self.scene_path.stem}' has no camera '{camera}'; its cameras: {', '.join(cameras)}"
             )
         try:
-            self.recorder = VideoRecorder(self, path, fps=fps, camera=camera)
+            settings = VideoSettings(width=size[0], height=size[1], fps=fps, quality=quality)
+            self.recorder = VideoRecorder(self, path, settings, camera=camera, on_frame=on_frame)
         except VideoError as exc:
             raise SceneError(str(exc)) from None
 
