@@ -4,6 +4,7 @@
 
     hrc run                              # the default tree, headless
     hrc run trees/assembly_demo.yaml --episodes 3 --seed 7 --log events.jsonl --report report.json
+    hrc run --video run.mp4 --video-quality high --video-size 1280x720   # needs '.[video]'
     hrc validate trees/*.yaml            # FILE:LINE:COL: error: ... ; exit code 2 on any problem
     hrc show trees/assembly_demo.yaml --format btcpp > demo.xml    # open it in Groot2
     hrc list --json
@@ -22,7 +23,7 @@ import json
 import logging
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -51,7 +52,7 @@ from .spec import TreeSpec
 from .stopping import STOP, Stopped
 from .treefile import load_tree, shipped_trees
 from .validation import blackboard_keys
-from .world import MemoryWorld, WatchableWorld, World, WorldError, open_world
+from .world import VIDEO_QUALITIES, MemoryWorld, WatchableWorld, World, WorldError, open_world
 
 DEFAULT_TREE = "pick_and_handover"
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -143,6 +144,31 @@ def _positive_float(text: str) -> float:
     return value
 
 
+MIN_VIDEO_SIDE, MAX_VIDEO_SIDE, MAX_VIDEO_FPS = 16, 4096, 240  # as hrc.scenes.video checks them
+
+
+def _video_size(text: str) -> tuple[int, int]:
+    """``WIDTHxHEIGHT`` in pixels, both even (H.264 in yuv420p halves the colour planes)."""
+    width, sep, height = text.lower().partition("x")
+    if not sep or not width.isdigit() or not height.isdigit():
+        raise argparse.ArgumentTypeError(
+            f"expected WIDTHxHEIGHT in pixels like 640x480, got {shown(repr(text))}"
+        )
+    size = int(width), int(height)
+    if not all(MIN_VIDEO_SIDE <= side <= MAX_VIDEO_SIDE and side % 2 == 0 for side in size):
+        raise argparse.ArgumentTypeError(
+            f"expected even sides from {MIN_VIDEO_SIDE} to {MAX_VIDEO_SIDE} pixels, got {shown(text)}"
+        )
+    return size
+
+
+def _video_fps(text: str) -> int:
+    value = _positive_int(text)
+    if value > MAX_VIDEO_FPS:
+        raise argparse.ArgumentTypeError(f"expected at most {MAX_VIDEO_FPS} frames a second, got {value}")
+    return value
+
+
 def _parse_set(items: Sequence[str]) -> dict[str, Any]:
     """``KEY=VALUE`` pairs; VALUE is read as a YAML value (``3``, ``true``, ``[a, b]``, ``text``)."""
     out: dict[str, Any] = {}
@@ -229,6 +255,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--video", metavar="FILE.mp4", help="render the run offscreen to an mp4 video")
     p.add_argument(
         "--camera", default="overview", help="the scene's camera the video is seen by (default overview)"
+    )
+    p.add_argument(
+        "--video-quality",
+        choices=VIDEO_QUALITIES,
+        help="how the video's frames are drawn: fast (no shadows), default (shadows, about 60 ms a "
+        "640x480 frame or less on 2 CPU cores), high (the scene's full look, about 3x slower)",
+    )
+    p.add_argument(
+        "--video-size", type=_video_size, metavar="WxH", help="the video's size in pixels (default 640x480)"
+    )
+    p.add_argument(
+        "--video-fps",
+        type=_video_fps,
+        metavar="N",
+        help="frames per simulated second of the video (default 30)",
     )
     p.add_argument("--viewer", action="store_true", help="watch the run in MuJoCo's viewer (needs a display)")
     p.add_argument(
@@ -333,11 +374,18 @@ def _say(line: str) -> None:
         pass
 
 
-def _world_for(tree: TreeSpec, args: argparse.Namespace) -> World:
+def _world_for(tree: TreeSpec, args: argparse.Namespace, on_frame: Callable[[float], None]) -> World:
     """The world a run happens in: the tree's scene (or --scene) in MuJoCo, else a plain clock."""
     scene = args.scene or tree.scene
     if args.camera != "overview" and not args.video:
         raise UsageError("--camera picks the camera of a --video; give --video FILE.mp4 too")
+    for flag, value in (
+        ("--video-quality", args.video_quality),
+        ("--video-size", args.video_size),
+        ("--video-fps", args.video_fps),
+    ):
+        if value is not None and not args.video:
+            raise UsageError(f"{flag} is a setting of a --video; give --video FILE.mp4 too")
     if scene is None:
         for flag, value in (("--video", args.video), ("--viewer", args.viewer)):
             if value:
@@ -356,7 +404,14 @@ def _world_for(tree: TreeSpec, args: argparse.Namespace) -> World:
         if args.video:
             if not args.video.endswith(".mp4"):
                 raise UsageError(f"--video writes an mp4 file, got {args.video!r}")
-            world.record_video(args.video, camera=args.camera)
+            world.record_video(
+                args.video,
+                fps=args.video_fps or 30,
+                camera=args.camera,
+                quality=args.video_quality or "default",
+                size=args.video_size or (640, 480),
+                on_frame=on_frame,
+            )
         if args.viewer:
             world.open_viewer()
     except HrcError as exc:  # the world says why it cannot record or show
@@ -387,12 +442,13 @@ def _run(args: argparse.Namespace) -> int:
     if args.report is not None:  # a report that cannot be written is refused before the run, not after
         writable_target(args.report, "report")
     on_episode = None if args.quiet else (lambda r: _say(_episode_line(r)))
+    frames: list[float] = []  # the simulated time of each video frame
     log_stream = None
     log_closed_error: str | None = None
     try:
         if args.log is not None:
             log_stream = open_stream(args.log, "log")
-        world = _world_for(tree, args)
+        world = _world_for(tree, args, frames.append)
         runner = Runner(
             tree,
             world=world,
@@ -416,6 +472,12 @@ def _run(args: argparse.Namespace) -> int:
     if result.log_error is None and log_closed_error is not None:
         result.log_error = log_closed_error
     summary = result.report()["summary"]
+    if args.video and not args.quiet:
+        (width, height), fps = args.video_size or (640, 480), args.video_fps or 30
+        _say(
+            f"video {args.video}: {len(frames)} frames, {width}x{height} at {fps} fps,"
+            f" {args.video_quality or 'default'} quality"
+        )
     _say(
         f"{tree.name}: {summary['succeeded']}/{summary['episodes']} episodes succeeded"
         f" (seed {args.seed}, {summary['sim_time_s']:.2f} s simulated)"

@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import mujoco
 import numpy as np
 import pytest
 
 from hrc.errors import VideoError
+from hrc.orchestrator.cli import main
 from hrc.orchestrator.world import VIDEO_QUALITIES
 from hrc.scenes.video import QUALITIES, FrameRenderer, RenderQuality, VideoSettings
 from hrc.scenes.world import MujocoWorld
@@ -87,3 +91,65 @@ def test_the_renderer_without_the_named_camera_uses_the_free_camera():
     finally:
         renderer.close()
         world.close()
+
+
+def _probe(path) -> tuple[int, int, int, float]:
+    """Frames, width, height and frame rate of an mp4, decoded in a process of its own."""
+    probe = (
+        "import sys, imageio.v2 as io; r = io.get_reader(sys.argv[1], format='FFMPEG');"
+        "fs = [f for f in r]; print(len(fs), fs[0].shape[1], fs[0].shape[0], r.get_meta_data()['fps'])"
+    )
+    out = subprocess.run([sys.executable, "-c", probe, str(path)], capture_output=True, text=True, check=True)
+    frames, width, height, fps = out.stdout.split()
+    return int(frames), int(width), int(height), float(fps)
+
+
+def test_video_options_give_the_asked_size_rate_and_frames(capsys, tmp_path):
+    tree = tmp_path / "wait.yaml"
+    tree.write_text("version: 1\nscene: workcell_demo\nroot:\n  wait: {seconds: 1.5}\n")
+    video = tmp_path / "wait.mp4"
+    argv = ["run", str(tree), "--video", str(video), "--video-size", "320x240", "--video-fps", "12"]
+    code = main([*argv, "--video-quality", "fast", "--physics", "kinematic"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    # a frame at t = 0 and one every 1/12 s of the 1.5 s simulated: 1 + 1.5 * 12
+    assert f"video {video}: 19 frames, 320x240 at 12 fps, fast quality" in out
+    assert _probe(video) == (19, 320, 240, 12.0)
+    assert err == ""  # stderr is no terminal here: no progress bar
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (
+            ["--video-size", "641x480"],
+            "argument --video-size: expected even sides from 16 to 4096 pixels, got 641x480",
+        ),
+        (
+            ["--video-size", "640*480"],
+            "argument --video-size: expected WIDTHxHEIGHT in pixels like 640x480, got '640*480'",
+        ),
+        (["--video-size", "8192x4096"], "expected even sides from 16 to 4096 pixels, got 8192x4096"),
+        (["--video-fps", "0"], "argument --video-fps: expected a number >= 1, got 0"),
+        (["--video-fps", "1000"], "argument --video-fps: expected at most 240 frames a second, got 1000"),
+        (["--video-fps", "2.5"], "argument --video-fps: expected a whole number, got '2.5'"),
+        (["--video-quality", "ultra"], "argument --video-quality: invalid choice: 'ultra'"),
+    ],
+)
+def test_bad_video_option_values_exit_2_naming_the_value(capsys, tmp_path, args, message):
+    try:
+        code = main(["run", "--video", str(tmp_path / "x.mp4"), *args])
+    except SystemExit as exc:
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and "Traceback" not in err
+    assert not (tmp_path / "x.mp4").exists()
+
+
+@pytest.mark.parametrize(
+    "flag, value", [("--video-size", "320x240"), ("--video-fps", "10"), ("--video-quality", "fast")]
+)
+def test_a_video_setting_without_a_video_exits_2(capsys, flag, value):
+    code = main(["run", flag, value])
+    err = capsys.readouterr().err
+    assert code == 2 and f"{flag} is a setting of a --video; give --video FILE.mp4 too" in err
