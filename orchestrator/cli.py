@@ -11,6 +11,9 @@
     hrc schema --out hrc-tree.schema.json
     hrc experiment erao --out results/erao --quick   # a paper's protocol (erao, eirl, mrlc)
 
+Progress bars (tqdm) go to stderr only when it is a terminal: ``hrc run`` with several episodes
+or a video, and ``hrc experiment``.
+
 Exit codes: 0 success; 1 an episode failed; 2 invalid input or usage, or a file that cannot be
 written; 130 interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM), 129 hung up (SIGHUP): the
 tree was halted, the episode closed in the log and the report still written.
@@ -23,9 +26,11 @@ import json
 import logging
 import os
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
+
+from tqdm import tqdm
 
 from hrc.errors import (
     HrcError,
@@ -374,7 +379,60 @@ def _say(line: str) -> None:
         pass
 
 
-def _world_for(tree: TreeSpec, args: argparse.Namespace, on_frame: Callable[[float], None]) -> World:
+class RunProgress:
+    """The bars of ``hrc run`` on stderr (tqdm): the episodes done, with several, and the video's
+    frames and simulated seconds, with ``--video``. A bar draws only when its file is a terminal
+    (tqdm's ``disable=None``), so logs, pipes and CI output get none of it; ``options`` go to
+    tqdm (a test gives ``file=io.StringIO(), disable=False``)::
+
+        progress = RunProgress(episodes=3, video=True)
+        progress.frame(0.033)                 # after each video frame: its simulated time
+        progress.say("episode 0: SUCCESS ...")  # a line on stdout, above the bars
+        progress.episode_done()
+        progress.close()
+    """
+
+    def __init__(self, episodes: int, video: bool, **options: Any):
+        common: dict[str, Any] = {"file": sys.stderr, "disable": None, "leave": False, "dynamic_ncols": True}
+        common.update(options)
+        self.frames = 0
+        self.episodes = (
+            tqdm(total=episodes, desc="episodes", unit=" episodes", **common) if episodes > 1 else None
+        )
+        self.video = (
+            tqdm(
+                desc="video",
+                unit=" frames",
+                bar_format="{desc}: {n_fmt}{unit}{postfix} [{elapsed}, {rate_fmt}]",
+                **common,
+            )
+            if video
+            else None
+        )
+
+    def frame(self, time_s: float) -> None:
+        """A video frame of simulated time ``time_s`` was rendered."""
+        self.frames += 1
+        if self.video is not None:
+            self.video.set_postfix_str(f"{time_s:.2f} s simulated", refresh=False)
+            self.video.update(1)
+
+    def episode_done(self) -> None:
+        if self.episodes is not None:
+            self.episodes.update(1)
+
+    def say(self, line: str) -> None:
+        """Print a line on stdout, the bars cleared first and drawn again below it."""
+        with tqdm.external_write_mode(file=sys.stdout):
+            _say(line)
+
+    def close(self) -> None:
+        for bar in (self.video, self.episodes):
+            if bar is not None:
+                bar.close()
+
+
+def _world_for(tree: TreeSpec, args: argparse.Namespace, progress: RunProgress) -> World:
     """The world a run happens in: the tree's scene (or --scene) in MuJoCo, else a plain clock."""
     scene = args.scene or tree.scene
     if args.camera != "overview" and not args.video:
@@ -410,7 +468,7 @@ def _world_for(tree: TreeSpec, args: argparse.Namespace, on_frame: Callable[[flo
                 camera=args.camera,
                 quality=args.video_quality or "default",
                 size=args.video_size or (640, 480),
-                on_frame=on_frame,
+                on_frame=progress.frame,
             )
         if args.viewer:
             world.open_viewer()
@@ -441,14 +499,19 @@ def _run(args: argparse.Namespace) -> int:
             raise UsageError(f"cannot write {path}: folder {Path(path).parent} does not exist")
     if args.report is not None:  # a report that cannot be written is refused before the run, not after
         writable_target(args.report, "report")
-    on_episode = None if args.quiet else (lambda r: _say(_episode_line(r)))
-    frames: list[float] = []  # the simulated time of each video frame
+    progress = RunProgress(args.episodes, video=bool(args.video))
+
+    def on_episode(result: EpisodeResult) -> None:
+        progress.episode_done()
+        if not args.quiet:
+            progress.say(_episode_line(result))
+
     log_stream = None
     log_closed_error: str | None = None
     try:
         if args.log is not None:
             log_stream = open_stream(args.log, "log")
-        world = _world_for(tree, args, frames.append)
+        world = _world_for(tree, args, progress)
         runner = Runner(
             tree,
             world=world,
@@ -464,6 +527,7 @@ def _run(args: argparse.Namespace) -> int:
         except PolicyStateError as exc:
             raise UsageError(str(exc)) from None
     finally:
+        progress.close()
         if log_stream is not None:
             try:
                 log_stream.close()  # a buffered log flushes here: a full disk shows here too
@@ -475,7 +539,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.video and not args.quiet:
         (width, height), fps = args.video_size or (640, 480), args.video_fps or 30
         _say(
-            f"video {args.video}: {len(frames)} frames, {width}x{height} at {fps} fps,"
+            f"video {args.video}: {progress.frames} frames, {width}x{height} at {fps} fps,"
             f" {args.video_quality or 'default'} quality"
         )
     _say(
@@ -566,13 +630,40 @@ def cmd_schema(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _progress_bar(stage: str, fraction: float) -> None:
-    """One line on stderr, redrawn in place: ``[#######-------------]  35% pre-training``."""
-    width = 30
-    filled = round(width * max(0.0, min(1.0, fraction)))
-    line = f"[{'#' * filled}{'-' * (width - filled)}] {fraction * 100:3.0f}% {stage}"
-    sys.stderr.write("\r" + line.ljust(72))
-    sys.stderr.flush()
+class ExperimentProgress:
+    """The bar of ``hrc experiment`` on stderr (tqdm), fed the experiment's ``progress(stage,
+    fraction)`` calls: ``pre-training:  35%|███▌      | [00:10<00:19]``. Quiet when stderr is not a
+    terminal; ``options`` go to tqdm::
+
+        progress = ExperimentProgress()
+        run_experiment("erao", out, progress=progress)
+        progress.close()
+    """
+
+    STEPS = 1000  # the bar's resolution: a fraction is rounded to a thousandth
+
+    def __init__(self, **options: Any):
+        settings: dict[str, Any] = {
+            "file": sys.stderr,
+            "disable": None,
+            "leave": True,
+            "dynamic_ncols": True,
+            "bar_format": "{l_bar}{bar}| [{elapsed}<{remaining}]",
+        }
+        settings.update(options)
+        self.bar = tqdm(total=self.STEPS, **settings)
+        self.stage, self.done = "", 0  # kept here: a disabled tqdm keeps no description
+
+    def __call__(self, stage: str, fraction: float) -> None:
+        if stage != self.stage:
+            self.stage = stage
+            self.bar.set_description_str(stage, refresh=False)
+        done = round(self.STEPS * max(0.0, min(1.0, fraction)))
+        self.bar.update(done - self.done)
+        self.done = done
+
+    def close(self) -> None:
+        self.bar.close()
 
 
 def _seed_range(seeds: list[int]) -> str:
@@ -593,6 +684,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     except OSError as exc:
         raise UsageError(f"cannot create {args.out}: {exc.strerror}") from None
     stopped: Stopped | None = None
+    progress = ExperimentProgress()
     try:
         with STOP.handling(immediate=True):  # each run closes its episode, then the experiment stops
             figures = run_experiment(
@@ -600,14 +692,14 @@ def cmd_experiment(args: argparse.Namespace) -> int:
                 out,
                 quick=args.quick,
                 seed=args.seed,
-                progress=_progress_bar,
+                progress=progress,
                 seeds=args.seeds,
                 participants=args.participants,
             )
     except Stopped as stop:
         stopped = stop
     finally:
-        sys.stderr.write("\n")
+        progress.close()
     if stopped is not None:
         print(f"hrc: experiment {args.name} {stopped.reason} ({stopped.signal_name})", file=sys.stderr)
         return stopped.exit_code
