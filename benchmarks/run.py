@@ -46,6 +46,7 @@ BENCHMARKS: dict[str, Measure] = {
     "tick_overhead": _lazy("tick_overhead"),
     "motion": _lazy("motion"),
     "episode": _lazy("episode"),
+    "video": _lazy("video"),
 }
 
 

@@ -33,6 +33,14 @@ FIGURES = [
     "episode_rtf_kinematic",
     "kinematic_speedup",
     "episode_sim_time_s",
+    "video_ms_per_frame",
+    "video_ms_scene",
+    "video_ms_draw",
+    "video_ms_read",
+    "video_ms_encode",
+    "video_ms_per_frame_fast",
+    "video_ms_per_frame_high",
+    "video_setup_ms",
 ]
 
 
