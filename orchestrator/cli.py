@@ -264,8 +264,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--video-quality",
         choices=VIDEO_QUALITIES,
-        help="how the video's frames are drawn: fast (no shadows), default (shadows, about 60 ms a "
-        "640x480 frame or less on 2 CPU cores), high (the scene's full look, about 3x slower)",
+        help="how the video's frames are drawn: fast (no shadows), default (shadows, at most about "
+        "60 ms a 640x480 frame on 2 CPU cores), high (the scenes' full look, about 4x slower)",
     )
     p.add_argument(
         "--video-size", type=_video_size, metavar="WxH", help="the video's size in pixels (default 640x480)"

@@ -34,8 +34,8 @@ from hrc.errors import VideoError
 
 MIN_SHADOW, MAX_SHADOW = 64, 8192
 SAMPLES = (0, 2, 4, 8)
-#: libx264's presets, fastest first: a faster one takes less CPU from the renderer, a slower one
-#: makes a smaller file of the same quality.
+#: libx264's presets, fastest first: a slower one makes a smaller file of the same quality for
+#: more CPU (ffmpeg encodes in a process of its own, beside the renderer).
 ENCODER_PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower")
 MIN_SIDE, MAX_SIDE = 16, 4096
 MAX_FPS = 240
@@ -70,8 +70,8 @@ class RenderQuality:
 
 #: The named qualities of ``--video-quality``. ``default`` is the best picture found within about
 #: 60 ms a 640x480 frame on 2 CPU cores (docs/running.md#video-speed); ``high`` is the look the
-#: scenes are written with (a 4096 shadow map, 4x multisampling, reflections), about three times
-#: slower; ``fast`` draws no shadows.
+#: scenes are written with (a 4096 shadow map, 4x multisampling, reflections), about four times
+#: slower; ``fast`` draws no shadows, in about half the time of ``default``.
 QUALITIES: dict[str, RenderQuality] = {
     "fast": RenderQuality(shadows=False, shadow_size=1024, samples=0, reflections=False),
     "default": RenderQuality(shadows=True, shadow_size=1024, samples=0, reflections=False),
@@ -115,18 +115,13 @@ class VideoSettings:
         """The render settings of :attr:`quality`."""
         return QUALITIES[self.quality] if isinstance(self.quality, str) else self.quality
 
-    def describe(self) -> str:
-        """``640x480, 30 fps, default quality``."""
-        quality = self.quality if isinstance(self.quality, str) else "custom"
-        return f"{self.width}x{self.height}, {self.fps} fps, {quality} quality"
-
 
 @dataclass
 class StageTimes:
     """Wall seconds spent in each stage of the frames so far: ``scene`` (MuJoCo's list of what to
     draw), ``draw`` (the GL passes, to their end), ``read`` (the pixels back into memory, flipped
     upright), ``encode`` (handing the frame to ffmpeg, which encodes in a process of its own: this
-    is only the time its pipe makes the renderer wait)."""
+    is only the time its pipe makes the renderer wait; and closing the file)."""
 
     frames: int = 0
     seconds: dict[str, float] = field(default_factory=lambda: dict.fromkeys(STAGES, 0.0))
@@ -276,19 +271,24 @@ class VideoRecorder:
         return self.times.frames
 
     def capture(self, world: Any) -> None:
-        """Render a frame if the simulated time has reached the next frame's time."""
+        """Render a frame if the simulated time has reached the next frame's time; when it has
+        passed several (a control period longer than a frame's), the frame is written for each,
+        so that the video keeps the simulated clock."""
         if world.time_s + 1e-9 < self.next_time - self.period:  # a new episode began at time zero
             self.next_time = 0.0
         if world.time_s + 1e-9 < self.next_time:
             return
         pixels = self.renderer.render(world.data, self.times)
-        start = time.perf_counter()
-        self.writer.append_data(pixels)
-        self.times.seconds["encode"] += time.perf_counter() - start
-        self.times.frames += 1
-        self.next_time += self.period
-        if self.on_frame is not None:
-            self.on_frame(world.time_s)
+        while True:
+            start = time.perf_counter()
+            self.writer.append_data(pixels)
+            self.times.seconds["encode"] += time.perf_counter() - start
+            self.times.frames += 1
+            self.next_time += self.period
+            if self.on_frame is not None:
+                self.on_frame(world.time_s)
+            if world.time_s + 1e-9 < self.next_time:
+                break
 
     def close(self) -> None:
         """Finish the file (ffmpeg encodes the frames still in its pipe) and free the renderer."""

@@ -153,3 +153,16 @@ def test_a_video_setting_without_a_video_exits_2(capsys, flag, value):
     code = main(["run", flag, value])
     err = capsys.readouterr().err
     assert code == 2 and f"{flag} is a setting of a --video; give --video FILE.mp4 too" in err
+
+
+def test_a_control_period_longer_than_a_frame_keeps_the_videos_clock(capsys, tmp_path):
+    tree = tmp_path / "wait.yaml"
+    tree.write_text("version: 1\nscene: workcell_demo\nroot:\n  wait: {seconds: 1.0}\n")
+    video = tmp_path / "slow.mp4"
+    argv = ["run", str(tree), "--period", "0.1", "--physics", "kinematic", "--video", str(video)]
+    code = main([*argv, "--video-size", "64x48", "--video-quality", "fast"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    # ticks 0.1 s apart, frames 1/30 s apart: each tick's frame stands for the frames it passed
+    assert f"video {video}: 31 frames, 64x48 at 30 fps" in out
+    assert _probe(video) == (31, 64, 48, 30.0)
