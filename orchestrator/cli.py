@@ -288,7 +288,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="DIR",
         help="load the policies' learned states from DIR/<policy>.npz and save them there after each episode",
     )
-    p.add_argument("--quiet", action="store_true", help="print only the summary line")
+    p.add_argument("--quiet", action="store_true", help="print only the summary line (and no progress bar)")
     p.add_argument(
         "--allow-include-outside",
         action="store_true",
@@ -499,7 +499,7 @@ def _run(args: argparse.Namespace) -> int:
             raise UsageError(f"cannot write {path}: folder {Path(path).parent} does not exist")
     if args.report is not None:  # a report that cannot be written is refused before the run, not after
         writable_target(args.report, "report")
-    progress = RunProgress(args.episodes, video=bool(args.video))
+    progress = RunProgress(args.episodes, video=bool(args.video), **({"disable": True} if args.quiet else {}))
 
     def on_episode(result: EpisodeResult) -> None:
         progress.episode_done()

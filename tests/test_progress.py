@@ -97,6 +97,14 @@ def test_hrc_run_draws_the_episodes_bar_on_a_terminal(capsys, monkeypatch, tmp_p
     assert out.count("episode ") == 3 and "3/3 episodes succeeded" in out  # the lines stay on stdout
 
 
+def test_hrc_run_quiet_draws_no_bar_even_on_a_terminal(capsys, monkeypatch, tmp_path):
+    terminal = _Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    code = main(["run", str(_tree(tmp_path)), "--episodes", "3", "--quiet"])
+    assert code == 0 and terminal.getvalue() == ""
+    assert capsys.readouterr().out.count("\n") == 1  # the summary line alone
+
+
 PROBE = """
 MODEL = "erao"
 PROFILES = ("cautious",)
