@@ -47,6 +47,7 @@ BENCHMARKS: dict[str, Measure] = {
     "motion": _lazy("motion"),
     "episode": _lazy("episode"),
     "monitor": _lazy("monitor"),
+    "video": _lazy("video"),
 }
 
 

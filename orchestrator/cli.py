@@ -4,6 +4,7 @@
 
     hrc run                              # the default tree, headless
     hrc run trees/assembly_demo.yaml --episodes 3 --seed 7 --log events.jsonl --report report.json
+    hrc run --video run.mp4 --video-quality high --video-size 1280x720   # needs '.[video]'
     hrc validate trees/*.yaml            # FILE:LINE:COL: error: ... ; exit code 2 on any problem
     hrc show trees/assembly_demo.yaml --format btcpp > demo.xml    # open it in Groot2
     hrc list --json
@@ -11,6 +12,9 @@
     hrc experiment erao --out results/erao --quick   # a paper's protocol (erao, eirl, mrlc)
     hrc run box_assembly --monitor --monitor-speed 1  # watch it in a browser (prints the URL)
     hrc replay events.jsonl --monitor                # a logged run, with a timeline to scrub
+
+Progress bars (tqdm) go to stderr only when it is a terminal: ``hrc run`` with several episodes
+or a video, and ``hrc experiment``.
 
 Exit codes: 0 success; 1 an episode failed; 2 invalid input or usage, or a file that cannot be
 written; 130 interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM), 129 hung up (SIGHUP): the
@@ -28,6 +32,8 @@ import threading
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
+
+from tqdm import tqdm
 
 from hrc.errors import (
     HrcError,
@@ -54,7 +60,7 @@ from .spec import TreeSpec
 from .stopping import STOP, Stopped
 from .treefile import load_tree, shipped_trees
 from .validation import blackboard_keys
-from .world import MemoryWorld, WatchableWorld, World, WorldError, open_world
+from .world import VIDEO_QUALITIES, MemoryWorld, WatchableWorld, World, WorldError, open_world
 
 if TYPE_CHECKING:  # the monitor loads when asked for: its server needs the optional packages
     from .monitor import Hub, LiveWatcher
@@ -150,6 +156,31 @@ def _positive_float(text: str) -> float:
     return value
 
 
+MIN_VIDEO_SIDE, MAX_VIDEO_SIDE, MAX_VIDEO_FPS = 16, 4096, 240  # as hrc.scenes.video checks them
+
+
+def _video_size(text: str) -> tuple[int, int]:
+    """``WIDTHxHEIGHT`` in pixels, both even (H.264 in yuv420p halves the colour planes)."""
+    width, sep, height = text.lower().partition("x")
+    if not sep or not width.isdigit() or not height.isdigit():
+        raise argparse.ArgumentTypeError(
+            f"expected WIDTHxHEIGHT in pixels like 640x480, got {shown(repr(text))}"
+        )
+    size = int(width), int(height)
+    if not all(MIN_VIDEO_SIDE <= side <= MAX_VIDEO_SIDE and side % 2 == 0 for side in size):
+        raise argparse.ArgumentTypeError(
+            f"expected even sides from {MIN_VIDEO_SIDE} to {MAX_VIDEO_SIDE} pixels, got {shown(text)}"
+        )
+    return size
+
+
+def _video_fps(text: str) -> int:
+    value = _positive_int(text)
+    if value > MAX_VIDEO_FPS:
+        raise argparse.ArgumentTypeError(f"expected at most {MAX_VIDEO_FPS} frames a second, got {value}")
+    return value
+
+
 def _parse_set(items: Sequence[str]) -> dict[str, Any]:
     """``KEY=VALUE`` pairs; VALUE is read as a YAML value (``3``, ``true``, ``[a, b]``, ``text``)."""
     out: dict[str, Any] = {}
@@ -237,6 +268,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--camera", default="overview", help="the scene's camera the video is seen by (default overview)"
     )
+    p.add_argument(
+        "--video-quality",
+        choices=VIDEO_QUALITIES,
+        help="how the video's frames are drawn: fast (no shadows), default (shadows, at most about "
+        "60 ms a 640x480 frame on 2 CPU cores), high (the scenes' full look, about 4x slower)",
+    )
+    p.add_argument(
+        "--video-size", type=_video_size, metavar="WxH", help="the video's size in pixels (default 640x480)"
+    )
+    p.add_argument(
+        "--video-fps",
+        type=_video_fps,
+        metavar="N",
+        help="frames per simulated second of the video (default 30)",
+    )
     p.add_argument("--viewer", action="store_true", help="watch the run in MuJoCo's viewer (needs a display)")
     p.add_argument(
         "--participant",
@@ -249,7 +295,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="DIR",
         help="load the policies' learned states from DIR/<policy>.npz and save them there after each episode",
     )
-    p.add_argument("--quiet", action="store_true", help="print only the summary line")
+    p.add_argument("--quiet", action="store_true", help="print only the summary line (and no progress bar)")
     p.add_argument(
         "--allow-include-outside",
         action="store_true",
@@ -514,11 +560,71 @@ def _say(line: str) -> None:
         pass
 
 
-def _world_for(tree: TreeSpec, args: argparse.Namespace) -> World:
+class RunProgress:
+    """The bars of ``hrc run`` on stderr (tqdm): the episodes done, with several, and the video's
+    frames and simulated seconds, with ``--video``. A bar draws only when its file is a terminal
+    (tqdm's ``disable=None``), so logs, pipes and CI output get none of it; ``options`` go to
+    tqdm (a test gives ``file=io.StringIO(), disable=False``)::
+
+        progress = RunProgress(episodes=3, video=True)
+        progress.frame(0.033)                 # after each video frame: its simulated time
+        progress.say("episode 0: SUCCESS ...")  # a line on stdout, above the bars
+        progress.episode_done()
+        progress.close()
+    """
+
+    def __init__(self, episodes: int, video: bool, **options: Any):
+        common: dict[str, Any] = {"file": sys.stderr, "disable": None, "leave": False, "dynamic_ncols": True}
+        common.update(options)
+        self.frames = 0
+        self.episodes = (
+            tqdm(total=episodes, desc="episodes", unit=" episodes", **common) if episodes > 1 else None
+        )
+        self.video = (
+            tqdm(
+                desc="video",
+                unit=" frames",
+                bar_format="{desc}: {n_fmt}{unit}{postfix} [{elapsed}, {rate_fmt}]",
+                **common,
+            )
+            if video
+            else None
+        )
+
+    def frame(self, time_s: float) -> None:
+        """A video frame of simulated time ``time_s`` was rendered."""
+        self.frames += 1
+        if self.video is not None:
+            self.video.set_postfix_str(f"{time_s:.2f} s simulated", refresh=False)
+            self.video.update(1)
+
+    def episode_done(self) -> None:
+        if self.episodes is not None:
+            self.episodes.update(1)
+
+    def say(self, line: str) -> None:
+        """Print a line on stdout, the bars cleared first and drawn again below it."""
+        with tqdm.external_write_mode(file=sys.stdout):
+            _say(line)
+
+    def close(self) -> None:
+        for bar in (self.video, self.episodes):
+            if bar is not None:
+                bar.close()
+
+
+def _world_for(tree: TreeSpec, args: argparse.Namespace, progress: RunProgress) -> World:
     """The world a run happens in: the tree's scene (or --scene) in MuJoCo, else a plain clock."""
     scene = args.scene or tree.scene
     if args.camera != "overview" and not args.video:
         raise UsageError("--camera picks the camera of a --video; give --video FILE.mp4 too")
+    for flag, value in (
+        ("--video-quality", args.video_quality),
+        ("--video-size", args.video_size),
+        ("--video-fps", args.video_fps),
+    ):
+        if value is not None and not args.video:
+            raise UsageError(f"{flag} is a setting of a --video; give --video FILE.mp4 too")
     if scene is None:
         for flag, value in (("--video", args.video), ("--viewer", args.viewer)):
             if value:
@@ -537,7 +643,14 @@ def _world_for(tree: TreeSpec, args: argparse.Namespace) -> World:
         if args.video:
             if not args.video.endswith(".mp4"):
                 raise UsageError(f"--video writes an mp4 file, got {args.video!r}")
-            world.record_video(args.video, camera=args.camera)
+            world.record_video(
+                args.video,
+                fps=args.video_fps or 30,
+                camera=args.camera,
+                quality=args.video_quality or "default",
+                size=args.video_size or (640, 480),
+                on_frame=progress.frame,
+            )
         if args.viewer:
             world.open_viewer()
     except HrcError as exc:  # the world says why it cannot record or show
@@ -578,13 +691,19 @@ def _run(args: argparse.Namespace, monitor: _LiveMonitor) -> int:
             raise UsageError(f"cannot write {path}: folder {Path(path).parent} does not exist")
     if args.report is not None:  # a report that cannot be written is refused before the run, not after
         writable_target(args.report, "report")
-    on_episode = None if args.quiet else (lambda r: _say(_episode_line(r)))
+    progress = RunProgress(args.episodes, video=bool(args.video), **({"disable": True} if args.quiet else {}))
+
+    def on_episode(result: EpisodeResult) -> None:
+        progress.episode_done()
+        if not args.quiet:
+            progress.say(_episode_line(result))
+
     log_stream = None
     log_closed_error: str | None = None
     try:
         if args.log is not None:
             log_stream = open_stream(args.log, "log")
-        world = _world_for(tree, args)
+        world = _world_for(tree, args, progress)
         if args.monitor:
             monitor.open(tree, world, args)  # prints the page's URL
         runner = Runner(
@@ -607,6 +726,7 @@ def _run(args: argparse.Namespace, monitor: _LiveMonitor) -> int:
         finally:
             monitor.finish()
     finally:
+        progress.close()
         if log_stream is not None:
             try:
                 log_stream.close()  # a buffered log flushes here: a full disk shows here too
@@ -615,6 +735,12 @@ def _run(args: argparse.Namespace, monitor: _LiveMonitor) -> int:
     if result.log_error is None and log_closed_error is not None:
         result.log_error = log_closed_error
     summary = result.report()["summary"]
+    if args.video and not args.quiet:
+        (width, height), fps = args.video_size or (640, 480), args.video_fps or 30
+        _say(
+            f"video {args.video}: {progress.frames} frames, {width}x{height} at {fps} fps,"
+            f" {args.video_quality or 'default'} quality"
+        )
     _say(
         f"{tree.name}: {summary['succeeded']}/{summary['episodes']} episodes succeeded"
         f" (seed {args.seed}, {summary['sim_time_s']:.2f} s simulated)"
@@ -767,13 +893,40 @@ def cmd_schema(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _progress_bar(stage: str, fraction: float) -> None:
-    """One line on stderr, redrawn in place: ``[#######-------------]  35% pre-training``."""
-    width = 30
-    filled = round(width * max(0.0, min(1.0, fraction)))
-    line = f"[{'#' * filled}{'-' * (width - filled)}] {fraction * 100:3.0f}% {stage}"
-    sys.stderr.write("\r" + line.ljust(72))
-    sys.stderr.flush()
+class ExperimentProgress:
+    """The bar of ``hrc experiment`` on stderr (tqdm), fed the experiment's ``progress(stage,
+    fraction)`` calls: ``pre-training:  35%|███▌      | [00:10<00:19]``. Quiet when stderr is not a
+    terminal; ``options`` go to tqdm::
+
+        progress = ExperimentProgress()
+        run_experiment("erao", out, progress=progress)
+        progress.close()
+    """
+
+    STEPS = 1000  # the bar's resolution: a fraction is rounded to a thousandth
+
+    def __init__(self, **options: Any):
+        settings: dict[str, Any] = {
+            "file": sys.stderr,
+            "disable": None,
+            "leave": True,
+            "dynamic_ncols": True,
+            "bar_format": "{l_bar}{bar}| [{elapsed}<{remaining}]",
+        }
+        settings.update(options)
+        self.bar = tqdm(total=self.STEPS, **settings)
+        self.stage, self.done = "", 0  # kept here: a disabled tqdm keeps no description
+
+    def __call__(self, stage: str, fraction: float) -> None:
+        if stage != self.stage:
+            self.stage = stage
+            self.bar.set_description_str(stage, refresh=False)
+        done = round(self.STEPS * max(0.0, min(1.0, fraction)))
+        self.bar.update(done - self.done)
+        self.done = done
+
+    def close(self) -> None:
+        self.bar.close()
 
 
 def _seed_range(seeds: list[int]) -> str:
@@ -794,6 +947,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     except OSError as exc:
         raise UsageError(f"cannot create {args.out}: {exc.strerror}") from None
     stopped: Stopped | None = None
+    progress = ExperimentProgress()
     try:
         with STOP.handling(immediate=True):  # each run closes its episode, then the experiment stops
             figures = run_experiment(
@@ -801,14 +955,14 @@ def cmd_experiment(args: argparse.Namespace) -> int:
                 out,
                 quick=args.quick,
                 seed=args.seed,
-                progress=_progress_bar,
+                progress=progress,
                 seeds=args.seeds,
                 participants=args.participants,
             )
     except Stopped as stop:
         stopped = stop
     finally:
-        sys.stderr.write("\n")
+        progress.close()
     if stopped is not None:
         print(f"hrc: experiment {args.name} {stopped.reason} ({stopped.signal_name})", file=sys.stderr)
         return stopped.exit_code
