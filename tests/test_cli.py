@@ -8,20 +8,10 @@ import sys
 from pathlib import Path
 
 import pytest
+from cli_run import hrc
 from conftest import DATA
 
-from hrc.orchestrator.cli import main
-
 REPO = Path(__file__).parents[1]
-
-
-def hrc(capsys, *args: str) -> tuple[int, str, str]:
-    try:
-        code = main(list(args))
-    except SystemExit as exc:  # argparse usage errors
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 def test_run_default_tree(capsys, tmp_path):

@@ -11,18 +11,12 @@ import subprocess
 import sys
 
 import pytest
+from cli_run import hrc
 
 from hrc import files
 from hrc.errors import FileError
-from hrc.orchestrator.cli import main
 
 TREE = "version: 1\nroot: always_success\n"
-
-
-def hrc(capsys, *args: str) -> tuple[int, str, str]:
-    code = main(list(args))
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 def test_an_atomic_write_replaces_the_file_and_leaves_nothing_beside_it(tmp_path):

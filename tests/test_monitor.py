@@ -19,12 +19,12 @@ import pytest
 pytest.importorskip("starlette", reason="the monitor's extra is not installed: pip install '.[monitor]'")
 pytest.importorskip("starlette.testclient", reason="Starlette's TestClient needs httpx2 (in the test extra)")
 
+from cli_run import hrc
 from starlette.testclient import TestClient
 from starlette.websockets import WebSocketDisconnect
 
 from hrc.errors import UsageError
 from hrc.orchestrator import MemoryWorld, Runner, load_tree, load_tree_text
-from hrc.orchestrator.cli import main
 from hrc.orchestrator.monitor import (
     Hub,
     LiveWatcher,
@@ -45,15 +45,6 @@ root:
     children:
       - wait: {seconds: 0.1}
 """
-
-
-def hrc(capsys, *args: str) -> tuple[int, str, str]:
-    try:
-        code = main(list(args))
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 def watched_run(tree_text: str = TREE, **watcher) -> tuple[Hub, str]:

@@ -7,21 +7,12 @@ import json
 import math
 
 import pytest
+from cli_run import hrc
 
 from hrc.errors import Diagnostic, Location, TreeError, did_you_mean, shown
-from hrc.orchestrator.cli import main
 from hrc.orchestrator.runner import dumps_json
 from hrc.orchestrator.treefile import load_tree, load_tree_text
 from hrc.policies.policy import Param
-
-
-def hrc(capsys, *args: str) -> tuple[int, str, str]:
-    try:
-        code = main(list(args))
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 def located(text: str, **kw) -> TreeError:
