@@ -3,11 +3,9 @@ budget small enough for CI), judged against what the person meant."""
 
 from __future__ import annotations
 
-import json
-
 import pytest
+from cli_run import tiny_experiment
 
-from hrc.orchestrator.cli import main
 from hrc.orchestrator.experiments import ParticipantFile, mrlc
 from hrc.orchestrator.hri.participant import profiles_dir
 from hrc.orchestrator.treefile import load_tree
@@ -34,11 +32,7 @@ def tiny_run(tmp_path_factory):
     for name in ("mrlc_01", "mrlc_03"):
         files.append(folder / f"{name}.yaml")
         files[-1].write_text((profiles_dir() / f"{name}.yaml").read_text())
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setitem(mrlc.SETTINGS, "quick", TINY)
-        argv = ["experiment", "mrlc", "--quick", "--out", str(out), "--participants", *map(str, files)]
-        code = main(argv)
-    return code, out, json.loads((out / "figures.json").read_text())
+    return tiny_experiment(mrlc, TINY, out, files)
 
 
 def test_the_three_protocols_write_their_figures_per_participant_and_seed(tiny_run):

@@ -3,11 +3,9 @@ enough for CI), every fetch judged by the letter the person wants next."""
 
 from __future__ import annotations
 
-import json
-
 import pytest
+from cli_run import tiny_experiment
 
-from hrc.orchestrator.cli import main
 from hrc.orchestrator.experiments import tlpc
 from hrc.orchestrator.hri.participant import profiles_dir
 
@@ -20,21 +18,7 @@ def tiny_run(tmp_path_factory):
     out, folder = tmp_path_factory.mktemp("tlpc"), tmp_path_factory.mktemp("people")
     person = folder / "tlpc_01.yaml"  # the shipped teacher, switching after 2 collaborations
     person.write_text((profiles_dir() / "tlpc_01.yaml").read_text().replace("after: 8", "after: 2"))
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setitem(tlpc.SETTINGS, "quick", TINY)
-        argv = [
-            "experiment",
-            "tlpc",
-            "--quick",
-            "--seeds",
-            "1",
-            "--out",
-            str(out),
-            "--participants",
-            str(person),
-        ]
-        code = main(argv)
-    return code, out, json.loads((out / "figures.json").read_text())
+    return tiny_experiment(tlpc, TINY, out, [person], "--seeds", "1")
 
 
 def test_every_figure_is_keyed_by_learner_with_the_participants_beside_it(tiny_run):

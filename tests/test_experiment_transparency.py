@@ -3,9 +3,8 @@ small enough for CI), every epoch judged by the teacher's sequence from the prof
 
 from __future__ import annotations
 
-import json
-
 import pytest
+from cli_run import tiny_experiment
 
 from hrc.orchestrator.cli import main
 from hrc.orchestrator.experiments import transparency
@@ -23,21 +22,7 @@ def tiny_run(tmp_path_factory):
     person.write_text(
         (profiles_dir() / "td_01.yaml").read_text().replace("wrong_feedback: 0.05", "wrong_feedback: 0.0")
     )
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setitem(transparency.SETTINGS, "quick", TINY)
-        argv = [
-            "experiment",
-            "transparency",
-            "--quick",
-            "--seeds",
-            "1",
-            "--out",
-            str(out),
-            "--participants",
-            str(person),
-        ]
-        code = main(argv)
-    return code, out, json.loads((out / "figures.json").read_text())
+    return tiny_experiment(transparency, TINY, out, [person], "--seeds", "1")
 
 
 def test_every_figure_is_keyed_by_condition_with_the_participants_beside_it(tiny_run):

@@ -329,3 +329,26 @@ def stats(values: Sequence[float]) -> dict[str, Any]:
 def stats_or_none(values: Sequence[float]) -> dict[str, Any]:
     """:func:`stats`, or ``{"mean": None, "sd": None, "n": 0}`` of no values."""
     return stats(values) if values else {"mean": None, "sd": None, "n": 0}
+
+
+def keyed_stats(
+    runs: Sequence[Mapping[str, Any]],
+    people: Sequence[str],
+    measure: Callable[[Mapping[str, Any]], Any],
+    field: str,
+    groups: Sequence[str],
+) -> dict[str, Any]:
+    """A figure of ``measure`` by the runs' ``field`` (a learner, a condition): for each group its
+    mean and sd over participants and seeds, and the same per participant beside it; a run the
+    measure gives None for is left out::
+
+        {"dqfd": {"mean": .., "sd": .., "n": ..}, ..., "per_participant": {"tlpc_01": {"dqfd": ..}}}
+    """
+
+    def of(group: str, person: str | None) -> dict[str, Any]:
+        mine = [r for r in runs if r[field] == group and (person is None or r["person"] == person)]
+        return stats_or_none([v for v in map(measure, mine) if v is not None])
+
+    out: dict[str, Any] = {group: of(group, None) for group in groups}
+    out["per_participant"] = {name: {group: of(group, name) for group in groups} for name in people}
+    return out

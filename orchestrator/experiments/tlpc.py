@@ -65,6 +65,7 @@ from hrc.orchestrator.experiments import (
     copy_state,
     drive,
     figure,
+    keyed_stats,
     policy_config,
     policy_variant,
     run_jobs,
@@ -72,7 +73,6 @@ from hrc.orchestrator.experiments import (
     save_figures,
     scene_world,
     stats,
-    stats_or_none,
 )
 from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import run_policies
@@ -410,24 +410,7 @@ def _keyed(
     runs: Sequence[Mapping[str, Any]], people: Sequence[str], measure: Callable[[Mapping[str, Any]], Any]
 ) -> dict[str, Any]:
     """{learner: mean and sd over participants and seeds, per_participant: {name: {learner: ...}}}."""
-    out: dict[str, Any] = {}
-    for learner in LEARNERS:
-        values = [measure(r) for r in runs if r["learner"] == learner]
-        out[learner] = stats_or_none([v for v in values if v is not None])
-    out["per_participant"] = {
-        name: {
-            learner: stats_or_none(
-                [
-                    v
-                    for r in runs
-                    if r["learner"] == learner and r["person"] == name and (v := measure(r)) is not None
-                ]
-            )
-            for learner in LEARNERS
-        }
-        for name in people
-    }
-    return out
+    return keyed_stats(runs, people, measure, "learner", LEARNERS)
 
 
 def _curves(runs: Sequence[Mapping[str, Any]]) -> dict[str, Any]:

@@ -67,6 +67,7 @@ from hrc.orchestrator.experiments import (
     copy_state,
     drive,
     figure,
+    keyed_stats,
     policy_config,
     policy_variant,
     run_jobs,
@@ -75,7 +76,6 @@ from hrc.orchestrator.experiments import (
     scene_world,
     sd,
     stats,
-    stats_or_none,
 )
 from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import run_policies
@@ -420,20 +420,10 @@ def _share(flags: Sequence[bool]) -> dict[str, Any]:
 
 
 def _keyed(
-    runs: Sequence[Mapping[str, Any]], people: Sequence[str], measure: Callable[[Mapping[str, Any]], float]
+    runs: Sequence[Mapping[str, Any]], people: Sequence[str], measure: Callable[[Mapping[str, Any]], Any]
 ) -> dict[str, Any]:
-    """{condition: mean and sd over teachers and seeds, per_participant: {name: {condition: ...}}}."""
-    out: dict[str, Any] = {
-        c: stats_or_none([measure(r) for r in runs if r["condition"] == c]) for c in CONDITIONS
-    }
-    out["per_participant"] = {
-        name: {
-            c: stats_or_none([measure(r) for r in runs if r["condition"] == c and r["person"] == name])
-            for c in CONDITIONS
-        }
-        for name in people
-    }
-    return out
+    """{condition: mean and sd over participants and seeds, per_participant: {name: {condition: ...}}}."""
+    return keyed_stats(runs, people, measure, "condition", CONDITIONS)
 
 
 def _failed(runs: Sequence[Mapping[str, Any]], people: Sequence[str], key: str) -> dict[str, Any]:
