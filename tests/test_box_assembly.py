@@ -71,6 +71,21 @@ def test_a_part_out_of_reach_the_user_moves_on_then_gives_up():
     assert world.on_place("tray", "place_tray") and not world.on_place("heater", "place_heater")
 
 
+def test_a_deviation_comes_at_its_own_step_and_spares_a_part_assembled_already():
+    # blair handles the heater's slip by placing the tray first: the tray's deviation, due at
+    # step 3, has not happened yet, so the tray is there to be proposed; at step 3 it is in the
+    # box already and is left alone
+    result, world, _ = run({"heater": "slip", "tray": "taken"}, participant="blair")
+    assert result.ok
+    record = result.episodes[0].record
+    (entry,) = record["deviations"]
+    assert entry["step"] == "heater" and "pick_place tray" in entry["options"]
+    assert entry["action"] == "pick_place tray" and entry["liked"]
+    assert record["injected"] == [{"heater": "slip"}, {}, {}]
+    for part, place in PLACES.items():
+        assert world.on_place(part, place), part
+
+
 def test_the_taught_vectors_are_saved_per_user_and_reloaded(tmp_path):
     run({"tray": "taken"}, participant="blair", profile_dir=tmp_path / "blair")
     assert (tmp_path / "blair" / "deviations.npz").is_file()
@@ -103,7 +118,8 @@ def test_random_deviations_are_seeded_and_come_from_the_skills(kind, reason):
         for _ in range(2)
     ]
     first, again = (r.episodes[0].record for r in results)
-    assert first["injected"] == again["injected"] == [{"heater": kind, "tray": kind, "ring": kind}]
+    # each step's deviation comes as the step begins; casey gives up at the first, so only it came
+    assert first["injected"] == again["injected"] == [{"heater": kind}]
     assert first["deviations"][0]["deviation"] == reason and first["deviations"][0]["action"] == "giveup"
 
 

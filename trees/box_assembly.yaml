@@ -10,8 +10,10 @@ description: >
   which one while the step's one deviation Q-vector knows nothing (kind: eirl, papers/002
   Fig. 3), and then does what it was taught; the participant likes or dislikes it, and the
   vector learns from that.
-  Deviations are injected physically at the start: --set deviation_chance=0.3 draws them at
-  random (seeded), --set 'deviation_plan={heater: out_of_reach}' forces one.
+  Each step's deviation is injected physically just before the robot starts that step (a
+  deviation of a_ti happens while a_ti is executed; a part assembled already is left alone):
+  --set deviation_chance=0.3 draws them at random (seeded), --set 'deviation_plan={heater:
+  out_of_reach}' forces one.
 scene: box_assembly
 participant: alex
 
@@ -46,20 +48,33 @@ root:
   sequence:
     name: box_assembly
     children:
+      - person_place: {part: base, place: place_box}
       - deviate:
-          parts: [heater, tray, ring]
+          parts: [heater]
           chance: "{deviation_chance}"
           kinds: "{deviation_kinds}"
           plan: "{deviation_plan}"
-      - person_place: {part: base, place: place_box}
+          leave_on: {heater: place_heater}
       - recover:
           step: heater
           policy: deviations
           child: {pick_place: {part: heater, place: place_heater}}
+      - deviate:
+          parts: [tray]
+          chance: "{deviation_chance}"
+          kinds: "{deviation_kinds}"
+          plan: "{deviation_plan}"
+          leave_on: {tray: place_tray}
       - recover:
           step: tray
           policy: deviations
           child: {pick_place: {part: tray, place: place_tray}}
+      - deviate:
+          parts: [ring]
+          chance: "{deviation_chance}"
+          kinds: "{deviation_kinds}"
+          plan: "{deviation_plan}"
+          leave_on: {ring: place_ring}
       - recover:
           step: ring
           policy: deviations

@@ -4,14 +4,16 @@
     <Sequence name="hrc_start">
       <Script name="hrc_blackboard" code="deviation_chance := 0.0; deviation_kinds := 'json:[&quot;slip&quot;,&quot;out_of_reach&quot;,&quot;taken&quot;]'; deviation_plan := 'json:{}'" />
       <Sequence name="box_assembly">
-        <deviate parts="json:[&quot;heater&quot;,&quot;tray&quot;,&quot;ring&quot;]" chance="{deviation_chance}" kinds="{deviation_kinds}" plan="{deviation_plan}" />
         <person_place part="base" place="place_box" />
+        <deviate parts="json:[&quot;heater&quot;]" chance="{deviation_chance}" kinds="{deviation_kinds}" plan="{deviation_plan}" leave_on="json:{&quot;heater&quot;:&quot;place_heater&quot;}" />
         <recover step="heater" policy="deviations">
           <SubTree ID="pick_place" part="heater" place="place_heater" />
         </recover>
+        <deviate parts="json:[&quot;tray&quot;]" chance="{deviation_chance}" kinds="{deviation_kinds}" plan="{deviation_plan}" leave_on="json:{&quot;tray&quot;:&quot;place_tray&quot;}" />
         <recover step="tray" policy="deviations">
           <SubTree ID="pick_place" part="tray" place="place_tray" />
         </recover>
+        <deviate parts="json:[&quot;ring&quot;]" chance="{deviation_chance}" kinds="{deviation_kinds}" plan="{deviation_plan}" leave_on="json:{&quot;ring&quot;:&quot;place_ring&quot;}" />
         <recover step="ring" policy="deviations">
           <SubTree ID="pick_place" part="ring" place="place_ring" />
         </recover>
@@ -32,6 +34,7 @@
       <input_port name="kinds" type="BT::AnyTypeAllowed" default="json:[&quot;out_of_reach&quot;,&quot;taken&quot;,&quot;slip&quot;]">the kinds to draw from: out_of_reach, taken, slip</input_port>
       <input_port name="plan" type="BT::AnyTypeAllowed" default="json:{}">forced deviations: part -&gt; kind (overrides chance)</input_port>
       <input_port name="far_place" type="std::string" default="place_out_of_reach">where an out-of-reach part is moved</input_port>
+      <input_port name="leave_on" type="BT::AnyTypeAllowed" default="json:{}">part -&gt; its place: a part already resting there is left alone (it has been assembled)</input_port>
       <output_port name="injected" type="BT::AnyTypeAllowed">the key that receives {part: kind} of what was injected</output_port>
     </Action>
     <Action ID="go_home">
@@ -80,9 +83,10 @@ description: 'The eIRL paper''s box assembly (Fig. 5): the person puts the base 
   feasible now — retry (only while the part is there and within reach), pick &amp; place another part that
   is left and reachable, give up — asks the participant which one while the step''s one deviation Q-vector
   knows nothing (kind: eirl, papers/002 Fig. 3), and then does what it was taught; the participant likes
-  or dislikes it, and the vector learns from that. Deviations are injected physically at the start: --set
-  deviation_chance=0.3 draws them at random (seeded), --set ''deviation_plan={heater: out_of_reach}''
-  forces one.
+  or dislikes it, and the vector learns from that. Each step''s deviation is injected physically just
+  before the robot starts that step (a deviation of a_ti happens while a_ti is executed; a part assembled
+  already is left alone): --set deviation_chance=0.3 draws them at random (seeded), --set ''deviation_plan={heater:
+  out_of_reach}'' forces one.
 
   '
 scene: box_assembly
