@@ -8,7 +8,7 @@ import json
 import pytest
 
 from hrc.orchestrator.cli import main
-from hrc.orchestrator.experiments.eirl import STEPS, StatedPreference
+from hrc.orchestrator.experiments.eirl import STEPS, StatedPreference, one_vector_ceiling
 from hrc.orchestrator.hri.participant import profiles_dir
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -70,6 +70,28 @@ def test_the_test_phase_re_meets_the_taught_situations_and_is_judged_on_the_file
                 assert e["runs_over"] >= 3  # after the 3 learning runs
                 assert e["stated"] == stated.wanted(e["step"], e["deviation"], e["options"], e["runs_over"])
                 assert e["match"] == (e["robot_chose"] and e["first_action"] == e["stated"])
+
+
+def test_the_one_vector_ceiling_is_worked_by_hand():
+    # pair p: a slip (retry wanted, all proposed) and a part gone (tray wanted, retry not proposed).
+    # Holding retry: 1 + a tie of zeros over {tray, giveup} = 1.5; holding tray: 0 + 1 = 1; so 1.5
+    # of 2. Pair q: the one action wanted: 1. Ceiling (1.5 + 1) / 3.
+    cases = [
+        ("p", ["retry", "tray", "giveup"], "retry"),
+        ("p", ["tray", "giveup"], "tray"),
+        ("q", ["giveup"], "giveup"),
+    ]
+    assert one_vector_ceiling(cases) == pytest.approx(2.5 / 3)
+    assert one_vector_ceiling([("p", ["a", "b"], "b"), ("p", ["a", "b"], "b")]) == 1.0
+    assert one_vector_ceiling([]) == 0.0
+
+
+def test_the_one_vector_ceiling_is_recorded_per_seed(quick_run):
+    _, _, figures = quick_run
+    for name in NAMES:
+        p = figures["per_participant"][name]
+        assert len(p["match_ceiling_one_vector"]["seeds"]) == len(p["match_rate"]["seeds"])
+        assert all(0.0 <= c <= 1.0 for c in p["match_ceiling_one_vector"]["seeds"])
 
 
 def test_mistakes_dislikes_and_failures_are_visible_not_hidden(quick_run):

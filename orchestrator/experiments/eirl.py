@@ -392,6 +392,36 @@ def _stat(values: Sequence[float]) -> dict[str, Any]:
     }
 
 
+def one_vector_ceiling(situations: Sequence[tuple[Any, Sequence[str], str]]) -> float:
+    """The best match any fixed deviation vector per (s_t, a_ti) could get on ``situations``.
+
+    Each situation is ``(pair, proposed actions, stated action)``. A vector taught by a like holds
+    r_max at one action and 0 elsewhere (Fig. 3, lines 20-28), so the robot takes that action
+    where it is proposed and breaks a tie of zeros at random among the proposed ones where it is
+    not (line 17; expected match 1 / the number proposed); a vector of zeros asks, which is no
+    match. The ceiling picks, per pair, the one action that matches most of that pair's
+    situations, and returns the mean over all of them (0.0 for none). It is what the learner
+    could reach at best with teachers who never err, so a target above it cannot be met by one
+    vector per pair on these situations::
+
+        >>> one_vector_ceiling([("p", ["retry", "tray"], "retry"), ("p", ["tray", "giveup"], "tray")])
+        0.75
+    """
+    if not situations:
+        return 0.0
+    by_pair: dict[Any, list[tuple[Sequence[str], str]]] = {}
+    for pair, options, wanted in situations:
+        by_pair.setdefault(pair, []).append((options, wanted))
+    total = 0.0
+    for cases in by_pair.values():
+        candidates = {a for options, _ in cases for a in options}
+        total += max(
+            sum((wanted == a) if a in options else (wanted in options) / len(options) for options, wanted in cases)
+            for a in candidates
+        )
+    return total / len(situations)
+
+
 def _per_seed_figures(r: dict[str, Any]) -> dict[str, Any]:
     taught = [e for e in r["test"]["deviations"] if e["taught"]]
     untaught = [e for e in r["test"]["deviations"] if not e["taught"]]
@@ -400,6 +430,7 @@ def _per_seed_figures(r: dict[str, Any]) -> dict[str, Any]:
         "queries": sum(e["queries"] for e in taught) / len(taught) if taught else 0.0,
         "max_queries": max((e["queries"] for e in taught), default=0),
         "match": sum(e["match"] for e in taught) / len(taught) if taught else 0.0,
+        "ceiling": one_vector_ceiling([((tuple(e["state"]), e["step"]), e["options"], e["stated"]) for e in taught]),
         "mistakes": sum(e["mistake"] for e in taught),
         "misses": {m: sum(e["miss"] == m for e in taught) for m in MISSES},
         "situations": len(taught),
@@ -435,6 +466,8 @@ def _figures(setup: Setup, settings: Settings, per_seed: dict[str, list[dict[str
             "test_queries_per_situation": _stat([x["queries"] for x in f]),
             "test_max_queries_at_a_situation": max(x["max_queries"] for x in f),
             "match_rate": _stat([x["match"] for x in f]),
+            # the best match any one vector per (s_t, a_ti) could get on the same test situations
+            "match_ceiling_one_vector": _stat([x["ceiling"] for x in f]),
             "test_mistakes": _stat([x["mistakes"] for x in f]),
             "test_misses_summed_over_seeds": {m: sum(x["misses"][m] for x in f) for m in MISSES},
             "test_situations": _stat([x["situations"] for x in f]),
