@@ -67,7 +67,8 @@ class Deviate(Node):
         if not 0.0 <= chance <= 1.0:
             raise PortError(f"{self.path}: 'chance' must be between 0 and 1, got {chance}")
         leave_on = dict(self.input("leave_on"))
-        for port, names in (("plan", list(plan)), ("parts", list(self.input("parts"))), ("leave_on", list(leave_on))):
+        named = (("plan", list(plan)), ("parts", list(self.input("parts"))), ("leave_on", list(leave_on)))
+        for port, names in named:
             unknown = [p for p in names if p not in world.parts]
             if unknown:
                 known = ", ".join(world.parts)
@@ -97,7 +98,9 @@ class Deviate(Node):
 
 def _on_place(world: object, part: str, place: str) -> bool:
     if not isinstance(world, PersonTaskWorld):
-        raise PortError(f"'leave_on' needs a world that can tell where a part rests; {type(world).__name__} cannot")
+        raise PortError(
+            f"'leave_on' needs a world that can tell where a part rests; {type(world).__name__} cannot"
+        )
     return world.on_place(part, place)
 
 

@@ -416,7 +416,10 @@ def one_vector_ceiling(situations: Sequence[tuple[Any, Sequence[str], str]]) -> 
     for cases in by_pair.values():
         candidates = {a for options, _ in cases for a in options}
         total += max(
-            sum((wanted == a) if a in options else (wanted in options) / len(options) for options, wanted in cases)
+            sum(
+                (wanted == a) if a in options else (wanted in options) / len(options)
+                for options, wanted in cases
+            )
             for a in candidates
         )
     return total / len(situations)
@@ -430,7 +433,9 @@ def _per_seed_figures(r: dict[str, Any]) -> dict[str, Any]:
         "queries": sum(e["queries"] for e in taught) / len(taught) if taught else 0.0,
         "max_queries": max((e["queries"] for e in taught), default=0),
         "match": sum(e["match"] for e in taught) / len(taught) if taught else 0.0,
-        "ceiling": one_vector_ceiling([((tuple(e["state"]), e["step"]), e["options"], e["stated"]) for e in taught]),
+        "ceiling": one_vector_ceiling(
+            [((tuple(e["state"]), e["step"]), e["options"], e["stated"]) for e in taught]
+        ),
         "mistakes": sum(e["mistake"] for e in taught),
         "misses": {m: sum(e["miss"] == m for e in taught) for m in MISSES},
         "situations": len(taught),
