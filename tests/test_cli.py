@@ -324,12 +324,15 @@ def test_an_experiment_says_what_it_prints_through_its_summary():
     teacher = {
         "test_queries_per_situation": mean(0.25),
         "match_rate": mean(0.8, 0.1),
+        "learned_match_rate": mean(0.9),
+        "match_ceiling_one_vector": mean(0.95),
         "handling_by_step": steps,
     }
     figures = {"per_participant": {"alex": teacher}, "targets": {"match_at_least_0.9": False}}
     lines = summary("eirl", figures)
     assert lines[0].startswith(
-        "  alex: queries/situation 0.25, match 0.80 ± 0.10; assisted/exploring: heater (4)"
+        "  alex: queries/situation 0.25, match 0.80 ± 0.10 (learned best action 0.90, one-vector ceiling "
+        "0.95); assisted/exploring: heater (4)"
     )
     assert "ring (2) 10.0/12.5 s" in lines[0] and lines[1] == "  match_at_least_0.9: False"
     person = {

@@ -92,6 +92,9 @@ def test_the_one_vector_ceiling_is_recorded_per_seed(quick_run):
         p = figures["per_participant"][name]
         assert len(p["match_ceiling_one_vector"]["seeds"]) == len(p["match_rate"]["seeds"])
         assert all(0.0 <= c <= 1.0 for c in p["match_ceiling_one_vector"]["seeds"])
+        # the learned best action is judged where the robot did not ask: never below the strict rate
+        for strict, learned in zip(p["match_rate"]["seeds"], p["learned_match_rate"]["seeds"], strict=True):
+            assert learned >= strict
 
 
 def test_mistakes_dislikes_and_failures_are_visible_not_hidden(quick_run):

@@ -146,11 +146,14 @@ def summary(figures: dict[str, Any]) -> list[str]:
         )
         lines.append(
             f"  {name}: queries/situation {p['test_queries_per_situation']['mean']:.2f}, "
-            f"match {p['match_rate']['mean']:.2f} ± {p['match_rate']['sd'] or 0.0:.2f}; "
+            f"match {p['match_rate']['mean']:.2f} ± {p['match_rate']['sd'] or 0.0:.2f} "
+            f"(learned best action {p['learned_match_rate']['mean']:.2f}, one-vector ceiling "
+            f"{p['match_ceiling_one_vector']['mean']:.2f}); "
             f"assisted/exploring: {steps}"
         )
     targets = figures.get("targets", {})
-    lines += headline(targets, ("queries_at_most_one", "match_at_least_0.9", "assisted_faster"))
+    verdicts = ("queries_at_most_one", "match_at_least_0.9", "learned_match_at_least_0.9", "assisted_faster")
+    lines += headline(targets, verdicts)
     return lines + headline(figures, figures.get("headline", ()))
 
 
@@ -433,6 +436,13 @@ def _per_seed_figures(r: dict[str, Any]) -> dict[str, Any]:
         "queries": sum(e["queries"] for e in taught) / len(taught) if taught else 0.0,
         "max_queries": max((e["queries"] for e in taught), default=0),
         "match": sum(e["match"] for e in taught) / len(taught) if taught else 0.0,
+        # of the taught situations the robot handled on its own (it did not ask), the share where
+        # its learned best action was the stated one: a question is counted by "queries" instead
+        "learned_match": (
+            sum(e["match"] for e in taught if e["robot_chose"]) / n_own
+            if (n_own := sum(e["robot_chose"] for e in taught))
+            else 0.0
+        ),
         "ceiling": one_vector_ceiling(
             [((tuple(e["state"]), e["step"]), e["options"], e["stated"]) for e in taught]
         ),
@@ -473,6 +483,7 @@ def _figures(setup: Setup, settings: Settings, per_seed: dict[str, list[dict[str
             "match_rate": _stat([x["match"] for x in f]),
             # the best match any one vector per (s_t, a_ti) could get on the same test situations
             "match_ceiling_one_vector": _stat([x["ceiling"] for x in f]),
+            "learned_match_rate": _stat([x["learned_match"] for x in f]),
             "test_mistakes": _stat([x["mistakes"] for x in f]),
             "test_misses_summed_over_seeds": {m: sum(x["misses"][m] for x in f) for m in MISSES},
             "test_situations": _stat([x["situations"] for x in f]),
@@ -523,8 +534,10 @@ def _targets(per_participant: dict[str, Any]) -> dict[str, Any]:
     """Issue 11's targets, per participant: at most one query at every taught situation of the
     test (``queries_at_most_one``, strict: no situation of any seed asked twice; the mean per
     situation is beside it, ``mean_queries_at_most_one``), a match of at least 0.9 (mean over
-    seeds), and assisted handling faster than exploring at every step with three or more
-    actions (means over seeds)."""
+    seeds; ``match_at_least_0.9`` counts a situation where the robot asked as no match,
+    ``learned_match_at_least_0.9`` judges the learned best action where the robot acted on its
+    own, the question being counted by the first target), and assisted handling faster than
+    exploring at every step with three or more actions (means over seeds)."""
     verdict: dict[str, Any] = {}
     for name, p in per_participant.items():
         faster = {
@@ -536,6 +549,7 @@ def _targets(per_participant: dict[str, Any]) -> dict[str, Any]:
             "queries_at_most_one": p["test_max_queries_at_a_situation"] <= 1,
             "mean_queries_at_most_one": max(p["test_queries_per_situation"]["seeds"], default=0.0) <= 1.0,
             "match_at_least_0.9": p["match_rate"]["mean"] >= 0.9,
+            "learned_match_at_least_0.9": p["learned_match_rate"]["mean"] >= 0.9,
             "assisted_faster": all(faster.values()),
             "faster_by_step": faster,
         }
@@ -544,6 +558,7 @@ def _targets(per_participant: dict[str, Any]) -> dict[str, Any]:
         "queries_at_most_one": all(v["queries_at_most_one"] for v in verdict.values()),
         "mean_queries_at_most_one": all(v["mean_queries_at_most_one"] for v in verdict.values()),
         "match_at_least_0.9": all(v["match_at_least_0.9"] for v in verdict.values()),
+        "learned_match_at_least_0.9": all(v["learned_match_at_least_0.9"] for v in verdict.values()),
         "assisted_faster": all(v["assisted_faster"] for v in verdict.values()),
     }
 
