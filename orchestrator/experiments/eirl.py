@@ -51,7 +51,15 @@ from typing import Any
 
 import numpy as np
 
-from hrc.orchestrator.experiments import Setup, figure, headline, save_figure, save_figures, scene_world
+from hrc.orchestrator.experiments import (
+    Setup,
+    figure,
+    headline,
+    run_jobs,
+    save_figure,
+    save_figures,
+    scene_world,
+)
 from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import PoliciesSection, policy_specs, run_policies
 from hrc.orchestrator.runner import Runner
@@ -95,36 +103,14 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     """Run the protocol into ``out``; returns (and writes to ``figures.json``) the figures."""
     wall_start = time.perf_counter()
     settings = SETTINGS[setup.mode]
-    tree = load_tree(TREE)
-    explore_tree = PoliciesSection.replaced(
-        tree, {POLICY: dataclasses.replace(policy_specs(tree)[POLICY], kind="eirl_explore")}
-    )
     for folder in (out / "profiles", out / "handling"):  # a new experiment starts from untaught users
         shutil.rmtree(folder, ignore_errors=True)
-    units, done = len(setup.participants) * len(setup.seeds), [0]
+    people, seeds = list(setup.participants), list(setup.seeds)
+    sessions = [(person, u, i, seed) for u, person in enumerate(people) for i, seed in enumerate(seeds)]
+    jobs = [(f"{p.name}: seed {s}", _session, (p, u, i, s, settings, out)) for p, u, i, s in sessions]
     per_seed: dict[str, list[dict[str, Any]]] = {}
-    for u, person in enumerate(setup.participants):
-        stated = StatedPreference(person.file)
-        for i, seed in enumerate(setup.seeds):
-            folder = out / "profiles" / person.name / f"seed{seed}"
-            learning, test = _learn_and_test(tree, person, stated, u, seed, settings, folder)
-            timed = settings.timed_seeds is None or i < settings.timed_seeds
-            timing = (
-                None
-                if not timed
-                else {
-                    s: {
-                        mode: _trials(t, mode, person, s, u, seed, settings, out / "handling")
-                        for mode, t in (("assisted", tree), ("exploration", explore_tree))
-                    }
-                    for s in STEPS
-                }
-            )
-            per_seed.setdefault(person.name, []).append(
-                {"seed": seed, "learning": learning, "test": test, "timing": timing}
-            )
-            done[0] += 1
-            progress(f"{person.name}: seed {seed}", done[0] / units)
+    for (person, *_), (_, session) in zip(sessions, run_jobs(jobs, progress, 0.0, 1.0), strict=True):
+        per_seed.setdefault(person.name, []).append(session)
     figures = _figures(setup, settings, per_seed)
     _plot_profiles(out / "profiles.png", per_seed)
     _plot_times(out / "handling_time.png", figures["per_participant"])
@@ -132,6 +118,30 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     figures["wall_time_s"] = round(time.perf_counter() - wall_start, 3)
     save_figures(out / "figures.json", figures)
     return figures
+
+
+def _session(person: Any, u: int, i: int, seed: int, settings: Settings, out: Path) -> dict[str, Any]:
+    """One participant (the ``u``-th) on one seed (the ``i``-th): learning and test, then the
+    handling-time trials; a job of its own (its seeds and folders are its own)."""
+    tree = load_tree(TREE)
+    explore_tree = PoliciesSection.replaced(
+        tree, {POLICY: dataclasses.replace(policy_specs(tree)[POLICY], kind="eirl_explore")}
+    )
+    folder = out / "profiles" / person.name / f"seed{seed}"
+    learning, test = _learn_and_test(tree, person, StatedPreference(person.file), u, seed, settings, folder)
+    timed = settings.timed_seeds is None or i < settings.timed_seeds
+    timing = (
+        None
+        if not timed
+        else {
+            s: {
+                mode: _trials(t, mode, person, s, u, seed, settings, out / "handling")
+                for mode, t in (("assisted", tree), ("exploration", explore_tree))
+            }
+            for s in STEPS
+        }
+    )
+    return {"seed": seed, "learning": learning, "test": test, "timing": timing}
 
 
 def summary(figures: dict[str, Any]) -> list[str]:
