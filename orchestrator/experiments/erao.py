@@ -67,6 +67,7 @@ from hrc.orchestrator.experiments import (
     drive,
     figure,
     headline,
+    run_jobs,
     save_figure,
     save_figures,
     scene_world,
@@ -111,63 +112,30 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     wall_start = time.perf_counter()
     settings = SETTINGS[setup.mode]
     minutes = tuple(float(m) for m in settings["snapshot_minutes"])
-    per_emotion = int(settings["test_handovers_per_emotion"])
     seeds = list(setup.seeds)
     tree = load_tree(TREE)
     options = _tree_options(tree)
     types = options[HIGH]
     specs = policy_specs(tree)
     outcome = _reward_table(tree)
-    total_units = len(seeds) + len(setup.participants) * len(seeds) * 3
-    done = [0]
 
-    def step(stage: str) -> None:
-        done[0] += 1
-        progress(stage, min(1.0, done[0] / total_units))
-
-    # 1. Pre-training on random emotions (Fig. 5), once per seed.
+    # 1. Pre-training on random emotions (Fig. 5), once per seed (a job each, on the machine's cores).
     progress("pre-training", 0.0)
-    curves: dict[int, dict[str, list[float]]] = {}
-    for s in seeds:
-        curves[s] = _pretrain(out / "profiles" / "pretrained" / f"seed_{s}", specs, options, s, settings)
-        step("pre-training")
+    pretraining = [("pre-training", _pretrain_seed, (out, s, settings)) for s in seeds]
+    pretrained = run_jobs(pretraining, progress, 0.0, 0.2)
+    curves: dict[int, dict[str, list[float]]] = {s: c for s, (_, c) in zip(seeds, pretrained, strict=True)}
     _plot_pretrain(out / "pretrain.png", curves[seeds[0]])
 
-    frozen_tree = PoliciesSection.replaced(
-        tree,
-        {
-            n: PolicySpec(n, sp.kind, sp.loc, sp.kind_loc, {**sp.params, "frozen": True})
-            for n, sp in specs.items()
-        },
-    )
-    default_tree = PoliciesSection.replaced(
-        tree,
-        {
-            n: PolicySpec(n, "fixed", sp.loc, sp.kind_loc, {"option": DEFAULT_OPTIONS[n]})
-            for n, sp in specs.items()
-        },
-    )
-
-    # 2-4. Per participant and seed: learning phase, then the test phase for ERAO and the default.
+    # 2-4. Per participant and seed (a job each): learning phase, then the test phase for ERAO and
+    # the default.
     per_participant: dict[str, Any] = {}
     sessions: dict[str, list[dict[str, Any]]] = {}
+    pairs = [(person, s) for person in setup.participants for s in seeds]
+    jobs = [(f"{person.name}: seed {s}", _session, (person, s, settings, out)) for person, s in pairs]
+    for (person, _), (_, session) in zip(pairs, run_jobs(jobs, progress, 0.2, 1.0), strict=True):
+        sessions.setdefault(person.name, []).append(session)
     for person in setup.participants:
-        runs: list[dict[str, Any]] = []
-        for s in seeds:
-            folder = out / "profiles" / person.name / f"seed_{s}"
-            learned = _copy_states(out / "profiles" / "pretrained" / f"seed_{s}", folder / "learn")
-            learning = _learn(tree, person.open, s, learned, folder / "learn.jsonl", minutes)
-            step(f"{person.name}: learning")
-            script = _script(s, per_emotion)
-            tested = _copy_states(learned, folder / "test")
-            erao = _test(
-                frozen_tree, person.open, s, script, tested, folder / "test_erao.jsonl", learning["settings"]
-            )
-            step(f"{person.name}: test ERAO")
-            default = _test(default_tree, person.open, s, script, None, folder / "test_default.jsonl", {})
-            step(f"{person.name}: test default")
-            runs.append({"seed": s, "learning": learning, "test": {"erao": erao, "default": default}})
-        sessions[person.name] = runs
+        runs = sessions[person.name]
         per_participant[person.name] = _summarise(runs, minutes)
         for i, m in enumerate(minutes):  # Fig. 6: the first seed's, as the paper shows one person's
             q = np.array(runs[0]["learning"]["q_high"][i])
@@ -230,6 +198,45 @@ def summary(figures: dict[str, Any]) -> list[str]:
 
 
 # -- the phases ------------------------------------------------------------------------------------
+
+
+def _pretrain_seed(out: Path, seed: int, settings: Mapping[str, Any]) -> dict[str, list[float]]:
+    """Pre-train the shipped tree's layers for ``seed`` into ``out/profiles/pretrained/seed_<S>``."""
+    tree = load_tree(TREE)
+    folder = out / "profiles" / "pretrained" / f"seed_{seed}"
+    return _pretrain(folder, policy_specs(tree), _tree_options(tree), seed, settings)
+
+
+def _session(person: Any, seed: int, settings: Mapping[str, Any], out: Path) -> dict[str, Any]:
+    """One participant on one seed: the learning phase from that seed's pre-trained tables, then
+    the test phase for the frozen ERAO and for the non-adaptive default, on the same situations."""
+    tree = load_tree(TREE)
+    specs = policy_specs(tree)
+    frozen_tree = PoliciesSection.replaced(
+        tree,
+        {
+            n: PolicySpec(n, sp.kind, sp.loc, sp.kind_loc, {**sp.params, "frozen": True})
+            for n, sp in specs.items()
+        },
+    )
+    default_tree = PoliciesSection.replaced(
+        tree,
+        {
+            n: PolicySpec(n, "fixed", sp.loc, sp.kind_loc, {"option": DEFAULT_OPTIONS[n]})
+            for n, sp in specs.items()
+        },
+    )
+    minutes = tuple(float(m) for m in settings["snapshot_minutes"])
+    folder = out / "profiles" / person.name / f"seed_{seed}"
+    learned = _copy_states(out / "profiles" / "pretrained" / f"seed_{seed}", folder / "learn")
+    learning = _learn(tree, person.open, seed, learned, folder / "learn.jsonl", minutes)
+    script = _script(seed, int(settings["test_handovers_per_emotion"]))
+    tested = _copy_states(learned, folder / "test")
+    erao = _test(
+        frozen_tree, person.open, seed, script, tested, folder / "test_erao.jsonl", learning["settings"]
+    )
+    default = _test(default_tree, person.open, seed, script, None, folder / "test_default.jsonl", {})
+    return {"seed": seed, "learning": learning, "test": {"erao": erao, "default": default}}
 
 
 def _pretrain(
