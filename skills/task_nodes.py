@@ -4,12 +4,12 @@ person does while the robot watches.
 ``deviate`` injects the eIRL paper's deviations physically and reproducibly (seeded by the
 episode): a part moved out of the robot's reach, a part taken away, a grasp made to slip. It does
 not make anything fail by itself: the skills fail later, with their own reasons (``unreachable``,
-``object_missing``, ``grasp_missed`` / ``grasp_lost``). A part already resting on its place in
-``leave_on`` (assembled by an earlier step) is left alone::
+``object_missing``, ``grasp_missed`` / ``grasp_lost``). A part already resting on one of the
+places ``leave_on`` lists (assembled by an earlier step) is left alone::
 
     - deviate: {parts: [heater, tray, ring], chance: 0.3}           # each part, 30 %, any kind
     - deviate: {parts: [heater], plan: {heater: out_of_reach}}       # exactly this one
-    - deviate: {parts: [tray], chance: 0.3, leave_on: {tray: place_tray}}   # unless placed already
+    - deviate: {parts: [tray], chance: 0.3, leave_on: [place_tray]}   # unless placed already
 
 ``person_place`` is a step only the person can do (the heavy base): the person's hand takes the
 part and puts it on its place; the node succeeds when the world shows it there::
@@ -45,10 +45,10 @@ class Deviate(Node):
         Input("far_place", str, "place_out_of_reach", "where an out-of-reach part is moved", names="place"),
         Input(
             "leave_on",
-            dict,
-            {},
-            "part -> its place: a part already resting there is left alone (it has been assembled)",
-            names="part",
+            list,
+            [],
+            "places: a part already resting on one of them is left alone (it has been assembled)",
+            names="place",
         ),
         Output("injected", "the key that receives {part: kind} of what was injected"),
     )
@@ -66,9 +66,10 @@ class Deviate(Node):
                 )
         if not 0.0 <= chance <= 1.0:
             raise PortError(f"{self.path}: 'chance' must be between 0 and 1, got {chance}")
-        leave_on = dict(self.input("leave_on"))
-        named = (("plan", list(plan)), ("parts", list(self.input("parts"))), ("leave_on", list(leave_on)))
-        for port, names in named:
+        leave_on = [str(place) for place in self.input("leave_on")]
+        if leave_on:
+            _require_places(world, leave_on, self.path)
+        for port, names in (("plan", list(plan)), ("parts", list(self.input("parts")))):
             unknown = [p for p in names if p not in world.parts]
             if unknown:
                 known = ", ".join(world.parts)
@@ -81,7 +82,7 @@ class Deviate(Node):
                 kind = kinds[int(self.rng.integers(len(kinds)))]
             if kind is None:
                 continue
-            if part in leave_on and _on_place(world, part, str(leave_on[part])):
+            if any(cast(PersonTaskWorld, world).on_place(part, place) for place in leave_on):
                 continue  # assembled already: nothing left to deviate
             if kind == "out_of_reach":
                 world.displace(part, self.input("far_place"))
@@ -96,12 +97,18 @@ class Deviate(Node):
         return Status.SUCCESS
 
 
-def _on_place(world: object, part: str, place: str) -> bool:
+def _require_places(world: object, places: list[str], path: str) -> None:
+    """``leave_on`` needs a world that tells where a part rests, and places it has."""
     if not isinstance(world, PersonTaskWorld):
         raise PortError(
-            f"'leave_on' needs a world that can tell where a part rests; {type(world).__name__} cannot"
+            f"{path}: 'leave_on' needs a world that can tell where a part rests; "
+            f"{type(world).__name__} cannot"
         )
-    return world.on_place(part, place)
+    unknown = [p for p in places if p not in world.places]
+    if unknown:
+        raise PortError(
+            f"{path}: 'leave_on' names {unknown}, not places of the scene ({', '.join(world.places)})"
+        )
 
 
 class PersonPlace(Node):

@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import dataclasses
 import io
+from pathlib import Path
 
 import pytest
+from cli_run import hrc
 
 from hrc.orchestrator import load_tree
 from hrc.orchestrator.hri.eirl_teacher import TeachingParticipant
@@ -15,6 +17,7 @@ from hrc.orchestrator.hri.policyset import run_policies
 from hrc.orchestrator.runner import Runner
 from hrc.scenes.world import MujocoWorld
 
+TREES = Path(__file__).resolve().parents[1] / "trees"
 PLACES = {"base": "place_box", "heater": "place_heater", "tray": "place_tray", "ring": "place_ring"}
 
 
@@ -141,3 +144,35 @@ def test_bad_deviation_settings_are_clear_errors(blackboard, message):
     )
     episode = runner.run(1, 0).episodes[0]
     assert episode.stop_reason == "error" and message in episode.error
+
+
+def _variant(tmp_path, old: str, new: str):
+    text = (TREES / "box_assembly.yaml").read_text()
+    assert old in text
+    path = tmp_path / "box.yaml"
+    path.write_text(text.replace(old, new))
+    return path
+
+
+def test_a_leave_on_place_the_scene_lacks_is_a_located_validation_error(tmp_path, capsys):
+    path = _variant(tmp_path, "leave_on: [place_tray]", "leave_on: [place_tary]")
+    code, _, err = hrc(capsys, "validate", str(path))
+    assert code == 2 and f"{path}:67:22: error: no place 'place_tary' in scene 'box_assembly'" in err
+    assert "place_tray" in err  # the did-you-mean
+
+
+def test_a_leave_on_place_known_only_at_run_time_is_checked_too(tmp_path):
+    path = _variant(
+        tmp_path,
+        "  deviation_plan: {}",
+        "  deviation_plan: {}\n  spare: [place_tray]",
+    )
+    path.write_text(path.read_text().replace("leave_on: [place_tray]", 'leave_on: "{spare}"'))
+    runner = Runner(
+        load_tree(path),
+        world=MujocoWorld("box_assembly", physics="kinematic"),
+        provide={PARTICIPANT: exact("alex")},
+        blackboard={"spare": ["nowhere"]},
+    )
+    episode = runner.run(1, 0).episodes[0]
+    assert episode.stop_reason == "error" and "'leave_on' names ['nowhere'], not places" in episode.error

@@ -54,7 +54,7 @@ root:
           chance: "{deviation_chance}"
           kinds: "{deviation_kinds}"
           plan: "{deviation_plan}"
-          leave_on: {heater: place_heater}
+          leave_on: [place_heater]
       - recover:
           step: heater
           policy: deviations
@@ -64,7 +64,7 @@ root:
           chance: "{deviation_chance}"
           kinds: "{deviation_kinds}"
           plan: "{deviation_plan}"
-          leave_on: {tray: place_tray}
+          leave_on: [place_tray]
       - recover:
           step: tray
           policy: deviations
@@ -74,7 +74,7 @@ root:
           chance: "{deviation_chance}"
           kinds: "{deviation_kinds}"
           plan: "{deviation_plan}"
-          leave_on: {ring: place_ring}
+          leave_on: [place_ring]
       - recover:
           step: ring
           policy: deviations

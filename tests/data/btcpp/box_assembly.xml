@@ -5,15 +5,15 @@
       <Script name="hrc_blackboard" code="deviation_chance := 0.0; deviation_kinds := 'json:[&quot;slip&quot;,&quot;out_of_reach&quot;,&quot;taken&quot;]'; deviation_plan := 'json:{}'" />
       <Sequence name="box_assembly">
         <person_place part="base" place="place_box" />
-        <deviate parts="json:[&quot;heater&quot;]" chance="{deviation_chance}" kinds="{deviation_kinds}" plan="{deviation_plan}" leave_on="json:{&quot;heater&quot;:&quot;place_heater&quot;}" />
+        <deviate parts="json:[&quot;heater&quot;]" chance="{deviation_chance}" kinds="{deviation_kinds}" plan="{deviation_plan}" leave_on="json:[&quot;place_heater&quot;]" />
         <recover step="heater" policy="deviations">
           <SubTree ID="pick_place" part="heater" place="place_heater" />
         </recover>
-        <deviate parts="json:[&quot;tray&quot;]" chance="{deviation_chance}" kinds="{deviation_kinds}" plan="{deviation_plan}" leave_on="json:{&quot;tray&quot;:&quot;place_tray&quot;}" />
+        <deviate parts="json:[&quot;tray&quot;]" chance="{deviation_chance}" kinds="{deviation_kinds}" plan="{deviation_plan}" leave_on="json:[&quot;place_tray&quot;]" />
         <recover step="tray" policy="deviations">
           <SubTree ID="pick_place" part="tray" place="place_tray" />
         </recover>
-        <deviate parts="json:[&quot;ring&quot;]" chance="{deviation_chance}" kinds="{deviation_kinds}" plan="{deviation_plan}" leave_on="json:{&quot;ring&quot;:&quot;place_ring&quot;}" />
+        <deviate parts="json:[&quot;ring&quot;]" chance="{deviation_chance}" kinds="{deviation_kinds}" plan="{deviation_plan}" leave_on="json:[&quot;place_ring&quot;]" />
         <recover step="ring" policy="deviations">
           <SubTree ID="pick_place" part="ring" place="place_ring" />
         </recover>
@@ -34,7 +34,7 @@
       <input_port name="kinds" type="BT::AnyTypeAllowed" default="json:[&quot;out_of_reach&quot;,&quot;taken&quot;,&quot;slip&quot;]">the kinds to draw from: out_of_reach, taken, slip</input_port>
       <input_port name="plan" type="BT::AnyTypeAllowed" default="json:{}">forced deviations: part -&gt; kind (overrides chance)</input_port>
       <input_port name="far_place" type="std::string" default="place_out_of_reach">where an out-of-reach part is moved</input_port>
-      <input_port name="leave_on" type="BT::AnyTypeAllowed" default="json:{}">part -&gt; its place: a part already resting there is left alone (it has been assembled)</input_port>
+      <input_port name="leave_on" type="BT::AnyTypeAllowed" default="json:[]">places: a part already resting on one of them is left alone (it has been assembled)</input_port>
       <output_port name="injected" type="BT::AnyTypeAllowed">the key that receives {part: kind} of what was injected</output_port>
     </Action>
     <Action ID="go_home">
