@@ -63,8 +63,11 @@ Where the paper leaves a choice open, this file reads it as follows:
   counts are this emotion's row before the current choice is counted (the table "from the
   previous training iteration"), and the weight is recomputed at every update; with no choice
   yet in an emotion there is nothing to balance and the weight is 1.
-- alpha, gamma, epsilon and R have no values in the paper: alpha 0.1 and gamma 0.9 are textbook
-  values; the personalisation schedule (the defaults here) starts at epsilon 0.3, decays by
+- alpha, gamma, epsilon and R have no values in the paper for its own learner: alpha 0.1 and
+  gamma 0.9 (the defaults here) are textbook values. The only values the paper names are in its
+  related work (Sec. II-B): Švaco et al.'s robot Q-learning "achieved optimal performance with a
+  learning rate of 0.4 and a discount factor of 0.6"; the shipped birdhouse tree declares those.
+  The personalisation schedule (the defaults here) starts at epsilon 0.3, decays by
   x0.95 per visit and keeps a floor of 0.05 (about 14 visits of a state halve it, i.e. a few
   minutes of assembly in a state the person shows often).
 - ``frozen: true`` is the test phase: greedy choices (Eq. 3 with epsilon 0), no update.
@@ -95,6 +98,9 @@ OUTCOME: dict[str, int] = {
     "sadness": -1,
     "surprise": -1,
 }
+
+#: The readings of what pre-training's "randomly generated emotions" reward (:func:`pretrain`).
+PRETRAIN_REWARDS: tuple[str, ...] = ("prior", "random_emotion")
 
 # The paper's adjustment types (the high layer's options) and their sub-actions (Sec. IV-A),
 # used by :func:`pretrain` for a low layer that has no options yet.
@@ -450,6 +456,7 @@ def pretrain(
     *,
     options: Mapping[str, Sequence[str]] | None = None,
     steps_per_episode: int = 1,
+    reward_from: str = "prior",
 ) -> dict[str, list[float]]:
     """The paper's pre-training on random emotions: the low layers first, then the high layer.
 
@@ -461,6 +468,13 @@ def pretrain(
     reward depends on the action: Eq. 1's case from the low layer's declared ``prior``
     (:func:`prior_case`) times its R[s, a]. The next state s' of Eq. 2 is the next random emotion.
     An episode is ``steps_per_episode`` handovers (default 1).
+
+    ``reward_from`` is the reading of what the "randomly generated emotions" reward:
+    ``"prior"`` (the default, above) draws them as the states and rewards the action by the
+    prior; ``"random_emotion"`` draws the person's *reaction* at random too and rewards Eq. 1's
+    case of that random next emotion (:data:`OUTCOME`) times R[s, a], whatever the robot did —
+    the other reading of the text, which leaves no "action-reward association" to learn (its
+    expected reward is the mean case of :data:`OUTCOME`, -4/7, for every action).
 
     Phase 1 trains each low layer in turn for ``episodes`` episodes. Phase 2 trains the high
     layer for ``episodes`` episodes: its choice names the low layer, which chooses as trained
@@ -480,6 +494,8 @@ def pretrain(
         raise PolicyError(f"episodes must be a whole number >= 1, got {episodes!r}")
     if isinstance(steps_per_episode, bool) or not isinstance(steps_per_episode, int) or steps_per_episode < 1:
         raise PolicyError(f"steps_per_episode must be a whole number >= 1, got {steps_per_episode!r}")
+    if reward_from not in PRETRAIN_REWARDS:
+        raise PolicyError(f"reward_from must be one of {', '.join(PRETRAIN_REWARDS)}, got {reward_from!r}")
     if high.config["layer"] != "high":
         raise PolicyError("pretrain's 'high' layer must be declared with layer: high")
     for name, layer in low_layers.items():
@@ -492,6 +508,11 @@ def pretrain(
     def random_emotion() -> str:
         return EMOTIONS[rng.integers(len(EMOTIONS))]
 
+    def case(prior: Mapping[str, str], emotion: str, option: str, nxt: str) -> float:
+        if reward_from == "random_emotion":
+            return float(OUTCOME[nxt])  # Eq. 1's case of the random reaction, whatever was done
+        return float(prior_case(prior, emotion, option))  # Eq. 1: preferred or not
+
     # Phase 1 (Fig. 5a): each low layer on random emotion states.
     low_curves = []
     for name, layer in low_layers.items():
@@ -501,9 +522,9 @@ def pretrain(
             total = 0.0
             for _ in range(steps_per_episode):
                 d = layer.act({"emotion": emotion}, low_options[name])  # Eq. 3
-                case = prior_case(layer.prior, emotion, d.option)  # Eq. 1: preferred or not
                 nxt = random_emotion()  # the next random state s'
-                total += layer.learn(d, case, {"emotion": nxt})["reward"]  # Eq. 1 (x R[s, a]), Eq. 2
+                r = case(layer.prior, emotion, d.option, nxt)  # Eq. 1's case
+                total += layer.learn(d, r, {"emotion": nxt})["reward"]  # Eq. 1 (x R[s, a]), Eq. 2
                 emotion = nxt
             curve.append(total / steps_per_episode)
         low_curves.append(curve)
@@ -518,9 +539,9 @@ def pretrain(
             kind = high.act({"emotion": emotion}, types)  # Eq. 3, high layer
             low = low_layers[kind.option]
             how = low.act({"emotion": emotion}, low_options[kind.option])  # Eq. 3, trained low layer
-            case = prior_case(low.prior, emotion, how.option)  # Eq. 1's case of the sub-action
             nxt = random_emotion()
-            total += high.learn(kind, case, {"emotion": nxt})["reward"]  # Eqs. 1, 5, 4, 2
+            r = case(low.prior, emotion, how.option, nxt)  # Eq. 1's case of the sub-action
+            total += high.learn(kind, r, {"emotion": nxt})["reward"]  # Eqs. 1, 5, 4, 2
             emotion = nxt
         high_curve.append(total / steps_per_episode)
 
@@ -533,6 +554,26 @@ def pretrain(
         "low_running": _running_mean(low_curve),
         "high_running": _running_mean(high_curve),
     }
+
+
+def settled_at(running: Sequence[float], band: tuple[float, float] = (0.3, 0.4)) -> int | None:
+    """The first episode (1-based) from which a running average stays inside ``band`` to the
+    end — where Fig. 5's curve "stabilizes between 0.3 and 0.4" — or None if it ends outside.
+
+    >>> settled_at([0.9, 0.35, 0.5, 0.38, 0.33])
+    4
+    >>> settled_at([0.35, 0.36]), settled_at([0.35, 0.2]) is None
+    (1, True)
+    """
+    low, high = band
+    at = None
+    for k, value in enumerate(running, start=1):
+        inside = low <= value <= high
+        if inside and at is None:
+            at = k
+        elif not inside:
+            at = None
+    return at
 
 
 def _pretrain_options(

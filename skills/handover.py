@@ -39,7 +39,7 @@ class Handover(Skill):
     ``release_distance_m`` (their palm to the part at release), ``reach_m`` (how far they had to
     reach, from where their hand waited to under the part), ``waited_s`` (from when they
     expected a part until they had it) and ``right_part`` — in the report's ``skills`` list,
-    the event log, and the ``experience`` output.
+    the event log, and the ``experience`` output (which has the ``delay_s`` it ran with too).
     """
 
     type_name = "handover"
@@ -145,6 +145,7 @@ class Handover(Skill):
                         "drop_off_distance": drop_off,
                         "speed": self.speed,
                         "halt_s": self.measurements["halt_s"],
+                        "delay_s": float(self.input("delay_s")),
                     },
                 )
                 raise SkillFailed(
@@ -194,7 +195,8 @@ class Handover(Skill):
                     "speed",
                     "halt_s",
                 )
-            },
+            }
+            | {"delay_s": float(self.input("delay_s"))},
         )
         return Status.SUCCESS
 

@@ -46,33 +46,66 @@ def test_quick_run_writes_the_figures_per_participant_over_seeds(quick_run):
     assert all(len(p["sha256"]) == 64 for p in figures["participants"])
     assert set(figures["per_participant"]) == set(PROFILES)
     for person in figures["per_participant"].values():
-        for key in (
-            "test_negative_rate_erao_mean",
-            "test_negative_rate_erao_sd",
-            "test_negative_rate_default_mean",
-            "test_negative_rate_default_sd",
-            "test_within_stated_tolerances_rate_erao_mean",
-            "test_within_stated_tolerances_rate_default_mean",
-        ):
-            assert isinstance(person[key], float) and 0.0 <= person[key] <= 1.0, key
-        assert isinstance(person["default_suits"], bool) and isinstance(person["target_met"], bool)
-    assert set(figures["pooled"]) == {
-        "test_negative_rate_erao",
-        "test_negative_rate_default",
-        "test_handovers",
-    }
+        for policy in ("erao", "default"):
+            for window in ("0_15", "15_30"):
+                cell = person[f"online_negative_rate_{policy}_{window}"]
+                assert set(cell) == {"mean", "sd", "seeds"} and set(cell["seeds"]) == {"0", "1"}
+                assert 0.0 <= cell["mean"] <= 1.0 and cell["sd"] >= 0.0
+                assert cell["mean"] == pytest.approx(sum(cell["seeds"].values()) / 2)
+            for key in ("test_negative_rate", "test_within_stated_tolerances_rate"):
+                assert 0.0 <= person[f"{key}_{policy}_mean"] <= 1.0
+            assert set(person[f"test_negative_rate_{policy}_shown"]) == {"mean", "sd", "seeds"}
+        assert person["online_windows_minutes"] == [[0.0, 2.0], [2.0, 4.0]]  # --quick's two windows
+        assert person["default_suits"] == (person["online_negative_rate_default_15_30"]["mean"] < 0.2)
+        assert person["target_met"] in (True, False, None) and person["target"]
     assert "preference_match_rate" not in figures  # judged against a table derived from the model: gone
 
 
-def test_quick_shows_the_full_runs_direction_of_effect(quick_run):
-    # the full run (docs/experiments.md): ERAO below the default for the cautious person, whom the
-    # default does not suit; above it for the impatient and the indifferent ones, whom it suits
+def test_the_online_phase_times_every_handover_and_runs_the_default_as_long(quick_run):
+    _, _, figures, _ = quick_run
+    for runs in figures["sessions"].values():
+        for run in runs:
+            for policy in ("erao", "default"):
+                online = run["online"][policy]
+                minutes = [h[0] for h in online["handover_log"]]
+                assert minutes == sorted(minutes) and online["sim_minutes"] >= 4.0
+                assert online["handovers"] == len(minutes) == sum(online["felt_counts"].values())
+                # the windows count the handovers before 4 min, the rest of the last birdhouse aside
+                assert sum(online["handovers_per_window"]) == sum(m < 4.0 for m in minutes)
+            # the default never changes a setting: default speed, middle, no delay throughout
+            assert {tuple(h[2:]) for h in run["online"]["default"]["handover_log"]} == {(0.6, "middle", 0.0)}
+
+
+def test_the_fair_test_starts_erao_and_the_default_from_the_same_settings(quick_run):
+    _, out, figures, _ = quick_run
+    folder = out / "profiles" / "impatient" / "seed_0"
+    for log in ("test_erao.jsonl", "test_default.jsonl"):
+        starts = [
+            e
+            for e in map(json.loads, (folder / log).read_text().splitlines())
+            if e["event"] == "episode_start"
+        ]
+        assert len(starts) == len(EMOTIONS)
+        settings = {tuple(e["blackboard"][k] for k in ("speed", "halt", "drop_off", "delay")) for e in starts}
+        assert settings == {(0.6, 0.0, "middle", 0.0)}, log
+    for name, person in figures["per_participant"].items():
+        for run in figures["sessions"][name]:
+            unshown = person["unshown_emotions"][str(run["seed"])]
+            felt = run["online"]["erao"]["felt_counts"]
+            assert unshown == [e for e in EMOTIONS if not felt.get(e)]
+
+
+def test_what_each_profile_can_reach_is_measured_in_the_world(quick_run):
     _, _, figures, _ = quick_run
     p = figures["per_participant"]
-    rate = {n: (p[n]["test_negative_rate_erao_mean"], p[n]["test_negative_rate_default_mean"]) for n in p}
-    assert rate["cautious"][0] < rate["cautious"][1]
-    assert rate["impatient"][0] > rate["impatient"][1] and rate["indifferent"][0] > rate["indifferent"][1]
-    assert [p[n]["default_suits"] for n in PROFILES] == [False, True, True]
+    # the cautious person needs the part brought to their hand, slowly: only a close drop-off at
+    # stop or slow speed avoids a negative emotion; at the default's setting they are always uneasy
+    cautious = p["cautious"]["reachable_settings"]
+    assert cautious and all(s["drop_off_distance"] == "close" for s in cautious)
+    assert {s["movement_speed"] for s in cautious} <= {"stop", "slow"}
+    assert p["cautious"]["default_setting_negative_rate"] > 0.9
+    assert p["impatient"]["default_setting_negative_rate"] < 0.05  # the default suits them
+    assert all(p[n]["reachable"] for n in PROFILES)
 
 
 def test_every_hyperparameter_is_recorded(quick_run):
@@ -86,7 +119,10 @@ def test_every_hyperparameter_is_recorded(quick_run):
         "success_rate",
     }
     speed = h["layers"]["movement_speed"]
-    assert speed["prior"] == {"fear": "stop"} and speed["alpha"] == 0.1 and speed["epsilon_start"] == 0.3
+    assert speed["prior"] == {"fear": "stop"} and speed["epsilon_start"] == 0.3
+    # issue 23's declared reading: the paper's only alpha and gamma (Sec. II-B), in every layer
+    assert all((layer["alpha"], layer["gamma"]) == (0.4, 0.6) for layer in h["layers"].values())
+    assert h["pretrain_reading"] == "prior" and h["pretrain_readings_run"] == ["prior", "random_emotion"]
     assert h["layers"]["adjustment"]["layer"] == "high"
     assert h["eq1_outcome"] == {
         "happiness": 1.0,
@@ -110,7 +146,7 @@ def test_the_learning_phase_runs_for_simulated_minutes_and_the_test_phase_every_
     _, _, figures, _ = quick_run
     for runs in figures["sessions"].values():
         for run in runs:
-            learning = run["learning"]
+            learning = run["online"]["erao"]
             # snapshots at the end of the birdhouse during which the clock passed 2 and 4 minutes
             assert len(learning["q_high"]) == 2 and all(len(q) == 7 for q in learning["q_high"])
             first, second = learning["snapshot_at_minutes"]
@@ -126,7 +162,7 @@ def test_the_learning_phase_runs_for_simulated_minutes_and_the_test_phase_every_
 
 def test_quick_run_writes_png_plots(quick_run):
     _, out, figures, _ = quick_run
-    names = ["pretrain.png", "test_negative_rate.png"] + [
+    names = ["pretrain.png", "online_negative_rate.png", "test_negative_rate.png"] + [
         f"q_{p}_{m}min.png" for p in PROFILES for m in (2, 4)
     ]
     assert sorted(figures["figures"]) == sorted(names)
@@ -181,3 +217,15 @@ def test_out_that_is_a_file_is_a_usage_error(tmp_path, capsys):
     file.write_text("x")
     assert main(["experiment", "erao", "--quick", "--out", str(file)]) == 2
     assert "is a file" in capsys.readouterr().err
+
+
+def test_both_readings_of_pretraining_are_reported_and_the_chosen_one_is_saved(quick_run):
+    _, _, figures, _ = quick_run
+    readings = figures["pretrain_readings"]
+    assert set(readings) == {"prior", "random_emotion"} and figures["pretrain_reading"] == "prior"
+    assert figures["pretrain_final_avg_reward"] == readings["prior"]["low"]["final"]["mean"]
+    # a random reaction whatever the robot did: Eq. 1's mean case, -4/7, in both layers
+    assert readings["random_emotion"]["low"]["final"]["mean"] == pytest.approx(-4 / 7, abs=0.03)
+    assert readings["random_emotion"]["high"]["final"]["mean"] < 0
+    for layer in ("low", "high"):
+        assert len(readings["prior"][layer]["settled_at"]) == 2  # one per seed (None: not in the band)

@@ -34,12 +34,17 @@ carry: [emotion, speed, halt, drop_off, delay]
 # they asked for; disgust (aversion) -> keep the robot out of their space, far. Happiness,
 # neutral and sadness have no preferred adjustment. The person, not the prior, has the last word:
 # personalisation learns from their emotions.
+# alpha and gamma (Eq. 2; alpha is Eq. 5's too): the paper gives none for its own learner; the
+# only values it names are those with which a robot's Q-learning in its related work "achieved
+# optimal performance with a learning rate of 0.4 and a discount factor of 0.6" (papers/000,
+# Sec. II-B, Svaco et al.). Declared once for every layer and every person (issue 23); the
+# textbook 0.1 / 0.9 of before is the ablation docs/ablations/erao-textbook-alpha-gamma.diff.
 policies:
-  adjustment: {kind: erao, layer: high}
-  movement_speed: {kind: erao, prior: {fear: stop}}
-  drop_off_distance: {kind: erao, prior: {disgust: far}}
-  reaction_time: {kind: erao, prior: {anger: no_delay}}
-  success_rate: {kind: erao, prior: {surprise: correct}}
+  adjustment: {kind: erao, layer: high, alpha: 0.4, gamma: 0.6}
+  movement_speed: {kind: erao, prior: {fear: stop}, alpha: 0.4, gamma: 0.6}
+  drop_off_distance: {kind: erao, prior: {disgust: far}, alpha: 0.4, gamma: 0.6}
+  reaction_time: {kind: erao, prior: {anger: no_delay}, alpha: 0.4, gamma: 0.6}
+  success_rate: {kind: erao, prior: {surprise: correct}, alpha: 0.4, gamma: 0.6}
 
 subtrees:
   give:

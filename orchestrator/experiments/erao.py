@@ -1,59 +1,65 @@
-"""The ERAO paper's protocol (papers/000): pre-training, personalisation, a test phase, and ERAO
-against the non-adaptive default.
+"""The ERAO paper's protocol (papers/000), measured the way the paper measures it: pre-training
+(Fig. 5), personalisation online over 30 minutes of assembly with the Q-tables kept at about 15
+and 30 minutes (Fig. 6), the negative emotions over the assembly ("improve human satisfaction,
+measured by increased neutral and happy responses", Sec. V-A), and a fair test beside.
 
 ``hrc experiment erao --out DIR [--quick] [--seeds N] [--participants FILE...]`` runs, headless
 and in the kinematic MuJoCo world, on every participant profile and every seed:
 
 1. **Pre-training on random emotions** (Fig. 5), once per seed: the four low layers, with the
-   options and the designer's ``prior`` of ``trees/birdhouse_handover.yaml``, and then the high
-   layer over them, by :func:`hrc.policies.erao.pretrain` — random emotions are the states, the
-   reward is Eq. 1 of the action against the prior — on the pre-training schedule of Eq. 3
-   (:data:`PRETRAIN_SCHEDULE`), for :data:`SETTINGS` ``pretrain_episodes`` episodes per phase.
-   ``pretrain.png`` (the first seed's curves); the states are saved under
+   options, the designer's ``prior`` and the alpha / gamma of ``trees/birdhouse_handover.yaml``,
+   then the high layer over them, by :func:`hrc.policies.erao.pretrain` on the pre-training
+   schedule of Eq. 3 (:data:`PRETRAIN_SCHEDULE`), :data:`SETTINGS` ``pretrain_episodes`` episodes
+   per phase. The reading of "randomly generated emotions" is :data:`PRETRAIN_READING` (random
+   emotions are the *states*; Eq. 1 rewards the action against the prior); the other reading
+   (the reaction is random too, whatever the robot did) is run beside it on the same seed and
+   reported, not used. ``pretrain.png``; the states are saved under
    ``profiles/pretrained/seed_<S>/``.
-2. **Learning phase** ("Trained Q-tables were recorded after approximately 15 and 30 minutes"):
-   the tree runs birdhouse after birdhouse from the pre-trained tables, learning on the tree's
-   own (personalisation) schedule, until the *simulated* clock passes the last of
-   ``snapshot_minutes`` (full: 15 and 30 minutes of simulated assembly); at the end of the
-   birdhouse during which the clock passes each, the high layer's Q-table is kept — the first
-   seed's are drawn as Fig. 6's heatmaps, ``q_<profile>_<M>min.png``. The person is the
-   profile's simulated participant: their emotion carries over from one handover to the next,
-   and the robot sees it through the profile's recogniser (a confusion matrix); the event log
-   (``events.jsonl`` beside the learned tables) has both the felt and the recognised emotion of
-   every handover.
-3. **Test phase**: learning frozen and choices greedy (``frozen: true``), every one of the seven
-   emotions is re-injected as the person's current state — the robot's observation and the
-   person's carried discomfort (:meth:`EraoParticipant.assume`) — ``test_handovers_per_emotion``
-   times, in an order shuffled per seed; each such situation is one handover (one episode) that
-   starts from the handover settings the learning phase ended with, so that one situation's
-   choice does not change the next one's. The measure is the share of handovers after which
-   the person *truly* felt a negative emotion (anger, disgust, fear, sadness). The non-adaptive
-   default (every policy ``kind: fixed``: movement_speed default, drop_off_distance middle,
-   reaction_time no_delay, success_rate correct) goes through the same test situations on the
-   same seeds.
-4. **Judged against the profile file**, which no learner reads: for every test handover, whether
-   what the robot measurably did stays within each tolerance the profile *states*: peak tool
-   speed near them at most comfort_speed + speed_tolerance, reach within preferred_reach ±
-   reach_tolerance, waiting at most patience_s + wait_tolerance_s, and the part they asked for
-   (``test_within_stated_tolerances_rate``). The default "suits" a profile when its test
-   handovers stay within every stated tolerance in more than half of them (majority): then the
-   target is that ERAO's negative rate is not above the default's by more than the seed spread
-   (the larger sd); otherwise that it is at least 50 % below the default's. (The old
-   ``preference_match_rate`` judged ERAO's greedy choice against a rule table derived from the
-   participant model; it is gone: a table derived from the model restates the model.)
+2. **Online, as the paper measures** ("the Q-tables ... are updated in real time"; "trained
+   Q-tables were recorded after approximately 15 and 30 minutes"): per participant and seed, the
+   tree runs birdhouse after birdhouse from the pre-trained tables, learning throughout, until the
+   *simulated* clock passes the last of ``snapshot_minutes`` (full: 15 and 30). Each handover is
+   timed (the simulated clock at the person's reaction), and the share of handovers after which
+   the person *truly* felt a negative emotion (anger, disgust, fear, sadness) is taken over each
+   window (0-15 and 15-30 min). The non-adaptive default (every policy ``kind: fixed``: default
+   speed, middle drop-off, no delay, the correct part) runs the same 30 minutes on the same person
+   and seed. The high layer's Q-table at the end of the birdhouse during which the clock passes
+   each mark is Fig. 6 (``q_<profile>_<M>min.png``, the first seed's).
+3. **A fair test** (beside the online figure): learning frozen and choices greedy; every emotion
+   is re-injected as the person's current state (:meth:`EraoParticipant.assume`)
+   ``test_handovers_per_emotion`` times, each situation one handover that starts — for ERAO and
+   for the default alike — from the same settings, the tree's own (the default's). The emotions
+   the person never truly showed during that seed's online phase are reported apart from those
+   they did.
+4. **What each profile can reach** (:func:`reachable`): every setting the action set can put in
+   force (speed x drop-off x delay, 27), one birdhouse of ``reach_handovers`` handovers each with
+   the robot changing nothing, and the chance of a negative emotion in each from the profile's own
+   equations (P1-P8, its noise). The targets apply only to a profile for which some setting has no
+   negative emotion (noise aside).
+5. **Judged against the profile file**, which no learner reads: the person's true emotion and the
+   tolerances their profile states (``test_within_stated_tolerances_rate``).
 
-``figures.json``: ``per_participant`` (per profile, over seeds: mean and sd of each figure, the
-target verdict), ``seeds``, ``participants`` (the files and their SHA-256), ``hyperparameters``
-(every learner parameter as the tree declares it, Eq. 1's outcome mapping, the pre-training
-schedule and episodes, the phase lengths, each profile's recogniser and carry-over, the
-default's options), the pre-training curves and where they settle, and pooled figures beside.
+The targets (issue 23), per participant: the default *suits* when its 15-30 min rate is below
+:data:`DEFAULT_SUITS_BELOW`. Where it does not, ERAO's 15-30 min rate is below both its own
+0-15 min rate and the default's 15-30 min rate, each by more than the larger sd; where it suits,
+ERAO's 15-30 min rate is not above the default's by more than the larger sd.
+
+``figures.json``: ``per_participant`` (per profile: ``online_negative_rate_{erao,default}_{0_15,
+15_30}`` as ``{mean, sd, seeds}``, ``default_suits``, ``target``, ``target_met``, the test phase's
+figures with the shown and the unshown emotions apart, ``reachable_settings``), ``seeds``,
+``participants`` (the files and their SHA-256), ``hyperparameters`` (every learner parameter as
+the tree declares it, Eq. 1's outcome mapping, the pre-training reading, schedule and episodes,
+the phase lengths, each profile's recogniser and carry-over, the default's options), the
+pre-training curves and where they settle for both readings, and every session's details.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
+from itertools import pairwise, product
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -63,6 +69,7 @@ from hrc.errors import UsageError
 from hrc.files import write_bytes
 from hrc.orchestrator.carry import CarrySection
 from hrc.orchestrator.experiments import (
+    Job,
     Setup,
     drive,
     figure,
@@ -73,14 +80,23 @@ from hrc.orchestrator.experiments import (
     scene_world,
     sd,
 )
-from hrc.orchestrator.hri.erao_participant import EraoParticipant
+from hrc.orchestrator.hri.erao_participant import DISCOMFORTS, EraoParticipant, EraoProfile
 from hrc.orchestrator.hri.participant import PARTICIPANT, Participant
 from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs, run_policies
 from hrc.orchestrator.runner import EpisodeResult, Runner
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.stopping import STOP
 from hrc.orchestrator.treefile import load_tree
-from hrc.policies.erao import EMOTIONS, NEGATIVE, PAPER_ACTIONS, EraoLayer, pretrain
+from hrc.orchestrator.world import World
+from hrc.policies.erao import (
+    EMOTIONS,
+    NEGATIVE,
+    PAPER_ACTIONS,
+    PRETRAIN_REWARDS,
+    EraoLayer,
+    pretrain,
+    settled_at,
+)
 from hrc.policies.store import save_state
 
 TREE = "birdhouse_handover"
@@ -96,15 +112,34 @@ DEFAULT_OPTIONS = {
     "reaction_time": "no_delay",
     "success_rate": "correct",
 }
+#: Leave every setting as it is: (success_rate, correct) fetches the part asked for and changes
+#: nothing else (what :func:`reachable` holds each setting with).
+LEAVE_AS_IT_IS = {**DEFAULT_OPTIONS, "adjustment": "success_rate"}
 #: Eq. 3's schedule in pre-training: from 1 (no knowledge yet) by x0.99 per visit of a state down
 #: to 0.05; 2000 episodes visit each state about 290 times per layer, 0.99^290 = 0.05.
 PRETRAIN_SCHEDULE = {"epsilon_start": 1.0, "epsilon_decay": 0.99, "epsilon_min": 0.05}
-TARGET_REDUCTION = 0.5  # issue 11: at least 50 % fewer negative emotions where the default does not suit
-SUITS_MAJORITY = 0.5  # the default suits a profile: within its stated tolerances in > half the test
+#: The reading of pre-training's "randomly generated emotions", chosen from the text before the
+#: run: the paper pre-trains "to establish a baseline for action-reward associations" (Sec. V-B),
+#: so the reward depends on the action; random emotions are the states (hrc.policies.erao).
+PRETRAIN_READING = "prior"
+PAPER_BAND = (0.3, 0.4)  # Fig. 5: "gradually stabilize between 0.3 and 0.4"
+DEFAULT_SUITS_BELOW = 0.2  # issue 23: the default suits a person when its 15-30 min rate is below
 SETTINGS: dict[str, dict[str, Any]] = {
-    "quick": {"pretrain_episodes": 2000, "snapshot_minutes": (2.0, 4.0), "test_handovers_per_emotion": 1},
-    "full": {"pretrain_episodes": 2000, "snapshot_minutes": (15.0, 30.0), "test_handovers_per_emotion": 4},
+    "quick": {
+        "pretrain_episodes": 2000,
+        "snapshot_minutes": (2.0, 4.0),
+        "test_handovers_per_emotion": 1,
+        "reach_handovers": 2,
+    },
+    "full": {
+        "pretrain_episodes": 2000,
+        "snapshot_minutes": (15.0, 30.0),
+        "test_handovers_per_emotion": 4,
+        "reach_handovers": 8,
+    },
 }
+#: The three settings the action set puts in force, and the low layer that sets each.
+SETTING_TYPES = ("movement_speed", "drop_off_distance", "reaction_time")
 
 
 def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict[str, Any]:
@@ -119,38 +154,37 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     specs = policy_specs(tree)
     outcome = _reward_table(tree)
 
-    # 1. Pre-training on random emotions (Fig. 5), once per seed (a job each, on the machine's cores).
+    # 1. Pre-training (Fig. 5) per seed, and what each person can reach: a job each.
     progress("pre-training", 0.0)
-    pretraining = [("pre-training", _pretrain_seed, (out, s, settings)) for s in seeds]
-    pretrained = run_jobs(pretraining, progress, 0.0, 0.2)
-    curves: dict[int, dict[str, list[float]]] = {s: c for s, (_, c) in zip(seeds, pretrained, strict=True)}
-    _plot_pretrain(out / "pretrain.png", curves[seeds[0]])
+    first: list[Job] = [(f"pre-training: seed {s}", _pretrain_seed, (out, s, settings)) for s in seeds]
+    first += [(f"{p.name}: reachable settings", _reachable_job, (p, settings)) for p in setup.participants]
+    done = run_jobs(first, progress, 0.0, 0.25)
+    readings: dict[int, dict[str, Any]] = {s: r for s, (_, r) in zip(seeds, done[: len(seeds)], strict=True)}
+    reach = {p.name: r["settings"] for p, (_, r) in zip(setup.participants, done[len(seeds) :], strict=True)}
+    _plot_pretrain(out / "pretrain.png", readings[seeds[0]])
 
-    # 2-4. Per participant and seed (a job each): learning phase, then the test phase for ERAO and
-    # the default.
-    per_participant: dict[str, Any] = {}
+    # 2-3. Per participant and seed (a job each): ERAO and the default online, then the fair test.
     sessions: dict[str, list[dict[str, Any]]] = {}
     pairs = [(person, s) for person in setup.participants for s in seeds]
     jobs = [(f"{person.name}: seed {s}", _session, (person, s, settings, out)) for person, s in pairs]
-    for (person, _), (_, session) in zip(pairs, run_jobs(jobs, progress, 0.2, 1.0), strict=True):
+    for (person, _), (_, session) in zip(pairs, run_jobs(jobs, progress, 0.25, 1.0), strict=True):
         sessions.setdefault(person.name, []).append(session)
+    per_participant: dict[str, Any] = {}
     for person in setup.participants:
         runs = sessions[person.name]
-        per_participant[person.name] = _summarise(runs, minutes)
+        per_participant[person.name] = _summarise(runs, minutes, reach[person.name])
         for i, m in enumerate(minutes):  # Fig. 6: the first seed's, as the paper shows one person's
-            q = np.array(runs[0]["learning"]["q_high"][i])
+            q = np.array(runs[0]["online"]["erao"]["q_high"][i])
             _plot_q(
                 out / f"q_{person.name}_{m:g}min.png", q, types, f"{person.name}: high layer after {m:g} min"
             )
-    _plot_test(out / "test_negative_rate.png", per_participant)
+    _plot_online(out / "online_negative_rate.png", per_participant, minutes, len(seeds))
+    _plot_test(out / "test_negative_rate.png", per_participant, len(seeds))
 
-    # Pooled figures, beside the per-participant ones.
-    pooled = {
-        policy: _pooled([r["test"][policy] for runs in sessions.values() for r in runs])
-        for policy in ("erao", "default")
+    pretraining = {
+        reading: _settling([r[reading] for r in readings.values()]) for reading in PRETRAIN_REWARDS
     }
-    settle_low = [c["low_running"][-1] for c in curves.values()]
-    settle_high = [c["high_running"][-1] for c in curves.values()]
+    chosen = pretraining[PRETRAIN_READING]
     figures = {
         "experiment": "erao",
         "mode": setup.mode,
@@ -159,21 +193,20 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
         "participants": setup.provenance(),
         "hyperparameters": _hyperparameters(tree, specs, outcome, settings, setup),
         "per_participant": per_participant,
-        "targets_met": all(p["target_met"] for p in per_participant.values()),
-        "pretrain_final_avg_reward": float(np.mean(settle_low)),
-        "pretrain_final_avg_reward_sd": sd(settle_low),
-        "pretrain_final_avg_reward_high": float(np.mean(settle_high)),
-        "pretrain_final_avg_reward_high_sd": sd(settle_high),
-        "paper_pretrain_band": [0.3, 0.4],
-        "pooled": {
-            "test_negative_rate_erao": pooled["erao"]["negative_rate"],
-            "test_negative_rate_default": pooled["default"]["negative_rate"],
-            "test_handovers": pooled["erao"]["handovers"],
-        },
-        "curves": curves[seeds[0]],
+        "targets_met": all(p["target_met"] is not False for p in per_participant.values()),
+        "pretrain_reading": PRETRAIN_READING,
+        "pretrain_final_avg_reward": chosen["low"]["final"]["mean"],
+        "pretrain_final_avg_reward_sd": chosen["low"]["final"]["sd"],
+        "pretrain_final_avg_reward_high": chosen["high"]["final"]["mean"],
+        "pretrain_final_avg_reward_high_sd": chosen["high"]["final"]["sd"],
+        "pretrain_settled_at": {layer: chosen[layer]["settled_at"] for layer in ("low", "high")},
+        "pretrain_readings": pretraining,
+        "paper_pretrain_band": list(PAPER_BAND),
+        "curves": readings[seeds[0]][PRETRAIN_READING],
         "sessions": sessions,
         "figures": [
             "pretrain.png",
+            "online_negative_rate.png",
             "test_negative_rate.png",
             *(f"q_{p.name}_{m:g}min.png" for p in setup.participants for m in minutes),
         ],
@@ -184,69 +217,54 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
 
 
 def summary(figures: dict[str, Any]) -> list[str]:
-    """The headline figures: pre-training's settle value and, per participant, the test phase."""
+    """The headline figures: pre-training's settle values and, per participant, the online
+    negative-emotion rates and the target's verdict."""
     lines = headline(figures, ("pretrain_final_avg_reward", "pretrain_final_avg_reward_high"))
     for name, p in figures.get("per_participant", {}).items():
-        verdict = "met" if p["target_met"] else "not met"
-        erao = f"{p['test_negative_rate_erao_mean']:.3f} ± {p['test_negative_rate_erao_sd']:.3f}"
-        default = f"{p['test_negative_rate_default_mean']:.3f} ± {p['test_negative_rate_default_sd']:.3f}"
+        erao0, erao1, default = (
+            _rate_text(p[f"online_negative_rate_{k}"]) for k in ("erao_0_15", "erao_15_30", "default_15_30")
+        )
+        verdict = {True: "met", False: "not met", None: "does not apply"}[p["target_met"]]
         lines.append(
-            f"  {name}: test negative rate ERAO {erao}, default {default} "
+            f"  {name}: negative rate online, ERAO {erao0} then {erao1}, default {default} "
             f"(default suits: {p['default_suits']}; target {verdict})"
         )
     return lines
 
 
+def _rate_text(cell: Mapping[str, Any]) -> str:
+    if cell["mean"] is None:
+        return "none"
+    return f"{cell['mean']:.3f} ± {cell['sd']:.3f}"
+
+
 # -- the phases ------------------------------------------------------------------------------------
 
 
-def _pretrain_seed(out: Path, seed: int, settings: Mapping[str, Any]) -> dict[str, list[float]]:
-    """Pre-train the shipped tree's layers for ``seed`` into ``out/profiles/pretrained/seed_<S>``."""
+def _pretrain_seed(out: Path, seed: int, settings: Mapping[str, Any]) -> dict[str, Any]:
+    """Pre-train the shipped tree's layers for ``seed`` on each reading of the text; the chosen
+    one's layers are saved into ``out/profiles/pretrained/seed_<S>``."""
     tree = load_tree(TREE)
-    folder = out / "profiles" / "pretrained" / f"seed_{seed}"
-    return _pretrain(folder, policy_specs(tree), _tree_options(tree), seed, settings)
-
-
-def _session(person: Any, seed: int, settings: Mapping[str, Any], out: Path) -> dict[str, Any]:
-    """One participant on one seed: the learning phase from that seed's pre-trained tables, then
-    the test phase for the frozen ERAO and for the non-adaptive default, on the same situations."""
-    tree = load_tree(TREE)
-    specs = policy_specs(tree)
-    frozen_tree = PoliciesSection.replaced(
-        tree,
-        {
-            n: PolicySpec(n, sp.kind, sp.loc, sp.kind_loc, {**sp.params, "frozen": True})
-            for n, sp in specs.items()
-        },
-    )
-    default_tree = PoliciesSection.replaced(
-        tree,
-        {
-            n: PolicySpec(n, "fixed", sp.loc, sp.kind_loc, {"option": DEFAULT_OPTIONS[n]})
-            for n, sp in specs.items()
-        },
-    )
-    minutes = tuple(float(m) for m in settings["snapshot_minutes"])
-    folder = out / "profiles" / person.name / f"seed_{seed}"
-    learned = _copy_states(out / "profiles" / "pretrained" / f"seed_{seed}", folder / "learn")
-    learning = _learn(tree, person.open, seed, learned, folder / "learn.jsonl", minutes)
-    script = _script(seed, int(settings["test_handovers_per_emotion"]))
-    tested = _copy_states(learned, folder / "test")
-    erao = _test(
-        frozen_tree, person.open, seed, script, tested, folder / "test_erao.jsonl", learning["settings"]
-    )
-    default = _test(default_tree, person.open, seed, script, None, folder / "test_default.jsonl", {})
-    return {"seed": seed, "learning": learning, "test": {"erao": erao, "default": default}}
+    specs, options = policy_specs(tree), _tree_options(tree)
+    curves = {}
+    for reading in PRETRAIN_REWARDS:
+        lows, high, curves[reading] = _pretrain(specs, options, seed, settings, reading)
+        if reading == PRETRAIN_READING:
+            folder = out / "profiles" / "pretrained" / f"seed_{seed}"
+            for name, trained in {HIGH: high, **lows}.items():
+                with STOP.deferred():  # a signal waits until the layer is saved
+                    save_state(folder / f"{name}.npz", trained)
+    return curves
 
 
 def _pretrain(
-    folder: Path,
     specs: Mapping[str, PolicySpec],
     options: Mapping[str, list[str]],
     seed: int,
     settings: Mapping[str, Any],
-) -> dict[str, list[float]]:
-    """Pre-train the tree's layers (its own parameters, the pre-training schedule) and save them."""
+    reading: str,
+) -> tuple[dict[str, EraoLayer], EraoLayer, dict[str, list[float]]]:
+    """Pre-train the tree's layers (its own parameters, the pre-training schedule) on ``reading``."""
     types = options[HIGH]
 
     def layer(name: str, i: int) -> EraoLayer:
@@ -261,60 +279,133 @@ def _pretrain(
         int(settings["pretrain_episodes"]),
         np.random.default_rng(np.random.SeedSequence([seed, 6])),
         options={t: options[t] for t in types},
+        reward_from=reading,
     )
-    for name, trained in {HIGH: high, **lows}.items():
-        with STOP.deferred():  # a signal waits until the layer is saved
-            save_state(folder / f"{name}.npz", trained)
-    return curves
+    return lows, high, curves
 
 
-def _learn(
+def _session(person: Any, seed: int, settings: Mapping[str, Any], out: Path) -> dict[str, Any]:
+    """One participant on one seed: ERAO online from that seed's pre-trained tables and the
+    default online, the same person and seed; then the fair test for the frozen ERAO and the
+    default, on the same situations from the same settings."""
+    tree = load_tree(TREE)
+    minutes = tuple(float(m) for m in settings["snapshot_minutes"])
+    folder = out / "profiles" / person.name / f"seed_{seed}"
+    learned = _copy_states(out / "profiles" / "pretrained" / f"seed_{seed}", folder / "learn")
+    erao = _online(tree, person.open, seed, learned, folder / "learn.jsonl", minutes)
+    default = _online(
+        fixed(tree, DEFAULT_OPTIONS), person.open, seed, None, folder / "default.jsonl", minutes
+    )
+    script = _script(seed, int(settings["test_handovers_per_emotion"]))
+    tested = _copy_states(learned, folder / "test")
+    frozen = frozen_tree(tree)
+    test = {
+        "erao": _test(frozen, person.open, seed, script, tested, folder / "test_erao.jsonl"),
+        "default": _test(
+            fixed(tree, DEFAULT_OPTIONS), person.open, seed, script, None, folder / "test_default.jsonl"
+        ),
+    }
+    return {"seed": seed, "online": {"erao": erao, "default": default}, "test": test}
+
+
+def frozen_tree(tree: TreeSpec) -> TreeSpec:
+    """The tree with every policy frozen (the test phase: greedy, no update)."""
+    return PoliciesSection.replaced(
+        tree,
+        {
+            n: PolicySpec(n, sp.kind, sp.loc, sp.kind_loc, {**sp.params, "frozen": True})
+            for n, sp in policy_specs(tree).items()
+        },
+    )
+
+
+def fixed(tree: TreeSpec, chosen: Mapping[str, str]) -> TreeSpec:
+    """The tree with every policy ``kind: fixed`` on the option ``chosen`` names for it."""
+    return PoliciesSection.replaced(
+        tree,
+        {
+            n: PolicySpec(n, "fixed", sp.loc, sp.kind_loc, {"option": chosen[n]})
+            for n, sp in policy_specs(tree).items()
+        },
+    )
+
+
+def _online(
     tree: TreeSpec,
     person: Callable[[], Participant],
     seed: int,
-    folder: Path,
+    folder: Path | None,
     log_path: Path,
     minutes: Sequence[float],
 ) -> dict[str, Any]:
-    """The learning phase: birdhouses until the simulated clock passes the last of ``minutes``."""
+    """Birdhouses until the simulated clock passes the last of ``minutes``, learning throughout
+    (when the tree learns); every handover timed on the run's clock. Negative-emotion rates per
+    window ``[0, m1)``, ``[m1, m2)``; for a learning tree, the high layer's Q-table at the end of the
+    birdhouse during which the clock passes each mark (Fig. 6)."""
+    world = scene_world(tree)
+    observed = Observed(person(), world)
     clock = 0.0
-    snapshots: list[tuple[float, np.ndarray]] = []
+    snapshots: list[tuple[float, list[list[float]]]] = []
     episodes: list[EpisodeResult] = []
+    learns = folder is not None
     with log_path.open("w", encoding="utf-8") as log:
-        runner = _runner(tree, person(), folder, log)
+        runner = _runner(tree, observed, folder, log, world=world)
 
         def after(result: EpisodeResult) -> bool:
             nonlocal clock
+            observed.timed(clock)
             clock += result.sim_time_s
             episodes.append(result)
             while len(snapshots) < len(minutes) and clock >= 60.0 * minutes[len(snapshots)]:
-                snapshots.append((clock, _layer(runner, HIGH).q.copy()))
+                q = _layer(runner, HIGH).q.tolist() if learns else []
+                snapshots.append((clock, q))
             return len(snapshots) < len(minutes)
 
         drive(runner, seed, after)
-    felt = [e for ep in episodes for e in ep.record.get("felt", [])]
-    seen = [e for ep in episodes for e in ep.record.get("emotions", [])]
-    ends = np.cumsum([ep.sim_time_s for ep in episodes])
-    windows = []
-    for k, (at, _) in enumerate(snapshots):  # negative share of the handovers in each window
-        start = 0.0 if k == 0 else snapshots[k - 1][0]
-        inside = [ep for ep, end in zip(episodes, ends, strict=True) if start < end <= at + 1e-9]
-        window = [e for ep in inside for e in ep.record.get("felt", [])]
-        windows.append(sum(e in NEGATIVE for e in window) / len(window) if window else None)
+    records = observed.records
+    felt = [r["felt"] for r in records]
     last = episodes[-1].blackboard
-    return {
+    out: dict[str, Any] = {
         "birdhouses": len(episodes),
-        "handovers": len(felt),
+        "handovers": len(records),
         "sim_minutes": round(clock / 60.0, 3),
         "snapshot_at_minutes": [round(at / 60.0, 3) for at, _ in snapshots],
-        "q_high": [q.tolist() for _, q in snapshots],
-        "negative_rate_per_window": windows,
+        "negative_rate_per_window": window_rates(records, minutes),
+        "handovers_per_window": [len(w) for w in windows(records, minutes)],
         "felt_counts": dict(Counter(felt)),
-        "recognised_correctly": (sum(a == b for a, b in zip(felt, seen, strict=True)) / len(felt))
-        if felt
+        "recognised_correctly": (sum(r["felt"] == r["seen"] for r in records) / len(records))
+        if records
         else None,
         "settings": {k: last[k] for k in ("speed", "halt", "drop_off", "delay")},
+        # per handover: minute, true emotion, the settings it ran with (what drifts, and when)
+        "handover_log": [
+            [round(r["at_s"] / 60.0, 3), r["felt"], r["speed"], r["drop_off"], r["delay"]] for r in records
+        ],
     }
+    if learns:
+        out["q_high"] = [q for _, q in snapshots]
+    return out
+
+
+def windows(records: Sequence[Mapping[str, Any]], minutes: Sequence[float]) -> list[list[Mapping[str, Any]]]:
+    """The handovers whose reaction came in each window ``[0, m1)``, ``[m1, m2)``, ...
+
+    >>> [len(w) for w in windows([{"at_s": 10.0}, {"at_s": 70.0}, {"at_s": 130.0}], (1.0, 2.0))]
+    [1, 1]
+    """
+    edges = [0.0, *(60.0 * m for m in minutes)]
+    return [[r for r in records if lo <= r["at_s"] < hi] for lo, hi in pairwise(edges)]
+
+
+def window_rates(records: Sequence[Mapping[str, Any]], minutes: Sequence[float]) -> list[float | None]:
+    """The share of each window's handovers after which the person truly felt a negative emotion.
+
+    >>> window_rates([{"at_s": 1.0, "felt": "fear"}, {"at_s": 2.0, "felt": "neutral"}], (1.0, 2.0))
+    [0.5, None]
+    """
+    return [
+        (sum(r["felt"] in NEGATIVE for r in w) / len(w)) if w else None for w in windows(records, minutes)
+    ]
 
 
 def _test(
@@ -324,19 +415,19 @@ def _test(
     script: list[str],
     folder: Path | None,
     log_path: Path,
-    settings: Mapping[str, Any],
 ) -> dict[str, Any]:
-    """The test phase: each state of ``script`` re-injected before a handover; no learning.
+    """The test phase: each state of ``script`` re-injected before a handover; no learning. Every
+    situation starts from the tree's own settings (the default's), for ERAO and the default alike.
     Its seeds are the learning phase's + 1000, the same for ERAO and the default."""
     inner = person()
     if not isinstance(inner, EraoParticipant):
         raise UsageError(f"the erao experiment needs erao participants, got {type(inner).__name__}")
     reinjected = Reinjected(inner, script)
     # one test situation per episode: the emotion is carried (the next injected state), the
-    # robot's settings are not: each situation starts from the settings the learning phase left
+    # robot's settings are not: each situation starts from the tree's own
     situations = CarrySection.replaced(tree, ["emotion"])
     with log_path.open("w", encoding="utf-8") as log:
-        runner = _runner(situations, reinjected, folder, log, {**settings, "emotion": script[0]})
+        runner = _runner(situations, reinjected, folder, log, {"emotion": script[0]})
         drive(runner, seed + 1000, lambda result: not reinjected.finished)
     records = reinjected.records
     negative = sum(r["felt"] in NEGATIVE for r in records)
@@ -352,8 +443,62 @@ def _test(
         "negative_by_state": {
             e: sum(r["felt"] in NEGATIVE for r in records if r["state"] == e) for e in EMOTIONS
         },
+        "handovers_by_state": {e: sum(r["state"] == e for r in records) for e in EMOTIONS},
         "felt_counts": dict(Counter(r["felt"] for r in records)),
     }
+
+
+class Observed(Participant):
+    """A participant whose every reaction is recorded with the world's clock: the emotion truly
+    felt and the one recognised, and the settings the handover ran with. ``most`` handovers per
+    episode at most (then they ask for nothing more: the episode ends)."""
+
+    def __init__(self, person: Participant, world: World, most: int | None = None):
+        self.person, self.world, self.most = person, world, most
+        self.name = person.name
+        self.records: list[dict[str, Any]] = []
+        self.asked = 0
+        self._untimed = 0  # records of the episode in progress (their at_s comes at its end)
+
+    def timed(self, clock: float) -> None:
+        """The episode that just ended began at ``clock`` (s): its handovers get their run time."""
+        for r in self.records[self._untimed :]:
+            r["at_s"] = clock + r["t"]
+        self._untimed = len(self.records)
+
+    def reset(self, seed: int) -> None:
+        self.person.reset(seed)
+        self.asked = 0
+
+    def body(self) -> Mapping[str, float]:
+        return self.person.body()
+
+    def request(self, parts: Sequence[str]) -> str | None:
+        if self.most is not None and self.asked >= self.most:
+            return None
+        self.asked += 1
+        return self.person.request(parts)
+
+    def react(self, experience: Mapping[str, Any]) -> str:
+        seen = self.person.react(experience)
+        self.records.append(
+            {
+                "t": float(self.world.time_s),
+                "felt": self.person.felt() or seen,
+                "seen": seen,
+                "speed": "stop" if float(experience.get("halt_s") or 0.0) > 0 else experience.get("speed"),
+                "drop_off": experience.get("drop_off_distance"),
+                "delay": experience.get("delay_s"),
+                "experience": dict(experience),
+            }
+        )
+        return seen
+
+    def felt(self) -> str | None:
+        return self.person.felt()
+
+    def describe(self) -> dict[str, Any]:
+        return self.person.describe()
 
 
 class Reinjected(Participant):
@@ -436,6 +581,80 @@ def _script(seed: int, per_emotion: int) -> list[str]:
     return script
 
 
+# -- what a profile can reach ----------------------------------------------------------------------
+
+
+def negative_chances(profile: EraoProfile, experiences: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Per handover of a run of ``experiences`` (from nothing carried): the emotion the profile's
+    equations give without the day-to-day noise, and the chance of a negative emotion with it.
+
+    P1-P4 give the fresh discomforts, P8 what is carried, P5 the total D with its noise
+    eps ~ N(0, sigma_n^2); by P6-P7 the emotion is negative when D + eps >= theta_n, some term is
+    above 0 and the largest term is felt as a negative emotion: that chance is
+    P(eps >= theta_n - D) = erfc((theta_n - D) / (sigma_n sqrt 2)) / 2.
+    """
+    person = EraoParticipant(profile)
+    carried = dict.fromkeys(DISCOMFORTS, 0.0)
+    out = []
+    for experience in experiences:
+        fresh = person.discomfort(experience)  # Eqs. P1-P4
+        terms = {k: max(fresh[k], profile.carry_over * carried[k]) for k in DISCOMFORTS}  # Eq. P8
+        carried = terms
+        total = sum(terms.values())  # Eq. P5 without its noise
+        strongest = max(DISCOMFORTS, key=lambda k: terms[k])  # Eq. P7 (ties: the first, as feel())
+        felt_as = profile.emotions[strongest] if terms[strongest] > 0 else "neutral"
+        if total < profile.happy_below:  # Eq. P6
+            emotion = "happiness"
+        elif total < profile.negative_above:
+            emotion = "neutral"
+        else:
+            emotion = felt_as
+        if felt_as not in NEGATIVE:
+            chance = 0.0
+        elif profile.noise == 0.0:
+            chance = 1.0 if total >= profile.negative_above else 0.0
+        else:
+            chance = 0.5 * math.erfc((profile.negative_above - total) / (profile.noise * math.sqrt(2.0)))
+        out.append({"emotion": emotion, "negative_chance": chance, "discomfort": round(total, 4)})
+    return out
+
+
+def _reachable_job(person: Any, settings: Mapping[str, Any]) -> dict[str, Any]:
+    return {"settings": reachable(person.open, int(settings["reach_handovers"]))}
+
+
+def reachable(person: Callable[[], Participant], handovers: int = 8) -> list[dict[str, Any]]:
+    """Every setting the action set can put in force (speed x drop-off x delay): one birdhouse of
+    ``handovers`` handovers in the kinematic world with the robot changing nothing, the person's
+    measured experiences judged by :func:`negative_chances`. Per setting: its three options, the
+    emotions without noise (``none_negative``: none of them negative) and the mean chance of a
+    negative emotion per handover (``negative_rate``)."""
+    tree = load_tree(TREE)
+    subs = _sub_actions(tree)
+    profile = person()
+    if not isinstance(profile, EraoParticipant):
+        raise UsageError(f"the erao experiment needs erao participants, got {type(profile).__name__}")
+    out = []
+    for combo in product(*(PAPER_ACTIONS[t] for t in SETTING_TYPES)):
+        blackboard: dict[str, Any] = {}
+        for t, option in zip(SETTING_TYPES, combo, strict=True):
+            blackboard.update(subs[t][option])
+        world = scene_world(tree)
+        observed = Observed(person(), world, most=handovers)
+        runner = _runner(fixed(tree, LEAVE_AS_IT_IS), observed, None, None, blackboard, world=world)
+        drive(runner, 0, lambda result: False)
+        judged = negative_chances(profile.profile, [r["experience"] for r in observed.records])
+        out.append(
+            {
+                **dict(zip(SETTING_TYPES, combo, strict=True)),
+                "emotions": [j["emotion"] for j in judged],
+                "none_negative": not any(j["emotion"] in NEGATIVE for j in judged),
+                "negative_rate": round(float(np.mean([j["negative_chance"] for j in judged])), 4),
+            }
+        )
+    return out
+
+
 # -- running the tree ------------------------------------------------------------------------------
 
 
@@ -445,10 +664,11 @@ def _runner(
     folder: Path | None,
     log: TextIO | None,
     blackboard: dict[str, Any] | None = None,
+    world: World | None = None,
 ) -> Runner:
     return Runner(
         tree,
-        world=scene_world(tree),
+        world=world if world is not None else scene_world(tree),
         profile_dir=folder,
         provide={PARTICIPANT: person},
         log=log,
@@ -517,55 +737,141 @@ def _reward_table(tree: TreeSpec) -> dict[str, float]:
 # -- the figures -----------------------------------------------------------------------------------
 
 
-def _summarise(runs: list[dict[str, Any]], minutes: Sequence[float]) -> dict[str, Any]:
-    """One participant's figures over seeds: mean and sd, and the target's verdict."""
+def seed_stats(values: Sequence[float | None], seeds: Sequence[int]) -> dict[str, Any]:
+    """``{mean, sd, seeds}`` of per-seed values (``seeds``: each seed's value; None where a seed
+    had none, left out of the mean and sd).
 
-    def stats(values: list[float]) -> tuple[float, float]:
-        return float(np.mean(values)), sd(values)
+    >>> seed_stats([0.5, None, 1.0], [0, 1, 2])
+    {'mean': 0.75, 'sd': 0.3535533905932738, 'seeds': {'0': 0.5, '1': None, '2': 1.0}}
+    """
+    known = [float(v) for v in values if v is not None]
+    return {
+        "mean": float(np.mean(known)) if known else None,
+        "sd": sd(known) if known else None,
+        "seeds": {str(s): v for s, v in zip(seeds, values, strict=True)},
+    }
 
+
+def online_target(
+    erao_0_15: Mapping[str, Any],
+    erao_15_30: Mapping[str, Any],
+    default_15_30: Mapping[str, Any],
+    reachable_any: bool,
+) -> tuple[bool, str, bool | None]:
+    """Issue 23's target from the online rates (``{mean, sd}`` each): ``(default_suits, target,
+    met)``; ``met`` is None where no setting of the action set avoids every negative emotion.
+
+    >>> a, b, c = {"mean": 0.8, "sd": 0.1}, {"mean": 0.5, "sd": 0.1}, {"mean": 0.9, "sd": 0.05}
+    >>> online_target(a, b, c, True)[::2]  # not suited: 0.5 < 0.8 - 0.1 and 0.5 < 0.9 - 0.1
+    (False, True)
+    >>> online_target(a, b, {"mean": 0.1, "sd": 0.02}, True)[::2]  # suited: 0.5 > 0.1 + 0.1
+    (True, False)
+    """
+    e0, e1, d1 = erao_0_15["mean"], erao_15_30["mean"], default_15_30["mean"]
+    s0, s1, sd1 = erao_0_15["sd"], erao_15_30["sd"], default_15_30["sd"]
+    suits = d1 < DEFAULT_SUITS_BELOW
+    if suits:
+        target = "ERAO's 15-30 min rate not above the default's by more than the larger sd"
+        met: bool | None = bool(e1 <= d1 + max(s1, sd1))
+    else:
+        target = (
+            "ERAO's 15-30 min rate below its own 0-15 min rate and below the default's 15-30 min "
+            "rate, each by more than the larger sd"
+        )
+        met = bool(e1 < e0 - max(s0, s1) and e1 < d1 - max(s1, sd1))
+    if not reachable_any:
+        return suits, "none: no setting of the action set avoids negative emotions", None
+    return suits, target, met
+
+
+def _summarise(
+    runs: list[dict[str, Any]], minutes: Sequence[float], reach: list[dict[str, Any]]
+) -> dict[str, Any]:
+    """One participant's figures over seeds, and the target's verdict."""
+    seeds = [r["seed"] for r in runs]
     out: dict[str, Any] = {}
+    for policy in ("erao", "default"):
+        for k, name in enumerate(("0_15", "15_30")):
+            values = [r["online"][policy]["negative_rate_per_window"][k] for r in runs]
+            out[f"online_negative_rate_{policy}_{name}"] = seed_stats(values, seeds)
+    out["online_windows_minutes"] = [[0.0, minutes[0]], [minutes[0], minutes[1]]]
+    reachable_any = any(s["none_negative"] for s in reach)
+    out["default_suits"], out["target"], out["target_met"] = online_target(
+        out["online_negative_rate_erao_0_15"],
+        out["online_negative_rate_erao_15_30"],
+        out["online_negative_rate_default_15_30"],
+        reachable_any,
+    )
+    out["reachable"] = reachable_any
+    out["reachable_settings"] = [
+        {t: s[t] for t in SETTING_TYPES} | {"negative_rate": s["negative_rate"]}
+        for s in reach
+        if s["none_negative"]
+    ]
+    best = min(reach, key=lambda s: s["negative_rate"])
+    out["least_negative_setting"] = {t: best[t] for t in SETTING_TYPES} | {
+        "negative_rate": best["negative_rate"]
+    }
+    default = next(s for s in reach if all(s[t] == DEFAULT_OPTIONS[t] for t in SETTING_TYPES))
+    out["default_setting_negative_rate"] = default["negative_rate"]
+    # the fair test, with the emotions the person showed online apart from those they never did
     for policy in ("erao", "default"):
         for key, name in (
             ("negative_rate", "test_negative_rate"),
             ("within_stated_rate", "test_within_stated_tolerances_rate"),
         ):
-            mean, spread = stats([r["test"][policy][key] for r in runs])
-            out[f"{name}_{policy}_mean"], out[f"{name}_{policy}_sd"] = mean, spread
+            values = [r["test"][policy][key] for r in runs]
+            out[f"{name}_{policy}_mean"], out[f"{name}_{policy}_sd"] = float(np.mean(values)), sd(values)
+        for part in ("shown", "unshown"):
+            out[f"test_negative_rate_{policy}_{part}"] = seed_stats(
+                [_test_rate(r, policy, part == "shown") for r in runs], seeds
+            )
         out[f"test_negative_by_state_{policy}"] = {
             e: int(sum(r["test"][policy]["negative_by_state"][e] for r in runs)) for e in EMOTIONS
         }
         out[f"test_halts_{policy}"] = int(sum(r["test"][policy]["halts"] for r in runs))
         out[f"test_wrong_parts_{policy}"] = int(sum(r["test"][policy]["wrong_parts"] for r in runs))
+    out["unshown_emotions"] = {str(r["seed"]): _unshown(r) for r in runs}
     out["test_handovers_per_seed"] = runs[0]["test"]["erao"]["handovers"]
-    for k, m in enumerate(minutes):
-        values = [r["learning"]["negative_rate_per_window"][k] for r in runs]
-        known = [v for v in values if v is not None]
-        out[f"learning_negative_rate_to_{m:g}min_mean"] = float(np.mean(known)) if known else None
-        out[f"learning_negative_rate_to_{m:g}min_sd"] = sd(known) if known else None
-    out["learning_birdhouses_mean"] = float(np.mean([r["learning"]["birdhouses"] for r in runs]))
+    out["learning_birdhouses_mean"] = float(np.mean([r["online"]["erao"]["birdhouses"] for r in runs]))
     recognised = [
-        r["learning"]["recognised_correctly"]
+        r["online"]["erao"]["recognised_correctly"]
         for r in runs
-        if r["learning"]["recognised_correctly"] is not None
+        if r["online"]["erao"]["recognised_correctly"] is not None
     ]
     out["learning_recognised_correctly_mean"] = float(np.mean(recognised)) if recognised else None
-    erao, default = out["test_negative_rate_erao_mean"], out["test_negative_rate_default_mean"]
-    out["default_suits"] = out["test_within_stated_tolerances_rate_default_mean"] > SUITS_MAJORITY
-    out["reduction"] = None if default == 0 else (default - erao) / default
-    if out["default_suits"]:
-        spread = max(out["test_negative_rate_erao_sd"], out["test_negative_rate_default_sd"])
-        out["target"] = "ERAO's negative rate not above the default's by more than the seed spread"
-        out["target_met"] = bool(erao <= default + spread)
-    else:
-        out["target"] = f"ERAO's negative rate at least {TARGET_REDUCTION:.0%} below the default's"
-        out["target_met"] = bool(default > 0 and erao <= (1 - TARGET_REDUCTION) * default)
+    out["learning_final_settings"] = {str(r["seed"]): r["online"]["erao"]["settings"] for r in runs}
     return out
 
 
-def _pooled(tests: list[dict[str, Any]]) -> dict[str, Any]:
-    handovers = sum(t["handovers"] for t in tests)
-    negative = sum(t["negative"] for t in tests)
-    return {"handovers": handovers, "negative": negative, "negative_rate": negative / handovers}
+def _unshown(run: Mapping[str, Any]) -> list[str]:
+    """The emotions the person never truly felt during the seed's online ERAO phase."""
+    felt = run["online"]["erao"]["felt_counts"]
+    return [e for e in EMOTIONS if not felt.get(e)]
+
+
+def _test_rate(run: Mapping[str, Any], policy: str, shown: bool) -> float | None:
+    """The test's negative rate over the injected states the person showed (or never showed)."""
+    unshown = set(_unshown(run))
+    states = [e for e in EMOTIONS if (e not in unshown) == shown]
+    test = run["test"][policy]
+    handovers = sum(test["handovers_by_state"][e] for e in states)
+    return sum(test["negative_by_state"][e] for e in states) / handovers if handovers else None
+
+
+def _settling(curves: Sequence[Mapping[str, list[float]]]) -> dict[str, Any]:
+    """Over seeds, per layer: the running average's final value, the mean of the last 500
+    episodes' rewards (where it tends), and the episode from which it stays in the paper's band."""
+    out: dict[str, Any] = {}
+    for layer in ("low", "high"):
+        finals = [c[f"{layer}_running"][-1] for c in curves]
+        tails = [float(np.mean(c[layer][-500:])) for c in curves]
+        out[layer] = {
+            "final": {"mean": float(np.mean(finals)), "sd": sd(finals)},
+            "last_500_episodes": {"mean": float(np.mean(tails)), "sd": sd(tails)},
+            "settled_at": [settled_at(c[f"{layer}_running"], PAPER_BAND) for c in curves],
+        }
+    return out
 
 
 def _hyperparameters(
@@ -591,47 +897,116 @@ def _hyperparameters(
         "tree": tree.file,
         "layers": layers,
         "eq1_outcome": dict(outcome),
+        "pretrain_reading": PRETRAIN_READING,
+        "pretrain_readings_run": list(PRETRAIN_REWARDS),
         "pretrain_schedule": dict(PRETRAIN_SCHEDULE),
         "pretrain_episodes": int(settings["pretrain_episodes"]),
         "pretrain_steps_per_episode": 1,
         "learning_phase_snapshot_minutes": list(settings["snapshot_minutes"]),
+        "online_windows_minutes": [
+            [0.0, settings["snapshot_minutes"][0]],
+            list(settings["snapshot_minutes"]),
+        ],
         "test_handovers_per_emotion": int(settings["test_handovers_per_emotion"]),
-        "test": "frozen: true (greedy, no update); every emotion re-injected, order shuffled per seed",
+        "test": "frozen: true (greedy, no update); every emotion re-injected, order shuffled per seed; "
+        "every situation starts from the tree's own settings, for ERAO and the default alike",
+        "reach_handovers": int(settings["reach_handovers"]),
         "default_options": dict(DEFAULT_OPTIONS),
         "sub_actions": _sub_actions(tree),
-        "target_reduction": TARGET_REDUCTION,
-        "default_suits_if_within_stated_tolerances_rate_above": SUITS_MAJORITY,
+        "default_suits_if_online_15_30_rate_below": DEFAULT_SUITS_BELOW,
         "blackboard": {k: tree.blackboard[k] for k in ("speed", "halt", "drop_off", "delay", "emotion")},
+        "carry": list(CarrySection.of(tree) or []),
         "participants": people,
         "physics": "kinematic",
     }
 
 
-def _plot_pretrain(path: Path, curves: dict[str, list[float]]) -> None:
+def _clipped(means: Sequence[float], sds: Sequence[float]) -> np.ndarray:
+    """Error bars of rates, mean ± sd cut at 0 and 1 (a rate has no value outside them)."""
+    m, s = np.asarray(means, float), np.asarray(sds, float)
+    return np.vstack([np.minimum(s, m), np.minimum(s, 1.0 - m)])
+
+
+def _plot_pretrain(path: Path, readings: Mapping[str, Mapping[str, list[float]]]) -> None:
     fig, axes = figure(10, 3.8, 2)
+    curves = readings[PRETRAIN_READING]
+    other = next(r for r in PRETRAIN_REWARDS if r != PRETRAIN_READING)
     for ax, phase, title in zip(axes, ("low", "high"), ("(a) lower layers", "(b) higher layer"), strict=True):
         x = np.arange(1, len(curves[phase]) + 1)
         ax.plot(x, curves[phase], color="0.8", lw=0.6, label="episode reward")
-        ax.plot(x, curves[f"{phase}_running"], color="C0", lw=1.8, label="running average")
-        ax.axhspan(0.3, 0.4, color="C2", alpha=0.2, label="paper: settles in 0.3-0.4")
+        ax.plot(
+            x, curves[f"{phase}_running"], color="C0", lw=1.8, label=f"running average ({PRETRAIN_READING})"
+        )
+        ax.plot(
+            x,
+            readings[other][f"{phase}_running"],
+            color="C1",
+            lw=1.2,
+            ls="--",
+            label=f"running average ({other})",
+        )
+        ax.axhspan(*PAPER_BAND, color="C2", alpha=0.2, label="paper: settles in 0.3-0.4")
         ax.set(title=f"Pre-training, {title}", xlabel="episode", ylabel="average reward", ylim=(-1.1, 1.1))
-        ax.legend(loc="lower right", fontsize=8)
+        ax.legend(loc="lower right", fontsize=7)
     save_figure(fig, path)
 
 
-def _plot_test(path: Path, per_participant: dict[str, Any]) -> None:
+def _plot_online(path: Path, per_participant: dict[str, Any], minutes: Sequence[float], seeds: int) -> None:
+    fig, ax = figure(max(5.0, 2.6 * len(per_participant)), 3.8)
+    names = list(per_participant)
+    x = np.arange(len(names))
+    a, b = f"0-{minutes[0]:g}", f"{minutes[0]:g}-{minutes[1]:g}"
+    bars = (
+        ("erao", "0_15", f"ERAO, {a} min", "C0", ""),
+        ("erao", "15_30", f"ERAO, {b} min", "C0", "//"),
+        ("default", "0_15", f"default, {a} min", "C3", ""),
+        ("default", "15_30", f"default, {b} min", "C3", "//"),
+    )
+    width = 0.2
+    for k, (policy, window, label, color, hatch) in enumerate(bars):
+        cells = [per_participant[n][f"online_negative_rate_{policy}_{window}"] for n in names]
+        means = [c["mean"] or 0.0 for c in cells]
+        sds = [c["sd"] or 0.0 for c in cells]
+        ax.bar(
+            x + (k - 1.5) * width,
+            means,
+            width,
+            yerr=_clipped(means, sds),
+            color=color,
+            alpha=1.0 if policy == "erao" else 0.75,
+            hatch=hatch,
+            edgecolor="white",
+            label=label,
+            capsize=3,
+        )
+    ax.axhline(
+        DEFAULT_SUITS_BELOW, color="0.4", lw=0.8, ls=":", label=f"default suits below {DEFAULT_SUITS_BELOW}"
+    )
+    ax.set_xticks(x, names)
+    ax.set(
+        ylabel="true negative emotions per handover",
+        ylim=(0, 1.05),
+        title=f"Online, learning on (mean ± sd over {seeds} seeds)",
+    )
+    ax.legend(fontsize=7, ncols=2)
+    save_figure(fig, path)
+
+
+def _plot_test(path: Path, per_participant: dict[str, Any], seeds: int) -> None:
     fig, ax = figure(max(4.0, 2.2 * len(per_participant)), 3.6)
     names = list(per_participant)
     x = np.arange(len(names))
     for k, (policy, color) in enumerate((("erao", "C0"), ("default", "C3"))):
         means = [per_participant[n][f"test_negative_rate_{policy}_mean"] for n in names]
         sds = [per_participant[n][f"test_negative_rate_{policy}_sd"] for n in names]
-        ax.bar(x + (k - 0.5) * 0.38, means, 0.38, yerr=sds, color=color, label=policy, capsize=3)
+        ax.bar(
+            x + (k - 0.5) * 0.38, means, 0.38, yerr=_clipped(means, sds), color=color, label=policy, capsize=3
+        )
     ax.set_xticks(x, names)
     ax.set(
         ylabel="negative emotions per test handover",
         ylim=(0, 1.05),
-        title="Test phase (mean ± sd over seeds)",
+        title=f"Fair test, from the same settings (mean ± sd over {seeds} seeds)",
     )
     ax.legend(fontsize=8)
     save_figure(fig, path)

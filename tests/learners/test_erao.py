@@ -461,3 +461,37 @@ def test_pretraining_needs_the_two_layers_declared():
         pretrain({"mystery": EraoLayer(layer="low")}, high, 10, rng)
     with pytest.raises(PolicyError, match=r"'prior'.*fear: 'fast' is not one of"):
         pretrain({"movement_speed": EraoLayer(layer="low", prior={"fear": "fast"})}, high, 10, rng)
+
+
+def test_the_other_reading_of_random_emotions_rewards_a_random_reaction_whatever_was_done():
+    # reward_from="random_emotion": the next emotion is drawn at random and Eq. 1's case of it is
+    # the reward (x R = 1), so each low episode's reward is OUTCOME of the emotion drawn after it
+    low = EraoLayer(np.random.default_rng(3), layer="low", prior={"fear": "stop"}, **SCHEDULE)
+    high = EraoLayer(np.random.default_rng(4), layer="high", **SCHEDULE)
+    curves = pretrain(
+        {"movement_speed": low}, high, 5, np.random.default_rng(7), reward_from="random_emotion"
+    )
+    draws = np.random.default_rng(7)
+    emotions = [EMOTIONS[draws.integers(len(EMOTIONS))] for _ in range(6)]  # the start, then s' x 5
+    assert curves["low"] == [float(OUTCOME[e]) for e in emotions[1:]]
+
+
+def test_with_random_reactions_every_action_earns_the_mean_case_of_eq1():
+    # E[case] over the seven emotions: (+1 happiness + 0 neutral - 5 others) / 7 = -4/7 = -0.571,
+    # for every action: no action-reward association to learn, far from Fig. 5's 0.3-0.4
+    lows, high, rng = prior_layers(1)
+    curves = pretrain(lows, high, 2000, rng, reward_from="random_emotion")
+    assert np.mean(curves["low"]) == pytest.approx(-4 / 7, abs=0.02)
+    # Eqs. 4-5: w = 1 - alpha * share, about 1 - 0.1 / 4 = 0.975 with the four types chosen evenly
+    assert np.mean(curves["high"]) == pytest.approx(-4 / 7 * 0.975, abs=0.03)
+    with pytest.raises(PolicyError, match="reward_from must be one of prior, random_emotion"):
+        pretrain(lows, high, 10, rng, reward_from="made_up")
+
+
+def test_settled_at_is_where_a_running_average_stays_in_the_band_to_the_end():
+    from hrc.policies.erao import settled_at
+
+    assert settled_at([0.9, 0.35, 0.5, 0.38, 0.33]) == 4  # in at 2, out at 3, in from 4 to the end
+    assert settled_at([0.3, 0.4]) == 1  # the band's edges are inside
+    assert settled_at([0.35, 0.2]) is None and settled_at([]) is None
+    assert settled_at([0.1, 0.15], band=(0.1, 0.2)) == 1

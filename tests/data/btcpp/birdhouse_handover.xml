@@ -142,18 +142,26 @@ blackboard: {fetch: null}
 carry: [emotion, speed, halt, drop_off, delay]
 participant: cautious
 policies:
-  adjustment: {kind: erao, layer: high}
+  adjustment: {kind: erao, layer: high, alpha: 0.4, gamma: 0.6}
   movement_speed:
     kind: erao
     prior: {fear: stop}
+    alpha: 0.4
+    gamma: 0.6
   drop_off_distance:
     kind: erao
     prior: {disgust: far}
+    alpha: 0.4
+    gamma: 0.6
   reaction_time:
     kind: erao
     prior: {anger: no_delay}
+    alpha: 0.4
+    gamma: 0.6
   success_rate:
     kind: erao
     prior: {surprise: correct}
+    alpha: 0.4
+    gamma: 0.6
 </hrc>
 </root>
