@@ -335,20 +335,26 @@ def test_an_experiment_says_what_it_prints_through_its_summary():
         "0.95); assisted/exploring: heater (4)"
     )
     assert "ring (2) 10.0/12.5 s" in lines[0] and lines[1] == "  match_at_least_0.9: False"
+
+    def rate(mean: float, spread: float) -> dict[str, float]:
+        return {"mean": mean, "sd": spread}
+
     person = {
-        "test_negative_rate_erao_mean": 0.1,
-        "test_negative_rate_erao_sd": 0.05,
-        "test_negative_rate_default_mean": 0.9,
-        "test_negative_rate_default_sd": 0.1,
+        "online_negative_rate_erao_0_15": rate(0.8, 0.1),
+        "online_negative_rate_erao_15_30": rate(0.4, 0.05),
+        "online_negative_rate_default_15_30": rate(0.9, 0.1),
         "default_suits": False,
         "target_met": True,
     }
     erao = {"pretrain_final_avg_reward": 0.25, "per_participant": {"cautious": person}}
     assert summary("erao", erao) == [
         "  pretrain_final_avg_reward: 0.250",
-        "  cautious: test negative rate ERAO 0.100 ± 0.050, default 0.900 ± 0.100 "
+        "  cautious: negative rate online, ERAO 0.800 ± 0.100 then 0.400 ± 0.050, default 0.900 ± 0.100 "
         "(default suits: False; target met)",
     ]
+    unknown = {**person, "online_negative_rate_erao_15_30": {"mean": None, "sd": None}, "target_met": None}
+    assert "then none" in summary("erao", {"per_participant": {"p": unknown}})[0]
+    assert summary("erao", {"per_participant": {"p": unknown}})[0].endswith("target does not apply)")
 
 
 def _every_subclass(cls: type) -> list[type]:

@@ -108,6 +108,18 @@ def test_what_each_profile_can_reach_is_measured_in_the_world(quick_run):
     assert all(p[n]["reachable"] for n in PROFILES)
 
 
+def test_quick_shows_the_full_runs_direction_of_effect(quick_run):
+    # the full run (docs/experiments.md): the default never suits the cautious person (1.00) and
+    # suits the other two; ERAO stays far above it for the impatient person, learning on
+    _, _, figures, _ = quick_run
+    p = figures["per_participant"]
+    assert [p[n]["default_suits"] for n in PROFILES] == [False, True, True]
+    assert p["cautious"]["online_negative_rate_default_15_30"]["mean"] == 1.0
+    impatient = p["impatient"]
+    erao, default = (impatient[f"online_negative_rate_{k}_15_30"]["mean"] for k in ("erao", "default"))
+    assert erao > default + 0.3 and impatient["target_met"] is False
+
+
 def test_every_hyperparameter_is_recorded(quick_run):
     _, _, figures, _ = quick_run
     h = figures["hyperparameters"]
