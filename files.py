@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import errno
 import os
+import re
 import stat
 import sys
 import tempfile
@@ -104,6 +105,12 @@ def check_target(path: str | Path, what: str = "file") -> Path:
     return target
 
 
+#: The name of one of :func:`write_bytes`' temporary files: the prefix, the writer's pid, at most
+#: 64 characters of the target's name and mkstemp's 8 random characters.
+_TEMP_NAME = re.compile(re.escape(TEMP_PREFIX) + r"([1-9][0-9]{0,9})\..{0,64}\.[a-z0-9_]{8}", re.DOTALL)
+_PID_MAX = 2**22  # Linux's largest pid_max (PID_MAX_LIMIT); a larger number is no writer's pid
+
+
 def _writer_alive(pid: int) -> bool:
     if pid == os.getpid():
         return True
@@ -111,23 +118,27 @@ def _writer_alive(pid: int) -> bool:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except OSError:  # it exists, we may not signal it
+    except (OSError, OverflowError, ValueError):  # it exists and we may not signal it, or it is no pid
         return True
     return True
 
 
 def clean_litter(folder: str | Path) -> list[str]:
-    """Remove the temporary files in ``folder`` whose writer process is gone; returns their names."""
+    """Remove the temporary files in ``folder`` whose writer process is gone; returns their names.
+
+    Only names of this writer's own making are touched (:data:`_TEMP_NAME`, a pid up to the
+    system's largest); any other name, however it starts, is left alone::
+
+        clean_litter("profiles/alice")   # e.g. ['.hrc-tmp.4242.report.json.k2j4_x9a']
+    """
     removed: list[str] = []
     try:
         names = os.listdir(folder)
     except OSError:
         return removed
     for name in names:
-        if not name.startswith(TEMP_PREFIX):
-            continue
-        pid_text = name[len(TEMP_PREFIX) :].split(".", 1)[0]
-        if not pid_text.isdigit() or _writer_alive(int(pid_text)):
+        match = _TEMP_NAME.fullmatch(name)
+        if match is None or int(match.group(1)) > _PID_MAX or _writer_alive(int(match.group(1))):
             continue
         path = os.path.join(folder, name)
         try:

@@ -104,12 +104,37 @@ def test_the_litter_of_a_killed_writer_is_removed_by_the_next_write(tmp_path):
     code = "import os; print(os.getpid())"
     dead = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     pid = int(dead.stdout)  # a process that has exited
-    litter = tmp_path / f"{files.TEMP_PREFIX}{pid}.r.json.abc123"
+    litter = tmp_path / f"{files.TEMP_PREFIX}{pid}.r.json.abc123_x"
     litter.write_text("half")
-    alive = tmp_path / f"{files.TEMP_PREFIX}{os.getppid()}.r.json.def456"  # a live writer's
+    alive = tmp_path / f"{files.TEMP_PREFIX}{os.getppid()}.r.json.def456_y"  # a live writer's
     alive.write_text("busy")
     files.write_text(tmp_path / "r.json", "{}")
     assert not litter.exists() and alive.exists()
+
+
+def test_a_stray_name_like_a_temp_file_breaks_no_write_and_is_left_alone(tmp_path, capsys):
+    # planted in a shared folder: a pid past any system's (os.kill raised OverflowError on it),
+    # a pid of no digits, names the writer never makes; none of them is the writer's to remove
+    strays = [
+        f"{files.TEMP_PREFIX}{'9' * 40}.r.json.abc123_x",
+        f"{files.TEMP_PREFIX}99999999.r.json.abc123_x",
+        f"{files.TEMP_PREFIX}x1.r.json.abc123_x",
+        f"{files.TEMP_PREFIX}1.r.json",
+        f"{files.TEMP_PREFIX}12.r.json.ABCDEFGH",
+        f"{files.TEMP_PREFIX}",
+    ]
+    for name in strays:
+        (tmp_path / name).write_text("someone else's")
+    assert files.clean_litter(tmp_path) == []
+    files.write_text(tmp_path / "r.json", "{}")
+    code, _, err = hrc(capsys, "schema", "--out", str(tmp_path / "schema.json"))
+    assert code == 0 and "Traceback" not in err
+    assert all((tmp_path / name).read_text() == "someone else's" for name in strays)
+
+
+def test_the_temp_files_the_writer_makes_are_the_ones_it_cleans(tmp_path):
+    made = files.write_temp(tmp_path, b"x", f"{files.TEMP_PREFIX}{os.getpid()}.report.json.")
+    assert files._TEMP_NAME.fullmatch(made.name), made.name
 
 
 def test_a_log_stream_is_written_in_place_like_a_shell_redirection(tmp_path):
