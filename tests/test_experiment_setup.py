@@ -78,3 +78,33 @@ def test_cli_names_the_line_of_a_broken_profile(tmp_path, capsys):
     assert code == 2
     line = next(i for i, t in enumerate(bad.read_text().splitlines(), 1) if "noise:" in t)
     assert f"bad.yaml:{line}:" in err and "'noise'" in err
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["../../../tmp/evil", "/tmp/evil", "..", ".hidden", "a/b", "a\x1b[31mred", "x" * 65, "''", "[1, 2]"],
+)
+def test_a_name_that_is_not_a_plain_file_name_is_refused_at_its_line(tmp_path, capsys, name):
+    # a participant's name names their folders under --out: it never becomes a path outside it
+    bad = tmp_path / "bad.yaml"
+    text = (profiles_dir() / "cautious.yaml").read_text()
+    bad.write_text(
+        text.replace("name: cautious", f"name: {name!r}" if name[0] not in "'[" else f"name: {name}")
+    )
+    out = tmp_path / "out"
+    code = main(["experiment", "erao", "--quick", "--out", str(out), "--participants", str(bad)])
+    err = capsys.readouterr().err
+    line = next(i for i, t in enumerate(bad.read_text().splitlines(), 1) if t.startswith("name:"))
+    assert code == 2 and f"bad.yaml:{line}:" in err and "'name' must be a plain name" in err
+    assert "\x1b" not in err and "Traceback" not in err
+    assert not out.exists() or not any(out.iterdir())  # nothing written, inside --out or out of it
+    assert sorted(p.name for p in tmp_path.iterdir()) in (["bad.yaml"], ["bad.yaml", "out"])
+
+
+def test_without_a_name_the_participant_is_named_after_the_files_stem(tmp_path):
+    text = (profiles_dir() / "cautious.yaml").read_text().replace("name: cautious\n", "")
+    plain, odd = tmp_path / "alice_2.yaml", tmp_path / "my friend's.yaml"
+    plain.write_text(text)
+    odd.write_text(text)
+    setup = make_setup("erao", quick=True, participants=[plain, odd])
+    assert [p.name for p in setup.participants] == ["alice_2", "my_friend_s"]

@@ -52,7 +52,7 @@ import numpy as np
 from hrc.errors import Diagnostic, TreeError, did_you_mean, is_finite
 from hrc.source import YMap
 
-from .participant import Participant
+from .participant import Participant, profile_name
 
 KEYS = (
     "model",
@@ -198,7 +198,7 @@ def read_teacher(doc: YMap, file: str) -> TeacherProfile:
     if problems:
         raise TreeError(problems)
     return TeacherProfile(
-        str(doc.get("name") or file),
+        profile_name(doc, file),
         steps,
         by_deviation,
         rates["mistake_rate"],

@@ -35,7 +35,7 @@ import numpy as np
 from hrc.errors import Diagnostic, TreeError, is_finite, shown
 from hrc.source import YMap
 
-from .participant import EMOTIONS, Participant
+from .participant import EMOTIONS, Participant, profile_name
 from .recognisers import read_recogniser
 
 #: The four kinds of discomfort the model tells apart, each felt as an emotion of the profile's.
@@ -153,7 +153,7 @@ def read_profile(doc: YMap, file: str) -> EraoProfile:
     if problems:
         raise TreeError(problems)
     return EraoProfile(
-        name=str(doc.get("name") or file),
+        name=profile_name(doc, file),
         emotions=dict(emotions),
         order=order,
         body=body,

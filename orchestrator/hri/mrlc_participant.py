@@ -46,7 +46,7 @@ import numpy as np
 from hrc.errors import Diagnostic, Location, TreeError, is_finite, shown
 from hrc.source import YMap
 
-from .participant import Participant
+from .participant import Participant, profile_name
 from .recognisers import read_recogniser
 
 #: Gesture classes per modality (the paper's Fig. 3: four body gestures; Fig. 4: five hand gestures).
@@ -253,7 +253,7 @@ def read_profile(doc: YMap, file: str) -> MrlcProfile:
     if problems:
         raise TreeError(problems)
     return MrlcProfile(
-        name=str(doc.get("name") or file),
+        name=profile_name(doc, file),
         weights=weights,
         when=when,
         habits=habits,

@@ -15,13 +15,14 @@ the name a profile's ``model:`` gives.
 
 from __future__ import annotations
 
+import re
 import sys
 from collections.abc import Mapping, Sequence
 from importlib import metadata
 from pathlib import Path
 from typing import Any, Protocol, TextIO, runtime_checkable
 
-from hrc.errors import Diagnostic, InputError, Location, ParticipantError, TreeError
+from hrc.errors import Diagnostic, InputError, Location, ParticipantError, TreeError, shown
 from hrc.source import YMap, load_yaml_file
 
 from ..context_key import ContextKey
@@ -340,6 +341,36 @@ def profiles_by_model() -> dict[str, list[str]]:
         if isinstance(model, str):
             found.setdefault(model, []).append(name)
     return dict(sorted(found.items()))
+
+
+#: A participant's name names their folders and rows in an experiment's output and is printed:
+#: a plain file name of letters, digits, '_', '-' and '.', not starting with '.' (so never '..').
+NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}")
+
+
+def profile_name(doc: YMap, file: str) -> str:
+    """A profile's ``name:``, checked where it is read; without one, the file's stem (any other
+    character made ``_``). Raises a :class:`TreeError` at the line of a name that is not a plain
+    file name (:data:`NAME_PATTERN`)::
+
+        profile_name(doc, "people/alice.yaml")   # 'alice' (no name:), or the name the file gives
+    """
+    if "name" not in doc or doc.get("name") is None:
+        stem = re.sub(r"[^A-Za-z0-9_.-]", "_", Path(file).stem).lstrip(".")[:64]
+        return stem if NAME_PATTERN.fullmatch(stem) else "participant"
+    value = doc.get("name")
+    if not isinstance(value, str) or not NAME_PATTERN.fullmatch(value):
+        raise TreeError(
+            [
+                Diagnostic(
+                    doc.where("name"),
+                    f"'name' must be a plain name of at most 64 letters, digits, '_', '-' or '.' "
+                    f"(not starting with '.'), got {shown(repr(value))}",
+                    "it names the participant's folders and figures: e.g. name: alice_2",
+                )
+            ]
+        )
+    return value
 
 
 def open_participant(name_or_file: str) -> Participant:

@@ -52,7 +52,7 @@ import numpy as np
 from hrc.errors import Diagnostic, Location, TreeError, is_finite, shown
 from hrc.source import YMap
 
-from .participant import Participant
+from .participant import Participant, profile_name
 
 KEYS = (
     "model",
@@ -147,7 +147,7 @@ def read_profile(doc: YMap, file: str) -> TdTeacherProfile:
     right = _number(hes, "right", -10.0, -100.0, 100.0, problems)
     wrong = _number(hes, "wrong", -25.0, -100.0, 100.0, problems)
     profile = TdTeacherProfile(
-        name=str(doc.get("name") or file),
+        name=profile_name(doc, file),
         sequence=tuple(seq),
         sequence_at=doc.where("sequence"),
         reaction_s=_mean_sd(doc, "reaction_s", (0.45, 0.1), problems),

@@ -40,7 +40,7 @@ import numpy as np
 from hrc.errors import Diagnostic, Location, TreeError, is_finite, shown
 from hrc.source import YMap
 
-from .participant import Participant
+from .participant import Participant, profile_name
 
 #: How long they hold a part handed to them before putting it down by their side (s): longer
 #: than any verdict takes; the tree has them put it into their workspace or back first.
@@ -166,7 +166,7 @@ def read_profile(doc: YMap, file: str, letters: str | None = SCENE_LETTERS) -> T
     if problems:
         raise TreeError(problems)
     return TlpcProfile(
-        name=str(doc.get("name") or file),
+        name=profile_name(doc, file),
         orderings=orderings,
         demonstrate=tuple(shown_words),
         head_start=head_start or {0: 1.0},
