@@ -35,6 +35,7 @@ one :class:`TreeError` with the list.
 from __future__ import annotations
 
 import difflib
+import functools
 import math
 import sys
 from collections.abc import Iterable
@@ -201,12 +202,19 @@ def did_you_mean(word: str, candidates: Iterable[str], synonyms: dict[str, str] 
     lowered = {c.lower(): c for c in pool}
     if word.lower() in lowered:
         return f"did you mean '{shown(lowered[word.lower()])}'? (names are case-sensitive)"
-    close = difflib.get_close_matches(word, pool, n=3, cutoff=0.6)
+    close = _close_matches(word, tuple(pool))
     if not close:
         return None
     if len(close) == 1:
         return f"did you mean '{shown(close[0])}'?"
     return "did you mean " + " or ".join(f"'{shown(c)}'" for c in close) + "?"
+
+
+@functools.lru_cache(maxsize=1024)
+def _close_matches(word: str, pool: tuple[str, ...]) -> list[str]:
+    """difflib's close matches, remembered: a file of 100,000 misspelt nodes of a few kinds asks
+    the same question 100,000 times, and each answer costs milliseconds."""
+    return difflib.get_close_matches(word, pool, n=3, cutoff=0.6)
 
 
 class FailureReason(StrEnum):

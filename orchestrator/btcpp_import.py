@@ -40,7 +40,7 @@ import yaml
 
 from hrc.errors import Diagnostic, FileError, Location, TreeError, did_you_mean
 from hrc.files import read_bytes
-from hrc.source import MAX_DEPTH, MAX_FILE_BYTES, YMap, YSeq, load_yaml_text
+from hrc.source import MAX_DEPTH, MAX_FILE_BYTES, MAX_INT_BITS, YMap, YSeq, load_yaml_text
 
 from .btcpp_rules import JSON_PREFIX
 from .export import BTCPP_BUILTINS, BTCPP_RESERVED, ID_WRAPPER, SETTINGS, START_SEQUENCE, START_WRITER
@@ -66,6 +66,11 @@ _SCRIPT_ITEM = re.compile(
 
 
 # -- the XML, with where each element and attribute is -------------------------------------------
+#: One attribute of a start tag, ``name = "value"``, matched where the last one ended (its value
+#: skipped whole, so that a value holding ``x="`` is not taken for an attribute).
+_ATTRIBUTE = re.compile(rb"""\s+([^\s=/>]+)\s*=\s*("[^"]*"|'[^']*')""")
+
+
 @dataclass
 class _Element:
     tag: str
@@ -98,12 +103,11 @@ def _parse_xml(data: bytes, file: str) -> _Element:
 
     def start(tag: str, attrs: dict[str, str]) -> None:
         offset = parser.CurrentByteIndex
-        head = data[offset : data.find(b">", offset) + 1 or len(data)]
         attr_locs = {}
-        for name in attrs:
-            found = re.search(rb"\s" + re.escape(name.encode()) + rb"\s*=\s*[\"']", head)
-            if found is not None:
-                attr_locs[name] = loc_of(offset + found.end())
+        pos = offset + 1 + len(tag.encode())  # one pass over the start tag, attribute by attribute
+        while len(attr_locs) < len(attrs) and (found := _ATTRIBUTE.match(data, pos)) is not None:
+            attr_locs.setdefault(found.group(1).decode("utf-8", "replace"), loc_of(found.start(2) + 1))
+            pos = found.end()
         element = _Element(tag, dict(attrs), loc_of(offset), attr_locs)
         if len(stack) >= MAX_DEPTH:  # as for YAML: no tree is that deep, and reading it would recurse
             raise _Refused(offset, f"elements nested deeper than {MAX_DEPTH}")
@@ -192,18 +196,69 @@ def _shifted(value: Any, line: int, col: int) -> Any:
 
 
 # -- values ---------------------------------------------------------------------------------------
+#: The longest number text read (Python converts at most 4300 digits; the YAML reader refuses the same).
+MAX_DIGITS = 4000
+
+
+def _too_large(text: str, loc: Location) -> TreeError:
+    return TreeError(
+        [
+            Diagnostic(
+                loc,
+                f"number too large ({len(text)} characters)",
+                "write a number of at most a few dozen digits",
+            )
+        ]
+    )
+
+
+def _whole(text: str, loc: Location) -> int:
+    """A whole number's text (``_INT``) as an int; one too long to convert is refused at ``loc``.
+
+    >>> _whole("-12", Location("t.xml", 3, 9))
+    -12
+    """
+    if len(text) > MAX_DIGITS:
+        raise _too_large(text, loc)
+    return int(text)
+
+
+def _depth(value: Any) -> int:
+    """How deeply lists and mappings nest in a JSON value (0 for a scalar), without recursing."""
+    deepest, stack = 0, [(value, 0)]
+    while stack:
+        item, depth = stack.pop()
+        if isinstance(item, list | dict):
+            deepest = max(deepest, depth + 1)
+            stack.extend((child, depth + 1) for child in (item.values() if isinstance(item, dict) else item))
+    return deepest
+
+
 def _json_value(text: str, loc: Location) -> Any:
     try:
-        return json.loads(text[len(JSON_PREFIX) :])
+        value = json.loads(text[len(JSON_PREFIX) :])
     except ValueError as exc:
         hint = "write JSON, e.g. json:[1, 2]"
         raise TreeError([Diagnostic(loc, f"bad JSON after 'json:' ({exc})", hint)]) from None
+    except RecursionError:  # deeper than the interpreter's stack
+        too_deep = True
+    else:
+        too_deep = _depth(value) > MAX_DEPTH  # as the YAML reader refuses
+    if too_deep:
+        message = f"the JSON after 'json:' nests deeper than {MAX_DEPTH} levels"
+        raise TreeError([Diagnostic(loc, message, "no tree needs that: write the structure flatter")])
+    return value
 
 
-def _scalar(text: str) -> Any:
+def _scalar(text: str, loc: Location) -> Any:
     """``text`` as YAML reads a plain scalar: ``1`` an int, ``0.5`` a float, ``true`` a bool."""
     if _RESOLVER.resolve(yaml.ScalarNode, text, (True, False)) in _SCALAR_TAGS:
-        return yaml.safe_load(text)
+        if len(text) > MAX_DIGITS:
+            raise _too_large(text, loc)
+        value = yaml.safe_load(text)
+        if isinstance(value, int) and value.bit_length() > MAX_INT_BITS:  # 0x... with no digit limit
+            raise _too_large(text, loc)
+        return value
     return text
 
 
@@ -222,13 +277,13 @@ def port_value(text: str, port: Port | None, loc: Location) -> Any:
     if kind is bool and text in ("true", "false", "True", "False", "TRUE", "FALSE", "1", "0"):
         return text in ("true", "True", "TRUE", "1")
     if kind in (int, float) and _INT.fullmatch(text):
-        return int(text)
+        return _whole(text, loc)
     if kind is float:
         try:
             return float(text)
         except ValueError:
             return text
-    return _scalar(text)
+    return _scalar(text, loc)
 
 
 def _typed_default(text: str, cpp_type: str | None, loc: Location) -> Any:
@@ -262,7 +317,7 @@ def _script(element: _Element) -> list[tuple[str, Any, Location]]:
             if value.startswith(JSON_PREFIX):
                 value = _json_value(value, loc)
         else:
-            value = _scalar(literal)
+            value = _scalar(literal, loc)
         items.append((key, value, loc))
         pos = found.end()
     return items
@@ -313,8 +368,13 @@ class _Importer:
         items: list[tuple[str, Any, Location]] = []
         settings = next((c for c in root.children if c.tag == SETTINGS), None)
         extra = self.settings(settings) if settings is not None else None
-        version = settings.attrs.get("version", "1") if settings is not None else "1"
-        items.append(("version", int(version) if _INT.fullmatch(version) else version, top))
+        version: Any = settings.attrs.get("version", "1") if settings is not None else "1"
+        if _INT.fullmatch(version):
+            try:
+                version = _whole(version, settings.where("version") if settings is not None else top)
+            except TreeError as exc:
+                self.diagnostics.extend(exc.diagnostics)
+        items.append(("version", version, top))
         main = self.main_tree()
         if main is not None:
             items.append(("name", main.attrs.get("ID", ""), main.where("ID")))
@@ -388,6 +448,10 @@ class _Importer:
         root = tree.children[0]
         if root.tag != "Sequence" or root.attrs.get("name") != START_SEQUENCE:
             return root
+        if not root.children:
+            message = f"the {START_SEQUENCE} Sequence is empty: it holds the starting blackboard's Script"
+            self.error(root.loc, message + " and then the tree's root", "put the tree's root element in it")
+            return None
         *writers, inner = root.children
         for writer in writers:
             if writer.attrs.get("name") != START_WRITER or writer.tag != "Script":
@@ -549,7 +613,11 @@ class _Importer:
                     "a value from the blackboard has no hrc equivalent on this node",
                 )
                 return None
-            return int(text)
+            try:
+                return _whole(text, element.where(attr))
+            except TreeError as exc:
+                self.diagnostics.extend(exc.diagnostics)
+                return None
 
         if tag == "Parallel":
             n = len(element.children)

@@ -520,10 +520,16 @@ class _LiveMonitor:
             self.server = None
 
 
+#: The most diagnostics printed of one error: a file of 100,000 bad nodes is told in a screen.
+MAX_DIAGNOSTICS_SHOWN = 100
+
+
 def _print_diagnostics(exc: LocatedError) -> None:
-    for diagnostic in exc.diagnostics:
+    for diagnostic in exc.diagnostics[:MAX_DIAGNOSTICS_SHOWN]:
         print(diagnostic, file=sys.stderr)
     n = len(exc.diagnostics)
+    if n > MAX_DIAGNOSTICS_SHOWN:
+        print(f"... and {n - MAX_DIAGNOSTICS_SHOWN} more", file=sys.stderr)
     print(f"{n} error{'s' if n != 1 else ''}", file=sys.stderr)
 
 

@@ -388,11 +388,13 @@ class _Validator:
         if self.tree.root is not None:
             n = size(self.tree.root)
             if n > MAX_EXPANDED_NODES:
-                self.error(
-                    self.tree.root.loc,
-                    f"the tree expands to more than {MAX_EXPANDED_NODES} nodes through its subtrees",
-                    "nested subtree instances multiply; use for_each over a list instead",
-                )
+                if self.tree.subtrees:
+                    message = f"the tree expands to more than {MAX_EXPANDED_NODES} nodes through its subtrees"
+                    hint = "nested subtree instances multiply; use for_each over a list instead"
+                else:
+                    message = f"the tree has more than {MAX_EXPANDED_NODES} nodes"
+                    hint = "no task needs that many: repeat or for_each run a node many times"
+                self.error(self.tree.root.loc, message, hint)
 
 
 def blackboard_keys(tree: TreeSpec, registry: Registry) -> set[str]:
