@@ -48,6 +48,7 @@ BENCHMARKS: dict[str, Measure] = {
     "episode": _lazy("episode"),
     "monitor": _lazy("monitor"),
     "video": _lazy("video"),
+    "xml_reader": _lazy("xml_reader"),
 }
 
 

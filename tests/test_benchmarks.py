@@ -45,6 +45,11 @@ FIGURES = [
     "video_ms_per_frame_fast",
     "video_ms_per_frame_high",
     "video_setup_ms",
+    "xml_validate_s_per_mb",
+    "xml_validate_s_per_mb_attributes",
+    "xml_validate_s_per_mb_nodes",
+    "xml_validate_linearity_attributes",
+    "xml_validate_linearity_nodes",
 ]
 
 
