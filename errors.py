@@ -55,6 +55,19 @@ def escape(text: str) -> str:
     return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
+def printable(text: str) -> str:
+    r"""``text`` for a terminal: every line escaped (:func:`escape`), the line breaks kept, so that
+    nothing read from a file or a command line (a tree's name, a file name) reaches the terminal
+    as a control sequence.
+
+    >>> printable("tree" + chr(27) + "[31m" + chr(10) + "hint" + chr(7)).split(chr(10))
+    ['tree\\x1b[31m', 'hint\\x07']
+    """
+    if text.isprintable():
+        return text
+    return "\n".join(escape(line) for line in text.split("\n"))
+
+
 def shown(name: object, limit: int = MAX_SHOWN) -> str:
     """A name from the input as a diagnostic shows it: escaped (:func:`escape`) and cut to
     ``limit`` characters with an ellipsis.

@@ -43,6 +43,7 @@ from hrc.errors import (
     UsageError,
     did_you_mean,
     escape,
+    printable,
     shown,
 )
 from hrc.files import open_stream, writable_target, write_text
@@ -74,7 +75,7 @@ class _WarningPrinter(logging.Handler):
     """Prints the library's warnings (it logs, never prints) as ``hrc: warning: ...`` on stderr."""
 
     def emit(self, record: logging.LogRecord) -> None:
-        print(f"hrc: {record.levelname.lower()}: {record.getMessage()}", file=sys.stderr)
+        print(printable(f"hrc: {record.levelname.lower()}: {record.getMessage()}"), file=sys.stderr)
 
 
 def _print_warnings() -> None:
@@ -87,7 +88,7 @@ def _print_warnings() -> None:
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # type: ignore[override]
         self.print_usage(sys.stderr)
-        print(f"hrc: error: {message}", file=sys.stderr)
+        print(printable(f"hrc: error: {message}"), file=sys.stderr)
         raise SystemExit(EXIT_INVALID)
 
 
@@ -526,7 +527,7 @@ MAX_DIAGNOSTICS_SHOWN = 100
 
 def _print_diagnostics(exc: LocatedError) -> None:
     for diagnostic in exc.diagnostics[:MAX_DIAGNOSTICS_SHOWN]:
-        print(diagnostic, file=sys.stderr)
+        print(printable(str(diagnostic)), file=sys.stderr)
     n = len(exc.diagnostics)
     if n > MAX_DIAGNOSTICS_SHOWN:
         print(f"... and {n - MAX_DIAGNOSTICS_SHOWN} more", file=sys.stderr)
@@ -559,7 +560,7 @@ def _episode_line(result: EpisodeResult) -> str:
 def _say(line: str) -> None:
     """Print a progress line; a terminal that is gone (SIGHUP: EIO) never stops the run or its report."""
     try:
-        print(line, flush=True)
+        print(printable(line), flush=True)
     except BrokenPipeError:  # `hrc run | head`: the reader has had enough (main exits 0)
         raise
     except OSError:
@@ -754,9 +755,11 @@ def _run(args: argparse.Namespace, monitor: _LiveMonitor) -> int:
     )
     if result.log_error is not None:
         print(
-            f"hrc: error: cannot write the event log {args.log}: {result.log_error}; logging stopped"
-            f" there and the run stopped at the end of that episode ({len(result.episodes)} ran)"
-            + (f"; the report {args.report} is complete" if args.report is not None else ""),
+            printable(
+                f"hrc: error: cannot write the event log {args.log}: {result.log_error}; logging stopped"
+                f" there and the run stopped at the end of that episode ({len(result.episodes)} ran)"
+                + (f"; the report {args.report} is complete" if args.report is not None else "")
+            ),
             file=sys.stderr,
         )
     if args.report is not None:
@@ -775,8 +778,10 @@ def _replay_tree(
     if args.tree is None and log_tree not in shipped_trees():
         named = f"tree '{log_tree}' is not a shipped tree" if log_tree else "the log names no tree"
         print(
-            f"hrc: warning: {log_file}: {named}; the page draws it from the log's node paths (nodes that"
-            " never ran are missing): give --tree FILE for the whole tree",
+            printable(
+                f"hrc: warning: {log_file}: {named}; the page draws it from the log's node paths (nodes"
+                " that never ran are missing): give --tree FILE for the whole tree"
+            ),
             file=sys.stderr,
         )
         return None
@@ -788,8 +793,10 @@ def _replay_tree(
         under = "/" + min(paths).split("/")[1]
         if args.tree is None:  # the shipped tree of that name has changed since the run
             print(
-                f"hrc: warning: {log_file}: its nodes are under '{under}', the shipped {tree.name}'s root is"
-                f" '{root}'; the page draws the tree from the log's node paths: give --tree FILE",
+                printable(
+                    f"hrc: warning: {log_file}: its nodes are under '{under}', the shipped {tree.name}'s"
+                    f" root is '{root}'; the page draws the tree from the log's node paths: give --tree FILE"
+                ),
                 file=sys.stderr,
             )
             return None
@@ -809,8 +816,11 @@ def cmd_replay(args: argparse.Namespace) -> int:
     tree = _replay_tree(log.file, log.tree, log.paths, args)
     if not args.monitor:
         print(
-            f"{log.file}: {len(log.events)} events, {log.episodes} episode{'s' if log.episodes != 1 else ''}"
-            f" of {log.tree or 'an unnamed tree'}; give --monitor to watch it in a browser"
+            printable(
+                f"{log.file}: {len(log.events)} events, {log.episodes} "
+                f"episode{'s' if log.episodes != 1 else ''} of {log.tree or 'an unnamed tree'}; "
+                "give --monitor to watch it in a browser"
+            )
         )
         return EXIT_OK
     server = _serve(replay_hub(log, tree), args)
@@ -831,7 +841,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
             status = EXIT_INVALID
             continue
         n_nodes = sum(1 for _ in tree.root.walk()) if tree.root is not None else 0
-        print(f"{tree.file}: ok ({n_nodes} nodes, {len(tree.subtrees)} subtrees)")
+        print(printable(f"{tree.file}: ok ({n_nodes} nodes, {len(tree.subtrees)} subtrees)"))
     return status
 
 
@@ -973,7 +983,11 @@ def cmd_experiment(args: argparse.Namespace) -> int:
         print(f"hrc: experiment {args.name} {stopped.reason} ({stopped.signal_name})", file=sys.stderr)
         return stopped.exit_code
     seeds = figures.get("seeds") or [args.seed]
-    print(f"{args.name} ({'quick' if args.quick else 'full'}, seeds {_seed_range(seeds)}): figures in {out}")
+    print(
+        printable(
+            f"{args.name} ({'quick' if args.quick else 'full'}, seeds {_seed_range(seeds)}): figures in {out}"
+        )
+    )
     for line in summary(args.name, figures):
         print(line)
     return EXIT_OK
@@ -1005,10 +1019,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         _print_diagnostics(exc)
         return EXIT_INVALID
     except InputError as exc:
-        print(f"hrc: error: {exc}", file=sys.stderr)
+        print(printable(f"hrc: error: {exc}"), file=sys.stderr)
         return EXIT_INVALID
     except HrcError as exc:  # a failure that is not bad input (none is expected to get here)
-        print(f"hrc: error: {exc}", file=sys.stderr)
+        print(printable(f"hrc: error: {exc}"), file=sys.stderr)
         return EXIT_FAILED
     except KeyboardInterrupt:
         print("hrc: interrupted", file=sys.stderr)

@@ -161,6 +161,25 @@ def test_a_bad_line_is_named_at_its_place(tmp_path, line, message):
     assert message in str(info.value) and str(info.value).startswith(str(path))
 
 
+def test_a_line_nested_past_the_interpreters_stack_is_named_at_its_place(tmp_path, capsys):
+    path = tmp_path / "events.jsonl"
+    deep = '{"t":0,"tick":0,"episode":0,"event":"x","v":' + "[" * 200_000 + "]" * 200_000 + "}"
+    path.write_text('{"t":0,"tick":0,"episode":0,"event":"episode_start","tree":"t"}\n' + deep + "\n")
+    code, _, err = hrc(capsys, "replay", str(path))
+    assert code == 2 and f"{path}:2:1: error: not an event: JSON nested too deeply" in err
+    assert "Traceback" not in err and "RecursionError" not in err
+
+
+def test_a_logs_tree_name_and_file_name_reach_the_terminal_escaped(tmp_path, capsys):
+    # a log (or its name) from anyone: ESC and BEL never reach the terminal as control characters
+    path = tmp_path / "ev\x1b[2Jil.jsonl"
+    path.write_text('{"t":0,"tick":0,"episode":0,"event":"episode_start","tree":"t\\u001b]0;owned\\u0007"}\n')
+    code, out, err = hrc(capsys, "replay", str(path))
+    assert code == 0, err
+    assert "\x1b" not in out + err and "\x07" not in out + err
+    assert "ev\\x1b[2Jil.jsonl" in out and "t\\x1b]0;owned\\x07" in out + err
+
+
 def test_an_empty_or_binary_log_is_refused(tmp_path):
     empty = tmp_path / "empty.jsonl"
     empty.write_text("\n")

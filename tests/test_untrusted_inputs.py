@@ -123,3 +123,23 @@ def test_names_in_errors_are_escaped_and_truncated():
     assert did_you_mean(1, ["a"]) is None and did_you_mean("x" * 10_000, ["x"]) is None  # type: ignore[arg-type]
     assert shown("a" * 61) == "a" * 59 + "…"
     assert "\x07" not in str(Diagnostic(Location("f", 1, 1), "bell \x07", "hint \x1b"))
+
+
+def test_file_names_from_the_command_line_reach_the_terminal_escaped(tmp_path, capsys):
+    from cli_run import hrc
+
+    bad = tmp_path / "tree\x1b[31m\x07.yaml"
+    bad.write_text("version: 1\nname: t\nroot: {nonsense: {}}\n")
+    for args in (("validate", str(bad)), ("validate", str(tmp_path / "gone\x1b[2J.yaml"))):
+        code, out, err = hrc(capsys, *args)
+        assert code == 2 and err and "\x1b" not in out + err and "\x07" not in out + err, err
+        assert "\\x1b" in err  # shown, escaped, where the name was
+
+
+def test_printable_escapes_every_line_and_keeps_the_breaks():
+    import doctest
+
+    from hrc import errors
+
+    assert doctest.testmod(errors).failed == 0
+    assert errors.printable("a\nb\tc\x1b") == "a\nb\\tc\\x1b"

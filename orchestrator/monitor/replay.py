@@ -88,6 +88,9 @@ def read_log(path: str | Path) -> EventLog:
         except ValueError as exc:
             problems.append(Diagnostic(Location(file, number, 1), str(exc)))
             continue
+        except RecursionError:  # deeper than the interpreter's stack: no run writes that
+            problems.append(Diagnostic(Location(file, number, 1), "not an event: JSON nested too deeply"))
+            continue
         problem = _problem(event)
         if problem is not None:
             problems.append(Diagnostic(Location(file, number, 1), problem))
