@@ -95,7 +95,7 @@ def _parse_xml(data: bytes, file: str) -> _Element:
 
     stack: list[_Element] = []
     top: list[_Element] = []
-    parser = xml.parsers.expat.ParserCreate("utf-8")
+    parser = xml.parsers.expat.ParserCreate()  # the encoding its declaration names (UTF-8 without one)
 
     def refuse(*_: Any) -> int:
         message = "a DTD or entity declaration is not read (nothing is expanded)"

@@ -108,3 +108,16 @@ def test_a_huge_tree_without_subtrees_is_not_said_to_expand_through_them(tmp_pat
     text = f'<root BTCPP_format="4"><BehaviorTree ID="t"><Sequence>{nodes}</Sequence></BehaviorTree></root>'
     err, _ = located(tmp_path, capsys, text)
     assert "the tree has more than 50000 nodes" in err and "through its subtrees" not in err
+
+
+def test_a_file_in_the_encoding_its_declaration_names_is_read(tmp_path, capsys, demo):
+    # an ISO-8859-1 file was refused as "invalid token": expat was told UTF-8 whatever it said
+    text = demo.replace('encoding="UTF-8"', 'encoding="ISO-8859-1"').replace(
+        'name="confirm"', 'name="confirmé"'
+    )
+    path = tmp_path / "latin1.xml"
+    path.write_bytes(text.encode("latin-1"))
+    assert load_tree(str(path)).root is not None
+    assert any(node.label == "confirmé" for node in load_tree(str(path)).root.walk())
+    code, out, err = hrc(capsys, "validate", str(path))
+    assert code == 0 and out.endswith("ok (10 nodes, 1 subtrees)\n"), err
