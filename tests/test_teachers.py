@@ -100,6 +100,9 @@ def test_the_preference_changes_after_n_runs():
         ("change: {after_runs: 2}", "3:9: error: 'change.handling' must map steps to lists of actions"),
         ("change: {after: 2, handling: {heater: [giveup]}}", "3:10: error: unknown key 'after' in 'change'"),
         ("mistake: 0.1", "3:1: error: unknown key 'mistake' in an eirl profile"),
+        # the robot waits this long, tick by tick: 1e308 s never ended
+        ("choice_time_s: 1e308", "3:16: error: 'choice_time_s' must be a number of seconds from 0 to 600"),
+        ("judge_time_s: -1", "3:15: error: 'judge_time_s' must be a number of seconds from 0 to 600"),
     ],
 )
 def test_a_bad_value_names_the_file_line_and_value(line, expected):

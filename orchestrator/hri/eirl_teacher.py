@@ -130,6 +130,10 @@ def _steps(table: Any, where: Any, what: str, problems: list[Diagnostic]) -> dic
     return {str(s): _actions(a, table.where(s), f"{what}.{s}", problems) for s, a in table.items()}
 
 
+#: The longest a teacher may take to answer (s): the robot waits that long for them, tick by tick.
+MAX_ANSWER_S = 600.0
+
+
 def read_teacher(doc: YMap, file: str) -> TeacherProfile:
     """Check and read a teaching profile; raises TreeError naming the file, line and bad value."""
     problems: list[Diagnostic] = []
@@ -142,8 +146,13 @@ def read_teacher(doc: YMap, file: str) -> TeacherProfile:
     for key, default in (("choice_time_s", 4.0), ("judge_time_s", 1.5)):
         value = doc.get(key, default)
         ok = isinstance(value, int | float) and not isinstance(value, bool) and is_finite(value)
-        if not ok or value < 0:
-            problems.append(Diagnostic(doc.where(key), f"'{key}' must be a number >= 0, got {value!r}"))
+        if not ok or not 0 <= value <= MAX_ANSWER_S:  # a robot waits this long on the simulated clock
+            problems.append(
+                Diagnostic(
+                    doc.where(key),
+                    f"'{key}' must be a number of seconds from 0 to {MAX_ANSWER_S:g}, got {value!r}",
+                )
+            )
             value = default
         times[key] = float(value)
     steps = _steps(doc.get("handling"), doc.where("handling"), "handling", problems)
