@@ -962,6 +962,14 @@ def cmd_experiment(args: argparse.Namespace) -> int:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise UsageError(f"cannot create {args.out}: {exc.strerror}") from None
+    if (out / "figures.json").exists():  # said before the run, while it can still be stopped
+        print(
+            printable(
+                f"hrc: warning: {out / 'figures.json'} of an earlier run is replaced when this one ends "
+                "(and the plots beside it); give another --out to keep it"
+            ),
+            file=sys.stderr,
+        )
     stopped: Stopped | None = None
     progress = ExperimentProgress()
     try:

@@ -108,3 +108,17 @@ def test_without_a_name_the_participant_is_named_after_the_files_stem(tmp_path):
     odd.write_text(text)
     setup = make_setup("erao", quick=True, participants=[plain, odd])
     assert [p.name for p in setup.participants] == ["alice_2", "my_friend_s"]
+
+
+def test_an_earlier_runs_figures_in_out_are_not_replaced_without_a_word(tmp_path, capsys, monkeypatch):
+    import hrc.orchestrator.experiments as experiments
+
+    monkeypatch.setattr(experiments, "run_experiment", lambda *a, **k: {"seeds": [0]})
+    monkeypatch.setattr(experiments, "summary", lambda name, figures: [])
+    out = tmp_path / "out"
+    assert main(["experiment", "erao", "--quick", "--out", str(out)]) == 0
+    assert "replaced" not in capsys.readouterr().err  # a new folder: nothing to say
+    (out / "figures.json").write_text("{}")
+    assert main(["experiment", "erao", "--quick", "--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert f"warning: {out / 'figures.json'} of an earlier run is replaced" in err
