@@ -279,13 +279,18 @@ def _virtual(fd: int, path: str | Path) -> bool:
     return any(real == root or real.startswith(root + "/") for root in _VIRTUAL_ROOTS)
 
 
-def read_bytes(path: str | Path, cap: int, what: str = "file") -> bytes:
+def read_bytes(path: str | Path, cap: int, what: str = "file", *, follow: bool = True) -> bytes:
     """The contents of ``path``, at most ``cap`` bytes; a :class:`FileError` for a file over
-    ``cap``, one that cannot be opened, or one that is not a regular file on a real file system."""
+    ``cap``, one that cannot be opened, or one that is not a regular file on a real file system
+    (with ``follow=False``, a symlink too: what this writer keeps, it never keeps as a link)."""
     flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
+    if not follow:
+        flags |= getattr(os, "O_NOFOLLOW", 0)
     try:
         fd = os.open(path, flags)
     except OSError as exc:
+        if not follow and exc.errno == errno.ELOOP and os.path.islink(path):
+            raise FileError(f"cannot read {path}: it is a symlink, not a regular file; refused") from None
         raise FileError(f"cannot read {path}: {_why(exc)}") from None
     try:
         info = os.fstat(fd)

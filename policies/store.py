@@ -191,7 +191,7 @@ def load_state(path: Path, policy: Policy) -> None:
     size, nesting and numbers."""
     path = Path(path)
     try:
-        data = read_bytes(path, MAX_STATE_FILE_BYTES, "policy state")
+        data = read_bytes(path, MAX_STATE_FILE_BYTES, "policy state", follow=False)
     except FileError as exc:
         raise PolicyStateError(f"{path}: not a readable policy state ({exc})") from None
     try:

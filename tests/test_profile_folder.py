@@ -133,6 +133,19 @@ def test_a_symlink_where_a_policy_file_goes_is_refused_and_left_alone(tmp_path):
     assert _litter(profile) == []
 
 
+def test_a_symlinked_policy_state_is_refused_as_a_symlink_not_read_as_a_bad_zip(tmp_path):
+    from hrc.policies.erao import EraoLayer
+    from hrc.policies.store import PolicyStateError, load_state, save_state
+
+    real = tmp_path / "real.npz"
+    save_state(real, EraoLayer(layer="high"))
+    link = tmp_path / "adjustment.npz"
+    link.symlink_to(real)  # a good state behind it: the link, not the content, is refused
+    with pytest.raises(PolicyStateError, match="it is a symlink, not a regular file; refused"):
+        load_state(link, EraoLayer(layer="high"))
+    load_state(real, EraoLayer(layer="high"))  # the file itself reads
+
+
 KILLER = """\
 import os, signal, sys
 from hrc.policies.profile import ProfileFolder
