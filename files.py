@@ -266,6 +266,64 @@ def open_stream(path: str | Path, what: str = "file") -> IO[str]:
     return open(fd, "w", encoding="utf-8")
 
 
+def cut_to_last_line(stream: IO[str]) -> bool:
+    """After a write to ``stream`` failed (a full disk), end its file after the last whole line,
+    and send whatever the stream still holds to ``/dev/null``: a reader of the file never finds
+    half a line. True when the stream is a regular file and was cut; a pipe or terminal is left as
+    it is (what was sent there is gone).
+
+    ::
+
+        try:
+            log.write(line)
+        except OSError:
+            cut_to_last_line(log)   # the file ends with a whole line, or is empty
+    """
+    try:
+        fd = stream.fileno()
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            return False
+        end = os.fstat(fd).st_size
+        reader = os.open(f"/proc/self/fd/{fd}", os.O_RDONLY)  # the log was opened write-only
+        try:
+            while end > 0:  # back from the end, a block at a time, to the last line break
+                start = max(0, end - 65536)
+                block = os.pread(reader, end - start, start)
+                at = block.rfind(b"\n")
+                if at >= 0:
+                    end = start + at + 1
+                    break
+                end = start
+        finally:
+            os.close(reader)
+        os.ftruncate(fd, end)
+        devnull = os.open(DEVNULL, os.O_WRONLY)
+        try:
+            os.dup2(devnull, fd)  # the stream's buffered rest, flushed at its close, goes nowhere
+        finally:
+            os.close(devnull)
+    except (OSError, ValueError, AttributeError):  # no file under it, or it is closed
+        return False
+    return True
+
+
+def close_stream(stream: IO[str]) -> str | None:
+    """Flush and close a stream of :func:`open_stream`; a flush that fails (a buffered log meets a
+    full disk only here) cuts the file back to its last whole line (:func:`cut_to_last_line`).
+    Returns why it failed (``OSError: [Errno 28] ...``), or None."""
+    why = None
+    try:
+        stream.flush()
+    except (OSError, ValueError) as exc:
+        why = f"{type(exc).__name__}: {exc}"
+        cut_to_last_line(stream)
+    try:
+        stream.close()
+    except (OSError, ValueError) as exc:
+        why = why or f"{type(exc).__name__}: {exc}"
+    return why
+
+
 def _virtual(fd: int, path: str | Path) -> bool:
     """The open file is on ``/proc`` or ``/sys`` (their 'regular' files have no true size)."""
     dev = os.fstat(fd).st_dev

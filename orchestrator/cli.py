@@ -46,7 +46,7 @@ from hrc.errors import (
     printable,
     shown,
 )
-from hrc.files import open_stream, writable_target, write_text
+from hrc.files import close_stream, open_stream, writable_target, write_text
 from hrc.policies.registry import policy_kinds, problems
 from hrc.policies.store import PolicyStateError
 from hrc.source import load_yaml_text
@@ -734,11 +734,8 @@ def _run(args: argparse.Namespace, monitor: _LiveMonitor) -> int:
             monitor.finish()
     finally:
         progress.close()
-        if log_stream is not None:
-            try:
-                log_stream.close()  # a buffered log flushes here: a full disk shows here too
-            except OSError as exc:
-                log_closed_error = f"{type(exc).__name__}: {exc}"
+        if log_stream is not None:  # a buffered log flushes here: a full disk shows here too
+            log_closed_error = close_stream(log_stream)
     if result.log_error is None and log_closed_error is not None:
         result.log_error = log_closed_error
     summary = result.report()["summary"]

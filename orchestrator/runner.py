@@ -33,7 +33,7 @@ from typing import IO, Any, TypeVar
 
 from py_trees.common import Status
 
-from hrc.files import open_stream, write_text
+from hrc.files import close_stream, cut_to_last_line, open_stream, write_text
 
 from .build import build_tree, episode_seed, new_context
 from .context_key import ContextKey
@@ -258,8 +258,9 @@ def write_json_atomic(path: str | Path, data: Any) -> None:
 class _LogStream:
     """The event log's stream, guarded: a write is never cut by a signal (it is deferred), and a
     write that fails (a full disk, a closed pipe) never reaches the tree, whose task goes on —
-    logging stops and the error is kept (``error``) for the runner to end the run at the end of
-    the episode."""
+    logging stops, a log file is cut back to its last whole line (:func:`~hrc.files.cut_to_last_line`,
+    so that ``hrc replay`` reads it), and the error is kept (``error``) for the runner to end the
+    run at the end of the episode."""
 
     def __init__(self, stream: IO[str]):
         self.stream = stream
@@ -273,6 +274,7 @@ class _LogStream:
             self.stream.write(text)
         except (OSError, ValueError) as exc:  # ValueError: a closed stream, an encoding
             self.error = f"{type(exc).__name__}: {exc}"
+            cut_to_last_line(self.stream)
         finally:
             STOP.release(outer)
 
@@ -636,6 +638,11 @@ def run(
     :class:`~hrc.orchestrator.world.MemoryWorld` clock.
     """
     if isinstance(log, str | Path):
-        with open_stream(log, "log") as stream:
-            return Runner(tree, world, registry, time_limit_s, stream, blackboard).run(episodes, seed)
+        stream = open_stream(log, "log")
+        try:
+            result = Runner(tree, world, registry, time_limit_s, stream, blackboard).run(episodes, seed)
+        finally:
+            closed = close_stream(stream)  # whole lines only, on a full disk too
+        result.log_error = result.log_error or closed
+        return result
     return Runner(tree, world, registry, time_limit_s, log, blackboard).run(episodes, seed)

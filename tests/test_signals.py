@@ -13,14 +13,17 @@ import json
 import os
 import select
 import signal
+import stat
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_run import hrc as hrc_cli
 from conftest import fake_site
 
+from hrc import files
 from hrc.orchestrator import cli, load_tree_text
 from hrc.orchestrator.cli import main
 from hrc.orchestrator.runner import Runner
@@ -310,6 +313,52 @@ def test_hrc_run_with_a_log_on_a_full_disk_says_so_writes_the_report_and_exits_2
     data = json.loads(report.read_text())
     assert [(e["status"], e["stop_reason"]) for e in data["episodes"]] == [("SUCCESS", "finished")]
     assert "No space left" in data["summary"]["log_error"]
+
+
+class FillsUp(io.FileIO):
+    """A log file on a disk with ``room`` bytes left: the write that crosses it writes part of its
+    bytes, as a real one does, and fails; every write after fails."""
+
+    def __init__(self, path, room: int):
+        super().__init__(path, "w")
+        self.room = room
+
+    def write(self, data) -> int:
+        if stat.S_ISCHR(os.fstat(self.fileno()).st_mode):  # sent to /dev/null: no disk to fill
+            return super().write(data)
+        if self.room <= 0:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        n = min(len(data), self.room)
+        self.room -= n
+        super().write(bytes(data[:n]))
+        if n < len(data):
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return n
+
+
+def test_a_log_on_a_full_disk_ends_with_a_whole_line_that_replay_reads(tmp_path, capsys):
+    path = tmp_path / "events.jsonl"
+    raw = FillsUp(path, room=1500)  # the disk fills in the middle of a line of the second episode
+    stream = io.TextIOWrapper(io.BufferedWriter(raw, buffer_size=512), encoding="utf-8")
+    stream._CHUNK_SIZE = 256  # type: ignore[attr-defined]  # the text layer passes writes on soon
+    result = Runner(load_tree_text(MOTION), world=MemoryWorld(0.1), log=stream).run(episodes=3)
+    assert result.log_error is not None and "No space left" in result.log_error
+    assert files.close_stream(stream) is None  # what it still held goes to /dev/null
+    data = path.read_bytes()
+    assert 0 < len(data) < 1500 and data.endswith(b"\n")
+    assert all(json.loads(line) for line in data.decode().splitlines())
+    code, out, err = hrc_cli(capsys, "replay", str(path))
+    assert code == 0 and "2 episodes of _string_" in out, err  # the second one cut short
+
+
+def test_a_buffered_log_that_meets_the_full_disk_at_its_close_ends_with_a_whole_line(tmp_path):
+    path = tmp_path / "events.jsonl"
+    stream = io.TextIOWrapper(io.BufferedWriter(FillsUp(path, room=1500)), encoding="utf-8")
+    result = Runner(load_tree_text(MOTION), world=MemoryWorld(0.1), log=stream).run(episodes=3)
+    assert result.log_error is None  # all 2.6 kB were still in the buffers
+    assert "No space left" in (files.close_stream(stream) or "")
+    data = path.read_bytes()
+    assert 0 < len(data) < 1500 and data.endswith(b"\n")
 
 
 def test_a_log_whose_close_fails_is_a_log_error_too(tmp_path, monkeypatch, capsys):
