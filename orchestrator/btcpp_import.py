@@ -103,7 +103,7 @@ def _parse_xml(data: bytes, file: str) -> _Element:
 
     def start(tag: str, attrs: dict[str, str]) -> None:
         offset = parser.CurrentByteIndex
-        attr_locs = {}
+        attr_locs: dict[str, Location] = {}
         pos = offset + 1 + len(tag.encode())  # one pass over the start tag, attribute by attribute
         while len(attr_locs) < len(attrs) and (found := _ATTRIBUTE.match(data, pos)) is not None:
             attr_locs.setdefault(found.group(1).decode("utf-8", "replace"), loc_of(found.start(2) + 1))

@@ -1010,8 +1010,25 @@ COMMANDS = {
 }
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``hrc``; returns the exit code."""
+def main(argv: Sequence[str] | None = None, early: Sequence[int] = ()) -> int:
+    """Entry point of ``hrc``; returns the exit code. SIGINT, SIGTERM and SIGHUP are handled for
+    the whole command (:data:`STOP`): a signal stops it with the signal's exit code, and a second
+    one while it stops changes nothing. ``early``: the signals that came before (while ``hrc``
+    was importing, see ``hrc.__main__``; read once the handlers are in place), which stop it
+    before anything starts."""
+    with STOP.handling(immediate=True):
+        try:
+            if early:
+                raise Stopped(early[0])
+            return _command(argv)
+        except Stopped as stop:  # after the command's own handling: it had ended
+            print(f"hrc: {stop.reason} ({stop.signal_name})", file=sys.stderr)
+            return stop.exit_code
+        finally:
+            STOP.immediate = False  # from here on a signal is recorded, never raised
+
+
+def _command(argv: Sequence[str] | None) -> int:
     _print_warnings()
     parser = build_parser()
     args = parser.parse_args(argv)

@@ -63,10 +63,20 @@ class StopControl:
     @contextmanager
     def handling(self, immediate: bool = False) -> Iterator[StopControl]:
         """Install the handlers of SIGINT, SIGTERM and SIGHUP for the block (in the main thread;
-        elsewhere, and when already installed, nothing is installed); ``immediate`` is the zone of
-        the block's own code."""
-        if self.installed or threading.current_thread() is not threading.main_thread():
+        elsewhere nothing is installed); ``immediate`` is the zone of the block's own code. When
+        they are installed already, the block keeps them and the request, in its own zone."""
+        if threading.current_thread() is not threading.main_thread():
             yield self
+            return
+        if self.installed:  # nested (``hrc`` installs them for the whole command): the block's zone
+            outer_zone = self.immediate
+            self.immediate = immediate
+            try:
+                if immediate:
+                    self.check()
+                yield self
+            finally:
+                self.immediate = outer_zone
             return
         previous: dict[int, Any] = {}
         outer = self.immediate

@@ -261,6 +261,112 @@ def test_a_signal_in_an_experiment_closes_the_episode_and_stops_the_experiment(t
     assert events[-1]["event"] == "episode_end" and events[-1]["stop_reason"] == reason
 
 
+POOLED = """
+import os, sys
+from pathlib import Path
+from hrc.orchestrator import load_tree_text
+from hrc.orchestrator.experiments import run_jobs
+from hrc.orchestrator.runner import Runner
+from hrc.orchestrator.world import MemoryWorld
+
+MODEL = "erao"
+PROFILES = ("cautious",)
+SEEDS = {"quick": 1, "full": 1}
+
+
+def forever(path):
+    print("worker", os.getpid(), flush=True)
+    Runner(load_tree_text(Path(path).read_text()), world=MemoryWorld(), time_limit_s=1e9).run(1, 0)
+    return {}
+
+
+def run(out, setup, progress):
+    run_jobs([("a", forever, (sys.argv[1],)), ("b", forever, (sys.argv[1],))], progress, 0.0, 1.0)
+    return {}
+
+
+def summary(figures):
+    return []
+"""
+
+
+def test_an_experiment_signalled_on_its_main_pid_stops_its_workers(tmp_path):
+    # the workers run trees that never end: before, the experiment waited for them for ever
+    (tmp_path / "pooled_experiment.py").write_text(POOLED)
+    tree = tmp_path / "forever.yaml"
+    tree.write_text(FOREVER)
+    script = (
+        "import sys; sys.path.insert(0, sys.argv[2]); from hrc.orchestrator import experiments;"
+        "experiments.EXPERIMENTS['pooled'] = 'pooled_experiment';"
+        "from hrc.orchestrator.cli import main;"
+        "sys.exit(main(['experiment', 'pooled', '--out', sys.argv[3]]))"
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-c", script, str(tree), str(tmp_path), str(tmp_path / "out")],
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    first = wait_for_first_line(proc)
+    assert first.startswith("worker ")
+    proc.send_signal(signal.SIGTERM)  # the main pid only, as `kill PID` does
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 143 and "hrc: experiment pooled terminated (SIGTERM)" in err, err
+    assert "Traceback" not in err
+    for line in (first + out).splitlines():
+        if line.startswith("worker "):
+            with pytest.raises(ProcessLookupError):  # gone, not left running without its parent
+                os.kill(int(line.split()[1]), 0)
+
+
+def test_a_signal_before_the_command_has_started_stops_it_with_its_code(capsys):
+    # hrc.__main__ records a signal that comes while the CLI is imported: main stops at once
+    assert main(["validate", "trees/assembly_demo.yaml"], early=[signal.SIGHUP]) == 129
+    assert capsys.readouterr().err == "hrc: hangup (SIGHUP)\n"
+
+
+def test_the_launcher_catches_a_signal_while_the_cli_is_imported(tmp_path):
+    # the signal arrives during the import of hrc.orchestrator.cli (seconds, on a cold start)
+    script = (
+        "import builtins, os, signal, sys\n"
+        "real = builtins.__import__\n"
+        "def hook(name, *args, **kwargs):\n"
+        "    if name == 'orchestrator.cli' or name.endswith('orchestrator.cli'):\n"
+        "        os.kill(os.getpid(), signal.SIGINT)\n"
+        "    return real(name, *args, **kwargs)\n"
+        "builtins.__import__ = hook\n"
+        "sys.argv = ['hrc', 'validate', 'trees/assembly_demo.yaml']\n"
+        "from hrc.__main__ import launch\n"
+        "sys.exit(launch())\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], cwd=REPO, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 130 and done.stderr == "hrc: interrupted (SIGINT)\n", done.stderr
+    assert done.stdout == ""  # it stopped before validating anything
+
+
+def test_a_second_signal_after_the_run_has_stopped_keeps_the_first_ones_code(tmp_path, monkeypatch, capsys):
+    class SignalsTwice(Runner):
+        def run(self, episodes: int = 1, seed: int = 0):
+            os.kill(os.getpid(), signal.SIGTERM)  # the first: the run stops before its first episode
+            return super().run(episodes, seed)
+
+    real_say = cli._say
+
+    def say_then_signal(line: str) -> None:  # the summary line, after the run's own handling
+        real_say(line)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    monkeypatch.setattr(cli, "Runner", SignalsTwice)
+    monkeypatch.setattr(cli, "_say", say_then_signal)
+    tree = tmp_path / "motion.yaml"
+    tree.write_text(MOTION)
+    assert main(["run", str(tree), "--report", str(tmp_path / "r.json")]) == 143
+    assert "Traceback" not in capsys.readouterr().err
+
+
 class FullDisk(io.StringIO):
     """A log stream on a disk that fills up after ``room`` writes (then every write fails)."""
 

@@ -36,6 +36,8 @@ import importlib
 import io
 import multiprocessing
 import os
+import signal
+import time
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -50,7 +52,7 @@ from hrc.orchestrator.hri.participant import Participant, open_participant, prof
 from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs
 from hrc.orchestrator.runner import EpisodeResult, Runner, write_json_atomic
 from hrc.orchestrator.spec import TreeSpec
-from hrc.orchestrator.stopping import STOP
+from hrc.orchestrator.stopping import STOP, Stopped
 from hrc.orchestrator.world import World, open_world
 from hrc.policies.registry import policy_kinds
 from hrc.source import MAX_FILE_BYTES
@@ -302,13 +304,54 @@ def run_jobs(
             results.append((name, fn(*args)))
             progress(name, low + (high - low) * (k + 1) / len(jobs))
         return results
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
-        futures = [(name, pool.submit(fn, *args)) for name, fn, args in jobs]
+    pool = ProcessPoolExecutor(
+        workers, mp_context=multiprocessing.get_context("fork"), initializer=_worker_start
+    )
+    try:
+        futures = [(name, pool.submit(_job, fn, args)) for name, fn, args in jobs]
         out = []
         for k, (name, future) in enumerate(futures):
             out.append((name, future.result()))
             progress(name, low + (high - low) * (k + 1) / len(jobs))
-        return out
+    except BaseException:  # a stop (a signal to this process) or a job that raised
+        _stop_workers(pool)
+        raise
+    pool.shutdown()
+    return out
+
+
+def _worker_start() -> None:
+    """A worker of :func:`run_jobs`: Ctrl-C and a hangup reach every process of the terminal's
+    group, and the experiment's own process decides (it stops the workers); SIGTERM, which
+    :func:`_stop_workers` sends, is recorded and raised in the job's next tick (:data:`STOP`)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGHUP, signal.SIG_IGN)
+    STOP.immediate = False  # between jobs a signal is only recorded
+
+
+def _job(fn: Callable[..., dict[str, Any]], args: tuple[Any, ...]) -> dict[str, Any]:
+    """Run one job in a worker; a stop ends the worker once the job's run has closed its episode."""
+    try:
+        return fn(*args)
+    except Stopped as stop:
+        os._exit(stop.exit_code)  # nothing to hand back: the experiment is ending
+
+
+def _stop_workers(pool: ProcessPoolExecutor, grace_s: float = 0.5) -> None:
+    """End ``pool`` now: its waiting jobs are cancelled, its workers, which a signal to this
+    process alone does not reach, get SIGTERM (each closes the episode it runs, as a run stopped
+    by a signal does) and, still there after ``grace_s``, SIGKILL."""
+    processes = list(getattr(pool, "_processes", {}).values())  # the executor keeps no public list
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    deadline = time.monotonic() + grace_s
+    for process in processes:
+        process.join(max(0.0, deadline - time.monotonic()))
+        if process.is_alive():
+            process.kill()
+            process.join(1.0)
 
 
 def copy_state(state: Mapping[str, Any]) -> dict[str, Any]:
