@@ -1,4 +1,6 @@
-"""Property-based fuzzing of every untrusted text input: tree files, participant profiles, ``--set``.
+"""Property-based fuzzing of every untrusted text input: tree files (YAML and BT.CPP XML, with
+thousands of digits and deep JSON among the pieces), participant profiles (and any ``name:``,
+which must load as a plain file name or be refused), event logs for ``hrc replay``, ``--set``.
 
 Each example mutates a shipped tree (``trees/*.yaml``), a shipped participant profile
 (``orchestrator/hri/profiles/*.yaml``) or a ``--set`` value, as text (characters inserted,
@@ -26,7 +28,8 @@ from hypothesis import strategies as st
 
 from hrc.errors import HrcError, InputError, LocatedError
 from hrc.orchestrator.cli import _parse_set
-from hrc.orchestrator.hri.participant import open_participant, profiles_dir
+from hrc.orchestrator.hri.participant import NAME_PATTERN, open_participant, profiles_dir
+from hrc.orchestrator.monitor.replay import read_log
 from hrc.orchestrator.treefile import builtin_trees_dir, load_tree, load_tree_text
 
 TREES = {p.name: p.read_text(encoding="utf-8") for p in sorted(builtin_trees_dir().glob("*.yaml"))}
@@ -154,6 +157,10 @@ def assert_located(exc: BaseException, file: str) -> None:
 XML_TEXT = [
     "<", ">", "</", "/>", "&", "&amp;", "&#0;", "<!DOCTYPE x>", '"', "'", "=", "json:", "json:{", "{", "}",
     "<Sequence>", "</Sequence>", "<SubTree ID='x'/>", "_skipIf='1' ", " msec='x' ", "<hrc>", "\x00",
+    # numbers and nesting (issue 24): thousands of digits where a whole number goes, deep JSON
+    f" msec='{'9' * 5000}' ", f" num_attempts='{'9' * 5000}' ", f"<hrc version='{'9' * 5000}'>",
+    "json:" + "[" * 300, "json:" + "[" * 70 + "]" * 70, "<Sequence name='hrc_start'></Sequence>",
+    f" success_count='-{'1' * 4400}' ", " a='1' b='2' c='3' " * 50,
 ]  # fmt: skip
 
 
@@ -199,7 +206,9 @@ def check_profile(name: str, text: str) -> None:
     path = Path(_PROFILE_DIR.name) / name
     path.write_text(text, encoding="utf-8", errors="surrogatepass")
     try:
-        open_participant(str(path))
+        person = open_participant(str(path))
+        # a name names folders under an experiment's --out and is printed: a plain file name only
+        assert NAME_PATTERN.fullmatch(person.name), person.name
     except LocatedError as exc:
         assert_located(exc, name)
     except InputError as exc:  # e.g. an unknown model: said in one line, with the file's name
@@ -212,6 +221,58 @@ def check_set(key: str, text: str) -> None:
     except InputError as exc:
         assert str(exc).startswith(f"--set {key}"), exc
         assert str(exc).isprintable(), exc
+
+
+NAMES = st.one_of(
+    st.text(max_size=70),
+    st.sampled_from(["../../../tmp/evil", "/tmp/evil", "..", ".", "a/b", "\x1b[31m", "x" * 65, "", "~", "é"]),
+)
+
+
+@st.composite
+def named_profile(draw: st.DrawFn) -> tuple[str, str]:
+    """A shipped profile whose ``name:`` is anything a user could write."""
+    name = draw(st.sampled_from(sorted(PROFILES)))
+    doc = yaml.safe_load(PROFILES[name])
+    doc["name"] = draw(st.one_of(NAMES, values))
+    try:
+        return name, yaml.safe_dump(doc, allow_unicode=True).replace(HUGE, "9" * 5000)
+    except yaml.YAMLError:
+        return name, PROFILES[name]
+
+
+def _event_log() -> str:
+    from hrc.orchestrator import run
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "events.jsonl"
+        run(load_tree("assembly_demo"), episodes=1, log=path)
+        return path.read_text(encoding="utf-8")
+
+
+LOG_TEXT = ['{"', '"}', "[" * 2000, "]", "NaN", "1e999", "9" * 5000, '"event":', '"t":', "\\u0000", "\\ud800"]
+
+
+@st.composite
+def log_mutation(draw: st.DrawFn, text: str) -> str:
+    """An event log with a few pieces inserted, replaced or deleted, deep nesting among them."""
+    for _ in range(draw(st.integers(1, 4))):
+        at = draw(st.integers(0, len(text)))
+        piece = draw(st.one_of(st.sampled_from(LOG_TEXT), st.sampled_from(NASTY_TEXT), st.text(max_size=6)))
+        text = text[:at] + piece + text[at + draw(st.integers(0, 12)) :]
+    return text
+
+
+_LOG_DIR = tempfile.TemporaryDirectory(prefix="hrc-fuzz-log-")
+
+
+def check_log(text: str) -> None:
+    path = Path(_LOG_DIR.name) / "events.jsonl"
+    path.write_text(text, encoding="utf-8", errors="surrogatepass")
+    try:
+        read_log(path)
+    except LocatedError as exc:
+        assert_located(exc, "events.jsonl")
 
 
 set_values = st.one_of(
@@ -250,6 +311,21 @@ def test_set_values_parse_or_are_refused(text: str) -> None:
     check_set("part", text)
 
 
+@settings(QUICK, max_examples=60)
+@given(named_profile())
+def test_any_participant_name_loads_as_a_plain_name_or_says_where(case: tuple[str, str]) -> None:
+    check_profile(*case)
+
+
+EVENT_LOG = _event_log()
+
+
+@settings(QUICK, max_examples=60)
+@given(log_mutation(EVENT_LOG))
+def test_mutated_event_logs_read_or_say_where(text: str) -> None:
+    check_log(text)
+
+
 @pytest.mark.fuzz
 @LONG
 @given(mutated(TREES))
@@ -276,3 +352,17 @@ def test_fuzz_profiles_long(case: tuple[str, str]) -> None:
 @given(set_values)
 def test_fuzz_set_long(text: str) -> None:
     check_set("part", text)
+
+
+@pytest.mark.fuzz
+@settings(LONG, max_examples=5_000)
+@given(named_profile())
+def test_fuzz_participant_names_long(case: tuple[str, str]) -> None:
+    check_profile(*case)
+
+
+@pytest.mark.fuzz
+@settings(LONG, max_examples=5_000)
+@given(log_mutation(EVENT_LOG))
+def test_fuzz_event_logs_long(text: str) -> None:
+    check_log(text)
