@@ -241,3 +241,27 @@ def test_both_readings_of_pretraining_are_reported_and_the_chosen_one_is_saved(q
     assert readings["random_emotion"]["high"]["final"]["mean"] < 0
     for layer in ("low", "high"):
         assert len(readings["prior"][layer]["settled_at"]) == 2  # one per seed (None: not in the band)
+
+
+def test_the_drift_table_reads_a_runs_figures(quick_run):
+    # docs/erao_drift.py makes docs/experiments.md's table of why a target was missed
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "docs" / "erao_drift.py"
+    spec = importlib.util.spec_from_file_location("erao_drift", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    _, out, figures, _ = quick_run
+    table = module.drift(figures)
+    assert set(table) == set(PROFILES)
+    for name, row in table.items():
+        assert row["suiting_settings"] == len(figures["per_participant"][name]["reachable_settings"])
+        assert [w["minutes"] for w in row["windows"]] == [[0.0, 2.0], [2.0, 4.0]]
+        for w in row["windows"]:
+            assert all(
+                v is None or 0.0 <= v <= 1.0 for k, v in w.items() if k not in ("minutes", "handovers")
+            )
+        assert len(row["first_speed_change_minute"]) == 2
+    assert module.main([str(out)]) == 0 and module.main([]) == 2
