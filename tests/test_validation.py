@@ -246,7 +246,7 @@ def test_a_policy_parameter_naming_an_option_the_choose_node_lacks_is_located(tm
     from hrc.orchestrator.treefile import builtin_trees_dir
 
     text = (builtin_trees_dir() / "birdhouse_handover.yaml").read_text()
-    bad = text.replace("prior: {fear: stop}}", "prior: {fear: halt}}")
+    bad = text.replace("prior: {fear: stop}", "prior: {fear: halt}")
     assert bad != text
     tree = tmp_path / "birdhouse.yaml"
     tree.write_text(bad)
