@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING, Any
 from tqdm import tqdm
 
 from hrc.errors import (
+    FileError,
     HrcError,
     InputError,
     LocatedError,
@@ -750,20 +751,34 @@ def _run(args: argparse.Namespace, monitor: _LiveMonitor) -> int:
         f" (seed {args.seed}, {summary['sim_time_s']:.2f} s simulated)"
         + (f" — {result.stopped_by}" if result.stopped_by else "")
     )
+    report_error: str | None = None
+    if args.report is not None:  # written first, so that what follows says whether it is complete
+        try:
+            write_json_atomic(args.report, result.report())
+        except FileError as exc:
+            report_error = str(exc)
+        except OSError as exc:
+            report_error = f"cannot write {args.report}: {exc.strerror}"
+    report = f"; the report {args.report} is complete" if args.report is not None and not report_error else ""
     if result.log_error is not None:
         print(
             printable(
                 f"hrc: error: cannot write the event log {args.log}: {result.log_error}; logging stopped"
-                f" there and the run stopped at the end of that episode ({len(result.episodes)} ran)"
-                + (f"; the report {args.report} is complete" if args.report is not None else "")
+                f" there and the run stopped at the end of that episode ({len(result.episodes)} ran)" + report
             ),
             file=sys.stderr,
         )
-    if args.report is not None:
-        try:
-            write_json_atomic(args.report, result.report())
-        except OSError as exc:
-            raise UsageError(f"cannot write {args.report}: {exc.strerror}") from None
+    if result.save_error is not None:
+        print(
+            printable(
+                f"hrc: error: {result.save_error}; the run stopped at the end of that episode "
+                f"({len(result.episodes)} ran), and {args.profile_dir or 'the profile folder'} keeps "
+                "the last set of policies saved whole" + report
+            ),
+            file=sys.stderr,
+        )
+    if report_error is not None:  # each output that failed has been said; this one ends it
+        raise UsageError(report_error)
     return result.exit_code
 
 

@@ -33,6 +33,7 @@ from typing import IO, Any, TypeVar
 
 from py_trees.common import Status
 
+from hrc.errors import FileError
 from hrc.files import close_stream, cut_to_last_line, open_stream, write_text
 
 from .build import build_tree, episode_seed, new_context
@@ -176,6 +177,10 @@ class RunResult:
     #: Why the event log stopped logging (a write failed: a full disk...), then the run stopped
     #: at the end of that episode; None when every event was written.
     log_error: str | None = None
+    #: Why what the run keeps between episodes could not be saved (the profile folder on a full
+    #: disk...): the folder keeps the last set saved whole, and the run stopped at the end of
+    #: that episode; None when every save was written.
+    save_error: str | None = None
 
     def __post_init__(self) -> None:
         if self.interrupted and self.stopped_by is None:
@@ -190,10 +195,10 @@ class RunResult:
     @property
     def exit_code(self) -> int:
         """0 when every episode succeeded, 1 when any failed; 130, 143 or 129 when stopped by
-        SIGINT, SIGTERM or SIGHUP; 2 when the event log could not be written."""
+        SIGINT, SIGTERM or SIGHUP; 2 when the event log or a save could not be written."""
         if self.stopped_by is not None:
             return _EXIT_OF_STOP[self.stopped_by]
-        if self.log_error is not None:
+        if self.log_error is not None or self.save_error is not None:
             return 2
         return 0 if self.ok else 1
 
@@ -218,6 +223,7 @@ class RunResult:
                 "interrupted": self.interrupted,
                 **({"stopped_by": self.stopped_by} if self.stopped_by else {}),
                 **({"log_error": self.log_error} if self.log_error else {}),
+                **({"save_error": self.save_error} if self.save_error else {}),
                 "sim_time_s": round(sim, 9),
                 "wall_time_s": wall,
                 "ticks": sum(e.ticks for e in self.episodes),
@@ -483,6 +489,7 @@ class Runner:
         self.registry = registry or Registry.default()
         self.time_limit_s = float(time_limit_s)
         self.log = EventLog(log) if log is not None else None
+        self.save_error: str | None = None  # the first save an episode's end could not write
         self.blackboard = blackboard or {}
         self.on_episode = on_episode
         self.on_event = on_event
@@ -524,6 +531,8 @@ class Runner:
                     break
                 if self.log is not None and self.log.error is not None:
                     break  # the episode has finished by itself; the next one would go unlogged
+                if self.save_error is not None:
+                    break  # the next episode's learning could not be kept
         finally:
             self.world.close()
         world = self.world.describe()
@@ -533,7 +542,14 @@ class Runner:
             stopped_by = STOP.requested.reason
         log_error = self.log.error if self.log is not None else None
         return RunResult(
-            self.tree, seed, results, world, self.time_limit_s, stopped_by=stopped_by, log_error=log_error
+            self.tree,
+            seed,
+            results,
+            world,
+            self.time_limit_s,
+            stopped_by=stopped_by,
+            log_error=log_error,
+            save_error=self.save_error,
         )
 
     def run_episode(self, index: int, seed: int) -> EpisodeResult:
@@ -590,7 +606,10 @@ class Runner:
             except Exception as exc:  # a terminate() that raises must not hide the first error
                 error = (error + "; " if error else "") + f"while halting: {type(exc).__name__}: {exc}"
         for session in self.sessions:
-            session.end_episode(context)
+            try:
+                session.end_episode(context)
+            except FileError as exc:  # a save that cannot be written: the other outputs still are
+                self.save_error = self.save_error or str(exc)
         status = "SUCCESS" if episode is not None and episode.root.status is _SUCCESS else "FAILURE"
         ticks = episode.tick_index if episode is not None else 0
         failure = episode.failure if episode is not None and status == "FAILURE" else None

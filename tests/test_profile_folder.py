@@ -133,6 +133,37 @@ def test_a_symlink_where_a_policy_file_goes_is_refused_and_left_alone(tmp_path):
     assert _litter(profile) == []
 
 
+def test_profile_report_and_log_all_on_a_full_disk_are_each_reported(tmp_path, capsys, monkeypatch):
+    import io
+
+    from hrc.orchestrator import cli
+
+    class FullLog(io.StringIO):
+        def write(self, text: str) -> int:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    def full(fd, data):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(cli, "open_stream", lambda *args, **kwargs: FullLog())
+    tree = tmp_path / "t.yaml"
+    tree.write_text(TREE)
+    profile, report = tmp_path / "P", tmp_path / "r.json"
+    assert main(["run", str(tree), "--quiet", "--profile-dir", str(profile)]) == 0
+    before = (profile / "pick.npz").read_bytes()
+    monkeypatch.setattr(files.os, "write", full)  # the profile's and the report's writes
+    capsys.readouterr()
+    argv = ["run", str(tree), "--quiet", "--episodes", "3", "--profile-dir", str(profile)]
+    code = main([*argv, "--log", str(tmp_path / "e.jsonl"), "--report", str(report)])
+    err = capsys.readouterr().err
+    assert code == 2 and "Traceback" not in err
+    assert "cannot write the event log" in err and "is complete" not in err  # the log ...
+    assert f"cannot write in {profile}: No space left on device; the run stopped" in err  # the profile ...
+    assert f"cannot write in {tmp_path}: No space left on device" in err  # ... and the report
+    monkeypatch.undo()
+    assert (profile / "pick.npz").read_bytes() == before and not report.exists()
+
+
 def test_a_symlinked_policy_state_is_refused_as_a_symlink_not_read_as_a_bad_zip(tmp_path):
     from hrc.policies.erao import EraoLayer
     from hrc.policies.store import PolicyStateError, load_state, save_state

@@ -223,6 +223,8 @@ def drive(
             index = 0
             while STOP.requested is None:
                 result = runner.run_episode(index, seed)
+                if runner.save_error is not None:  # what the phase learned could not be kept
+                    raise FileError(runner.save_error)
                 if result.stop_reason != "finished":
                     raise RuntimeError(
                         f"{runner.tree.name}: episode {index} {result.stop_reason}: {result.error}"
