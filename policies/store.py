@@ -182,6 +182,15 @@ def _json_entry(path: Path, arrays: dict[str, np.ndarray], key: str) -> dict[str
     return value
 
 
+def _not_its_layout(path: Path, policy: Policy, version: Any) -> str:
+    """What is said of a state whose entries a policy cannot read (a Python error is no message)."""
+    return (
+        f"{path}: not a state of kind '{policy.kind}' this hrc can read: its entries have other names,"
+        f" types or shapes than a '{policy.kind}' policy (state version {str(version)[:20]}) saves, as"
+        " if edited or written by another program; remove the file to start afresh"
+    )
+
+
 def load_state(path: Path, policy: Policy) -> None:
     """Restore ``policy`` from ``path``; raises :class:`PolicyStateError` when the file is unusable.
 
@@ -224,8 +233,10 @@ def load_state(path: Path, policy: Policy) -> None:
     if meta.get("state_version") != policy.state_version:
         try:  # a policy may read an older layout
             migrated = policy.migrate_state(state, meta.get("state_version"))
-        except (PolicyError, KeyError, ValueError, TypeError, AttributeError) as exc:
-            raise PolicyStateError(f"{path}: cannot migrate: {type(exc).__name__}: {exc}"[:400]) from None
+        except PolicyError as exc:
+            raise PolicyStateError(f"{path}: cannot migrate: {exc}"[:400]) from None
+        except (KeyError, ValueError, TypeError, AttributeError):
+            raise PolicyStateError(_not_its_layout(path, policy, meta.get("state_version"))) from None
         if migrated is None:
             raise PolicyStateError(
                 f"{path}: state version {str(meta.get('state_version'))[:20]}, "
@@ -234,5 +245,5 @@ def load_state(path: Path, policy: Policy) -> None:
         state = migrated
     try:
         policy.load(state)
-    except (KeyError, ValueError, TypeError, AttributeError, OverflowError, IndexError) as exc:
-        raise PolicyStateError(f"{path}: {type(exc).__name__}: {exc}"[:400]) from None
+    except (KeyError, ValueError, TypeError, AttributeError, OverflowError, IndexError):
+        raise PolicyStateError(_not_its_layout(path, policy, policy.state_version)) from None

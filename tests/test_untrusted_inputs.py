@@ -143,3 +143,24 @@ def test_printable_escapes_every_line_and_keeps_the_breaks():
 
     assert doctest.testmod(errors).failed == 0
     assert errors.printable("a\nb\tc\x1b") == "a\nb\\tc\\x1b"
+
+
+def test_a_policy_state_of_the_wrong_layout_is_said_in_words_not_as_a_python_error(tmp_path):
+    import numpy as np
+    import pytest
+
+    from hrc.policies.erao import EraoLayer
+    from hrc.policies.store import PolicyStateError, load_state, save_state
+
+    class Odd(EraoLayer):  # writes 'options' as a number: loading it once raised TypeError's words
+        def state(self):
+            return {**super().state(), "options": 5, "q": np.zeros((7, 1))}
+
+    path = tmp_path / "adjustment.npz"
+    save_state(path, Odd(layer="high"))
+    with pytest.raises(PolicyStateError) as info:
+        load_state(path, EraoLayer(layer="high"))
+    message = str(info.value)
+    assert message.startswith(f"{path}: not a state of kind 'erao' this hrc can read")
+    assert "remove the file" in message
+    assert "TypeError" not in message and "object is not iterable" not in message
