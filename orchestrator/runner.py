@@ -224,6 +224,13 @@ class RunResult:
                 **({"stopped_by": self.stopped_by} if self.stopped_by else {}),
                 **({"log_error": self.log_error} if self.log_error else {}),
                 **({"save_error": self.save_error} if self.save_error else {}),
+                # the outputs a failure left incomplete ("log": cut at its last whole line;
+                # "profile": the last set saved whole); the report itself is complete if read
+                "incomplete_outputs": [
+                    output
+                    for output, error in (("log", self.log_error), ("profile", self.save_error))
+                    if error
+                ],
                 "sim_time_s": round(sim, 9),
                 "wall_time_s": wall,
                 "ticks": sum(e.ticks for e in self.episodes),

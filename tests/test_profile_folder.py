@@ -4,6 +4,7 @@ policies saved all together or not at all (even under kill -9), checked writable
 from __future__ import annotations
 
 import errno
+import json
 import os
 import subprocess
 import sys
@@ -162,6 +163,30 @@ def test_profile_report_and_log_all_on_a_full_disk_are_each_reported(tmp_path, c
     assert f"cannot write in {tmp_path}: No space left on device" in err  # ... and the report
     monkeypatch.undo()
     assert (profile / "pick.npz").read_bytes() == before and not report.exists()
+    # with only the profile on the full disk, the report says which outputs are incomplete
+    monkeypatch.setattr(cli, "Runner", _SaveFails)
+    assert main([*argv, "--report", str(report)]) == 2
+    summary = json.loads(report.read_text())["summary"]
+    assert summary["incomplete_outputs"] == ["profile"] and "No space left" in summary["save_error"]
+    assert summary["episodes"] == 1  # the run stopped after the episode whose save failed
+
+
+class _SaveFails:
+    """A Runner whose every policy save meets a full disk (the report's write does not)."""
+
+    def __new__(cls, *args, **kwargs):
+        from hrc.orchestrator.runner import Runner
+
+        runner = Runner(*args, **kwargs)
+        for session in runner.sessions:
+            real = session.end_episode
+
+            def end_episode(context, real=real):
+                real(context)
+                raise FileError("cannot write in P: No space left on device")
+
+            session.end_episode = end_episode  # type: ignore[method-assign]
+        return runner
 
 
 def test_a_symlinked_policy_state_is_refused_as_a_symlink_not_read_as_a_bad_zip(tmp_path):
