@@ -44,13 +44,14 @@ def where(text: str, needle: str) -> tuple[int, int]:
         ('num_attempts="2"', f'num_attempts="{BIG}"'),  # a RetryUntilSuccessful's attempts
         ('success_count="2"', f'success_count="{BIG}"'),  # a Parallel's count
         ('<hrc version="1">', f'<hrc version="{BIG}">'),  # the file format's version
+        ('op="==" value="true"', f'op="==" value="{BIG}"'),  # an hrc node's port, read as YAML reads it
     ],
 )
 def test_an_integer_of_thousands_of_digits_is_refused_at_its_attribute(tmp_path, capsys, demo, old, new):
     text = demo.replace(old, new, 1)
     err, locations = located(tmp_path, capsys, text)
     assert "number too large (5000 characters)" in err
-    assert where(text, new[: new.index('"') + 1]) in locations
+    assert where(text, new[: new.index(BIG)]) in locations  # at the number's first digit
 
 
 def test_an_integer_of_thousands_of_digits_in_the_starting_blackboard_is_refused(tmp_path, capsys, demo):
