@@ -232,23 +232,30 @@ def summary(figures):
 """
 
 
-def test_a_signal_in_an_experiment_closes_the_episode_and_stops_the_experiment(tmp_path):
-    signum = signal.SIGTERM
-    (tmp_path / "probe_experiment.py").write_text(EXPERIMENT)
+def start_experiment(tmp_path: Path, name: str, module: str) -> subprocess.Popen:
+    """``hrc experiment NAME`` of the experiment module ``module`` (its text), in a process of its
+    own, on a tree that never ends (``sys.argv[1]`` of the module)."""
+    (tmp_path / f"{name}_experiment.py").write_text(module)
     tree = tmp_path / "forever.yaml"
     tree.write_text(FOREVER)
     script = (
         "import sys; sys.path.insert(0, sys.argv[2]); from hrc.orchestrator import experiments;"
-        "experiments.EXPERIMENTS['probe'] = 'probe_experiment';"
-        "from hrc.orchestrator.cli import main; sys.exit(main(['experiment', 'probe', '--out', sys.argv[3]]))"
+        f"experiments.EXPERIMENTS['{name}'] = '{name}_experiment';"
+        "from hrc.orchestrator.cli import main;"
+        f"sys.exit(main(['experiment', '{name}', '--out', sys.argv[3]]))"
     )
-    proc = subprocess.Popen(
+    return subprocess.Popen(
         [sys.executable, "-c", script, str(tree), str(tmp_path), str(tmp_path / "out")],
         cwd=REPO,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
     )
+
+
+def test_a_signal_in_an_experiment_closes_the_episode_and_stops_the_experiment(tmp_path):
+    signum = signal.SIGTERM
+    proc = start_experiment(tmp_path, "probe", EXPERIMENT)
     first = wait_for_first_line(proc)
     assert '"event":"episode_start"' in first
     proc.send_signal(signum)
@@ -292,22 +299,7 @@ def summary(figures):
 
 def test_an_experiment_signalled_on_its_main_pid_stops_its_workers(tmp_path):
     # the workers run trees that never end: before, the experiment waited for them for ever
-    (tmp_path / "pooled_experiment.py").write_text(POOLED)
-    tree = tmp_path / "forever.yaml"
-    tree.write_text(FOREVER)
-    script = (
-        "import sys; sys.path.insert(0, sys.argv[2]); from hrc.orchestrator import experiments;"
-        "experiments.EXPERIMENTS['pooled'] = 'pooled_experiment';"
-        "from hrc.orchestrator.cli import main;"
-        "sys.exit(main(['experiment', 'pooled', '--out', sys.argv[3]]))"
-    )
-    proc = subprocess.Popen(
-        [sys.executable, "-c", script, str(tree), str(tmp_path), str(tmp_path / "out")],
-        cwd=REPO,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = start_experiment(tmp_path, "pooled", POOLED)
     first = wait_for_first_line(proc)
     assert first.startswith("worker ")
     proc.send_signal(signal.SIGTERM)  # the main pid only, as `kill PID` does
