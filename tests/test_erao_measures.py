@@ -72,6 +72,13 @@ def test_the_targets_by_hand():
     # the default suits (0.1 < 0.2): ERAO's 0.15 <= 0.1 + max(0.05, 0.02); 0.2 is not
     assert erao.online_target(cell(0.3, 0.1), cell(0.15, 0.05), cell(0.1, 0.02), True)[::2] == (True, True)
     assert erao.online_target(cell(0.3, 0.1), cell(0.2, 0.05), cell(0.1, 0.02), True)[2] is False
+    # a window without any handover (a phase too short): nothing to judge
+    none = {"mean": None, "sd": None}
+    assert erao.online_target(cell(0.8, 0.1), none, cell(0.9, 0.05), True) == (
+        False,
+        "none: a window had no handover",
+        None,
+    )
     # no setting the action set can reach avoids negative emotions: the target does not apply
     assert erao.online_target(cell(0.8, 0.1), cell(0.5, 0.1), cell(0.9, 0.05), False)[2] is None
 

@@ -769,6 +769,8 @@ def online_target(
     """
     e0, e1, d1 = erao_0_15["mean"], erao_15_30["mean"], default_15_30["mean"]
     s0, s1, sd1 = erao_0_15["sd"], erao_15_30["sd"], default_15_30["sd"]
+    if e0 is None or e1 is None or d1 is None:  # a window without a handover on every seed
+        return bool(d1 is not None and d1 < DEFAULT_SUITS_BELOW), "none: a window had no handover", None
     suits = d1 < DEFAULT_SUITS_BELOW
     if suits:
         target = "ERAO's 15-30 min rate not above the default's by more than the larger sd"
