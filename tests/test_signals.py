@@ -11,6 +11,7 @@ import errno
 import io
 import json
 import os
+import re
 import select
 import signal
 import stat
@@ -282,7 +283,8 @@ SEEDS = {"quick": 1, "full": 1}
 
 
 def forever(path):
-    print("worker", os.getpid(), flush=True)
+    sys.stdout.write(f"worker {os.getpid()}\\n")  # one write: two workers share the pipe
+    sys.stdout.flush()
     Runner(load_tree_text(Path(path).read_text()), world=MemoryWorld(), time_limit_s=1e9).run(1, 0)
     return {}
 
@@ -306,10 +308,11 @@ def test_an_experiment_signalled_on_its_main_pid_stops_its_workers(tmp_path):
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 143 and "hrc: experiment pooled terminated (SIGTERM)" in err, err
     assert "Traceback" not in err
-    for line in (first + out).splitlines():
-        if line.startswith("worker "):
-            with pytest.raises(ProcessLookupError):  # gone, not left running without its parent
-                os.kill(int(line.split()[1]), 0)
+    workers = [int(pid) for pid in re.findall(r"worker (\d+)", first + out)]
+    assert workers
+    for pid in workers:
+        with pytest.raises(ProcessLookupError):  # gone, not left running without its parent
+            os.kill(pid, 0)
 
 
 def test_a_signal_before_the_command_has_started_stops_it_with_its_code(capsys):
