@@ -49,6 +49,7 @@ BENCHMARKS: dict[str, Measure] = {
     "monitor": _lazy("monitor"),
     "video": _lazy("video"),
     "xml_reader": _lazy("xml_reader"),
+    "experiment_round": _lazy("experiment_round"),
 }
 
 

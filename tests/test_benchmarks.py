@@ -50,6 +50,10 @@ FIGURES = [
     "xml_validate_s_per_mb_nodes",
     "xml_validate_linearity_attributes",
     "xml_validate_linearity_nodes",
+    "experiment_round_ms",
+    "experiment_round_ticks",
+    "experiment_tick_ms",
+    "experiment_round_world_share",
 ]
 
 
