@@ -19,6 +19,7 @@ Ctrl-C raises ``KeyboardInterrupt`` as usual, and the runner stops the run on it
 
 from __future__ import annotations
 
+import os
 import signal
 import threading
 from collections.abc import Iterator
@@ -134,3 +135,13 @@ class StopControl:
 
 #: The one stop control of the process (signal handlers are per process too).
 STOP = StopControl()
+
+
+def _forked() -> None:
+    """In a child just forked (an experiment's worker): the handlers are inherited, but no stop is
+    raised at an arbitrary point of its start-up; it is raised where the child's own code enters
+    an immediate zone (a run's tick loop)."""
+    STOP.immediate = False
+
+
+os.register_at_fork(after_in_child=_forked)
