@@ -360,7 +360,21 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("experiment", help="run a paper's protocol headless; write figures.json and PNG plots")
     p.add_argument("name", help=f"the experiment: {' or '.join(EXPERIMENTS)} (hrc.orchestrator.experiments)")
-    p.add_argument("--out", metavar="DIR", required=True, help="the folder for figures.json and the plots")
+    where = p.add_mutually_exclusive_group(required=True)
+    where.add_argument("--out", metavar="DIR", help="the folder for figures.json, the plots and the units")
+    where.add_argument(
+        "--resume",
+        metavar="DIR",
+        help="go on with the run in DIR (stopped or half failed): only its missing units run",
+    )
+    p.add_argument(
+        "--ray",
+        nargs="?",
+        const="",
+        metavar="ADDRESS",
+        help="run the units as Ray tasks: on a Ray started here, or on the cluster at ADDRESS "
+        "('auto', or HOST:PORT of 'ray start --head'); needs the [ray] extra",
+    )
     p.add_argument("--quick", action="store_true", help="a reduced run (under two minutes, for CI)")
     p.add_argument("--seed", type=_seed, default=0, help="the first seed of the experiment (default 0)")
     p.add_argument(
@@ -964,16 +978,28 @@ def _seed_range(seeds: list[int]) -> str:
 
 def cmd_experiment(args: argparse.Namespace) -> int:
     from .experiments import EXPERIMENTS, run_experiment, summary
+    from .experiments.units import Local, Ray, UnitsFailed
 
     if args.name not in EXPERIMENTS:
         raise UsageError(f"unknown experiment '{args.name}' (experiments: {', '.join(sorted(EXPERIMENTS))})")
-    out = Path(args.out)
+    resume = args.resume is not None
+    if resume:
+        given = [flag for flag, value in (("--quick", args.quick), ("--seeds", args.seeds),
+                 ("--participants", args.participants), ("--seed", args.seed or None)) if value]  # fmt: skip
+        if given:
+            raise UsageError(
+                f"--resume takes the run's own settings from {args.resume}/units/run.json; "
+                f"leave out {', '.join(given)}"
+            )
+    out = Path(args.resume if resume else args.out)
     if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {args.out} is a file, not a folder")
+        raise UsageError(f"--out {shown(out)} is a file, not a folder")
+    if resume and not out.is_dir():
+        raise UsageError(f"--resume {shown(out)}: no such folder")
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise UsageError(f"cannot create {args.out}: {exc.strerror}") from None
+        raise UsageError(f"cannot create {shown(out)}: {exc.strerror}") from None
     if (out / "figures.json").exists():  # said before the run, while it can still be stopped
         print(
             printable(
@@ -982,6 +1008,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
             ),
             file=sys.stderr,
         )
+    backend = Local() if args.ray is None else Ray(args.ray or None)
     stopped: Stopped | None = None
     progress = ExperimentProgress()
     try:
@@ -994,18 +1021,46 @@ def cmd_experiment(args: argparse.Namespace) -> int:
                 progress=progress,
                 seeds=args.seeds,
                 participants=args.participants,
+                backend=backend,
+                resume=resume,
             )
     except Stopped as stop:
         stopped = stop
+    except UnitsFailed as failed:
+        progress.close()
+        for failure in failed.failures:
+            print(printable(f"hrc: {failure.line()}"), file=sys.stderr)
+            for line in failure.trace.rstrip().splitlines()[-3:]:
+                print(printable(f"    {line}"), file=sys.stderr)
+        print(
+            printable(
+                f"hrc: experiment {args.name}: {len(failed.failures)} unit(s) failed, {failed.kept} kept "
+                f"in {failed.folder}; fix the cause and run "
+                f"'hrc experiment {args.name} --resume {out}'"
+            ),
+            file=sys.stderr,
+        )
+        return EXIT_FAILED
     finally:
         progress.close()
     if stopped is not None:
-        print(f"hrc: experiment {args.name} {stopped.reason} ({stopped.signal_name})", file=sys.stderr)
+        kept = len(list((out / "units").glob("*.json"))) - 1 if (out / "units").is_dir() else 0
+        print(
+            printable(
+                f"hrc: experiment {args.name} {stopped.reason} ({stopped.signal_name}); "
+                f"{max(0, kept)} finished unit(s) kept in {out / 'units'}: "
+                f"'hrc experiment {args.name} --resume {out}' runs the rest"
+            ),
+            file=sys.stderr,
+        )
         return stopped.exit_code
     seeds = figures.get("seeds") or [args.seed]
+    runner = figures.get("runner", {})
+    resumed = f", {runner['resumed']} of {runner['units']} units resumed" if runner.get("resumed") else ""
     print(
         printable(
-            f"{args.name} ({'quick' if args.quick else 'full'}, seeds {_seed_range(seeds)}): figures in {out}"
+            f"{args.name} ({figures.get('mode', 'quick' if args.quick else 'full')}, "
+            f"seeds {_seed_range(seeds)}{resumed}): figures in {out}"
         )
     )
     for line in summary(args.name, figures):

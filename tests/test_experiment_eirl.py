@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 
 import pytest
+from golden import same_as_saved
 
 from hrc.orchestrator.cli import main
 from hrc.orchestrator.experiments.eirl import STEPS, StatedPreference, one_vector_ceiling
@@ -152,3 +153,8 @@ def test_any_profile_file_runs_with_its_own_name(tmp_path):
     figures = json.loads((out / "figures.json").read_text())
     assert code == 0 and list(figures["per_participant"]) == ["pat"] and figures["seeds"] == [0]
     assert figures["participants"][0]["file"] == str(mine)
+
+
+def test_the_figures_are_the_ones_saved_before_the_runner_changed(quick_run):
+    """The same seeds give the same figures as the code before the experiment runner (issue 25)."""
+    assert same_as_saved("eirl", quick_run[2]) == []

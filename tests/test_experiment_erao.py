@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
+from golden import same_as_saved
 
 from hrc.orchestrator.cli import main
 from hrc.orchestrator.hri.participant import open_participant, profiles_dir
@@ -265,3 +266,8 @@ def test_the_drift_table_reads_a_runs_figures(quick_run):
             )
         assert len(row["first_speed_change_minute"]) == 2
     assert module.main([str(out)]) == 0 and module.main([]) == 2
+
+
+def test_the_figures_are_the_ones_saved_before_the_runner_changed(quick_run):
+    """The same seeds give the same figures as the code before the experiment runner (issue 25)."""
+    assert same_as_saved("erao", quick_run[2]) == []

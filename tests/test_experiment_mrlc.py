@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pytest
 from cli_run import tiny_experiment
+from golden import same_as_saved
 
 from hrc.orchestrator.experiments import ParticipantFile, mrlc
 from hrc.orchestrator.hri.participant import profiles_dir
@@ -70,3 +71,8 @@ def test_learning_snapshots_at_exactly_the_budgets():
     assert learned["steps"] >= 12  # the tower in progress at step 12 is finished
     assert [learned["snapshots"][b]["learn_steps"] for b in (5, 12)] == [5, 12]
     assert [learned["snapshots"][b]["stored"] for b in (5, 12)] == [5, 12]
+
+
+def test_the_figures_are_the_ones_saved_before_the_runner_changed(tiny_run):
+    """The same seeds give the same figures as the code before the experiment runner (issue 25)."""
+    assert same_as_saved("mrlc", tiny_run[2]) == []

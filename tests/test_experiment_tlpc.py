@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pytest
 from cli_run import tiny_experiment
+from golden import same_as_saved
 
 from hrc.orchestrator.experiments import tlpc
 from hrc.orchestrator.hri.participant import profiles_dir
@@ -68,3 +69,8 @@ def test_the_habit_predictor_by_hand():
     runs = [{"word": w, "head_start": w[0]} for w in ("ROBOT", "ROMOT", "BOAT")]
     assert tlpc.ceiling(runs, weights) == pytest.approx(10 / 11)
     assert tlpc.ceiling([{"word": None, "head_start": ""}], weights) is None
+
+
+def test_the_figures_are_the_ones_saved_before_the_runner_changed(tiny_run):
+    """The same seeds give the same figures as the code before the experiment runner (issue 25)."""
+    assert same_as_saved("tlpc", tiny_run[2]) == []

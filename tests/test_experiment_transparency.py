@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pytest
 from cli_run import tiny_experiment
+from golden import same_as_saved
 
 from hrc.orchestrator.cli import main
 from hrc.orchestrator.experiments import transparency
@@ -106,3 +107,8 @@ def test_the_experiments_balls_are_the_trees():
     tree = load_tree(transparency.TREE)
     cues = next(n for n in tree.root.walk() if n.type == "robot_cues")
     assert tuple(cues.params["targets"]) == transparency.BALLS
+
+
+def test_the_figures_are_the_ones_saved_before_the_runner_changed(tiny_run):
+    """The same seeds give the same figures as the code before the experiment runner (issue 25)."""
+    assert same_as_saved("transparency", tiny_run[2]) == []

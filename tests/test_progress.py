@@ -111,9 +111,9 @@ PROFILES = ("cautious",)
 SEEDS = {"quick": 1, "full": 1}
 
 
-def run(out, setup, progress):
+def run(ctx):
     for k in range(4):
-        progress(f"stage {k}", k / 3)
+        ctx.progress(f"stage {k}", k / 3)
     return {}
 
 

@@ -220,7 +220,7 @@ PROFILES = ("cautious",)
 SEEDS = {"quick": 1, "full": 1}
 
 
-def run(out, setup, progress):
+def run(ctx):
     tree = load_tree_text(Path(sys.argv[1]).read_text())
     for k in range(2):
         result = Runner(tree, world=MemoryWorld(), time_limit_s=1e9, log=sys.stdout).run(3, k)
@@ -233,9 +233,9 @@ def summary(figures):
 """
 
 
-def start_experiment(tmp_path: Path, name: str, module: str) -> subprocess.Popen:
-    """``hrc experiment NAME`` of the experiment module ``module`` (its text), in a process of its
-    own, on a tree that never ends (``sys.argv[1]`` of the module)."""
+def start_experiment(tmp_path: Path, name: str, module: str, *flags: str) -> subprocess.Popen:
+    """``hrc experiment NAME --out DIR`` (or ``FLAGS``) of the experiment module ``module`` (its
+    text), in a process of its own, on a tree that never ends (``sys.argv[1]`` of the module)."""
     (tmp_path / f"{name}_experiment.py").write_text(module)
     tree = tmp_path / "forever.yaml"
     tree.write_text(FOREVER)
@@ -243,10 +243,10 @@ def start_experiment(tmp_path: Path, name: str, module: str) -> subprocess.Popen
         "import sys; sys.path.insert(0, sys.argv[2]); from hrc.orchestrator import experiments;"
         f"experiments.EXPERIMENTS['{name}'] = '{name}_experiment';"
         "from hrc.orchestrator.cli import main;"
-        f"sys.exit(main(['experiment', '{name}', '--out', sys.argv[3]]))"
+        f"sys.exit(main(['experiment', '{name}', *{list(flags or ('--out', str(tmp_path / 'out')))!r}]))"
     )
     return subprocess.Popen(
-        [sys.executable, "-c", script, str(tree), str(tmp_path), str(tmp_path / "out")],
+        [sys.executable, "-c", script, str(tree), str(tmp_path)],
         cwd=REPO,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
@@ -273,7 +273,7 @@ POOLED = """
 import os, sys
 from pathlib import Path
 from hrc.orchestrator import load_tree_text
-from hrc.orchestrator.experiments import run_jobs
+from hrc.orchestrator.experiments.units import Unit
 from hrc.orchestrator.runner import Runner
 from hrc.orchestrator.world import MemoryWorld
 
@@ -289,8 +289,8 @@ def forever(path):
     return {}
 
 
-def run(out, setup, progress):
-    run_jobs([("a", forever, (sys.argv[1],)), ("b", forever, (sys.argv[1],))], progress, 0.0, 1.0)
+def run(ctx):
+    ctx.run_units([Unit("a", forever, (sys.argv[1],)), Unit("b", forever, (sys.argv[1],))])
     return {}
 
 
@@ -313,6 +313,66 @@ def test_an_experiment_signalled_on_its_main_pid_stops_its_workers(tmp_path):
     for pid in workers:
         with pytest.raises(ProcessLookupError):  # gone, not left running without its parent
             os.kill(pid, 0)
+
+
+STAGED = """
+import sys
+from pathlib import Path
+import numpy as np
+from hrc.orchestrator import load_tree_text
+from hrc.orchestrator.experiments.units import Unit
+from hrc.orchestrator.runner import Runner
+from hrc.orchestrator.world import MemoryWorld
+
+MODEL = "erao"
+PROFILES = ("cautious",)
+SEEDS = {"quick": 1, "full": 1}
+
+
+def first(n):
+    return {"q": np.arange(n, dtype=np.float32) / 3, "pair": (n, "x")}
+
+
+def second(path, block):
+    print("second unit started", flush=True)
+    if Path(block).exists():
+        Runner(load_tree_text(Path(path).read_text()), world=MemoryWorld(), time_limit_s=1e9).run(1, 0)
+    return {"done": True}
+
+
+def run(ctx):
+    [a] = ctx.run_units([Unit("first", first, (4,), "cautious", 0)], 0.0, 0.5)
+    [b] = ctx.run_units([Unit("second", second, (sys.argv[1], str(ctx.out / "block")))], 0.5, 1.0)
+    return {"q_sum": float(a["q"].sum()), "pair": list(a["pair"]), "q_dtype": str(a["q"].dtype), **b}
+
+
+def summary(figures):
+    return []
+"""
+
+
+def test_a_stopped_experiment_keeps_its_finished_units_and_resume_runs_the_rest(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "block").write_text("")  # the second unit runs for ever until it is gone
+    proc = start_experiment(tmp_path, "staged", STAGED, "--out", str(out))
+    assert wait_for_first_line(proc) == "second unit started\n"  # the first unit has ended
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 143 and "Traceback" not in err, err
+    assert f"1 finished unit(s) kept in {out / 'units'}" in err and f"--resume {out}" in err
+    assert (out / "units" / "first.json").is_file() and not (out / "units" / "second.json").exists()
+    assert not (out / "figures.json").exists()
+
+    (out / "block").unlink()
+    proc = start_experiment(tmp_path, "staged", STAGED, "--resume", str(out))
+    stdout, err = proc.communicate(timeout=120)
+    assert proc.returncode == 0, err
+    assert stdout.count("second unit started") == 1  # the first unit was read back, not run
+    figures = json.loads((out / "figures.json").read_text())
+    assert figures["q_sum"] == float(np.float32(2.0)) and figures["pair"] == [4, "x"]
+    assert figures["q_dtype"] == "float32" and figures["done"] is True
+    assert figures["runner"]["units"] == 2 and figures["runner"]["resumed"] == 1
 
 
 def test_a_signal_before_the_command_has_started_stops_it_with_its_code(capsys):

@@ -34,12 +34,9 @@ from __future__ import annotations
 import hashlib
 import importlib
 import io
-import multiprocessing
-import os
-import signal
+import json
 import time
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -52,10 +49,12 @@ from hrc.orchestrator.hri.participant import Participant, open_participant, prof
 from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs
 from hrc.orchestrator.runner import EpisodeResult, Runner, write_json_atomic
 from hrc.orchestrator.spec import TreeSpec
-from hrc.orchestrator.stopping import STOP, Stopped
+from hrc.orchestrator.stopping import STOP
 from hrc.orchestrator.world import World, open_world
 from hrc.policies.registry import policy_kinds
 from hrc.source import MAX_FILE_BYTES
+
+from .units import ExperimentRun, Local, Ray
 
 #: Experiment name -> the module that has its ``run`` and ``summary`` (imported lazily).
 EXPERIMENTS: dict[str, str] = {
@@ -172,19 +171,64 @@ def run_experiment(
     *,
     seeds: int | None = None,
     participants: Sequence[str | Path] | None = None,
+    backend: Local | Ray | None = None,
+    resume: bool = False,
 ) -> dict[str, Any]:
     """Run experiment ``name`` into folder ``out`` (created if missing); returns its figures.
 
     ``seeds``: how many seeds, from ``seed`` on (default: the experiment's); ``participants``:
-    the profile files to run on (default: its shipped profiles). See :func:`make_setup`."""
-    setup = make_setup(name, quick, seed, seeds, participants)
+    the profile files to run on (default: its shipped profiles), see :func:`make_setup`;
+    ``backend``: where its units run (default: this machine's cores); ``resume``: go on with the
+    run in ``out`` (its settings are read from ``out/units/run.json``, the arguments above are
+    not used; see :func:`resumed_arguments`)."""
+    wall_start = time.perf_counter()
     out = Path(out)
+    if resume:
+        asked = resumed_arguments(name, out)
+        quick, seed, seeds, participants = asked["quick"], asked["seed"], len(asked["seeds"]), asked["files"]
+    setup = make_setup(name, quick, seed, seeds, participants)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise FileError(f"cannot write in {out}: {exc.strerror or 'not a folder'}") from None
-    run: Callable[[Path, Setup, Progress], dict[str, Any]] = _module(name).run
-    return run(out, setup, progress or (lambda stage, fraction: None))
+    ctx = ExperimentRun(name, out, setup, progress or (lambda stage, fraction: None), backend, resume)
+    ctx.start(
+        {
+            "quick": setup.quick,
+            "seed": setup.seed,
+            "seeds": list(setup.seeds),
+            "participants": setup.provenance(),
+        }
+    )
+    module = _module(name)
+    figures = ctx.finish(module.run(ctx), time.perf_counter() - wall_start)
+    save_figures(out / "figures.json", figures)
+    return figures
+
+
+def resumed_arguments(name: str, out: Path) -> dict[str, Any]:
+    """What the run in ``out`` was asked (``out/units/run.json``): ``quick``, ``seed``, ``seeds``
+    and the participant ``files``. Raises :class:`~hrc.errors.UsageError` when there is no run of
+    experiment ``name`` there."""
+    record = Path(out) / "units" / "run.json"
+    if not record.is_file():
+        raise UsageError(f"--resume {shown(out)}: no run to go on with there ({shown(record)} is missing)")
+    try:
+        asked = json.loads(read_bytes(record, MAX_FILE_BYTES, "run record"))
+        experiment = asked["experiment"]
+        arguments = {
+            "quick": bool(asked["quick"]),
+            "seed": int(asked["seed"]),
+            "seeds": [int(s) for s in asked["seeds"]],
+            "files": [Path(p["file"]) for p in asked["participants"]],
+        }
+    except (ValueError, KeyError, TypeError) as exc:
+        raise UsageError(f"--resume {shown(out)}: {shown(record)} is not a run record ({exc})") from None
+    if experiment != name:
+        raise UsageError(
+            f"--resume {shown(out)}: the run there is of experiment {experiment!r}, not {name!r}"
+        )
+    return arguments
 
 
 def summary(name: str, figures: dict[str, Any]) -> list[str]:
@@ -289,71 +333,6 @@ def policy_config(tree: TreeSpec, policy: str) -> dict[str, Any]:
     defaults) and its ``kind``: what ``figures.json``'s ``hyperparameters`` record of a learner."""
     spec = policy_specs(tree)[policy]
     return {"kind": spec.kind, **policy_kinds()[spec.kind](None, **spec.params).config}
-
-
-Job = tuple[str, Callable[..., dict[str, Any]], tuple[Any, ...]]
-
-
-def run_jobs(
-    jobs: Sequence[Job], progress: Progress, low: float, high: float
-) -> list[tuple[str, dict[str, Any]]]:
-    """Run ``(name, function, args)`` jobs on the machine's cores (in order when there is one);
-    results in job order, ``progress`` told from ``low`` to ``high`` as they finish."""
-    workers = min(len(jobs), os.cpu_count() or 1)
-    if workers <= 1:
-        results = []
-        for k, (name, fn, args) in enumerate(jobs):
-            results.append((name, fn(*args)))
-            progress(name, low + (high - low) * (k + 1) / len(jobs))
-        return results
-    pool = ProcessPoolExecutor(
-        workers, mp_context=multiprocessing.get_context("fork"), initializer=_worker_start
-    )
-    try:
-        futures = [(name, pool.submit(_job, fn, args)) for name, fn, args in jobs]
-        out = []
-        for k, (name, future) in enumerate(futures):
-            out.append((name, future.result()))
-            progress(name, low + (high - low) * (k + 1) / len(jobs))
-    except BaseException:  # a stop (a signal to this process) or a job that raised
-        _stop_workers(pool)
-        raise
-    pool.shutdown()
-    return out
-
-
-def _worker_start() -> None:
-    """A worker of :func:`run_jobs`: Ctrl-C and a hangup reach every process of the terminal's
-    group, and the experiment's own process decides (it stops the workers); SIGTERM, which
-    :func:`_stop_workers` sends, is recorded and raised in the job's next tick (:data:`STOP`)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGHUP, signal.SIG_IGN)
-    STOP.immediate = False  # between jobs a signal is only recorded
-
-
-def _job(fn: Callable[..., dict[str, Any]], args: tuple[Any, ...]) -> dict[str, Any]:
-    """Run one job in a worker; a stop ends the worker once the job's run has closed its episode."""
-    try:
-        return fn(*args)
-    except Stopped as stop:
-        os._exit(stop.exit_code)  # nothing to hand back: the experiment is ending
-
-
-def _stop_workers(pool: ProcessPoolExecutor, grace_s: float = 0.5) -> None:
-    """End ``pool`` now: its waiting jobs are cancelled, its workers, which a signal to this
-    process alone does not reach, get SIGTERM (each closes the episode it runs, as a run stopped
-    by a signal does) and, still there after ``grace_s``, SIGKILL."""
-    processes = list(getattr(pool, "_processes", {}).values())  # the executor keeps no public list
-    pool.shutdown(wait=False, cancel_futures=True)
-    for process in processes:
-        if process.is_alive():
-            process.terminate()
-    deadline = time.monotonic() + grace_s
-    for process in processes:
-        process.join(max(0.0, deadline - time.monotonic()))
-        if process.is_alive():
-            process.kill()
-            process.join(1.0)
 
 
 def copy_state(state: Mapping[str, Any]) -> dict[str, Any]:

@@ -43,8 +43,7 @@ from __future__ import annotations
 
 import dataclasses
 import shutil
-import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -55,11 +54,10 @@ from hrc.orchestrator.experiments import (
     Setup,
     figure,
     headline,
-    run_jobs,
     save_figure,
-    save_figures,
     scene_world,
 )
+from hrc.orchestrator.experiments.units import ExperimentRun, Unit
 from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import PoliciesSection, policy_specs, run_policies
 from hrc.orchestrator.runner import Runner
@@ -99,24 +97,25 @@ SETTINGS = {
 }
 
 
-def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict[str, Any]:
-    """Run the protocol into ``out``; returns (and writes to ``figures.json``) the figures."""
-    wall_start = time.perf_counter()
+def run(ctx: ExperimentRun) -> dict[str, Any]:
+    """Run the protocol (a unit per participant and seed) into ``ctx.out``; returns the figures."""
+    setup, out = ctx.setup, ctx.out
     settings = SETTINGS[setup.mode]
-    for folder in (out / "profiles", out / "handling"):  # a new experiment starts from untaught users
-        shutil.rmtree(folder, ignore_errors=True)
+    if not ctx.resume:  # a new experiment starts from untaught users
+        for folder in (out / "profiles", out / "handling"):
+            shutil.rmtree(folder, ignore_errors=True)
     people, seeds = list(setup.participants), list(setup.seeds)
     sessions = [(person, u, i, seed) for u, person in enumerate(people) for i, seed in enumerate(seeds)]
-    jobs = [(f"{p.name}: seed {s}", _session, (p, u, i, s, settings, out)) for p, u, i, s in sessions]
+    units = [
+        Unit(f"{p.name}-seed{s}", _session, (p, u, i, s, settings, out), p.name, s) for p, u, i, s in sessions
+    ]
     per_seed: dict[str, list[dict[str, Any]]] = {}
-    for (person, *_), (_, session) in zip(sessions, run_jobs(jobs, progress, 0.0, 1.0), strict=True):
+    for (person, *_), session in zip(sessions, ctx.run_units(units), strict=True):
         per_seed.setdefault(person.name, []).append(session)
     figures = _figures(setup, settings, per_seed)
     _plot_profiles(out / "profiles.png", per_seed)
     _plot_times(out / "handling_time.png", figures["per_participant"])
     _plot_test(out / "test.png", figures["per_participant"])
-    figures["wall_time_s"] = round(time.perf_counter() - wall_start, 3)
-    save_figures(out / "figures.json", figures)
     return figures
 
 
@@ -526,11 +525,6 @@ def _figures(setup: Setup, settings: Settings, per_seed: dict[str, list[dict[str
         ),
     }
     return {
-        "experiment": "eirl",
-        "mode": setup.mode,
-        "seed": setup.seed,
-        "seeds": list(setup.seeds),
-        "participants": setup.provenance(),
         "hyperparameters": _hyperparameters(setup, settings),
         "per_participant": per_participant,
         "pooled": pooled,

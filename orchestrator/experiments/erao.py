@@ -56,7 +56,6 @@ pre-training curves and where they settle for both readings, and every session's
 from __future__ import annotations
 
 import math
-import time
 from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
 from itertools import pairwise, product
@@ -69,17 +68,15 @@ from hrc.errors import UsageError
 from hrc.files import write_bytes
 from hrc.orchestrator.carry import CarrySection
 from hrc.orchestrator.experiments import (
-    Job,
     Setup,
     drive,
     figure,
     headline,
-    run_jobs,
     save_figure,
-    save_figures,
     scene_world,
     sd,
 )
+from hrc.orchestrator.experiments.units import ExperimentRun, Unit
 from hrc.orchestrator.hri.erao_participant import DISCOMFORTS, EraoParticipant, EraoProfile
 from hrc.orchestrator.hri.participant import PARTICIPANT, Participant
 from hrc.orchestrator.hri.policyset import PoliciesSection, PolicySpec, policy_specs, run_policies
@@ -142,9 +139,10 @@ SETTINGS: dict[str, dict[str, Any]] = {
 SETTING_TYPES = ("movement_speed", "drop_off_distance", "reaction_time")
 
 
-def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict[str, Any]:
-    """Run the protocol into ``out``; returns (and writes to ``figures.json``) the figures."""
-    wall_start = time.perf_counter()
+def run(ctx: ExperimentRun) -> dict[str, Any]:
+    """Run the protocol into ``ctx.out``: pre-training per seed and what each person can reach
+    (a unit each), then a unit per participant and seed; returns the figures."""
+    setup, out = ctx.setup, ctx.out
     settings = SETTINGS[setup.mode]
     minutes = tuple(float(m) for m in settings["snapshot_minutes"])
     seeds = list(setup.seeds)
@@ -155,19 +153,18 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     outcome = _reward_table(tree)
 
     # 1. Pre-training (Fig. 5) per seed, and what each person can reach: a job each.
-    progress("pre-training", 0.0)
-    first: list[Job] = [(f"pre-training: seed {s}", _pretrain_seed, (out, s, settings)) for s in seeds]
-    first += [(f"{p.name}: reachable settings", _reachable_job, (p, settings)) for p in setup.participants]
-    done = run_jobs(first, progress, 0.0, 0.25)
-    readings: dict[int, dict[str, Any]] = {s: r for s, (_, r) in zip(seeds, done[: len(seeds)], strict=True)}
-    reach = {p.name: r["settings"] for p, (_, r) in zip(setup.participants, done[len(seeds) :], strict=True)}
+    first = [Unit(f"pretrain-seed{s}", _pretrain_seed, (out, s, settings), None, s) for s in seeds]
+    first += [Unit(f"reachable-{p.name}", _reachable_job, (p, settings), p.name) for p in setup.participants]
+    done = ctx.run_units(first, 0.0, 0.25)
+    readings: dict[int, dict[str, Any]] = dict(zip(seeds, done[: len(seeds)], strict=True))
+    reach = {p.name: r["settings"] for p, r in zip(setup.participants, done[len(seeds) :], strict=True)}
     _plot_pretrain(out / "pretrain.png", readings[seeds[0]])
 
     # 2-3. Per participant and seed (a job each): ERAO and the default online, then the fair test.
     sessions: dict[str, list[dict[str, Any]]] = {}
     pairs = [(person, s) for person in setup.participants for s in seeds]
-    jobs = [(f"{person.name}: seed {s}", _session, (person, s, settings, out)) for person, s in pairs]
-    for (person, _), (_, session) in zip(pairs, run_jobs(jobs, progress, 0.25, 1.0), strict=True):
+    units = [Unit(f"{p.name}-seed{s}", _session, (p, s, settings, out), p.name, s) for p, s in pairs]
+    for (person, _), session in zip(pairs, ctx.run_units(units, 0.25, 1.0), strict=True):
         sessions.setdefault(person.name, []).append(session)
     per_participant: dict[str, Any] = {}
     for person in setup.participants:
@@ -186,11 +183,6 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     }
     chosen = pretraining[PRETRAIN_READING]
     figures = {
-        "experiment": "erao",
-        "mode": setup.mode,
-        "seed": setup.seed,
-        "seeds": seeds,
-        "participants": setup.provenance(),
         "hyperparameters": _hyperparameters(tree, specs, outcome, settings, setup),
         "per_participant": per_participant,
         "targets_met": all(p["target_met"] is not False for p in per_participant.values()),
@@ -211,8 +203,6 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
             *(f"q_{p.name}_{m:g}min.png" for p in setup.participants for m in minutes),
         ],
     }
-    figures["wall_time_s"] = round(time.perf_counter() - wall_start, 3)
-    save_figures(out / "figures.json", figures)
     return figures
 
 

@@ -42,8 +42,7 @@ policy parameters, the protocol's settings); plots ``fig9_success.png``, ``fig10
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -52,17 +51,15 @@ import numpy as np
 from hrc.errors import UsageError
 from hrc.orchestrator.experiments import (
     ParticipantFile,
-    Setup,
     copy_state,
     drive,
     figure,
     policy_variant,
-    run_jobs,
     save_figure,
-    save_figures,
     scene_world,
     stats,
 )
+from hrc.orchestrator.experiments.units import ExperimentRun, Unit
 from hrc.orchestrator.hri.mrlc_participant import MrlcParticipant
 from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import policy_specs, run_policies
@@ -300,35 +297,49 @@ def _dynamic_job(
 # -- the experiment ------------------------------------------------------------------------------
 
 
-def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict[str, Any]:
-    """Run the three protocols into ``out``; returns (and writes to ``figures.json``) the figures."""
-    wall_start = time.perf_counter()
+def run(ctx: ExperimentRun) -> dict[str, Any]:
+    """Run the three protocols (a unit per person and seed, per new-user chain, per learner and
+    pair) into ``ctx.out``, then the dynamic check; returns the figures."""
+    setup, out = ctx.setup, ctx.out
     settings = SETTINGS[setup.mode]
     seeds = list(setup.seeds)
     people = list(setup.participants)
     if len(people) < 2:
         raise UsageError("the mrlc experiment needs at least two participants (a new user; pairs)")
     tree = load_tree(TREE)
-    jobs: list[tuple[str, Callable[..., dict[str, Any]], tuple[Any, ...]]] = []
+    units: list[Unit] = []
     for person in people:
         for s in seeds:
-            jobs.append(("budgets", _budgets_job, (person, s, settings)))
+            units.append(
+                Unit(f"budgets-{person.name}-seed{s}", _budgets_job, (person, s, settings), person.name, s)
+            )
             for encoding in settings["other_encodings"]:
-                jobs.append(("encoding", _budgets_job, (person, s, settings, encoding)))
+                units.append(
+                    Unit(
+                        f"encoding-{encoding}-{person.name}-seed{s}",
+                        _budgets_job,
+                        (person, s, settings, encoding),
+                        person.name,
+                        s,
+                    )
+                )
     for i, s in enumerate(seeds):
         first = people[i % len(people)]
         others = [
             people[(i + 1 + k) % len(people)] for k in range(min(settings["new_users"], len(people) - 1))
         ]
-        jobs.append(("new_user", _new_user_job, (first, others, s, settings)))
+        units.append(Unit(f"new_user-seed{s}", _new_user_job, (first, others, s, settings), first.name, s))
     pairs = [
         (people[2 * k % len(people)], people[(2 * k + 1) % len(people)])
         for k in range(settings["compare_pairs"])
     ]
     for i, s in enumerate(seeds):  # seed k compares the learners on pair k (the paper's group D_k)
         for kind in LEARNERS:
-            jobs.append(("compare", _compare_job, (pairs[i % len(pairs)], kind, s, settings)))
-    results = run_jobs(jobs, progress, 0.0, 0.9)
+            pair = pairs[i % len(pairs)]
+            units.append(
+                Unit(f"compare-{kind}-seed{s}", _compare_job, (pair, kind, s, settings), pair[0].name, s)
+            )
+    results = list(zip([u.key.split("-", 1)[0] for u in units], ctx.run_units(units, 0.0, 0.9), strict=True))
 
     budgets_runs = [r for name, r in results if name == "budgets"]
     encoding_runs = [r for name, r in results if name == "encoding"]
@@ -357,10 +368,10 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
             ("ddqn", by_name[c0["users"][1]], _test_seed(c0["seed"], 92), c0["last_state"]),
         ),
     ]
-    dyn_jobs_n: list[tuple[str, Callable[..., dict[str, Any]], tuple[Any, ...]]] = [
-        (name, fn, (*args, n_dyn)) for name, fn, args in dyn_jobs
-    ]
-    dynamic = dict(run_jobs(dyn_jobs_n, progress, 0.9, 1.0))
+    dyn_units = [Unit(f"dynamic-{name}", fn, (*args, n_dyn), args[1].name) for name, fn, args in dyn_jobs]
+    dynamic = {
+        u.key.split("-", 1)[1]: r for u, r in zip(dyn_units, ctx.run_units(dyn_units, 0.9, 1.0), strict=True)
+    }
     last_a, last_b, last_c = (
         max(settings["budgets"]), max(settings["new_user_budgets"]), max(settings["compare_budgets"])
     )  # fmt: skip
@@ -388,11 +399,6 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     new_user = _new_user(new_user_runs, (0, *settings["new_user_budgets"]))
     comparison = _comparison(compare_runs, settings["compare_budgets"])
     figures: dict[str, Any] = {
-        "experiment": "mrlc",
-        "mode": setup.mode,
-        "seed": setup.seed,
-        "seeds": seeds,
-        "participants": setup.provenance(),
         "hyperparameters": _hyperparameters(tree, settings),
         "per_participant": per_participant,
         "success_rate": _pooled_budgets(budgets_runs, settings["budgets"]),
@@ -430,8 +436,6 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     _plot_fig9(out / "fig9_success.png", figures, settings["budgets"])
     _plot_fig10(out / "fig10_new_user.png", new_user)
     _plot_fig11(out / "fig11_ddqn_vs_naive_bayes.png", comparison, settings["compare_budgets"])
-    figures["wall_time_s"] = round(time.perf_counter() - wall_start, 3)
-    save_figures(out / "figures.json", figures)
     return figures
 
 

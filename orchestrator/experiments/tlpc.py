@@ -51,7 +51,6 @@ keeps and the learner never reads. The figures:
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -61,19 +60,17 @@ import numpy as np
 from hrc.errors import UsageError
 from hrc.orchestrator.experiments import (
     ParticipantFile,
-    Setup,
     copy_state,
     drive,
     figure,
     keyed_stats,
     policy_config,
     policy_variant,
-    run_jobs,
     save_figure,
-    save_figures,
     scene_world,
     stats,
 )
+from hrc.orchestrator.experiments.units import ExperimentRun, Unit
 from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import run_policies
 from hrc.orchestrator.hri.tlpc_teacher import TlpcTeacher
@@ -309,25 +306,20 @@ def _test_seed(seed: int, k: int) -> int:
 # -- the experiment ------------------------------------------------------------------------------
 
 
-def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict[str, Any]:
-    """Run every participant, seed and learner into ``out``; returns (and writes) the figures."""
-    wall_start = time.perf_counter()
+def run(ctx: ExperimentRun) -> dict[str, Any]:
+    """Run every participant, seed and learner (a unit each) into ``ctx.out``; returns the figures."""
+    setup, out = ctx.setup, ctx.out
     settings = SETTINGS[setup.mode]
     tree = load_tree(TREE)
-    jobs = [
-        (learner, _job, (person, learner, s, settings))
+    units = [
+        Unit(f"{person.name}-seed{s}-{learner}", _job, (person, learner, s, settings), person.name, s)
         for person in setup.participants
         for s in setup.seeds
         for learner in LEARNERS
     ]
-    runs = [r for _, r in run_jobs(jobs, progress, 0.0, 1.0)]
+    runs = ctx.run_units(units)
     people = [p.name for p in setup.participants]
     figures: dict[str, Any] = {
-        "experiment": "tlpc",
-        "mode": setup.mode,
-        "seed": setup.seed,
-        "seeds": list(setup.seeds),
-        "participants": setup.provenance(),
         "hyperparameters": {
             "protocol": {**settings, "adapted_above": ADAPTED},
             "learners": {
@@ -369,8 +361,6 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
     figures["sessions"] = runs
     figures["figures"] = ["learning_curves.png"]
     _plot_curves(out / "learning_curves.png", figures["learning_curve"], runs)
-    figures["wall_time_s"] = round(time.perf_counter() - wall_start, 3)
-    save_figures(out / "figures.json", figures)
     return figures
 
 

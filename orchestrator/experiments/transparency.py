@@ -53,7 +53,6 @@ executed in the tree and judged the same way. The figures:
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -63,20 +62,18 @@ import numpy as np
 from hrc.errors import UsageError
 from hrc.orchestrator.experiments import (
     ParticipantFile,
-    Setup,
     copy_state,
     drive,
     figure,
     keyed_stats,
     policy_config,
     policy_variant,
-    run_jobs,
     save_figure,
-    save_figures,
     scene_world,
     sd,
     stats,
 )
+from hrc.orchestrator.experiments.units import ExperimentRun, Unit
 from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import run_policies
 from hrc.orchestrator.hri.td_teacher import TdTeacher, check_sequence
@@ -298,27 +295,22 @@ def _order(seed: int) -> list[str]:
 # -- the experiment ------------------------------------------------------------------------------
 
 
-def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict[str, Any]:
-    """Run every teacher, seed and condition into ``out``; returns (and writes) the figures."""
-    wall_start = time.perf_counter()
+def run(ctx: ExperimentRun) -> dict[str, Any]:
+    """Run every teacher, seed and condition (a unit each) into ``ctx.out``; returns the figures."""
+    setup, out = ctx.setup, ctx.out
     settings = SETTINGS[setup.mode]
     tree = load_tree(TREE)
     for person in setup.participants:  # a sequence of balls the scene lacks: refused before any run
         _teacher(person)
-    jobs = [
-        (condition, session, (person, condition, s, settings))
+    units = [
+        Unit(f"{person.name}-seed{s}-{condition}", session, (person, condition, s, settings), person.name, s)
         for person in setup.participants
         for s in setup.seeds
         for condition in _order(s)
     ]
-    runs = [r for _, r in run_jobs(jobs, progress, 0.0, 1.0)]
+    runs = ctx.run_units(units)
     people = [p.name for p in setup.participants]
     figures: dict[str, Any] = {
-        "experiment": "transparency",
-        "mode": setup.mode,
-        "seed": setup.seed,
-        "seeds": list(setup.seeds),
-        "participants": setup.provenance(),
         "hyperparameters": {
             "protocol": {
                 **settings,
@@ -379,8 +371,6 @@ def run(out: Path, setup: Setup, progress: Callable[[str, float], None]) -> dict
         ("mechanical", "transparent_anticipatory_window"),
     )
     _plot_accuracy(out / "accuracy_by_epoch.png", figures["greedy_accuracy_by_epoch"])
-    figures["wall_time_s"] = round(time.perf_counter() - wall_start, 3)
-    save_figures(out / "figures.json", figures)
     return figures
 
 
