@@ -212,10 +212,12 @@ class Tally:
     resumed: int = 0
     unit_wall_s: list[float] = field(default_factory=list)
 
-    def figures(self, backend: str) -> dict[str, Any]:
+    def figures(self, backend: Any) -> dict[str, Any]:
         walls = self.unit_wall_s
+        nodes = getattr(backend, "nodes", None)
         return {
-            "backend": backend,
+            "backend": backend.name,
+            **({"nodes": len(nodes)} if nodes is not None else {}),
             "units": self.units,
             "resumed": self.resumed,
             "ran": len(walls),
@@ -295,6 +297,7 @@ class Ray:
                 "--ray needs Ray: pip install 'hrc-orchestrator[ray]' (or pip install 'ray==2.60.*')"
             ) from None
         self.ray, self.address = ray, address
+        self.nodes: set[str] = set()  # the Ray nodes that ran a unit
 
     @property
     def name(self) -> str:
@@ -314,7 +317,7 @@ class Ray:
                 )
             except (ConnectionError, ValueError, RuntimeError) as exc:
                 raise UsageError(f"--ray {self.address or ''}: {exc}".replace("  ", " ")) from None
-        remote = ray.remote(num_cpus=1, max_retries=0)(_call)
+        remote = ray.remote(num_cpus=1, max_retries=0)(_ray_call)
         refs = {remote.remote(u.fn, u.args): k for k, u in enumerate(units)}
         try:
             while refs:
@@ -322,13 +325,24 @@ class Ray:
                 running(min(cpus, len(refs)))
                 done, _ = ray.wait(list(refs), num_returns=1)
                 for ref in done:
-                    result, error, trace, wall = ray.get(ref)
+                    result, error, trace, wall, node = ray.get(ref)
+                    self.nodes.add(node)
                     yield refs.pop(ref), result, error, trace, wall
         finally:
             for ref in refs:  # a stop: the units still out are cancelled
                 ray.cancel(ref, force=True)
             if started_here:
                 ray.shutdown()
+
+
+def _ray_call(
+    fn: Callable[..., dict[str, Any]], args: tuple[Any, ...]
+) -> tuple[Any, str | None, str, float, str]:
+    """Run one unit as a Ray task: :func:`_call`'s answer and the node that ran it."""
+    import ray
+
+    result, error, trace, wall = _call(fn, args)
+    return result, error, trace, wall, ray.get_runtime_context().get_node_id()
 
 
 def _worker_start() -> None:
@@ -508,5 +522,5 @@ class ExperimentRun:
             "participants": setup.provenance(),
             **figures,
             "wall_time_s": round(wall_s, 3),
-            "runner": self.tally.figures(self.backend.name),
+            "runner": self.tally.figures(self.backend),
         }

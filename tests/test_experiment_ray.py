@@ -1,0 +1,57 @@
+"""``hrc experiment NAME --ray ADDRESS`` (issue 25): a real two-node Ray cluster on this machine's
+loopback (``ray start --head``, and a second node joined with ``ray start --address``) runs a quick
+experiment's units; its figures are the local run's for the same seeds."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from cli_run import tiny_experiment
+from golden import same_as_saved
+
+from hrc.orchestrator.experiments import transparency
+from hrc.orchestrator.hri.participant import profiles_dir
+
+ray = pytest.importorskip("ray", reason="the [ray] extra is not installed")
+
+HEAD, NODE, PORT = "127.0.0.2", "127.0.0.3", 6391  # loopback addresses: Ray keeps them as given
+TINY = {"epochs": 6, "period_s": 0.05, "horizon_s": 16.0}  # as tests/test_experiment_transparency.py
+
+
+def _ray(*args: str) -> None:
+    command = Path(sys.executable).with_name("ray")
+    exe = str(command) if command.exists() else shutil.which("ray") or "ray"
+    env = {**os.environ, "RAY_USAGE_STATS_ENABLED": "0"}
+    subprocess.run([exe, *args], check=True, timeout=120, env=env, capture_output=True)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    _ray("start", "--head", f"--node-ip-address={HEAD}", f"--port={PORT}", "--num-cpus=1",
+         "--include-dashboard=false", "--disable-usage-stats")  # fmt: skip
+    try:
+        _ray("start", f"--address={HEAD}:{PORT}", f"--node-ip-address={NODE}", "--num-cpus=1")
+        yield f"{HEAD}:{PORT}"
+    finally:
+        _ray("stop", "--force")
+
+
+def test_a_quick_experiment_on_a_two_node_cluster_gives_the_local_runs_figures(cluster, tmp_path):
+    person = tmp_path / "td_01.yaml"  # the same teacher as the local run's saved figures
+    person.write_text(
+        (profiles_dir() / "td_01.yaml").read_text().replace("wrong_feedback: 0.05", "wrong_feedback: 0.0")
+    )
+    code, _, figures = tiny_experiment(
+        transparency, TINY, tmp_path / "out", [person], "--seeds", "1", "--ray", cluster
+    )
+    assert code == 0
+    runner = figures["runner"]
+    assert runner["backend"] == f"ray ({cluster})" and runner["ran"] == runner["units"] == 4
+    assert runner["nodes"] == 2  # one CPU a node: four units at once go to both
+    assert same_as_saved("transparency", figures) == []
+    assert not ray.is_initialized()  # the driver left the cluster
