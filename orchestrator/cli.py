@@ -991,6 +991,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
                 f"--resume takes the run's own settings from {args.resume}/units/run.json; "
                 f"leave out {', '.join(given)}"
             )
+    backend = Local() if args.ray is None else Ray(args.ray or None)  # a cluster that is not there: now
     out = Path(args.resume if resume else args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {shown(out)} is a file, not a folder")
@@ -1008,7 +1009,6 @@ def cmd_experiment(args: argparse.Namespace) -> int:
             ),
             file=sys.stderr,
         )
-    backend = Local() if args.ray is None else Ray(args.ray or None)
     stopped: Stopped | None = None
     progress = ExperimentProgress()
     try:

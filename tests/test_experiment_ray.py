@@ -55,3 +55,14 @@ def test_a_quick_experiment_on_a_two_node_cluster_gives_the_local_runs_figures(c
     assert runner["nodes"] == 2  # one CPU a node: four units at once go to both
     assert same_as_saved("transparency", figures) == []
     assert not ray.is_initialized()  # the driver left the cluster
+
+
+def test_a_cluster_that_is_not_there_is_said_at_once_and_nothing_is_written(capsys, tmp_path):
+    from cli_run import hrc
+
+    out = tmp_path / "out"
+    code, _, err = hrc(capsys, "experiment", "tlpc", "--quick", "--out", str(out), "--ray", f"{HEAD}:6399")
+    assert code == 2 and "no Ray cluster answers there" in err and "ray start --head --port 6399" in err
+    assert not out.exists()
+    code, _, err = hrc(capsys, "experiment", "tlpc", "--quick", "--out", str(out), "--ray", "nonsense")
+    assert code == 2 and "expected HOST:PORT" in err

@@ -37,6 +37,7 @@ import math
 import multiprocessing
 import os
 import signal
+import socket
 import time
 import traceback
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -296,6 +297,7 @@ class Ray:
             raise UsageError(
                 "--ray needs Ray: pip install 'hrc-orchestrator[ray]' (or pip install 'ray==2.60.*')"
             ) from None
+        _answers(address)
         self.ray, self.address = ray, address
         self.nodes: set[str] = set()  # the Ray nodes that ran a unit
 
@@ -333,6 +335,25 @@ class Ray:
                 ray.cancel(ref, force=True)
             if started_here:
                 ray.shutdown()
+
+
+def _answers(address: str | None, timeout_s: float = 5.0) -> None:
+    """Raise :class:`~hrc.errors.UsageError` when nothing listens at ``address`` (HOST:PORT):
+    Ray's own client would wait for it for minutes."""
+    if address is None or address == "auto" or "://" in address:
+        return
+    host, _, port = address.rpartition(":")
+    if not host or not port.isdigit():
+        raise UsageError(
+            f"--ray {address}: expected HOST:PORT (the head's 'ray start --head --port'), or 'auto'"
+        )
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout_s).close()
+    except OSError as exc:
+        raise UsageError(
+            f"--ray {address}: no Ray cluster answers there ({exc.strerror or exc}); start one with "
+            f"'ray start --head --port {port}' on {host}"
+        ) from None
 
 
 def _ray_call(
