@@ -389,7 +389,129 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE",
         help="the participant profile files to run on (default: the experiment's shipped profiles)",
     )
+    _add_sweep_parser(sub)
     return parser
+
+
+def _add_sweep_parser(sub: Any) -> None:
+    p = sub.add_parser(
+        "sweep",
+        help="run a tree's episodes over a grid of --set values, participants and seeds; write tables",
+    )
+    p.add_argument("tree", help="a tree file, or the name of a shipped tree")
+    where = p.add_mutually_exclusive_group(required=True)
+    where.add_argument("--out", metavar="DIR", help="the folder for the tables and the units")
+    where.add_argument(
+        "--resume", metavar="DIR", help="go on with the sweep in DIR: only its missing units run"
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=V1,V2",
+        help="a grid axis (repeatable): a blackboard key, policy.NAME.PARAM or period; each value YAML",
+    )
+    p.add_argument("--participants", nargs="+", default=[], metavar="FILE", help="participant profile files")
+    p.add_argument("--seeds", type=_positive_int, default=1, metavar="N", help="seeds per point (default 1)")
+    p.add_argument("--seed", type=_seed, default=0, help="the first seed (default 0)")
+    p.add_argument("--episodes", type=_positive_int, default=1, help="episodes per unit (default 1)")
+    p.add_argument(
+        "--physics", choices=["dynamic", "kinematic"], default="kinematic", help="default kinematic"
+    )
+    p.add_argument(
+        "--time-limit", type=float, default=600.0, metavar="SECONDS", help="per episode (default 600)"
+    )
+    p.add_argument("--ray", nargs="?", const="", metavar="ADDRESS", help="run the units as Ray tasks")
+
+
+def _parse_grid(items: Sequence[str]) -> dict[str, list[Any]]:
+    """``KEY=V1,V2`` axes of a sweep; each value is read as YAML (the commas inside brackets stay)."""
+    from .experiments.sweep import split_values
+
+    grid: dict[str, list[Any]] = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        if not sep or not key or key in grid:
+            what = "given twice" if key in grid else "expected KEY=V1,V2"
+            raise UsageError(f"--set {shown(repr(item))}: {what}")
+        if key != "period" and not key.startswith("policy.") and parse_key(key) != key:
+            raise UsageError(f"--set {key}: a blackboard key like 'part', policy.NAME.PARAM or period")
+        values = []
+        for value in split_values(text):
+            try:
+                values.append(load_yaml_text(value, f"--set {key}") if value else "")
+            except TreeError as exc:
+                raise UsageError(f"--set {key}: {escape(exc.diagnostics[0].message)} in {value!r}") from None
+        grid[key] = values
+    return grid
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from .experiments.sweep import run_sweep
+    from .experiments.units import Local, Ray, UnitsFailed
+
+    backend = Local() if args.ray is None else Ray(args.ray or None)
+    resume = args.resume is not None
+    out = Path(args.resume if resume else args.out)
+    grid = _parse_grid(args.set)
+    if resume:
+        if not out.is_dir():
+            raise UsageError(f"--resume {shown(out)}: no such folder")
+        record = out / "units" / "run.json"
+        if not record.is_file():
+            raise UsageError(
+                f"--resume {shown(out)}: no sweep to go on with there ({shown(record)} is missing)"
+            )
+        try:
+            asked = json.loads(record.read_text())
+            tree, grid = asked["tree"], asked["grid"]
+            seeds, seed, episodes = len(asked["seeds"]), asked["seed"], asked["episodes"]
+            physics, limit = asked["physics"], asked["time_limit_s"]
+            people = [p["file"] for p in asked["participants"]]
+        except (ValueError, KeyError, TypeError) as exc:
+            raise UsageError(
+                f"--resume {shown(out)}: {shown(record)} is not a sweep's record ({exc})"
+            ) from None
+    else:
+        tree, seeds, seed, episodes = args.tree, args.seeds, args.seed, args.episodes
+        physics, limit, people = args.physics, args.time_limit, args.participants
+    progress = ExperimentProgress()
+    stopped: Stopped | None = None
+    try:
+        with STOP.handling(immediate=True):
+            summary = run_sweep(
+                tree, out, grid, people, seeds, seed, episodes, physics, limit, backend, resume, progress
+            )
+    except Stopped as stop:
+        stopped = stop
+    except UnitsFailed as failed:
+        progress.close()
+        for failure in failed.failures:
+            print(printable(f"hrc: {failure.line()}"), file=sys.stderr)
+        print(
+            printable(
+                f"hrc: sweep: {len(failed.failures)} unit(s) failed, {failed.kept} kept in {failed.folder}; "
+                f"fix the cause and run 'hrc sweep {args.tree} --resume {out}'"
+            ),
+            file=sys.stderr,
+        )
+        return EXIT_FAILED
+    finally:
+        progress.close()
+    if stopped is not None:
+        again = f"'hrc sweep {args.tree} --resume {out}' runs the rest"
+        print(printable(f"hrc: sweep {stopped.reason} ({stopped.signal_name}); {again}"), file=sys.stderr)
+        return stopped.exit_code
+    print(printable(f"sweep of {tree}: {len(summary)} grid points; tables in {out}"))
+    for row in summary:
+        point = ", ".join(f"{k}={json.dumps(row[k])}" for k in grid)
+        print(
+            printable(
+                f"  {point or 'the tree as it is'}: success {row['success_rate_mean']:.3f} ± "
+                f"{row['success_rate_sd']:.3f} over {row['units']} units"
+            )
+        )
+    return EXIT_OK
 
 
 def _port(text: str) -> int:
@@ -1077,6 +1199,7 @@ COMMANDS = {
     "list": cmd_list,
     "schema": cmd_schema,
     "experiment": cmd_experiment,
+    "sweep": cmd_sweep,
 }
 
 

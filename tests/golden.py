@@ -17,8 +17,9 @@ from pathlib import Path
 from typing import Any
 
 SAVED = Path(__file__).parent / "data" / "experiments"
-#: Top-level keys that depend on the machine or on when the run was made.
-MACHINE_KEYS = ("wall_time_s", "runner")
+#: Top-level keys that depend on the machine or on when the run was made, and the list of plot
+#: files (named after the paper's figures since: a file name, not a figure).
+MACHINE_KEYS = ("wall_time_s", "runner", "figures")
 
 
 def normalised(figures: dict[str, Any]) -> dict[str, Any]:
@@ -54,5 +55,6 @@ def same_as_saved(name: str, figures: dict[str, Any]) -> list[str]:
         path.write_text(json.dumps(got, indent=1, sort_keys=True) + "\n")
         return []
     out: list[str] = []
-    _differences(got, json.loads(path.read_text()), name, out)
+    saved = json.loads(path.read_text())
+    _differences(got, {k: v for k, v in saved.items() if k not in MACHINE_KEYS}, name, out)
     return out

@@ -175,13 +175,18 @@ def test_the_learning_phase_runs_for_simulated_minutes_and_the_test_phase_every_
 
 def test_quick_run_writes_png_plots(quick_run):
     _, out, figures, _ = quick_run
-    names = ["pretrain.png", "online_negative_rate.png", "test_negative_rate.png"] + [
-        f"q_{p}_{m}min.png" for p in PROFILES for m in (2, 4)
+    names = ["fig5_pretraining.png", "online_negative_rate.png", "test_negative_rate.png"] + [
+        f"fig6_q_{p}_{m}min.png" for p in PROFILES for m in (2, 4)
     ]
     assert sorted(figures["figures"]) == sorted(names)
     for name in names:
         data = (out / name).read_bytes()
         assert len(data) > 1000 and data.startswith(PNG_MAGIC), name
+        svg = (out / name).with_suffix(".svg").read_text()
+        assert "QUICK RUN" in svg, name  # every plot of a quick run says so
+    for name in ("online_negative_rate.svg", "test_negative_rate.svg"):
+        text = (out / name).read_text()
+        assert "n = 2 seeds per bar" in text and "clipped to [0, 1]" in text
 
 
 def test_the_event_logs_have_the_felt_and_the_recognised_emotion(quick_run):

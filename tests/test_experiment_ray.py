@@ -57,6 +57,24 @@ def test_a_quick_experiment_on_a_two_node_cluster_gives_the_local_runs_figures(c
     assert not ray.is_initialized()  # the driver left the cluster
 
 
+def test_a_sweep_on_the_cluster_gives_the_local_sweeps_table(capsys, cluster, tmp_path):
+    import csv
+
+    from cli_run import hrc
+
+    tables = {}
+    for where, flags in (("local", ()), ("ray", ("--ray", cluster))):
+        out = tmp_path / where
+        code, _, err = hrc(capsys, "sweep", "assembly_demo", "--out", str(out), "--seeds", "2",
+                           "--set", "period=0.05,0.1", *flags)  # fmt: skip
+        assert code == 0, err
+        with (out / "units.csv").open() as f:
+            tables[where] = [
+                {k: v for k, v in row.items() if k != "wall_time_s"} for row in csv.DictReader(f)
+            ]
+    assert tables["ray"] == tables["local"] and len(tables["local"]) == 4
+
+
 def test_a_cluster_that_is_not_there_is_said_at_once_and_nothing_is_written(capsys, tmp_path):
     from cli_run import hrc
 

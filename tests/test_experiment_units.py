@@ -197,3 +197,30 @@ def test_progress_tells_units_done_running_and_the_time_left(probe):
     assert seen[0] == ("probe: 0/4 units, 0 running", 0.0)
     assert seen[-1][1] == 1.0 and seen[-1][0].startswith("probe: 4/4 units")
     assert any("running, ETA" in stage for stage, _ in seen)
+
+
+def test_error_bars_stop_where_the_quantity_does():
+    from hrc.orchestrator.experiments import clipped
+
+    # a rate of 0.9 ± 0.2 reaches 1.0 above, 0.7 below; 0.1 ± 0.05 both ways; None draws nothing
+    bars = clipped([0.9, 0.1, None], [0.2, 0.05, None])
+    assert bars[:, :2].round(12).tolist() == [[0.2, 0.05], [0.1, 0.05]]
+    assert np.isnan(bars[:, 2]).all() or (bars[:, 2] == 0).all()
+    times = clipped([3.0, 1.0], [2.0, 4.0], 0.0, np.inf)  # a time: 0 below, no limit above
+    assert times.tolist() == [[2.0, 1.0], [2.0, 4.0]]
+
+
+def test_a_plot_is_written_as_png_and_svg_with_its_note_and_a_quick_runs_mark(tmp_path):
+    from hrc.orchestrator.experiments import QUICK_RUN, figure, save_figure
+
+    for quick in (False, True):
+        fig, ax = figure(3, 2)
+        ax.plot([0, 1], [0, 1])
+        mode = QUICK_RUN.set(quick)
+        try:
+            save_figure(fig, tmp_path / f"p{quick}.png", "n = 5 seeds; error bars: ± 1 sd")
+        finally:
+            QUICK_RUN.reset(mode)
+        svg = (tmp_path / f"p{quick}.svg").read_text()
+        assert (tmp_path / f"p{quick}.png").read_bytes().startswith(b"\x89PNG")
+        assert "n = 5 seeds; error bars: ± 1 sd" in svg and ("QUICK RUN" in svg) is quick

@@ -37,7 +37,8 @@ import io
 import json
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from contextvars import ContextVar
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -86,10 +87,24 @@ class ParticipantFile:
     name: str
     file: Path
     sha256: str
+    model: str = field(default="", compare=False)
 
     def open(self) -> Participant:
         """A new participant of this profile (each run gets its own)."""
         return open_participant(str(self.file))
+
+
+def participant_file(path: str | Path) -> ParticipantFile:
+    """The :class:`ParticipantFile` of the profile at ``path`` (its name, its SHA-256, its model in
+    ``model``). Raises :class:`~hrc.errors.UsageError`, or a located
+    :class:`~hrc.errors.TreeError` for a profile that cannot be read."""
+    path = Path(path)
+    if not path.is_file():
+        raise UsageError(f"--participants: {shown(path)} is not a file")
+    data = read_bytes(path, MAX_FILE_BYTES, "participant profile")
+    participant = open_participant(str(path))  # a bad profile raises a located error here
+    model = participant.describe().get("model")
+    return ParticipantFile(participant.name, path, hashlib.sha256(data).hexdigest(), str(model))
 
 
 @dataclass(frozen=True)
@@ -136,11 +151,8 @@ def make_setup(
     chosen: list[ParticipantFile] = []
     for entry in files:
         path = Path(entry)
-        if not path.is_file():
-            raise UsageError(f"--participants: {shown(path)} is not a file")
-        data = read_bytes(path, MAX_FILE_BYTES, "participant profile")
-        participant = open_participant(str(path))  # a bad profile raises a located error here
-        model = participant.describe().get("model")
+        chosen_file = participant_file(path)
+        model = chosen_file.model
         if model != module.MODEL:
             raise TreeError(
                 [
@@ -153,12 +165,12 @@ def make_setup(
                 ]
             )
         for other in chosen:
-            if other.name == participant.name:
+            if other.name == chosen_file.name:
                 raise UsageError(
                     f"--participants: {shown(path)} and {shown(other.file)} are both "
-                    f"named {participant.name!r}; an experiment reports per name"
+                    f"named {chosen_file.name!r}; an experiment reports per name"
                 )
-        chosen.append(ParticipantFile(participant.name, path, hashlib.sha256(data).hexdigest()))
+        chosen.append(chosen_file)
     return Setup(quick, tuple(seed + k for k in range(n)), tuple(chosen))
 
 
@@ -201,7 +213,11 @@ def run_experiment(
         }
     )
     module = _module(name)
-    figures = ctx.finish(module.run(ctx), time.perf_counter() - wall_start)
+    mode = QUICK_RUN.set(setup.quick)
+    try:
+        figures = ctx.finish(module.run(ctx), time.perf_counter() - wall_start)
+    finally:
+        QUICK_RUN.reset(mode)
     save_figures(out / "figures.json", figures)
     return figures
 
@@ -303,13 +319,44 @@ def figure(width: float, height: float, ncols: int = 1) -> tuple[Any, Any]:
     return fig, fig.subplots(1, ncols)
 
 
-def save_figure(fig: Any, path: Path) -> None:
-    """Write ``fig`` as a PNG to ``path`` through :func:`hrc.files.write_bytes` (atomic, safe); a
-    signal waits until the file is written."""
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png")
-    with STOP.deferred():
-        write_bytes(path, buffer.getvalue(), what="plot")
+#: Whether the plots being drawn are a quick run's (set by :func:`run_experiment` for its run).
+QUICK_RUN: ContextVar[bool] = ContextVar("QUICK_RUN", default=False)
+#: The mark of a quick run's plot: its figures are not the protocol's.
+QUICK_MARK = "QUICK RUN: a reduced protocol for CI, not the paper's numbers"
+
+
+def clipped(means: Sequence[float | None], sds: Sequence[float | None], low: float = 0.0,
+            high: float = 1.0) -> np.ndarray:  # fmt: skip
+    """Error bars ``mean ± sd`` cut at what the quantity allows (a rate: 0 and 1; a count or a
+    time: 0 and ``inf``), as matplotlib's ``yerr`` (two rows: below, above)::
+
+        >>> clipped([0.9, 0.1], [0.2, 0.05]).round(2).tolist()
+        [[0.2, 0.05], [0.1, 0.05]]
+    """
+    m = np.array([np.nan if v is None else v for v in means], float)
+    s = np.array([0.0 if v is None else v for v in sds], float)
+    return np.vstack([np.clip(np.minimum(s, m - low), 0, None), np.clip(np.minimum(s, high - m), 0, None)])
+
+
+def save_figure(fig: Any, path: Path, note: str = "") -> None:
+    """Write ``fig`` as a PNG to ``path`` and as an SVG beside it, through
+    :func:`hrc.files.write_bytes` (atomic, safe; a signal waits until they are written). ``note``
+    (the sample size and what the error bars are) is printed under the plot, and a quick run's
+    plot is marked as such (:data:`QUICK_RUN`)."""
+    if QUICK_RUN.get():
+        fig.text(0.5, 0.5, "QUICK RUN", fontsize=40, color="red", alpha=0.12, ha="center", va="center",
+                 rotation=20, weight="bold")  # fmt: skip
+        note = f"{QUICK_MARK}. {note}" if note else QUICK_MARK
+    if note:
+        fig.supxlabel(note, fontsize=7, color="0.25", wrap=True)
+    import matplotlib
+
+    for fmt, target in (("png", path), ("svg", path.with_suffix(".svg"))):
+        buffer = io.BytesIO()
+        with matplotlib.rc_context({"svg.fonttype": "none"}):  # the SVG's text stays text, to edit
+            fig.savefig(buffer, format=fmt, metadata={"Date": None} if fmt == "svg" else None)
+        with STOP.deferred():
+            write_bytes(target, buffer.getvalue(), what="plot")
 
 
 def save_figures(path: Path, figures: dict[str, Any]) -> None:

@@ -35,8 +35,8 @@ and seed:
 
 ``figures.json``: ``per_participant`` (mean and sd over seeds of each figure, and every seed's
 value), ``pooled`` beside it, ``targets`` (issue 11's, judged per participant), ``seeds``,
-``participants`` (the files and their SHA-256) and ``hyperparameters``. Plots: ``profiles.png``
-(Fig. 6b), ``handling_time.png`` (Fig. 6a), ``test.png``.
+``participants`` (the files and their SHA-256) and ``hyperparameters``. Plots: ``fig6b_profiles.png``
+(Fig. 6b), ``fig6a_handling_time.png`` (Fig. 6a), ``test.png``.
 """
 
 from __future__ import annotations
@@ -52,6 +52,7 @@ import numpy as np
 
 from hrc.orchestrator.experiments import (
     Setup,
+    clipped,
     figure,
     headline,
     save_figure,
@@ -113,8 +114,8 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
     for (person, *_), session in zip(sessions, ctx.run_units(units), strict=True):
         per_seed.setdefault(person.name, []).append(session)
     figures = _figures(setup, settings, per_seed)
-    _plot_profiles(out / "profiles.png", per_seed)
-    _plot_times(out / "handling_time.png", figures["per_participant"])
+    _plot_profiles(out / "fig6b_profiles.png", per_seed)
+    _plot_times(out / "fig6a_handling_time.png", figures["per_participant"])
     _plot_test(out / "test.png", figures["per_participant"])
     return figures
 
@@ -530,7 +531,7 @@ def _figures(setup: Setup, settings: Settings, per_seed: dict[str, list[dict[str
         "pooled": pooled,
         "targets": targets,
         "runs": per_seed,
-        "figures": ["profiles.png", "handling_time.png", "test.png"],
+        "figures": ["fig6b_profiles.png", "fig6a_handling_time.png", "test.png"],
     }
 
 
@@ -618,9 +619,11 @@ def _plot_profiles(path: Path, per_seed: dict[str, list[dict[str, Any]]]) -> Non
     table.set_fontsize(8)
     table.scale(1, 2.5)
     ax.set_title(
-        f"Learned handling at the optimal sequence's states, seed {per_seed[names[0]][0]['seed']} (Fig. 6b)"
+        f"Fig. 6b: learned handling at the optimal sequence's states, seed {per_seed[names[0]][0]['seed']}"
     )
-    save_figure(fig, path)
+    save_figure(
+        fig, path, "One seed's learned profile per participant (the first seed); '-': no handling learned"
+    )
 
 
 def _plot_times(path: Path, per_participant: dict[str, Any]) -> None:
@@ -637,12 +640,19 @@ def _plot_times(path: Path, per_participant: dict[str, Any]) -> None:
         (0.2, "exploration_s", "exploring (no cards)"),
     ):
         stats = [pooled(mode, s) for s in STEPS]
-        ax.bar(x + dx, [m for m, _ in stats], 0.4, yerr=[sd for _, sd in stats], capsize=3, label=label)
+        means = [m for m, _ in stats]
+        bars = clipped(means, [sd for _, sd in stats], 0.0, np.inf)
+        ax.bar(x + dx, means, 0.4, yerr=bars, capsize=3, label=label)
     actions = [per_participant[names[0]]["handling_by_step"][s]["actions"] for s in STEPS]
     ax.set_xticks(x, [f"step {i + 2}: {s}\n({actions[i]:.0f} actions)" for i, s in enumerate(STEPS)])
-    ax.set(ylabel="simulated s until a liked handling", title="Time to handle a slipped grasp (Fig. 6a)")
+    ax.set(
+        ylabel="time until a liked handling (simulated s)", title="Fig. 6a: time to handle a slipped grasp"
+    )
     ax.legend(fontsize=8)
-    save_figure(fig, path)
+    save_figure(
+        fig, path, f"n = {len(names)} participants (each the mean over its seeds and trials); "
+        "error bars: ± 1 sd across participants, clipped at 0",
+    )  # fmt: skip
 
 
 def _plot_test(path: Path, per_participant: dict[str, Any]) -> None:
@@ -653,13 +663,21 @@ def _plot_test(path: Path, per_participant: dict[str, Any]) -> None:
         (axes[0], "test_queries_per_situation", "test questions per taught situation", 1.0),
         (axes[1], "match_rate", "match with the file's preference", 0.9),
     ):
+        means = [per_participant[n][key]["mean"] for n in names]
+        high = 1.0 if key == "match_rate" else np.inf
         ax.bar(
             x,
-            [per_participant[n][key]["mean"] for n in names],
-            yerr=[per_participant[n][key]["sd"] or 0.0 for n in names],
+            means,
+            yerr=clipped(means, [per_participant[n][key]["sd"] for n in names], 0.0, high),
             capsize=3,
         )
-        ax.axhline(line, color="k", lw=0.8, ls="--")
+        ax.axhline(line, color="k", lw=0.8, ls="--", label=f"target {line:g}")
         ax.set_xticks(x, names)
-        ax.set(title=label)
-    save_figure(fig, path)
+        ax.set(
+            title=label, ylabel="questions per situation" if high == np.inf else "share of test situations"
+        )
+        ax.legend(fontsize=8)
+    seeds = len(per_participant[names[0]]["match_rate"]["seeds"])
+    save_figure(
+        fig, path, f"n = {seeds} seeds per participant; error bars: ± 1 sd over seeds, clipped to the range"
+    )

@@ -13,7 +13,7 @@ and in the kinematic MuJoCo world, on every participant profile and every seed:
    per phase. The reading of "randomly generated emotions" is :data:`PRETRAIN_READING` (random
    emotions are the *states*; Eq. 1 rewards the action against the prior); the other reading
    (the reaction is random too, whatever the robot did) is run beside it on the same seed and
-   reported, not used. ``pretrain.png``; the states are saved under
+   reported, not used. ``fig5_pretraining.png``; the states are saved under
    ``profiles/pretrained/seed_<S>/``.
 2. **Online, as the paper measures** ("the Q-tables ... are updated in real time"; "trained
    Q-tables were recorded after approximately 15 and 30 minutes"): per participant and seed, the
@@ -24,7 +24,7 @@ and in the kinematic MuJoCo world, on every participant profile and every seed:
    window (0-15 and 15-30 min). The non-adaptive default (every policy ``kind: fixed``: default
    speed, middle drop-off, no delay, the correct part) runs the same 30 minutes on the same person
    and seed. The high layer's Q-table at the end of the birdhouse during which the clock passes
-   each mark is Fig. 6 (``q_<profile>_<M>min.png``, the first seed's).
+   each mark is Fig. 6 (``fig6_q_<profile>_<M>min.png``, the first seed's).
 3. **A fair test** (beside the online figure): learning frozen and choices greedy; every emotion
    is re-injected as the person's current state (:meth:`EraoParticipant.assume`)
    ``test_handovers_per_emotion`` times, each situation one handover that starts — for ERAO and
@@ -69,6 +69,7 @@ from hrc.files import write_bytes
 from hrc.orchestrator.carry import CarrySection
 from hrc.orchestrator.experiments import (
     Setup,
+    clipped,
     drive,
     figure,
     headline,
@@ -158,7 +159,7 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
     done = ctx.run_units(first, 0.0, 0.25)
     readings: dict[int, dict[str, Any]] = dict(zip(seeds, done[: len(seeds)], strict=True))
     reach = {p.name: r["settings"] for p, r in zip(setup.participants, done[len(seeds) :], strict=True)}
-    _plot_pretrain(out / "pretrain.png", readings[seeds[0]])
+    _plot_pretrain(out / "fig5_pretraining.png", readings[seeds[0]])
 
     # 2-3. Per participant and seed (a job each): ERAO and the default online, then the fair test.
     sessions: dict[str, list[dict[str, Any]]] = {}
@@ -173,7 +174,10 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
         for i, m in enumerate(minutes):  # Fig. 6: the first seed's, as the paper shows one person's
             q = np.array(runs[0]["online"]["erao"]["q_high"][i])
             _plot_q(
-                out / f"q_{person.name}_{m:g}min.png", q, types, f"{person.name}: high layer after {m:g} min"
+                out / f"fig6_q_{person.name}_{m:g}min.png",
+                q,
+                types,
+                f"Fig. 6: {person.name}, high layer after {m:g} min",
             )
     _plot_online(out / "online_negative_rate.png", per_participant, minutes, len(seeds))
     _plot_test(out / "test_negative_rate.png", per_participant, len(seeds))
@@ -197,10 +201,10 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
         "curves": readings[seeds[0]][PRETRAIN_READING],
         "sessions": sessions,
         "figures": [
-            "pretrain.png",
+            "fig5_pretraining.png",
             "online_negative_rate.png",
             "test_negative_rate.png",
-            *(f"q_{p.name}_{m:g}min.png" for p in setup.participants for m in minutes),
+            *(f"fig6_q_{p.name}_{m:g}min.png" for p in setup.participants for m in minutes),
         ],
     }
     return figures
@@ -913,12 +917,6 @@ def _hyperparameters(
     }
 
 
-def _clipped(means: Sequence[float], sds: Sequence[float]) -> np.ndarray:
-    """Error bars of rates, mean ± sd cut at 0 and 1 (a rate has no value outside them)."""
-    m, s = np.asarray(means, float), np.asarray(sds, float)
-    return np.vstack([np.minimum(s, m), np.minimum(s, 1.0 - m)])
-
-
 def _plot_pretrain(path: Path, readings: Mapping[str, Mapping[str, list[float]]]) -> None:
     fig, axes = figure(10, 3.8, 2)
     curves = readings[PRETRAIN_READING]
@@ -938,9 +936,12 @@ def _plot_pretrain(path: Path, readings: Mapping[str, Mapping[str, list[float]]]
             label=f"running average ({other})",
         )
         ax.axhspan(*PAPER_BAND, color="C2", alpha=0.2, label="paper: settles in 0.3-0.4")
-        ax.set(title=f"Pre-training, {title}", xlabel="episode", ylabel="average reward", ylim=(-1.1, 1.1))
+        ax.set(
+            title=f"Fig. 5: pre-training, {title}", xlabel="episode", ylabel="average reward (per handover)",
+            ylim=(-1.1, 1.1),
+        )  # fmt: skip
         ax.legend(loc="lower right", fontsize=7)
-    save_figure(fig, path)
+    save_figure(fig, path, "One seed's curves (the first); the running averages are the paper's measure")
 
 
 def _plot_online(path: Path, per_participant: dict[str, Any], minutes: Sequence[float], seeds: int) -> None:
@@ -963,7 +964,7 @@ def _plot_online(path: Path, per_participant: dict[str, Any], minutes: Sequence[
             x + (k - 1.5) * width,
             means,
             width,
-            yerr=_clipped(means, sds),
+            yerr=clipped(means, sds),
             color=color,
             alpha=1.0 if policy == "erao" else 0.75,
             hatch=hatch,
@@ -976,12 +977,12 @@ def _plot_online(path: Path, per_participant: dict[str, Any], minutes: Sequence[
     )
     ax.set_xticks(x, names)
     ax.set(
-        ylabel="true negative emotions per handover",
+        ylabel="true negative emotions (share of handovers)",
         ylim=(0, 1.05),
-        title=f"Online, learning on (mean ± sd over {seeds} seeds)",
+        title="Online, learning on: negative emotions in each window",
     )
     ax.legend(fontsize=7, ncols=2)
-    save_figure(fig, path)
+    save_figure(fig, path, f"n = {seeds} seeds per bar; error bars: ± 1 sd over seeds, clipped to [0, 1]")
 
 
 def _plot_test(path: Path, per_participant: dict[str, Any], seeds: int) -> None:
@@ -992,16 +993,16 @@ def _plot_test(path: Path, per_participant: dict[str, Any], seeds: int) -> None:
         means = [per_participant[n][f"test_negative_rate_{policy}_mean"] for n in names]
         sds = [per_participant[n][f"test_negative_rate_{policy}_sd"] for n in names]
         ax.bar(
-            x + (k - 0.5) * 0.38, means, 0.38, yerr=_clipped(means, sds), color=color, label=policy, capsize=3
+            x + (k - 0.5) * 0.38, means, 0.38, yerr=clipped(means, sds), color=color, label=policy, capsize=3
         )
     ax.set_xticks(x, names)
     ax.set(
-        ylabel="negative emotions per test handover",
+        ylabel="negative emotions (share of test handovers)",
         ylim=(0, 1.05),
-        title=f"Fair test, from the same settings (mean ± sd over {seeds} seeds)",
+        title="Fair test, from the same settings",
     )
     ax.legend(fontsize=8)
-    save_figure(fig, path)
+    save_figure(fig, path, f"n = {seeds} seeds per bar; error bars: ± 1 sd over seeds, clipped to [0, 1]")
 
 
 def _plot_q(path: Path, q: np.ndarray, types: list[str], title: str) -> None:
@@ -1013,5 +1014,5 @@ def _plot_q(path: Path, q: np.ndarray, types: list[str], title: str) -> None:
     for (i, j), v in np.ndenumerate(q):
         ax.text(j, i, f"{v:.2f}", ha="center", va="center", fontsize=8)
     ax.set(title=title, xlabel="adjustment type", ylabel="emotion")
-    fig.colorbar(image, ax=ax, label="Q")
-    save_figure(fig, path)
+    fig.colorbar(image, ax=ax, label="Q (expected reward)")
+    save_figure(fig, path, "One seed's table (the first), as the paper shows one person's")

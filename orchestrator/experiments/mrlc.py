@@ -51,6 +51,7 @@ import numpy as np
 from hrc.errors import UsageError
 from hrc.orchestrator.experiments import (
     ParticipantFile,
+    clipped,
     copy_state,
     drive,
     figure,
@@ -566,19 +567,35 @@ def _plot_fig9(path: Path, figures: Mapping[str, Any], budgets: Sequence[int]) -
     pooled = figures["success_rate"]
     mean = [pooled[str(b)]["mean"] for b in budgets]
     sd = [pooled[str(b)]["sd"] for b in budgets]
-    ax.errorbar(budgets, mean, yerr=sd, color="C0", marker="o", capsize=3, label="DDQN, s = [m1, m2, m3]")
+    n = pooled[str(budgets[0])]["n"]
+    ax.errorbar(
+        budgets,
+        mean,
+        yerr=clipped(mean, sd),
+        color="C0",
+        marker="o",
+        capsize=3,
+        label="DDQN, s = [m1, m2, m3]",
+    )
     for k, (encoding, other) in enumerate(figures["encodings"].items()):
         cells = [other["success_rate"][str(b)] for b in budgets]
         ax.errorbar(
-            budgets, [c["mean"] for c in cells], yerr=[c["sd"] for c in cells], color=f"C{k + 2}",
-            marker="s", capsize=3, label=f"DDQN, {encoding} state",
+            budgets, [c["mean"] for c in cells],
+            yerr=clipped([c["mean"] for c in cells], [c["sd"] for c in cells]),
+            color=f"C{k + 2}", marker="s", capsize=3, label=f"DDQN, {encoding} state",
         )  # fmt: skip
-    ax.plot([850, 1000], [PAPER["success_rate_at_850"], PAPER["success_rate_at_1000"]], "k^", label="paper")
+    ax.plot([850, 1000], [PAPER["success_rate_at_850"], PAPER["success_rate_at_1000"]], "k^",
+            label="paper's Fig. 9 / Table 4")  # fmt: skip
     ax.set(
-        xlabel="learning steps", ylabel="test success rate", ylim=(0, 1), title="Fig. 9: success vs learning"
-    )
+        xlabel="learning steps (interactions)",
+        ylabel="test success rate (share of test rounds)",
+        ylim=(0, 1), title="Fig. 9: success vs learning",
+    )  # fmt: skip
     ax.legend(loc="lower right")
-    save_figure(fig, path)
+    save_figure(
+        fig, path, f"n = {n} (participants x seeds) per point; error bars: ± 1 sd, clipped to [0, 1]; "
+        "grey: each participant's mean",
+    )  # fmt: skip
 
 
 def _plot_fig10(path: Path, new_user: Mapping[str, Any]) -> None:
@@ -586,14 +603,17 @@ def _plot_fig10(path: Path, new_user: Mapping[str, Any]) -> None:
     budgets = new_user["budgets"]
     mean = [new_user["pooled"][str(b)]["mean"] for b in budgets]
     sd = [new_user["pooled"][str(b)]["sd"] for b in budgets]
-    ax.errorbar(budgets, mean, yerr=sd, color="C1", marker="o", capsize=3, label="DDQN, new user")
-    ax.plot([800], [PAPER["new_user_success_rate_at_800"]], "k^", label="paper")
+    n = new_user["pooled"][str(budgets[0])]["n"]
+    ax.errorbar(
+        budgets, mean, yerr=clipped(mean, sd), color="C1", marker="o", capsize=3, label="DDQN, new user"
+    )
+    ax.plot([800], [PAPER["new_user_success_rate_at_800"]], "k^", label="paper's Table 5")
     ax.set(
-        xlabel="learning steps with the new user", ylabel="test success rate", ylim=(0, 1),
-        title="Fig. 10: a new user",
+        xlabel="learning steps with the new user (interactions)",
+        ylabel="test success rate (share of test rounds)", ylim=(0, 1), title="Fig. 10: a new user",
     )  # fmt: skip
     ax.legend(loc="lower right")
-    save_figure(fig, path)
+    save_figure(fig, path, f"n = {n} (new users x seeds) per point; error bars: ± 1 sd, clipped to [0, 1]")
 
 
 def _plot_fig11(path: Path, comparison: Mapping[str, Any], budgets: Sequence[int]) -> None:
@@ -602,11 +622,24 @@ def _plot_fig11(path: Path, comparison: Mapping[str, Any], budgets: Sequence[int
     labels = [f"#{u} {b}" for u in (1, 2) for b in budgets]
     for kind, colour in zip(LEARNERS, ("C0", "C3"), strict=True):
         cells = [comparison[kind][f"user_{u}"][str(b)] for u in (1, 2) for b in budgets]
+        means = [c["mean"] for c in cells]
         ax.errorbar(
-            xs, [c["mean"] for c in cells], yerr=[c["sd"] for c in cells], marker="o", capsize=3,
+            xs, means, yerr=clipped(means, [c["sd"] for c in cells]), marker="o", capsize=3,
             color=colour, label=kind,
         )  # fmt: skip
+    ax.plot([xs[-1]], [PAPER["ddqn_accuracy_at_700"]], "C0^", label="paper: DDQN, user #2, 700 steps")
+    ax.plot(
+        [xs[-1]],
+        [PAPER["naive_bayes_accuracy_at_700"]],
+        "C3v",
+        label="paper: naive Bayes, user #2, 700 steps",
+    )
+    n = comparison[LEARNERS[0]]["user_2"][str(budgets[0])]["n"]
     ax.set_xticks(xs, labels)
-    ax.set(xlabel="user and learning steps", ylabel="test accuracy", ylim=(0, 1), title="Fig. 11")
+    ax.set(
+        xlabel="user (#1 then #2) and learning steps",
+        ylabel="test accuracy (share of test rounds)",
+        ylim=(0, 1), title="Fig. 11: DDQN against naive Bayes",
+    )  # fmt: skip
     ax.legend(loc="lower right")
-    save_figure(fig, path)
+    save_figure(fig, path, f"n = {n} (seeds, one pair each) per point; error bars: ± 1 sd, clipped to [0, 1]")

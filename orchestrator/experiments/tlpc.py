@@ -426,13 +426,16 @@ def _plot_curves(path: Path, curves: Mapping[str, Any], runs: Sequence[Mapping[s
         if not xs:
             continue
         ax.plot(xs, ms, marker="o", label=learner)
-        ax.fill_between(xs, ms - sds, ms + sds, alpha=0.15)
+        ax.fill_between(xs, np.clip(ms - sds, 0, 1), np.clip(ms + sds, 0, 1), alpha=0.15)
     switch = next((r["switch_after"] for r in runs if r["switch_after"]), None)
     if switch:
-        ax.axvline(switch + 0.5, color="grey", linestyle="--", label="new ordering")
-    ax.set_xlabel("collaboration")
-    ax.set_ylabel("first fetches accepted")
+        ax.axvline(switch + 0.5, color="grey", linestyle="--", label="the person switches ordering")
+    n = max((p["n"] for points in curves.values() for p in points if p["mean"] is not None), default=0)
+    ax.set_xlabel("collaboration (one assembly)")
+    ax.set_ylabel("first fetches accepted (share per state)")
     ax.set_ylim(-0.05, 1.05)
     ax.legend(loc="center left")
     ax.set_title("Accept rate of the robot's first fetch per state, during learning")
-    save_figure(fig, path)
+    save_figure(
+        fig, path, f"n = {n} runs (participants x seeds) per learner; shaded: ± 1 sd, clipped to [0, 1]"
+    )

@@ -508,15 +508,22 @@ def _plot_fig5(path: Path, over_time: Mapping[str, Any], conditions: tuple[str, 
             ms = np.array([m for m in means if m is not None])
             ss = np.array([s for s, m in zip(entry[verdict]["sd"], means, strict=True) if m is not None])
             if xs:
-                ax.plot(xs, ms, color=colour, label=f"{verdict} ({entry[verdict]['actions']})")
-                ax.fill_between(xs, ms - ss, ms + ss, color=colour, alpha=0.12)
-        for key in ("hesitate_s", "gaze_s", "point_s"):
+                ax.plot(xs, ms, color=colour, label=f"{verdict} (n = {entry[verdict]['actions']} actions)")
+                ax.fill_between(
+                    xs, np.clip(ms - ss, -100, 100), np.clip(ms + ss, -100, 100), color=colour, alpha=0.12
+                )
+        for key, style in (("hesitate_s", ":"), ("gaze_s", "-."), ("point_s", "--")):
             if entry.get(key) is not None and (kind != "mechanical" or key == "point_s"):
-                ax.axvline(entry[key], color="grey", linestyle="--", linewidth=0.8)
+                label = f"{key.removesuffix('_s')} starts (mean)"
+                ax.axvline(entry[key], color="grey", linestyle=style, linewidth=0.8, label=label)
         ax.axhline(0.0, color="black", linewidth=0.5)
-        ax.legend(loc="lower right", fontsize=8)
-    axes[0].set_ylabel("joystick")
-    save_figure(fig, path)
+        ax.legend(loc="lower right", fontsize=7)
+    axes[0].set_ylabel("joystick feedback (-100 to 100)")
+    save_figure(
+        fig,
+        path,
+        f"Fig. 5. Shaded: ± 1 sd over the actions, clipped to the joystick's range; bins of {BIN_S:g} s",
+    )
 
 
 def _plot_accuracy(path: Path, by_epoch: Mapping[str, Any]) -> None:
@@ -526,9 +533,13 @@ def _plot_accuracy(path: Path, by_epoch: Mapping[str, Any]) -> None:
         ms = np.array([p["mean"] for p in points])
         ss = np.array([p["sd"] for p in points])
         ax.plot(xs, ms, marker="o", label=condition)
-        ax.fill_between(xs, ms - ss, ms + ss, alpha=0.12)
-    ax.set_xlabel("epoch")
-    ax.set_ylabel("greedy accuracy (by the teacher's sequence)")
+        ax.fill_between(xs, np.clip(ms - ss, 0, 1), np.clip(ms + ss, 0, 1), alpha=0.12)
+    n = next(iter(by_epoch.values()))[0]["n"] if by_epoch else 0
+    ax.set_xlabel("epoch (one pass of the task)")
+    ax.set_ylabel("greedy accuracy (share of the teacher's sequence)")
     ax.set_ylim(-0.05, 1.05)
+    ax.set_title("Accuracy by epoch (the measure behind Table II's epochs to the highest accuracy)")
     ax.legend(loc="lower right")
-    save_figure(fig, path)
+    save_figure(
+        fig, path, f"n = {n} sessions (teachers x seeds) per condition; shaded: ± 1 sd, clipped to [0, 1]"
+    )
