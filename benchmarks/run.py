@@ -50,6 +50,7 @@ BENCHMARKS: dict[str, Measure] = {
     "video": _lazy("video"),
     "xml_reader": _lazy("xml_reader"),
     "experiment_round": _lazy("experiment_round"),
+    "experiment_units": _lazy("experiment_units"),
 }
 
 

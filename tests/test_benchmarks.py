@@ -54,6 +54,12 @@ FIGURES = [
     "experiment_round_ticks",
     "experiment_tick_ms",
     "experiment_round_world_share",
+    "unit_wall_s_erao_pretrain",
+    *(
+        f"{figure}_{name}"
+        for name in ("erao", "eirl", "mrlc", "tlpc", "transparency")
+        for figure in ("unit_wall_s", "units_per_participant", "sweep_1000_participants_core_h")
+    ),
 ]
 
 

@@ -3,7 +3,9 @@ robot's kinematic and torque limits, and a stop."""
 
 from __future__ import annotations
 
+import dataclasses
 import time
+from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -43,6 +45,9 @@ class Plan:
     ik_ms: float
     trajectory_ms: float
     dynamics_ms: float
+    #: The same plan as one made before from the same arguments, taken from the planner's cache
+    #: (its times are then 0: nothing was computed).
+    cached: bool = False
 
     @property
     def duration(self) -> float:
@@ -84,10 +89,19 @@ class MotionPlanner:
         slowdown: Factor applied to the speed of a plan over the torque limits.
         max_slowdowns: How many times a plan is slowed down before it is refused.
         max_deviation: Largest distance of the tool from the line of :meth:`line`, m.
+        cache_plans: How many plans are kept to be given again for the same arguments (bit for
+            bit): a plan depends on nothing else, so a kept plan is the plan. 0 keeps none; the
+            shared planners of :func:`planner_for` keep :data:`SHARED_CACHE_PLANS`.
     """
 
     def __init__(
-        self, spec: RobotSpec, *, slowdown: float = 0.7, max_slowdowns: int = 3, max_deviation: float = 0.002
+        self,
+        spec: RobotSpec,
+        *,
+        slowdown: float = 0.7,
+        max_slowdowns: int = 3,
+        max_deviation: float = 0.002,
+        cache_plans: int = 0,
     ):
         if not 0.0 < slowdown < 1.0 or max_slowdowns < 0:
             raise ValueError(
@@ -100,6 +114,25 @@ class MotionPlanner:
         self.slowdown = slowdown
         self.max_slowdowns = max_slowdowns
         self.max_deviation = max_deviation
+        self.cache_plans = cache_plans
+        self._cache: OrderedDict[tuple[object, ...], Plan] = OrderedDict()
+
+    def _cached(self, key: tuple[object, ...], make: Callable[[], Plan]) -> Plan:
+        """The plan of ``key`` made before (a plan depends only on its arguments, compared bit
+        for bit), else ``make()``, kept among the last ``cache_plans`` (0: none kept). An episode
+        that starts where the last one did plans the same motions again: this is where a repeated
+        experiment's planning time goes."""
+        if self.cache_plans <= 0:
+            return make()
+        plan = self._cache.get(key)
+        if plan is not None:
+            self._cache.move_to_end(key)
+            return dataclasses.replace(plan, ik_ms=0.0, trajectory_ms=0.0, dynamics_ms=0.0, cached=True)
+        plan = make()  # a refused plan raises here, and is planned again next time
+        self._cache[key] = plan
+        if len(self._cache) > self.cache_plans:
+            self._cache.popitem(last=False)
+        return plan
 
     def to_joints(self, q0: npt.ArrayLike, q_goal: npt.ArrayLike, speed: float = 1.0) -> Plan:
         """A joint motion from rest at ``q0`` to rest at ``q_goal``.
@@ -108,7 +141,10 @@ class MotionPlanner:
             JointLimitViolation: ``q_goal`` is outside the position limits (reason ``unreachable``).
             TorqueLimit: Over the torque limits even slowed down (reason ``torque_limit``).
         """
-        return self._plan(lambda s: self._joint_motion(q0, q_goal, s), speed, 0.0, 0.0, 0.0)
+        key = ("joints", _bits(q0), _bits(q_goal), float(speed))
+        return self._cached(
+            key, lambda: self._plan(lambda s: self._joint_motion(q0, q_goal, s), speed, 0.0, 0.0, 0.0)
+        )
 
     def to_pose(
         self,
@@ -124,6 +160,17 @@ class MotionPlanner:
             Unreachable: IK failed (reason ``unreachable``).
             TorqueLimit: Over the torque limits even slowed down (reason ``torque_limit``).
         """
+        key = ("pose", _bits(q0), _bits(pos), _bits(rot), float(speed), _bits(posture))
+        return self._cached(key, lambda: self._to_pose(q0, pos, rot, speed, posture))
+
+    def _to_pose(
+        self,
+        q0: npt.ArrayLike,
+        pos: npt.ArrayLike,
+        rot: npt.ArrayLike,
+        speed: float,
+        posture: npt.ArrayLike | None,
+    ) -> Plan:
         check_speed(speed)
         start = time.perf_counter()
         result = self.ik.solve(pos, rot, q0, posture=posture)
@@ -142,6 +189,10 @@ class MotionPlanner:
             PlanningError: The tool cannot be kept within ``max_deviation`` of the line.
             TorqueLimit: Over the torque limits even slowed down.
         """
+        key = ("line", _bits(q0), _bits(pos), _bits(rot), float(speed))
+        return self._cached(key, lambda: self._line(q0, pos, rot, speed))
+
+    def _line(self, q0: npt.ArrayLike, pos: npt.ArrayLike, rot: npt.ArrayLike | None, speed: float) -> Plan:
         check_speed(speed)
         start = time.perf_counter()
         path = line_path(self.ik, q0, pos, rot, self.max_deviation)
@@ -198,6 +249,17 @@ class MotionPlanner:
         raise TorqueLimit(report.joint, report.torque, limit, speed)
 
 
+def _bits(value: npt.ArrayLike | None) -> object:
+    """An argument as a cache key: an array's shape and bytes (equal keys: equal bits)."""
+    if value is None:
+        return None
+    array = np.ascontiguousarray(value, dtype=float)
+    return (array.shape, array.tobytes())
+
+
+#: How many plans a shared planner (:func:`planner_for`) keeps.
+SHARED_CACHE_PLANS = 256
+
 _PLANNERS: dict[tuple[object, ...], MotionPlanner] = {}
 
 
@@ -210,5 +272,5 @@ def planner_for(spec: RobotSpec) -> MotionPlanner:
     key = spec.identity()
     planner = _PLANNERS.get(key)
     if planner is None:
-        planner = _PLANNERS[key] = MotionPlanner(spec)
+        planner = _PLANNERS[key] = MotionPlanner(spec, cache_plans=SHARED_CACHE_PLANS)
     return planner
