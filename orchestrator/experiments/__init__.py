@@ -1,13 +1,16 @@
 """Paper experiments run headless:
-``hrc experiment NAME --out DIR [--quick] [--seed S] [--seeds N] [--participants FILE...]``.
+``hrc experiment NAME --out DIR [--quick] [--seed S] [--seeds N] [--participants FILE...] [--ray [ADDRESS]]``
+or ``hrc experiment NAME --resume DIR``.
 
 Each experiment is a module with
 
 - ``MODEL``: the participant model its profiles must have (``model: erao``);
 - ``PROFILES``: the shipped profiles it runs on when no ``--participants`` are given;
 - ``SEEDS``: how many seeds it runs by default, ``{"quick": n, "full": m}``;
-- ``run(out, setup, progress) -> dict``: writes ``figures.json`` and its PNG plots into ``out``
-  and returns the figures (``setup`` is a :class:`Setup`: the seeds and the participant files);
+- ``run(ctx) -> dict``: declares its units and merges their results into its figures and plots
+  (``ctx`` is the :class:`~hrc.orchestrator.experiments.units.ExperimentRun`: its ``setup``, the
+  seeds and participant files, its folder ``out``, and ``run_units``, which runs units and keeps
+  each one's result as it ends); the runner adds what every ``figures.json`` has and writes it;
 - ``summary(figures) -> list[str]``: the lines ``hrc experiment`` prints after it (the command
   line knows no experiment's figures).
 
@@ -18,15 +21,16 @@ They are imported only when run (they need matplotlib)::
                              participants=["my_person.yaml"])
     print("\n".join(summary("erao", figures)))
 
-Every experiment's ``figures.json`` has, at the top level, ``seeds`` (the list of seeds run),
-``participants`` (:meth:`Setup.provenance`: each profile's name, file and SHA-256) and
-``hyperparameters`` (every setting of the protocol and of its learners).
+Every experiment's ``figures.json`` has, at the top level, ``experiment``, ``mode``, ``seeds`` (the
+list of seeds run), ``participants`` (:meth:`Setup.provenance`: each profile's name, file and
+SHA-256), ``hyperparameters`` (every setting of the protocol and of its learners), ``wall_time_s``
+and ``runner`` (where the units ran, how many, how many resumed, their wall times).
 
-Under ``hrc experiment``, SIGINT, SIGTERM and SIGHUP stop the experiment: the run in progress
-halts its tree, closes its episode and saves its profile, then ``Runner.run`` raises
-:class:`~hrc.orchestrator.stopping.Stopped` (a ``BaseException``, like ``KeyboardInterrupt``)
-instead of returning, and the command exits 130, 143 or 129. An experiment never catches it: it
-never reaches code that would take the stopped run for a finished one.
+Under ``hrc experiment``, SIGINT, SIGTERM and SIGHUP stop the experiment: the units in progress
+halt their trees and close their episodes, then :class:`~hrc.orchestrator.stopping.Stopped` (a
+``BaseException``, like ``KeyboardInterrupt``) ends the experiment, and the command exits 130, 143
+or 129; every unit finished by then is kept in ``out/units`` for ``--resume``. An experiment never
+catches it: it never reaches code that would take the stopped run for a finished one.
 """
 
 from __future__ import annotations

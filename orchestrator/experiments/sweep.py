@@ -49,7 +49,7 @@ from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.stopping import STOP
 from hrc.orchestrator.treefile import load_tree
 from hrc.orchestrator.validation import blackboard_keys
-from hrc.orchestrator.world import MemoryWorld, open_world
+from hrc.orchestrator.world import MemoryWorld, World, open_world
 from hrc.policies.registry import policy_kinds
 
 #: The most grid points a sweep runs (the product of its --set lists).
@@ -139,6 +139,7 @@ def sweep_unit(
         tree_file, blackboard_keys=[k for k in point if k != "period" and not k.startswith("policy.")]
     )
     tree, blackboard, period = apply_point(tree, point)
+    world: World
     if tree.scene is None:
         world = MemoryWorld(period or 0.02)
     elif period is None:
@@ -233,12 +234,8 @@ def run_sweep(
         }
     )
     tree_path = str(Path(tree.file).resolve()) if Path(tree.file).exists() else tree_file
-    cells = [
-        (i, point, person, s)
-        for i, point in enumerate(points)
-        for person in (people or [None])
-        for s in setup.seeds
-    ]
+    who: list[ParticipantFile | None] = list(people) or [None]  # None: the tree's own participant
+    cells = [(i, point, person, s) for i, point in enumerate(points) for person in who for s in setup.seeds]
     units = [
         Unit(
             _key(i, person, s),

@@ -10,7 +10,7 @@ import ruckig
 from .exceptions import PlanningError
 from .joint_path import CubicJointPath
 from .robot_spec import Limits
-from .trajectory import Trajectory, check_speed, evaluate_phases
+from .trajectory import Trajectory, check_speed, evaluate_phases, phases_of
 
 #: Time step of the limit check, s.
 CHECK_DT = 0.001
@@ -39,6 +39,9 @@ class PathMotion(Trajectory):
         self.path = path
         self._timing = timing
         self.duration = float(timing.duration)
+        profile = timing.profiles[0][0]
+        plain = profile.brake.duration == 0.0 and profile.accel.duration == 0.0
+        self._phases = phases_of(profile) if plain else None  # read once (a profile read copies)
 
     @property
     def q_end(self) -> np.ndarray:
@@ -47,9 +50,8 @@ class PathMotion(Trajectory):
     def timing(self, times: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """s, sd and sdd at ``times`` (clamped to [0, duration])."""
         ts = np.clip(np.asarray(times, dtype=float), 0.0, self.duration)
-        profile = self._timing.profiles[0][0]
-        if profile.brake.duration == 0.0 and profile.accel.duration == 0.0:
-            s, sd, sdd = evaluate_phases(profile, ts)
+        if self._phases is not None:
+            s, sd, sdd = evaluate_phases(self._phases, ts)
         else:  # a profile with a pre-phase: ruckig's own evaluation, one time at a time
             at_time = self._timing.at_time
             states = np.array([at_time(t) for t in ts.tolist()])[:, :, 0]

@@ -74,6 +74,7 @@ class JointMotion(Trajectory):
         self.dof = int(trajectory.degrees_of_freedom)
         self._q_end = np.array(q_end, dtype=float)
         self._q_end.setflags(write=False)
+        self._phases: list[Phases] | None = None  # each joint's, when no profile has a pre-phase
 
     @property
     def q_end(self) -> np.ndarray:
@@ -87,11 +88,14 @@ class JointMotion(Trajectory):
 
     def sample_many(self, times: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         ts = np.clip(np.asarray(times, dtype=float), 0.0, self.duration)
-        profiles = self._trajectory.profiles[0]
-        if all(p.brake.duration == 0.0 and p.accel.duration == 0.0 for p in profiles):
+        if self._phases is None:  # read once: the trajectory does not change
+            profiles = self._trajectory.profiles[0]
+            plain = all(p.brake.duration == 0.0 and p.accel.duration == 0.0 for p in profiles)
+            self._phases = [phases_of(p) for p in profiles] if plain else []
+        if self._phases:
             out = np.empty((len(ts), 3, self.dof))
-            for j, profile in enumerate(profiles):  # each joint's phases, at all times at once
-                out[:, 0, j], out[:, 1, j], out[:, 2, j] = evaluate_phases(profile, ts)
+            for j, phases in enumerate(self._phases):  # each joint's phases, at all times at once
+                out[:, 0, j], out[:, 1, j], out[:, 2, j] = evaluate_phases(phases, ts)
         else:  # a profile with a pre-phase (a brake from a moving state): ruckig's own evaluation
             at_time = self._trajectory.at_time
             out = np.array([at_time(t) for t in ts.tolist()])  # (n, 3, dof)
@@ -101,17 +105,30 @@ class JointMotion(Trajectory):
         return out[:, 0], out[:, 1], out[:, 2]
 
 
-def evaluate_phases(profile: ruckig.Profile, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Evaluate ruckig's seven constant-jerk phases at many times at once (vectorised).
+Phases = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def phases_of(profile: ruckig.Profile) -> Phases:
+    """A ruckig profile's phases as arrays, read once (each read of a profile's list crosses into
+    C++ and copies it): the phases' start times (and the end), and each phase's j, a, v and p."""
+    edges = np.concatenate([[0.0], np.cumsum(profile.t)])
+    return edges, np.asarray(profile.j), np.asarray(profile.a), np.asarray(profile.v), np.asarray(profile.p)
+
+
+def evaluate_phases(
+    profile: ruckig.Profile | Phases, ts: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Evaluate ruckig's seven constant-jerk phases at many times at once (vectorised); the
+    profile itself or its :func:`phases_of`.
 
     Each phase k starts at (p[k], v[k], a[k]) and has jerk j[k] for t[k] seconds, so within it
     s = p + v dt + a dt^2/2 + j dt^3/6 — the same polynomial ruckig's ``at_time`` evaluates.
     """
-    edges = np.concatenate([[0.0], np.cumsum(profile.t)])
-    k = np.clip(np.searchsorted(edges, ts, side="right") - 1, 0, len(profile.t) - 1)
+    edges, jerk, acc, vel, pos = profile if isinstance(profile, tuple) else phases_of(profile)
+    k = np.clip(np.searchsorted(edges, ts, side="right") - 1, 0, len(edges) - 2)
     dt = ts - edges[k]
-    j, a = np.asarray(profile.j)[k], np.asarray(profile.a)[k]
-    v, p = np.asarray(profile.v)[k], np.asarray(profile.p)[k]
+    j, a = jerk[k], acc[k]
+    v, p = vel[k], pos[k]
     return p + dt * (v + dt * (a / 2 + dt * j / 6)), v + dt * (a + dt * j / 2), a + dt * j
 
 
