@@ -617,7 +617,7 @@ def _plot_fig10(path: Path, new_user: Mapping[str, Any]) -> None:
 
 
 def _plot_fig11(path: Path, comparison: Mapping[str, Any], budgets: Sequence[int]) -> None:
-    fig, ax = figure(7, 4)
+    fig, ax = figure(9, 4)
     xs = list(range(2 * len(budgets)))
     labels = [f"#{u} {b}" for u in (1, 2) for b in budgets]
     for kind, colour in zip(LEARNERS, ("C0", "C3"), strict=True):
@@ -641,5 +641,5 @@ def _plot_fig11(path: Path, comparison: Mapping[str, Any], budgets: Sequence[int
         ylabel="test accuracy (share of test rounds)",
         ylim=(0, 1), title="Fig. 11: DDQN against naive Bayes",
     )  # fmt: skip
-    ax.legend(loc="lower right")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)  # beside: the bars reach 0 and 1
     save_figure(fig, path, f"n = {n} (seeds, one pair each) per point; error bars: ± 1 sd, clipped to [0, 1]")
