@@ -91,5 +91,7 @@ def test_figures_over_seeds_keep_each_seeds_value():
 
 
 def test_error_bars_of_a_rate_stay_within_0_and_1():
-    bars = erao._clipped([0.05, 0.9, 0.5], [0.2, 0.3, 0.1])
+    from hrc.orchestrator.experiments import clipped  # every experiment's error bars
+
+    bars = clipped([0.05, 0.9, 0.5], [0.2, 0.3, 0.1])
     assert bars.tolist() == [[0.05, 0.3, 0.1], [0.2, pytest.approx(0.1), 0.1]]
