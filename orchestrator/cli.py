@@ -47,10 +47,10 @@ from hrc.errors import (
     printable,
     shown,
 )
-from hrc.files import close_stream, open_stream, writable_target, write_text
+from hrc.files import close_stream, open_stream, read_bytes, writable_target, write_text
 from hrc.policies.registry import policy_kinds, problems
 from hrc.policies.store import PolicyStateError
-from hrc.source import load_yaml_text
+from hrc.source import MAX_FILE_BYTES, load_yaml_text
 
 from . import __version__
 from .experiments import EXPERIMENTS
@@ -455,6 +455,13 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     out = Path(args.resume if resume else args.out)
     grid = _parse_grid(args.set)
     if resume:
+        given = [
+            flag for flag, value in (("--set", args.set), ("--participants", args.participants)) if value
+        ]
+        if given:
+            raise UsageError(
+                f"--resume takes the sweep's own settings from its folder; leave out {', '.join(given)}"
+            )
         if not out.is_dir():
             raise UsageError(f"--resume {shown(out)}: no such folder")
         record = out / "units" / "run.json"
@@ -463,7 +470,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
                 f"--resume {shown(out)}: no sweep to go on with there ({shown(record)} is missing)"
             )
         try:
-            asked = json.loads(record.read_text())
+            asked = json.loads(read_bytes(record, MAX_FILE_BYTES, "run record"))
             tree, grid = asked["tree"], asked["grid"]
             seeds, seed, episodes = len(asked["seeds"]), asked["seed"], asked["episodes"]
             physics, limit = asked["physics"], asked["time_limit_s"]

@@ -110,3 +110,7 @@ def test_a_resumed_sweep_runs_only_its_missing_units_and_gives_the_same_tables(c
     assert [{k: v for k, v in r.items() if k != "wall_time_s"} for r in after] == strip
     figures = json.loads((out / "summary.json").read_text())
     assert figures["runner"]["resumed"] == 3 and figures["runner"]["ran"] == 1
+    code, _, err = hrc(capsys, "sweep", "assembly_demo", "--resume", str(out), "--set", "period=0.5")
+    assert code == 2 and "leave out --set" in err
+    code, _, err = hrc(capsys, "sweep", "assembly_demo", "--resume", str(tmp_path / "none"))
+    assert code == 2 and "no such folder" in err
