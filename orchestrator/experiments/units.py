@@ -284,8 +284,9 @@ class Local:
 
 
 class Ray:
-    """Ray tasks, one CPU each, on the cluster at ``address`` (``None``: a Ray started here for
-    the run; ``auto``: the cluster this machine's ``ray start`` joined). Needs ``pip install
+    """Ray tasks, one CPU each, on the cluster at ``address`` (``None``: the Ray this machine
+    runs, else one started here for the run; ``auto``: the cluster this machine's ``ray start``
+    joined). Needs ``pip install
     'hrc-orchestrator[ray]'``; every node needs the same hrc and, for the experiments whose
     units write beside their results (ERAO, eIRL: policy tables and event logs), the same folder
     (a shared file system)."""
