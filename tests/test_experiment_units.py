@@ -40,7 +40,7 @@ def run(ctx):
         for p in ctx.setup.participants
         for s in ctx.setup.seeds
     ]
-    return {"values": [r["value"] for r in ctx.run_units(units)]}
+    return {"hyperparameters": {}, "values": [r["value"] for r in ctx.run_units(units)]}
 
 
 def summary(figures):

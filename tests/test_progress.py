@@ -114,7 +114,7 @@ SEEDS = {"quick": 1, "full": 1}
 def run(ctx):
     for k in range(4):
         ctx.progress(f"stage {k}", k / 3)
-    return {}
+    return {"hyperparameters": {}}
 
 
 def summary(figures):

@@ -225,7 +225,7 @@ def run(ctx):
     for k in range(2):
         result = Runner(tree, world=MemoryWorld(), time_limit_s=1e9, log=sys.stdout).run(3, k)
         print("the experiment went on after a stopped run", result.stopped_by, flush=True)
-    return {}
+    return {"hyperparameters": {}}
 
 
 def summary(figures):
@@ -291,7 +291,7 @@ def forever(path):
 
 def run(ctx):
     ctx.run_units([Unit("a", forever, (sys.argv[1],)), Unit("b", forever, (sys.argv[1],))])
-    return {}
+    return {"hyperparameters": {}}
 
 
 def summary(figures):
@@ -343,7 +343,8 @@ def second(path, block):
 def run(ctx):
     [a] = ctx.run_units([Unit("first", first, (4,), "cautious", 0)], 0.0, 0.5)
     [b] = ctx.run_units([Unit("second", second, (sys.argv[1], str(ctx.out / "block")))], 0.5, 1.0)
-    return {"q_sum": float(a["q"].sum()), "pair": list(a["pair"]), "q_dtype": str(a["q"].dtype), **b}
+    q = {"q_sum": float(a["q"].sum()), "q_dtype": str(a["q"].dtype)}
+    return {"hyperparameters": {}, **q, "pair": list(a["pair"]), **b}
 
 
 def summary(figures):

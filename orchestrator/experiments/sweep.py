@@ -269,7 +269,13 @@ def run_sweep(
     _write_lines(out / "units.jsonl", rows)
     _write_table(out / "summary.csv", summary, [*grid])
     figures = ctx.finish(
-        {"tree": tree.name, "grid": dict(grid), "points": summary}, time.perf_counter() - wall_start
+        {
+            "tree": tree.name,
+            "grid": dict(grid),
+            "hyperparameters": {"episodes": episodes, "physics": physics, "time_limit_s": time_limit_s},
+            "points": summary,
+        },
+        time.perf_counter() - wall_start,
     )
     with STOP.deferred():
         write_json_atomic(out / "summary.json", figures)

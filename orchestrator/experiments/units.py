@@ -535,6 +535,8 @@ class ExperimentRun:
     def finish(self, figures: dict[str, Any], wall_s: float) -> dict[str, Any]:
         """The experiment's figures with what every experiment's have: the experiment, the mode,
         the seeds, the participants (their files' SHA-256), the wall time and the runner's tally."""
+        if "hyperparameters" not in figures:  # only the experiment knows its learners' settings
+            raise ValueError(f"{self.name}: an experiment's figures must record its 'hyperparameters'")
         setup = self.setup
         return {
             "experiment": self.name,
