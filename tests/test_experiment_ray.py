@@ -23,22 +23,32 @@ HEAD, NODE, PORT = "127.0.0.2", "127.0.0.3", 6391  # loopback addresses: Ray kee
 TINY = {"epochs": 6, "period_s": 0.05, "horizon_s": 16.0}  # as tests/test_experiment_transparency.py
 
 
+#: Ray turns token authentication on when it finds ~/.ray/auth_token (which a local ray.init
+#: writes) and then refuses a node that joins without it: the test cluster runs without, all of it.
+ENV = {"RAY_USAGE_STATS_ENABLED": "0", "RAY_AUTH_MODE": "disabled"}
+
+
 def _ray(*args: str) -> None:
     command = Path(sys.executable).with_name("ray")
     exe = str(command) if command.exists() else shutil.which("ray") or "ray"
-    env = {**os.environ, "RAY_USAGE_STATS_ENABLED": "0"}
-    subprocess.run([exe, *args], check=True, timeout=120, env=env, capture_output=True)
+    done = subprocess.run(
+        [exe, *args], timeout=120, env={**os.environ, **ENV}, capture_output=True, text=True
+    )
+    assert done.returncode == 0, f"ray {' '.join(args)}: {done.stderr[-2000:]}"
 
 
 @pytest.fixture(scope="module")
 def cluster():
-    _ray("start", "--head", f"--node-ip-address={HEAD}", f"--port={PORT}", "--num-cpus=1",
-         "--include-dashboard=false", "--disable-usage-stats")  # fmt: skip
-    try:
-        _ray("start", f"--address={HEAD}:{PORT}", f"--node-ip-address={NODE}", "--num-cpus=1")
-        yield f"{HEAD}:{PORT}"
-    finally:
-        _ray("stop", "--force")
+    with pytest.MonkeyPatch.context() as patch:
+        for key, value in ENV.items():  # the driver, this process, too
+            patch.setenv(key, value)
+        _ray("start", "--head", f"--node-ip-address={HEAD}", f"--port={PORT}", "--num-cpus=1",
+             "--include-dashboard=false", "--disable-usage-stats")  # fmt: skip
+        try:
+            _ray("start", f"--address={HEAD}:{PORT}", f"--node-ip-address={NODE}", "--num-cpus=1")
+            yield f"{HEAD}:{PORT}"
+        finally:
+            _ray("stop", "--force")
 
 
 def test_a_quick_experiment_on_a_two_node_cluster_gives_the_local_runs_figures(cluster, tmp_path):
