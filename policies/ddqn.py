@@ -340,21 +340,51 @@ class Ddqn(Policy):
         self.stored += 1
 
 
-def feedback_reward(sentiment: float | None, reward: float = 10.0) -> float:
-    """Eq. 2: +reward when the feedback's sentiment is above 0.5 or there is none, -reward otherwise.
+def without_memory(state: Mapping[str, Any]) -> dict[str, Any]:
+    """A copy of a ddqn ``state`` with its replay memory emptied (networks, optimiser and step
+    counts kept): Algorithm 1 initialises the memory M and loads θ when it starts, which is how
+    MRLC meets a new user (see :mod:`hrc.orchestrator.experiments.mrlc`).
+
+    >>> s = {"options": ["a"], "stored": 7, "memory_r": np.ones(3), "learn_steps": 7}
+    >>> out = without_memory(s)
+    >>> out["stored"], out["memory_r"].tolist(), out["learn_steps"], s["stored"]
+    (0, [0.0, 0.0, 0.0], 7, 7)
+    """
+    out = dict(state)
+    for key, value in state.items():
+        if key.startswith("memory_"):
+            out[key] = np.zeros_like(np.asarray(value))
+    out["stored"] = 0
+    return out
+
+
+def feedback_reward(sentiment: float | None, reward: float = 10.0, neutral: str = "positive") -> float:
+    """Eq. 2: +reward when the feedback's sentiment is above 0.5 or there is none, -reward when it
+    is below; ``neutral`` says what a sentiment of exactly 0.5 is.
 
     The printed Eq. 2 shows 10 in both cases; the text says the behaviour is judged correct when
     the evaluation is positive and the robot is "rewarded or penalised", so the second case is
-    read as -10. A sentiment of exactly 0.5 (a sentence the analyser finds neutral, such as "not
-    that" or "that's it" for VADER) is feedback that is not positive — the text: "judged as
-    positive feedback when the result is higher than 0.5" — so it is -reward; only silence is
-    "tacit approval".
+    read as -10. Eq. 2 has "> 0.5" and "< 0.5" and leaves exactly 0.5 open. Fig. 7 (c) quotes the
+    feedback "That is it", which "NLP evaluates [...] to be positive"; the shipped analyser, VADER,
+    scores it exactly 0.5 (it has no sentiment word), so the paper's reading of such a sentence is
+    positive: ``neutral="positive"`` (the default since issue 26). ``neutral="negative"`` is the
+    reading of "higher than 0.5" alone, kept as the ablation.
 
     >>> feedback_reward(0.9), feedback_reward(None), feedback_reward(0.1), feedback_reward(0.5)
-    (10.0, 10.0, -10.0, -10.0)
+    (10.0, 10.0, -10.0, 10.0)
+    >>> feedback_reward(0.5, neutral="negative")
+    -10.0
     """
     if sentiment is None:
         return float(reward)  # Eq. 2: "or nonexistent"
     if not isinstance(sentiment, int | float) or not 0.0 <= sentiment <= 1.0:
         raise PolicyError(f"a feedback sentiment must be a number in [0, 1] or None, got {sentiment!r}")
-    return float(reward) if sentiment > 0.5 else -float(reward)  # Eq. 2: "higher than 0.5"
+    if neutral not in NEUTRAL_READINGS:
+        raise PolicyError(f"Eq. 2's neutral reading: one of {NEUTRAL_READINGS}, not {neutral!r}")
+    if sentiment == 0.5:  # Eq. 2 is silent; Fig. 7's "That is it" (0.5 for VADER) is positive
+        return float(reward) if neutral == "positive" else -float(reward)
+    return float(reward) if sentiment > 0.5 else -float(reward)  # Eq. 2: "> 0.5" / "< 0.5"
+
+
+#: What Eq. 2 makes of a sentiment of exactly 0.5: ``positive`` (Fig. 7) or ``negative``.
+NEUTRAL_READINGS = ("positive", "negative")

@@ -123,6 +123,30 @@ class NaiveBayes(Policy):
             counts.append(table)
         self.prior, self.counts = prior, counts
 
+    def fit(self, examples: Sequence[tuple[Mapping[str, Any], str]], options: Sequence[str]) -> None:
+        """Count labelled ``examples`` — (observation, intention) pairs, e.g. the questionnaire's
+        answers (MRLC Sec. 4.3.1, Table 3) — into the tables, from empty: Eq. 6's P(w_j) and
+        P(x_k | w_j) are their frequencies (with the smoothing).
+
+        >>> nb = NaiveBayes(np.random.default_rng(0), frozen=True)
+        >>> give, stop = {"speech": 4, "body": 2, "hand": 1}, {"speech": 1, "body": 1, "hand": 3}
+        >>> answers = [(give, "give"), (stop, "stop")]
+        >>> nb.fit(answers, ["stop", "give"])
+        >>> nb.act({"speech": 4, "body": 2, "hand": 0}, ["stop", "give"]).option
+        'give'
+        """
+        self.options = ()
+        self._tables(options)
+        for observation, intention in examples:
+            if intention not in self.options:
+                raise PolicyError(
+                    f"naive_bayes: an example names {intention!r}, not one of {list(self.options)}"
+                )
+            j = self.options.index(intention)
+            self.prior[j] += 1
+            for k, v in enumerate(self._values(observation)):
+                self.counts[k][v, j] += 1
+
     def _tables(self, options: Sequence[str]) -> None:
         if not first_options(self.kind, self.options, options, "intentions"):
             return

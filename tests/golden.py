@@ -25,7 +25,10 @@ MACHINE_KEYS = ("wall_time_s", "runner", "figures")
 def normalised(figures: dict[str, Any]) -> dict[str, Any]:
     """``figures`` without what depends on the machine, the folder or the clock."""
     out = {k: v for k, v in figures.items() if k not in MACHINE_KEYS}
-    out["participants"] = [{k: v for k, v in p.items() if k != "file"} for p in figures["participants"]]
+    out["participants"] = [
+        {k: v for k, v in p.items() if k != "file" and not (k == "calibration" and v == [])}
+        for p in figures["participants"]
+    ]  # a profile's departures from its model's calibration (issue 26) are compared when there are any
     return out
 
 

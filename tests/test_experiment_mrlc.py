@@ -23,6 +23,10 @@ TINY = {
     "dynamic_tests": 1,
     "other_encodings": ("one_hot",),
     "period_s": 0.1,
+    "new_user_memory": "emptied",
+    "memory_ablation": "kept",
+    "naive_bayes_fit": "questionnaire",
+    "naive_bayes_ablation": ("online", "questionnaire_others"),
 }
 
 
@@ -71,6 +75,29 @@ def test_learning_snapshots_at_exactly_the_budgets():
     assert learned["steps"] >= 12  # the tower in progress at step 12 is finished
     assert [learned["snapshots"][b]["learn_steps"] for b in (5, 12)] == [5, 12]
     assert [learned["snapshots"][b]["stored"] for b in (5, 12)] == [5, 12]
+
+
+def test_the_papers_silent_choices_and_their_ablations_are_both_run(tiny_run):
+    """Issue 26: the new user's memory emptied (kept: the ablation), naive Bayes fitted to the
+    questionnaires and tested frozen (online, others' questionnaires: ablations), the Bayes ceiling."""
+    figures = tiny_run[2]
+    assert figures["new_user"]["memory"] == "emptied"
+    assert set(figures["ablations"]["new_user_memory"]) == {"kept"}
+    assert figures["comparison"]["how"] == {"ddqn": "emptied", "naive_bayes": "questionnaire"}
+    assert set(figures["ablations"]["comparison"]) == {
+        "ddqn_kept", "naive_bayes_online", "naive_bayes_questionnaire_others",
+    }  # fmt: skip
+    runs = {
+        (r["kind"], r["how"]): r
+        for r in figures["sessions"]["compare"] + figures["sessions"]["compare_ablation"]
+    }
+    assert runs[("naive_bayes", "questionnaire")]["questionnaires"] == ["mrlc_01", "mrlc_03"]
+    assert runs[("naive_bayes", "questionnaire_others")]["questionnaires"] == []  # the pair is everyone
+    for name in ("mrlc_01", "mrlc_03"):
+        ceiling = figures["per_participant"][name]["bayes_ceiling"]
+        assert ceiling["n"] == 2 and 0.5 < ceiling["mean"] <= 1.0
+    assert figures["bayes_ceiling"]["n"] == 2
+    assert all(p["calibration"] == [] for p in figures["participants"])
 
 
 def test_the_figures_are_the_ones_saved_before_the_runner_changed(tiny_run):

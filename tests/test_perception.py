@@ -10,8 +10,13 @@ import pytest
 
 from hrc.errors import TreeError
 from hrc.orchestrator import load_tree_text
-from hrc.orchestrator.hri.mrlc_participant import MrlcParticipant, read_profile
-from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant, profiles_dir
+from hrc.orchestrator.hri.mrlc_participant import (
+    MrlcParticipant,
+    misread_phrases,
+    read_profile,
+    reads_as_meant,
+)
+from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
 from hrc.orchestrator.hri.perception import keyword_class, sentiment
 from hrc.orchestrator.runner import Runner
 from hrc.orchestrator.world import MemoryWorld
@@ -211,15 +216,38 @@ def test_a_boolean_when_asks_whether_the_situation_value_is_there():
     assert meant == {"stop", "put_aside", "put_on_tower"}
 
 
-def test_how_vader_reads_the_shipped_users_sentences_as_docs_participants_says():
-    from hrc.source import load_yaml_file
+@pytest.mark.parametrize("name", [f"mrlc_{k:02d}" for k in range(1, 11)])
+def test_each_shipped_user_is_read_as_they_mean_when_they_speak(name):
+    """Issue 26: P(+10 | right intention, spoken) >= 0.9 and P(-10 | wrong, spoken) >= 0.9, each
+    sentence of the bank drawn equally often, by the shipped VADER under Eq. 2 (0.5: positive)."""
+    person = open_participant(name)
+    reads = reads_as_meant(person.profile)
+    assert reads["right"] >= 0.9 and reads["wrong"] >= 0.9, reads
+    # The same from the participant's own draws, the sentences it actually says:
+    person.reset(seed=3)
+    said = [person.feedback("stop", "stop") for _ in range(400)] + [person.feedback("stop", "pick_block")]
+    spoken = [s for s in said[:400] if s is not None]
+    assert np.mean([feedback_reward(sentiment(s)) > 0 for s in spoken]) >= 0.9
+    assert person.calibration() == []
 
-    positive, negative = [], []
-    for k in range(1, 11):
-        doc = load_yaml_file(profiles_dir() / f"mrlc_{k:02d}.yaml")
-        positive += [feedback_reward(sentiment(p)) for p in doc["feedback"]["positive"]]
-        negative += [(sentiment(p), feedback_reward(sentiment(p))) for p in doc["feedback"]["negative"]]
-    assert len(positive) == len(negative) == 30
-    assert positive.count(-10.0) == 8  # praise that reads neutral (0.5) or negative
-    assert sum(score == 0.5 for score, _ in negative) == 11
-    assert [score for score, r in negative if r > 0] == [pytest.approx(0.6, abs=0.02)]  # "no no"
+
+def test_the_profiles_before_issue_26_are_named_at_each_misread_sentence():
+    """The old phrase banks, kept as the ablation's input, depart from the calibration: each misread
+    sentence is a warning at its own line and column."""
+    old = Path(__file__).parents[1] / "docs" / "ablations" / "profiles" / "mrlc_before_26"
+    warnings = {f.stem: open_participant(str(f)).calibration() for f in sorted(old.glob("mrlc_*.yaml"))}
+    assert len(warnings) == 10
+    assert sum(len(w) for w in warnings.values()) == 12  # the 11 negatives at 0.5 and "no no" (0.61)
+    first = warnings["mrlc_01"]
+    text = (old / "mrlc_01.yaml").read_text().splitlines()
+    assert [d.severity for d in first] == ["warning", "warning"]
+    for d in first:
+        line = text[d.location.line - 1]
+        assert line.strip().startswith("negative:") and line[d.location.col - 1 :].startswith('"no')
+    assert "'not that'" in first[0].message and "approval (+10)" in first[0].message
+    assert reads_as_meant(open_participant(str(old / "mrlc_01.yaml")).profile) == {
+        "right": 1.0,
+        "wrong": pytest.approx(1 / 3),
+    }
+    # Read the old way (0.5 is not approval) the praise is misread instead:
+    assert len(misread_phrases(open_participant(str(old / "mrlc_07.yaml")).profile, "negative")) == 2

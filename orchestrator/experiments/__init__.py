@@ -39,6 +39,7 @@ import hashlib
 import importlib
 import io
 import json
+import logging
 import time
 from collections.abc import Callable, Mapping, Sequence
 from contextvars import ContextVar
@@ -60,6 +61,8 @@ from hrc.policies.registry import policy_kinds
 from hrc.source import MAX_FILE_BYTES
 
 from .units import ExperimentRun, Local, Ray
+
+_log = logging.getLogger("hrc.experiments")
 
 #: Experiment name -> the module that has its ``run`` and ``summary`` (imported lazily).
 EXPERIMENTS: dict[str, str] = {
@@ -92,6 +95,9 @@ class ParticipantFile:
     file: Path
     sha256: str
     model: str = field(default="", compare=False)
+    #: Where the profile departs from its model's calibration to the paper's people (warnings,
+    #: each "FILE:LINE:COL: warning: ..."; see :meth:`Participant.calibration`).
+    calibration: tuple[str, ...] = field(default=(), compare=False)
 
     def open(self) -> Participant:
         """A new participant of this profile (each run gets its own)."""
@@ -108,7 +114,10 @@ def participant_file(path: str | Path) -> ParticipantFile:
     data = read_bytes(path, MAX_FILE_BYTES, "participant profile")
     participant = open_participant(str(path))  # a bad profile raises a located error here
     model = participant.describe().get("model")
-    return ParticipantFile(participant.name, path, hashlib.sha256(data).hexdigest(), str(model))
+    departures = tuple(str(d).splitlines()[0] for d in participant.calibration())
+    for line in departures:
+        _log.warning("%s", line)
+    return ParticipantFile(participant.name, path, hashlib.sha256(data).hexdigest(), str(model), departures)
 
 
 @dataclass(frozen=True)
@@ -128,9 +137,13 @@ class Setup:
     def mode(self) -> str:
         return "quick" if self.quick else "full"
 
-    def provenance(self) -> list[dict[str, str]]:
-        """The ``participants`` entry of ``figures.json``."""
-        return [{"name": p.name, "file": str(p.file), "sha256": p.sha256} for p in self.participants]
+    def provenance(self) -> list[dict[str, Any]]:
+        """The ``participants`` entry of ``figures.json`` (and of the run's record): each profile's
+        name, file, SHA-256 and ``calibration``, its departures from the calibration (warnings)."""
+        return [
+            {"name": p.name, "file": str(p.file), "sha256": p.sha256, "calibration": list(p.calibration)}
+            for p in self.participants
+        ]
 
 
 def make_setup(

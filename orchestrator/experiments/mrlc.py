@@ -61,13 +61,13 @@ from hrc.orchestrator.experiments import (
     stats,
 )
 from hrc.orchestrator.experiments.units import ExperimentRun, Unit
-from hrc.orchestrator.hri.mrlc_participant import MrlcParticipant
+from hrc.orchestrator.hri.mrlc_participant import MrlcParticipant, bayes_ceiling, questionnaire
 from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import policy_specs, run_policies
 from hrc.orchestrator.runner import EpisodeResult, Runner
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
-from hrc.policies.ddqn import Ddqn
+from hrc.policies.ddqn import INTENTIONS, Ddqn, without_memory
 from hrc.policies.naive_bayes import NaiveBayes
 
 TREE = "jenga_tower"
@@ -96,6 +96,12 @@ SETTINGS: dict[str, dict[str, Any]] = {
         "dynamic_tests": 2,
         "other_encodings": ("one_hot",),
         "period_s": 0.1,
+        **{
+            "new_user_memory": "emptied",
+            "memory_ablation": "kept",
+            "naive_bayes_fit": "questionnaire",
+            "naive_bayes_ablation": ("online", "questionnaire_others"),
+        },
     },
     "full": {
         "budgets": (400, 550, 700, 850, 1000),
@@ -108,6 +114,21 @@ SETTINGS: dict[str, dict[str, Any]] = {
         "dynamic_tests": 100,
         "other_encodings": ("one_hot",),
         "period_s": 0.1,
+        # What happens to the replay memory when the user changes (b, c): Algorithm 1
+        # (papers/004 line 160) starts with "Initialize: ... memory M, ... load θ" — a new user
+        # starts a new run of it, with the learned θ and an empty memory. The run before issue 26
+        # kept the memory; that is the ablation.
+        "new_user_memory": "emptied",
+        "memory_ablation": "kept",
+        # How naive Bayes (c) is trained: the paper says nothing of it learning; its Fig. 11 curve
+        # is near 70 % from the first test (line 308, 72.4 % at 300; line 325, 69.7 % for user #2),
+        # and "a questionnaire was distributed to the experimenters before the formal experiment"
+        # (line 191, Table 3: each one's keyword, body and hand gesture per intention). So it is
+        # fitted before the test on the questionnaires of every participant of the run, and
+        # tested frozen. Learning online from approvals (the run before issue 26) is an ablation;
+        # so is fitting on the questionnaires of the others only (the pair tested left out).
+        "naive_bayes_fit": "questionnaire",
+        "naive_bayes_ablation": ("online", "questionnaire_others"),
     },
 }
 LEARNERS = ("ddqn", "naive_bayes")
@@ -141,10 +162,14 @@ def learn(
     budgets: Sequence[int],
     start: Mapping[str, Any] | None = None,
     period_s: float = 0.1,
+    memory: str = "kept",
 ) -> dict[str, Any]:
     """Towers with ``person`` until the policy has learned ``max(budgets)`` steps (from ``start``,
-    a policy state, or from scratch); returns its state at each budget (``snapshots``) and what
+    a policy state, or from scratch; ``memory="emptied"``: a ddqn ``start`` without its replay
+    memory, a new run of Algorithm 1); returns its state at each budget (``snapshots``) and what
     the learning run saw."""
+    if start is not None and memory == "emptied" and "memory_s" in start:
+        start = without_memory(start)
     runner = _runner(tree, person, "kinematic", period_s)
     snapshots: dict[int, dict[str, Any]] = {}
     steps = [0]
@@ -238,17 +263,25 @@ def _budgets_job(
 
 
 def _new_user_job(
-    first: ParticipantFile, others: Sequence[ParticipantFile], seed: int, settings: Mapping[str, Any]
+    first: ParticipantFile,
+    others: Sequence[ParticipantFile],
+    seed: int,
+    settings: Mapping[str, Any],
+    memory: str | None = None,
 ) -> dict[str, Any]:
-    """(b): learn ``first`` (B), then each of ``others`` (C) from that learner."""
+    """(b): learn ``first`` (B), then each of ``others`` (C) from that learner (its replay memory
+    ``memory``: emptied or kept; default the protocol's ``new_user_memory``)."""
+    memory = memory or settings["new_user_memory"]
     tree = load_tree(TREE)
     period = settings["period_s"]
     b_steps = settings["new_user_pretrain"]
     base = learn(tree, first, seed, (b_steps,), period_s=period)["snapshots"][b_steps]
     budgets = (0, *settings["new_user_budgets"])
-    out: dict[str, Any] = {"first": first.name, "seed": seed, "new_users": {}}
+    out: dict[str, Any] = {"first": first.name, "seed": seed, "memory": memory, "new_users": {}}
     for j, person in enumerate(others):
-        learned = learn(tree, person, seed + 100 * (j + 1), budgets, start=base, period_s=period)
+        learned = learn(
+            tree, person, seed + 100 * (j + 1), budgets, start=base, period_s=period, memory=memory
+        )
         out["new_users"][person.name] = {
             str(b): test(
                 tree, person, _test_seed(seed, 10 * (j + 1) + k), learned["snapshots"][b],
@@ -263,16 +296,47 @@ def _new_user_job(
 
 
 def _compare_job(
-    pair: tuple[ParticipantFile, ParticipantFile], kind: str, seed: int, settings: Mapping[str, Any]
+    pair: tuple[ParticipantFile, ParticipantFile],
+    kind: str,
+    seed: int,
+    settings: Mapping[str, Any],
+    how: str | None = None,
+    everyone: Sequence[ParticipantFile] = (),
 ) -> dict[str, Any]:
-    """(c): one learner kind, user #1 from scratch, then user #2 from where it got."""
+    """(c): one learner kind, user #1, then user #2 from where it got. ``how``: for ``ddqn``, its
+    memory at the switch (``emptied`` or ``kept``; default ``new_user_memory``), learning user #1
+    from scratch; for ``naive_bayes``, ``questionnaire`` (fitted before the test on the
+    questionnaires of ``everyone``, then tested frozen) or ``online`` (learning from approvals as
+    the ddqn learns from feedback; default ``naive_bayes_fit``)."""
     tree = variant(load_tree(TREE), kind)
     period = settings["period_s"]
     budgets = settings["compare_budgets"]
-    out: dict[str, Any] = {"kind": kind, "seed": seed, "users": [p.name for p in pair], "tests": []}
+    how = how or (settings["new_user_memory"] if kind == "ddqn" else settings["naive_bayes_fit"])
+    out: dict[str, Any] = {
+        "kind": kind, "how": how, "seed": seed, "users": [p.name for p in pair], "tests": [],
+    }  # fmt: skip
+    if how in ("questionnaire", "questionnaire_others"):
+        answered = [p for p in everyone if how == "questionnaire" or p not in pair]
+        fitted = fitted_naive_bayes(tree, answered)
+        for u, person in enumerate(pair):
+            out["tests"].append(
+                {
+                    str(b): test(
+                        tree, person, _test_seed(seed, 50 + 10 * u + k), fitted, settings["tests"],
+                        period_s=period,
+                    )
+                    for k, b in enumerate(budgets)
+                }
+            )  # fmt: skip
+        out["last_state"] = fitted
+        out["questionnaires"] = [p.name for p in answered]
+        return out
     start: Mapping[str, Any] | None = None
     for u, person in enumerate(pair):
-        learned = learn(tree, person, seed + 500 * u, budgets, start=start, period_s=period)
+        learned = learn(
+            tree, person, seed + 500 * u, budgets, start=start, period_s=period,
+            memory=how if kind == "ddqn" else "kept",
+        )  # fmt: skip
         out["tests"].append(
             {
                 str(b): test(
@@ -285,6 +349,24 @@ def _compare_job(
         start = learned["snapshots"][max(budgets)]
     out["last_state"] = start
     return out
+
+
+def fitted_naive_bayes(tree: TreeSpec, people: Sequence[ParticipantFile]) -> dict[str, Any]:
+    """The state of the tree's naive Bayes fitted to ``people``'s questionnaires (one answer per
+    intention each, :func:`~hrc.orchestrator.hri.mrlc_participant.questionnaire`), with the tree's
+    keyword table and the policy's own parameters."""
+    keywords = tree.blackboard.get("keywords") or {}
+    examples = []
+    for person in people:
+        participant = person.open()
+        if not isinstance(participant, MrlcParticipant):
+            raise UsageError(f"the mrlc experiment needs mrlc participants, got {type(participant).__name__}")
+        examples += questionnaire(participant.profile, keywords)
+    spec = policy_specs(tree)[POLICY]
+    params = {k: v for k, v in spec.params.items() if k in {p.name for p in NaiveBayes.params}}
+    nb = NaiveBayes(np.random.default_rng(0), **params)
+    nb.fit(examples, INTENTIONS)
+    return nb.state()
 
 
 def _dynamic_job(
@@ -330,22 +412,41 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
             people[(i + 1 + k) % len(people)] for k in range(min(settings["new_users"], len(people) - 1))
         ]
         units.append(Unit(f"new_user-seed{s}", _new_user_job, (first, others, s, settings), first.name, s))
+        ablation = settings["memory_ablation"]
+        units.append(
+            Unit(
+                f"new_user_{ablation}-seed{s}", _new_user_job, (first, others, s, settings, ablation),
+                first.name, s,
+            )
+        )  # fmt: skip
     pairs = [
         (people[2 * k % len(people)], people[(2 * k + 1) % len(people)])
         for k in range(settings["compare_pairs"])
     ]
     for i, s in enumerate(seeds):  # seed k compares the learners on pair k (the paper's group D_k)
+        pair = pairs[i % len(pairs)]
         for kind in LEARNERS:
-            pair = pairs[i % len(pairs)]
             units.append(
-                Unit(f"compare-{kind}-seed{s}", _compare_job, (pair, kind, s, settings), pair[0].name, s)
-            )
+                Unit(
+                    f"compare-{kind}-seed{s}", _compare_job, (pair, kind, s, settings, None, people),
+                    pair[0].name, s,
+                )
+            )  # fmt: skip
+        for kind, how in _ablations(settings):
+            units.append(
+                Unit(
+                    f"compare_ablation-{kind}_{how}-seed{s}", _compare_job,
+                    (pair, kind, s, settings, how, people), pair[0].name, s,
+                )
+            )  # fmt: skip
     results = list(zip([u.key.split("-", 1)[0] for u in units], ctx.run_units(units, 0.0, 0.9), strict=True))
 
     budgets_runs = [r for name, r in results if name == "budgets"]
     encoding_runs = [r for name, r in results if name == "encoding"]
     new_user_runs = [r for name, r in results if name == "new_user"]
+    new_user_ablation = [r for name, r in results if name == f"new_user_{settings['memory_ablation']}"]
     compare_runs = [r for name, r in results if name == "compare"]
+    compare_ablation = [r for name, r in results if name == "compare_ablation"]
 
     # The dynamic sample: one test phase per protocol again in contact physics.
     n_dyn = settings["dynamic_tests"]
@@ -397,8 +498,17 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
     }
 
     per_participant = _per_participant(budgets_runs, settings["budgets"])
+    ceilings = _ceilings(tree, people, budgets_runs, max(settings["budgets"]))
+    for name, ceiling in ceilings.items():
+        per_participant[name]["bayes_ceiling"] = ceiling
     new_user = _new_user(new_user_runs, (0, *settings["new_user_budgets"]))
     comparison = _comparison(compare_runs, settings["compare_budgets"])
+    ablation_comparison = {
+        f"{kind}_{how}": _comparison(
+            [r for r in compare_ablation if r["how"] == how], settings["compare_budgets"], (kind,)
+        )[kind]
+        for kind, how in _ablations(settings)
+    }
     figures: dict[str, Any] = {
         "hyperparameters": _hyperparameters(tree, settings),
         "per_participant": per_participant,
@@ -411,15 +521,27 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
             for encoding in settings["other_encodings"]
             if (mine := [r for r in encoding_runs if r["encoding"] == encoding])
         },
+        "bayes_ceiling": stats([c["mean"] for c in ceilings.values()]),
+        "below_paper_ceiling": sorted(
+            name for name, c in ceilings.items() if c["mean"] < PAPER["success_rate_at_850"]
+        ),
         "new_user": new_user,
         "comparison": comparison,
+        "ablations": {
+            "new_user_memory": {
+                settings["memory_ablation"]: _new_user(new_user_ablation, (0, *settings["new_user_budgets"]))
+            },
+            "comparison": ablation_comparison,
+        },
         "dynamic_check": dynamic_check,
         "paper": PAPER,
         "sessions": {
             "budgets": [_without_state(r) for r in budgets_runs],
             "encoding": [_without_state(r) for r in encoding_runs],
             "new_user": [_without_state(r) for r in new_user_runs],
+            "new_user_ablation": [_without_state(r) for r in new_user_ablation],
             "compare": [_without_state(r) for r in compare_runs],
+            "compare_ablation": [_without_state(r) for r in compare_ablation],
         },
         "figures": ["fig9_success.png", "fig10_new_user.png", "fig11_ddqn_vs_naive_bayes.png"],
     }
@@ -435,8 +557,10 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
     ]
     figures["first_budget_at_paper_accuracy"] = reached[0] if reached else None
     _plot_fig9(out / "fig9_success.png", figures, settings["budgets"])
-    _plot_fig10(out / "fig10_new_user.png", new_user)
-    _plot_fig11(out / "fig11_ddqn_vs_naive_bayes.png", comparison, settings["compare_budgets"])
+    _plot_fig10(out / "fig10_new_user.png", new_user, figures["ablations"]["new_user_memory"])
+    _plot_fig11(
+        out / "fig11_ddqn_vs_naive_bayes.png", comparison, settings["compare_budgets"], ablation_comparison
+    )
     return figures
 
 
@@ -451,7 +575,13 @@ def summary(figures: dict[str, Any]) -> list[str]:
         lines.append(f"  success rate with a {encoding} state: {cells}")
     for name, p in figures.get("per_participant", {}).items():
         cells = ", ".join(f"{b}: {v['mean']:.2f} ± {v['sd']:.2f}" for b, v in p["success"].items())
-        lines.append(f"  {name}: {cells}")
+        ceiling = p.get("bayes_ceiling", {}).get("mean")
+        lines.append(f"  {name}: {cells}" + ("" if ceiling is None else f" (Bayes ceiling {ceiling:.2f})"))
+    if figures.get("below_paper_ceiling"):
+        lines.append(
+            f"  Bayes ceiling below the paper's {PAPER['success_rate_at_850']}: "
+            + ", ".join(figures["below_paper_ceiling"])
+        )
     return lines
 
 
@@ -479,6 +609,30 @@ def _short(kind: str) -> str:
 
 def _without_state(run: Mapping[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in run.items() if k != "last_state"}
+
+
+def _ablations(settings: Mapping[str, Any]) -> tuple[tuple[str, str], ...]:
+    """(c)'s ablations: the ddqn with the other memory reading, naive Bayes trained the other way."""
+    return (
+        ("ddqn", settings["memory_ablation"]),
+        *(("naive_bayes", h) for h in settings["naive_bayes_ablation"]),
+    )
+
+
+def _ceilings(
+    tree: TreeSpec, people: Sequence[ParticipantFile], runs: Sequence[Mapping[str, Any]], budget: int
+) -> dict[str, dict[str, Any]]:
+    """Per person, the Bayes ceiling (:func:`~hrc.orchestrator.hri.mrlc_participant.bayes_ceiling`)
+    of each seed's test at ``budget``, with the intentions they meant in it, over the seeds."""
+    keywords = tree.blackboard.get("keywords") or {}
+    by_name = {p.name: p for p in people}
+    out: dict[str, list[float]] = {}
+    for r in runs:
+        participant = by_name[r["person"]].open()
+        assert isinstance(participant, MrlcParticipant)
+        meant = r["tests"][str(budget)]["meant"]
+        out.setdefault(r["person"], []).append(bayes_ceiling(participant.profile, keywords, meant))
+    return {name: stats(values) for name, values in out.items()}
 
 
 def _per_participant(runs: Sequence[Mapping[str, Any]], budgets: Sequence[int]) -> dict[str, Any]:
@@ -516,6 +670,7 @@ def _new_user(runs: Sequence[Mapping[str, Any]], budgets: Sequence[int]) -> dict
         per_seed = [np.mean([t[str(b)]["success"] for t in r["new_users"].values()]) for r in runs]
         pooled[str(b)] = stats([float(v) for v in per_seed])
     return {
+        "memory": next((r["memory"] for r in runs), None),
         "budgets": list(budgets),
         "pooled": pooled,
         "per_participant": {
@@ -525,9 +680,11 @@ def _new_user(runs: Sequence[Mapping[str, Any]], budgets: Sequence[int]) -> dict
     }
 
 
-def _comparison(runs: Sequence[Mapping[str, Any]], budgets: Sequence[int]) -> dict[str, Any]:
+def _comparison(
+    runs: Sequence[Mapping[str, Any]], budgets: Sequence[int], kinds: Sequence[str] = LEARNERS
+) -> dict[str, Any]:
     out: dict[str, Any] = {}
-    for kind in LEARNERS:
+    for kind in kinds:
         mine = [r for r in runs if r["kind"] == kind]
         out[kind] = {}
         for u in (0, 1):
@@ -541,6 +698,7 @@ def _comparison(runs: Sequence[Mapping[str, Any]], budgets: Sequence[int]) -> di
                 cells[str(b)] = stats(per_seed)
             out[kind][f"user_{u + 1}"] = cells
     out["pairs"] = sorted({tuple(r["users"]) for r in runs})
+    out["how"] = {kind: next((r["how"] for r in runs if r["kind"] == kind), None) for kind in kinds}
     return out
 
 
@@ -557,6 +715,8 @@ def _hyperparameters(tree: TreeSpec, settings: Mapping[str, Any]) -> dict[str, A
         "protocol": {k: list(v) if isinstance(v, tuple) else v for k, v in settings.items()},
         "physics": "kinematic (learning and tests); dynamic for the dynamic_check sample, period 0.02 s",
         "eq2_reward": 10.0,
+        "eq2_neutral": "positive (spoken_feedback's 'neutral': Fig. 7 reads 'That is it', VADER 0.5, "
+        "as positive)",
     }
 
 
@@ -598,15 +758,23 @@ def _plot_fig9(path: Path, figures: Mapping[str, Any], budgets: Sequence[int]) -
     )  # fmt: skip
 
 
-def _plot_fig10(path: Path, new_user: Mapping[str, Any]) -> None:
+def _plot_fig10(path: Path, new_user: Mapping[str, Any], ablations: Mapping[str, Any]) -> None:
     fig, ax = figure(6, 4)
     budgets = new_user["budgets"]
     mean = [new_user["pooled"][str(b)]["mean"] for b in budgets]
     sd = [new_user["pooled"][str(b)]["sd"] for b in budgets]
     n = new_user["pooled"][str(budgets[0])]["n"]
     ax.errorbar(
-        budgets, mean, yerr=clipped(mean, sd), color="C1", marker="o", capsize=3, label="DDQN, new user"
-    )
+        budgets, mean, yerr=clipped(mean, sd), color="C1", marker="o", capsize=3,
+        label=f"DDQN, new user (replay memory {new_user['memory']})",
+    )  # fmt: skip
+    for memory, other in ablations.items():
+        cells = [other["pooled"][str(b)] for b in budgets]
+        means = [c["mean"] for c in cells]
+        ax.errorbar(
+            budgets, means, yerr=clipped(means, [c["sd"] for c in cells]), color="0.5", ls="--",
+            marker="s", capsize=3, label=f"ablation: replay memory {memory}",
+        )  # fmt: skip
     ax.plot([800], [PAPER["new_user_success_rate_at_800"]], "k^", label="paper's Table 5")
     ax.set(
         xlabel="learning steps with the new user (interactions)",
@@ -616,7 +784,9 @@ def _plot_fig10(path: Path, new_user: Mapping[str, Any]) -> None:
     save_figure(fig, path, f"n = {n} (new users x seeds) per point; error bars: ± 1 sd, clipped to [0, 1]")
 
 
-def _plot_fig11(path: Path, comparison: Mapping[str, Any], budgets: Sequence[int]) -> None:
+def _plot_fig11(
+    path: Path, comparison: Mapping[str, Any], budgets: Sequence[int], ablations: Mapping[str, Any]
+) -> None:
     fig, ax = figure(9, 4)
     xs = list(range(2 * len(budgets)))
     labels = [f"#{u} {b}" for u in (1, 2) for b in budgets]
@@ -625,8 +795,12 @@ def _plot_fig11(path: Path, comparison: Mapping[str, Any], budgets: Sequence[int
         means = [c["mean"] for c in cells]
         ax.errorbar(
             xs, means, yerr=clipped(means, [c["sd"] for c in cells]), marker="o", capsize=3,
-            color=colour, label=kind,
+            color=colour, label=f"{kind} ({comparison['how'][kind]})",
         )  # fmt: skip
+    for k, (name, other) in enumerate(ablations.items()):
+        means = [other[f"user_{u}"][str(b)]["mean"] for u in (1, 2) for b in budgets]
+        colour = "C0" if name.startswith("ddqn") else ("C3", "C1", "C5")[k % 3]
+        ax.plot(xs, means, color=colour, ls=":", marker=".", alpha=0.7, label=f"ablation: {name}")
     ax.plot([xs[-1]], [PAPER["ddqn_accuracy_at_700"]], "C0^", label="paper: DDQN, user #2, 700 steps")
     ax.plot(
         [xs[-1]],

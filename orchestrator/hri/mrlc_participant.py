@@ -44,9 +44,11 @@ from typing import Any
 import numpy as np
 
 from hrc.errors import Diagnostic, Location, TreeError, is_finite, shown
-from hrc.source import YMap
+from hrc.policies.ddqn import feedback_reward
+from hrc.source import YMap, YSeq
 
 from .participant import Participant, profile_name
+from .perception import keyword_class, sentiment
 from .recognisers import read_recogniser
 
 #: Gesture classes per modality (the paper's Fig. 3: four body gestures; Fig. 4: five hand gestures).
@@ -76,6 +78,8 @@ class MrlcProfile:
     positive: tuple[str, ...]
     negative: tuple[str, ...]
     extra: dict[str, Any] = field(default_factory=dict)
+    #: Where each feedback sentence is written: (bank, index) -> its location in the profile.
+    phrase_locs: dict[tuple[str, int], Location] = field(default_factory=dict, compare=False)
 
 
 def _probability(value: Any, where: Location, what: str, problems: list[Diagnostic]) -> float:
@@ -113,10 +117,15 @@ def _chances(
     return out
 
 
-def _phrases(doc: Any, where: Location, what: str, problems: list[Diagnostic]) -> tuple[str, ...]:
+def _phrases(
+    doc: Any, where: Location, what: str, problems: list[Diagnostic], locs: dict[tuple[str, int], Location]
+) -> tuple[str, ...]:
     if not isinstance(doc, list) or not doc or not all(isinstance(p, str) and p.strip() for p in doc):
         problems.append(Diagnostic(where, f"{what} must be a list of sentences"))
         return ()
+    bank = what.rsplit(".", 1)[-1]
+    for k in range(len(doc)):
+        locs[(bank, k)] = doc.where(k) if isinstance(doc, YSeq) else where
     return tuple(doc)
 
 
@@ -248,8 +257,13 @@ def read_profile(doc: YMap, file: str) -> MrlcProfile:
         "feedback.silent_when_wrong",
         problems,
     )
-    positive = _phrases(feedback.get("positive"), feedback.where("positive"), "feedback.positive", problems)
-    negative = _phrases(feedback.get("negative"), feedback.where("negative"), "feedback.negative", problems)
+    locs: dict[tuple[str, int], Location] = {}
+    positive = _phrases(
+        feedback.get("positive"), feedback.where("positive"), "feedback.positive", problems, locs
+    )
+    negative = _phrases(
+        feedback.get("negative"), feedback.where("negative"), "feedback.negative", problems, locs
+    )
     if problems:
         raise TreeError(problems)
     return MrlcProfile(
@@ -262,6 +276,7 @@ def read_profile(doc: YMap, file: str) -> MrlcProfile:
         silent_when_wrong=silent_wrong,
         positive=positive,
         negative=negative,
+        phrase_locs=locs,
     )
 
 
@@ -317,6 +332,11 @@ class MrlcParticipant(Participant):
     def describe(self) -> dict[str, Any]:
         return {"participant": self.name, "model": "mrlc"}
 
+    def calibration(self) -> list[Diagnostic]:
+        """A warning at each feedback sentence the shipped sentiment reader takes otherwise than
+        it is meant under Eq. 2 (praise read as disapproval, or a complaint as approval)."""
+        return misread_phrases(self.profile)
+
     def _draw(self, chances: Mapping[Any, float]) -> Any:
         keys = list(chances)
         return keys[int(self.rng.choice(len(keys), p=np.array([chances[k] for k in keys])))]
@@ -329,6 +349,130 @@ def _holds(value: Any, wanted: Any) -> bool:
     if isinstance(wanted, bool):
         return bool(value) == wanted
     return bool(value == wanted)
+
+
+def reads_as_meant(profile: MrlcProfile, neutral: str = "positive") -> dict[str, float]:
+    """How often Eq. 2 reads the person's spoken feedback as it is meant, when they speak: the
+    share of their ``positive`` sentences read as +10 (``right``: P(+10 | right intention,
+    spoken)) and of their ``negative`` ones read as -10 (``wrong``), each sentence drawn equally
+    often (as :meth:`MrlcParticipant.feedback` draws them), with the shipped VADER.
+
+    >>> p = MrlcProfile("x", {}, {}, {}, {}, 0.0, 0.0, ("good job", "that's it"), ("wrong", "no no"))
+    >>> reads_as_meant(p)   # "no no" reads as praise to VADER
+    {'right': 1.0, 'wrong': 0.5}
+    """
+
+    def share(bank: Sequence[str], sign: float) -> float:
+        return float(np.mean([feedback_reward(sentiment(s), 1.0, neutral) == sign for s in bank]))
+
+    return {"right": share(profile.positive, 1.0), "wrong": share(profile.negative, -1.0)}
+
+
+def misread_phrases(profile: MrlcProfile, neutral: str = "positive") -> list[Diagnostic]:
+    """A warning at each of the profile's feedback sentences Eq. 2 reads against its meaning."""
+    out = []
+    for bank, phrases, meant in (("positive", profile.positive, 1.0), ("negative", profile.negative, -1.0)):
+        for k, phrase in enumerate(phrases):
+            score = sentiment(phrase)
+            if feedback_reward(score, 1.0, neutral) != meant:
+                where = profile.phrase_locs.get((bank, k), Location(profile.name, 1, 1))
+                read = "disapproval (-10)" if meant > 0 else "approval (+10)"
+                out.append(
+                    Diagnostic(
+                        where,
+                        f"feedback.{bank}: VADER scores {shown(repr(phrase))} {score:.3f}, which Eq. 2 "
+                        f"reads as {read}; this person's feedback departs from the calibration",
+                        "write sentences the sentiment reader takes as they are meant "
+                        "(docs/participants.md#the-mrlc-participant-model-mrlc)",
+                        severity="warning",
+                    )
+                )
+    return out
+
+
+def modality_chances(
+    profile: MrlcProfile, intention: str, keywords: Mapping[str, int]
+) -> dict[str, dict[int, float]]:
+    """What the robot perceives of ``intention`` expressed by this person, per modality: the
+    chance of each speech keyword class (their utterances through the keyword table) and of each
+    body and hand class as the classifiers read it (their gestures through the confusion rows).
+
+    >>> habit = Habit({"go now": 0.5, "hm": 0.5}, {1: 1.0}, {2: 1.0})
+    >>> hand = np.array([[1, 0, 0], [0, 1, 0], [0, 0.5, 0.5]])
+    >>> conf = {"body": np.array([[1, 0], [0.2, 0.8]]), "hand": hand}
+    >>> p = MrlcProfile("x", {"go": 1.0}, {"go": {}}, {"go": habit}, conf, 0, 0, ("ok",), ("no",))
+    >>> modality_chances(p, "go", {"go now": 3})
+    {'speech': {3: 0.5, 0: 0.5}, 'body': {0: 0.2, 1: 0.8}, 'hand': {1: 0.5, 2: 0.5}}
+    """
+    habit = profile.habits[intention]
+    speech: dict[int, float] = {}
+    for utterance, chance in habit.say.items():
+        c = keyword_class(utterance, keywords)
+        speech[c] = speech.get(c, 0.0) + chance
+    out: dict[str, dict[int, float]] = {"speech": speech}
+    for modality, shown_chances in (("body", habit.body), ("hand", habit.hand)):
+        read = np.zeros(profile.confusion[modality].shape[1])
+        for shown_class, chance in shown_chances.items():
+            read += chance * profile.confusion[modality][shown_class]
+        out[modality] = {int(c): float(v) for c, v in enumerate(read) if v > 0}
+    return out
+
+
+def bayes_ceiling(profile: MrlcProfile, keywords: Mapping[str, int], prior: Mapping[str, float]) -> float:
+    """The best test success any learner that sees only s = [m1, m2, m3] can have with this
+    person: sum over s of max_i P(i) P(s | i), with ``prior`` the intentions they meant (counts or
+    chances; normalised here) and P(s | i) the product of :func:`modality_chances` (the modalities
+    are drawn independently given the intention). A learner that acted on the most probable
+    intention for every s would reach it.
+
+    Two intentions, told apart only by the hand gesture, read right 0.8 of the time:
+
+    >>> h = lambda c: Habit({"hi": 1.0}, {0: 1.0}, {c: 1.0})
+    >>> conf = {"body": np.eye(2), "hand": np.array([[1, 0, 0], [0, 0.8, 0.2], [0, 0.2, 0.8]])}
+    >>> habits = {"a": h(1), "b": h(2)}
+    >>> p = MrlcProfile("x", {"a": 1, "b": 1}, {"a": {}, "b": {}}, habits, conf, 0, 0, ("ok",), ("no",))
+    >>> round(bayes_ceiling(p, {}, {"a": 50, "b": 50}), 6), round(bayes_ceiling(p, {}, {"a": 90, "b": 10}), 6)
+    (0.8, 0.9)
+    """
+    names = [i for i, n in prior.items() if n > 0]
+    total = float(sum(prior[i] for i in names))
+    if not names or total <= 0:
+        raise ValueError("bayes_ceiling needs the intentions meant, with a count > 0")
+    joint: dict[tuple[int, int, int], dict[str, float]] = {}
+    for i in names:
+        ch = modality_chances(profile, i, keywords)
+        for m1, p1 in ch["speech"].items():
+            for m2, p2 in ch["body"].items():
+                for m3, p3 in ch["hand"].items():
+                    cell = joint.setdefault((m1, m2, m3), {})
+                    cell[i] = cell.get(i, 0.0) + prior[i] / total * p1 * p2 * p3
+    return float(sum(max(cell.values()) for cell in joint.values()))
+
+
+def questionnaire(profile: MrlcProfile, keywords: Mapping[str, int]) -> list[tuple[dict[str, int], str]]:
+    """The person's answers to the paper's questionnaire (Sec. 4.3.1, Table 3: for each intention,
+    the keyword, body gesture and hand gesture they use): per intention, their most frequent
+    utterance's keyword class and their most frequent gesture of each modality, as shown (a
+    questionnaire is not read by the classifiers), as (observation, intention) pairs.
+
+    >>> habit = Habit({"go now": 0.7, "hm": 0.3}, {1: 0.6, 2: 0.4}, {0: 1.0})
+    >>> p = MrlcProfile("x", {"go": 1.0}, {"go": {}}, {"go": habit}, {}, 0, 0, ("ok",), ("no",))
+    >>> questionnaire(p, {"go now": 3})
+    [({'speech': 3, 'body': 1, 'hand': 0}, 'go')]
+    """
+    out = []
+    for intention, habit in profile.habits.items():
+
+        def mode(chances: Mapping[Any, float]) -> Any:
+            return max(chances, key=lambda k: chances[k])  # the first of the most frequent
+
+        observation = {
+            "speech": keyword_class(mode(habit.say), keywords),
+            "body": int(mode(habit.body)),
+            "hand": int(mode(habit.hand)),
+        }
+        out.append((observation, intention))
+    return out
 
 
 def check_intentions(profile: MrlcProfile, intentions: Sequence[str]) -> list[str]:

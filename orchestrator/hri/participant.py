@@ -153,6 +153,13 @@ class Participant:
     def describe(self) -> dict[str, Any]:
         return {"participant": self.name, "model": type(self).__name__}
 
+    def calibration(self) -> list[Diagnostic]:
+        """Where this profile departs from its model's calibration to the paper's people, each a
+        warning at the profile's line (an MRLC phrase the sentiment reader misreads, a TLPC
+        teacher with no head start, ...); empty: none, or a model without one. Experiments log
+        them and record them in ``figures.json`` (``participants[].calibration``)."""
+        return []
+
 
 #: The run's participant, shared with the nodes of every episode (see :mod:`.participant_section`).
 PARTICIPANT: ContextKey[Participant] = ContextKey("participant")

@@ -32,7 +32,7 @@ from typing import Any, Protocol, runtime_checkable
 from py_trees.common import Status
 from vaderSentiment.vaderSentiment import SentimentIntensityAnalyzer  # type: ignore[import-untyped]
 
-from hrc.policies.ddqn import feedback_reward
+from hrc.policies.ddqn import NEUTRAL_READINGS, feedback_reward
 
 from ..node import Node, PortError
 from ..ports import REQUIRED, Input, Key, KeyMap, Output, Port
@@ -208,6 +208,14 @@ class SpokenFeedback(Node):
     ports = (
         Input("done", str, doc="the intention the robot acted on (the choose node's decision)"),
         Input("magnitude", float, 10.0, "Eq. 2's reward for approval (and its negative for disapproval)"),
+        Input(
+            "neutral",
+            str,
+            "positive",
+            "Eq. 2's reading of a sentence of sentiment exactly 0.5: 'positive' (Fig. 7 reads 'That is "
+            "it' as positive) or 'negative'",
+            choices=NEUTRAL_READINGS,
+        ),
         Output("reward", "the key that receives Eq. 2's reward"),
         Output("sentence", "the key that receives what they said (null: silence)"),
         Output("sentiment", "the key that receives the sentence's sentiment in [0, 1] (null: silence)"),
@@ -221,7 +229,7 @@ class SpokenFeedback(Node):
         done = self.input("done")
         sentence = person.feedback(meant, done)
         score = None if sentence is None else sentiment(sentence)
-        reward = feedback_reward(score, self.input("magnitude"))  # Eq. 2
+        reward = feedback_reward(score, self.input("magnitude"), self.input("neutral"))  # Eq. 2
         self.output("reward", reward)
         self.output("sentence", sentence)
         self.output("sentiment", score)

@@ -36,8 +36,12 @@ habits:
 recognition:        # the sub-classifiers' accuracy for this person (docs/participants.md)
   body: {accuracy: 0.9}
   hand: {accuracy: 0.95}
+# Feedback as the paper's people gave it (issue 26): every sentence below is one the shipped VADER
+# reads as it is meant under Eq. 2 (papers/004 line 106: positive "higher than 0.5"; line 213,
+# Fig. 7: "That is it" is read as positive, so a neutral 0.5 is approval). Silence is tacit
+# approval (line 106). tests/test_perception.py measures it per profile.
 feedback:
   silent_when_right: 0.4
   silent_when_wrong: 0.1
   positive: ["awesome", "yes please", "right"]
-  negative: ["no!", "terrible", "stop, that's wrong"]
+  negative: ["no, bad!", "terrible", "stop, that's wrong"]

@@ -1,0 +1,43 @@
+# MRLC Jenga collaborator 1 of 10 (papers/004; how the ten differ: docs/participants.md).
+model: mrlc
+name: mrlc_01
+intentions:
+  stop: {weight: 0.05}
+  give_block: {weight: 1, when: {robot_holding: false, person_holding: false}}
+  pick_block: {weight: 1, when: {robot_holding: false, person_holding: false}}
+  take_from_user: {weight: 1, when: {robot_holding: false, person_holding: false}}  # they pick a block up first
+  put_aside: {weight: 0.2, when: {robot_holding: true}}
+  put_on_tower: {weight: 1, when: {robot_holding: true}}
+habits:
+  stop:
+    say: {"stop": 0.9, "wait": 0.1}
+    body: {1: 1.0}
+    hand: {3: 1.0}
+  give_block:
+    say: {"hand me the block": 0.9, "a block please": 0.1}
+    body: {2: 1.0}
+    hand: {1: 1.0}
+  pick_block:
+    say: {"take a block": 0.9, "one more block": 0.1}
+    body: {2: 1.0}
+    hand: {5: 1.0}
+  take_from_user:
+    say: {"take the block": 0.9, "here": 0.1}
+    body: {4: 1.0}
+    hand: {3: 1.0}
+  put_aside:
+    say: {"put the block aside": 0.9, "that one is bad": 0.1}
+    body: {0: 1.0}
+    hand: {2: 1.0}
+  put_on_tower:
+    say: {"put the block on the tower": 0.9, "on top": 0.1}
+    body: {3: 0.9, 2: 0.1}
+    hand: {4: 1.0}
+recognition:        # the sub-classifiers' accuracy for this person (docs/participants.md)
+  body: {accuracy: 0.92}
+  hand: {accuracy: 0.94}
+feedback:
+  silent_when_right: 0.3
+  silent_when_wrong: 0.05
+  positive: ["good job", "that's it", "yes, thanks"]
+  negative: ["no, that's wrong", "not that", "no no"]
