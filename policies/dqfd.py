@@ -43,10 +43,16 @@ Readings where the paper is silent (each at its line below):
   whether it may bring the same part twice. This is a mask on the greedy choice, not learning;
   it is forgotten when the state changes.
 - Mini-batches draw ``demo_fraction`` of their samples from β and the rest from the robot's own
-  buffer (DQfD samples both by priority; uniform here), and ``online_demo_fraction`` in the
-  re-training between fetches. Both are 0.5: DQfD keeps its demonstrations for good, while the
-  TLPC paper says the demonstration data "serves only as a starting point for the model", which
-  0 would read literally (docs/experiments.md measures both). Adam with learning rate
+  buffer (DQfD samples both by priority; uniform here): 0.5 in the pre-training. In the
+  re-training between fetches ``online_demo_fraction`` is 0: the TLPC paper says the
+  demonstration data "serves only as a starting point for the model" (papers/001 line 95), and
+  the re-training samples "the replay buffer for acquired experiences" (same line). DQfD keeps
+  its demonstrations for good (0.5), the reading before issue 26, kept as the ablation.
+- The robot's own transitions are stored with their n-step returns (``own_n_step``), as DQfD
+  does for its own experience and as the paper's "one and n-step double Q-learning losses"
+  (line 76) apply to every sample: each accept or reject extends the n-step return of the last
+  n - 1 transitions of the same collaboration, which ends where a transition does not start
+  from the state the one before led to, or at the last part. Adam with learning rate
   ``learning_rate`` (1e-3, Adam's default, Kingma and Ba 2015), the target network replaced
   every ``target_update`` learning steps.
 """
@@ -131,9 +137,16 @@ class Dqfd(Policy):
         Param(
             "online_demo_fraction",
             float,
-            0.5,
+            0.0,
             "the same in the re-training between fetches (0: the demonstrations only a starting point)",
             minimum=0.0,
+        ),
+        Param(
+            "own_n_step",
+            bool,
+            True,
+            "store the robot's own transitions with their n-step returns along its collaboration "
+            "(false: 1-step only, as before issue 26)",
         ),
         Param("target_update", int, 100, "learning steps between target <- main", minimum=1),
         Param("retrain_steps", int, 20, "learning steps after each accept or reject", minimum=0),
@@ -157,6 +170,8 @@ class Dqfd(Policy):
         self.options: tuple[str, ...] = ()
         self.demos: list[list[str]] = []  # the demonstrated orderings (for simulate())
         self.learn_steps = 0
+        self._trail: list[int] = []  # the last own transitions of this collaboration (their count ids)
+        self._own_added = 0  # own transitions ever stored: an id is its count, a position id - dropped
         self._at: tuple[str, ...] | None = None  # the state the parts below were rejected in
         self._rejected: set[str] = set()
 
@@ -235,8 +250,33 @@ class Dqfd(Policy):
 
     def _own(self, t: tuple[Array, int, float, Array, bool, float, Array, bool, int]) -> None:
         self.own.append(t)
+        self._own_added += 1
         if len(self.own) > self.config["memory_size"]:
             self.own.pop(0)
+
+    def _own_step(self, s: Array, a: int, r: float, s_next: Array, done: bool) -> None:
+        """Store one of the robot's own transitions; with ``own_n_step``, extend the n-step
+        returns of the transitions of the same collaboration before it (the last n - 1)."""
+        if not self.config["own_n_step"]:
+            self._own((s, a, r, s_next, done, r, s_next, done, 1))
+            return
+        gamma, n = self.config["gamma"], self.config["n_step"]
+        dropped = self._own_added - len(self.own)
+        trail = [i for i in self._trail if i - dropped >= 0]
+        if trail and not np.array_equal(self.own[trail[-1] - dropped][3], s):
+            trail = []  # a new collaboration (or a state the last one did not lead to)
+        self._own((s, a, r, s_next, done, r, s_next, done, 1))
+        dropped = self._own_added - len(self.own)
+        trail.append(self._own_added - 1)
+        for i in trail[:-1]:
+            t = self.own[i - dropped]
+            k = t[8] + 1  # this transition is the k-th of the return of t
+            if k > n:
+                continue
+            ret = t[5] + gamma ** (k - 1) * r
+            self.own[i - dropped] = (t[0], t[1], t[2], t[3], t[4], ret, s_next, done, k)
+        kept = [i for i in trail if i - dropped >= 0][-(n - 1) :] if n > 1 else []
+        self._trail = [] if done else kept
 
     # -- choosing ----------------------------------------------------------------------------------
 
@@ -294,7 +334,7 @@ class Dqfd(Policy):
         s_next = s if done else self._flat(_sequence(next_observation))
         r = float(reward) * self.config["physical_weight"]  # physical experience weighted differently
         a = self.options.index(decision.option)
-        self._own((s, a, r, s_next, done, r, s_next, done, 1))
+        self._own_step(s, a, r, s_next, done)
         share = self.config["online_demo_fraction"]
         losses = [self.train_step(share) for _ in range(self.config["retrain_steps"])]  # brief re-training
         return {"loss": float(np.mean(losses)) if losses else None, "learn_steps": self.learn_steps}
@@ -392,6 +432,7 @@ class Dqfd(Policy):
         self.demos = demos
         self.beta = _unpack("beta", state, self.q.sizes[0], len(options))
         self.own = _unpack("own", state, self.q.sizes[0], len(options))
+        self._own_added, self._trail = len(self.own), []  # a loaded learner starts a new collaboration
 
 
 def _allowed(options: Sequence[str], available: Any) -> NDArray[np.bool_]:

@@ -32,7 +32,7 @@ def test_every_figure_is_keyed_by_learner_with_the_participants_beside_it(tiny_r
         "assembly_time_s",
     ):
         cell = figures[name]
-        assert set(cell) == {"dqfd", "no_demonstrations", "state_machine", "per_participant"}
+        assert set(cell) == {*tlpc.LEARNERS, "per_participant"}
         assert cell["per_participant"]["tlpc_01"]["dqfd"]["n"] == 1
     assert figures["hyperparameters"]["protocol"]["pretrain_steps"] == 300
     learners = figures["hyperparameters"]["learners"]
@@ -41,7 +41,15 @@ def test_every_figure_is_keyed_by_learner_with_the_participants_beside_it(tiny_r
     for name in figures["figures"]:
         assert (out / name).read_bytes().startswith(PNG_MAGIC)
     sessions = figures["sessions"]
-    assert {s["learner"] for s in sessions} == {"dqfd", "no_demonstrations", "state_machine"}
+    assert {s["learner"] for s in sessions} == {
+        "dqfd",
+        "no_demonstrations",
+        "state_machine",
+        "dqfd_before_26",
+    }
+    assert learners["dqfd"]["online_demo_fraction"] == 0.0 and learners["dqfd"]["own_n_step"] is True
+    assert learners["dqfd_before_26"]["online_demo_fraction"] == 0.5
+    assert learners["dqfd_before_26"]["own_n_step"] is False
     for s in sessions:
         assert len(s["collaborations"]) == 3 and s["switch_after"] == 2
         assert all(c["complete"] for c in s["collaborations"])
@@ -69,6 +77,21 @@ def test_the_habit_predictor_by_hand():
     runs = [{"word": w, "head_start": w[0]} for w in ("ROBOT", "ROMOT", "BOAT")]
     assert tlpc.ceiling(runs, weights) == pytest.approx(10 / 11)
     assert tlpc.ceiling([{"word": None, "head_start": ""}], weights) is None
+
+
+def test_every_test_from_the_start_begins_with_the_persons_head_start_and_has_its_bounds(tiny_run):
+    """Issue 26: no collaboration, learning or test, begins from an empty row; the bounds of what
+    the demonstrations and the habits can teach are beside DQfD's figure."""
+    figures = tiny_run[2]
+    for s in figures["sessions"]:
+        assert all(len(c["head_start"]) >= 1 for c in s["collaborations"])
+        for phase in s["tests"].values():
+            assert all(len(r["head_start"]) >= 1 for r in phase["runs"])
+    bound = figures["first_fetch_bound_demonstrations"]["dqfd"]
+    assert bound["n"] == 1 and 0.5 <= bound["mean"] <= 1.0
+    assert figures["first_fetch_bound_habits"] == figures["first_fetch_ceiling"]
+    adaptation = figures["adaptation_collaborations"]["dqfd"]
+    assert adaptation["sessions"] == 1 and adaptation["adapted_within_5"] in (0, 1)
 
 
 def test_the_figures_are_the_ones_saved_before_the_runner_changed(tiny_run):

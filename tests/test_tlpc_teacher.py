@@ -3,9 +3,12 @@ habit after a switch, and accepting only the part they want next; profiles check
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from hrc.errors import TreeError
+from hrc.orchestrator.hri.participant import open_participant
 from hrc.orchestrator.hri.tlpc_teacher import TlpcTeacher, read_profile
 from hrc.source import load_yaml_text
 
@@ -111,3 +114,29 @@ def test_they_make_up_their_mind_once_per_sequence():
 
 def test_they_keep_a_part_handed_to_them_until_they_decide():
     assert teacher().body()["hold_time_s"] >= 60.0
+
+
+def test_without_a_script_entry_for_it_the_head_start_is_their_own():
+    person = teacher()
+    person.reset(4)
+    person.script = [("ROMOT", None)] * 200
+    heads = [len(person.head_start()) for _ in range(200)]
+    assert person.word == "ROMOT" and set(heads) <= set(person.profile.head_start)
+    assert 0 not in heads or person.profile.head_start.get(0, 0) > 0
+
+
+def test_every_shipped_teacher_begins_with_a_part_of_their_own_as_instructed():
+    """papers/001 line 112: participants take the first one or few parts; never an empty row."""
+    for k in range(1, 6):
+        person = open_participant(f"tlpc_{k:02d}")
+        assert 0 not in person.profile.head_start and person.calibration() == []
+        person.reset(1)
+        assert all(len(person.head_start()) >= 1 for _ in range(50))
+
+
+def test_a_teacher_with_an_empty_head_start_is_warned_about_at_its_line():
+    old = Path(__file__).parents[1] / "docs" / "ablations" / "profiles" / "tlpc_before_26" / "tlpc_01.yaml"
+    (warning,) = open_participant(str(old)).calibration()
+    line = old.read_text().splitlines()[warning.location.line - 1]
+    assert line.startswith("head_start:") and line[warning.location.col - 1 :].startswith("0.3")
+    assert warning.severity == "warning" and "0.3 of their collaborations" in warning.message

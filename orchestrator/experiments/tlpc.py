@@ -83,7 +83,10 @@ POLICY = "next_part"  # the tree's choose policy
 MODEL = "tlpc"
 PROFILES = tuple(f"tlpc_{k:02d}" for k in range(1, 6))
 SEEDS = {"quick": 2, "full": 5}
-LEARNERS = ("dqfd", "no_demonstrations", "state_machine")
+LEARNERS = ("dqfd", "no_demonstrations", "state_machine", "dqfd_before_26")
+#: The DQfD learner as it was before issue 26 (the ablation): the demonstrations replayed in
+#: half of every re-training batch, the robot's own transitions with 1-step returns only.
+BEFORE_26 = {"online_demo_fraction": 0.5, "own_n_step": False}
 
 #: The protocol's settings (every one is written to ``figures.json``'s ``hyperparameters``).
 SETTINGS: dict[str, dict[str, Any]] = {
@@ -101,6 +104,8 @@ def variant(
     the DQfD learners over the tree's)."""
     kind = "state_machine" if learner == "state_machine" else "dqfd"
     params: dict[str, Any] = dict(dqfd or {}) if kind == "dqfd" else {}
+    if learner == "dqfd_before_26":
+        params.update(BEFORE_26)
     if frozen and kind == "dqfd":
         params["frozen"] = True
     return policy_variant(tree, POLICY, kind, **params), {"teach": learner != "no_demonstrations"}
@@ -208,9 +213,9 @@ def test(
         words[int(i)]
         for i in rng.choice(len(words), size=settings["tests"] + settings["partial_starts"], p=p / p.sum())
     ]
-    teacher.script = [(w, 0) for w in draw[: settings["tests"]]] + [
+    teacher.script = [(w, None) for w in draw[: settings["tests"]]] + [
         (w, -1) for w in draw[settings["tests"] :]
-    ]
+    ]  # from the start: after the person's own head start, as the paper instructs them
     spec, blackboard = variant(tree, learner, frozen=True, dqfd=settings.get("dqfd"))
     blackboard["teach"] = False  # a frozen test is never taught
     runner = _runner(spec, blackboard, teacher, period_s or settings["period_s"], physics)
@@ -226,11 +231,34 @@ def test(
 
     drive(runner, seed, go_on, start=hook)
     full, partial = runs[: settings["tests"]], runs[settings["tests"] :]
+    shown = demonstrated(teacher.profile.demonstrate)
     return {
-        "from_start": {**_pooled(full), "ceiling": ceiling(full, weights)},
-        "jump_in": {**_pooled(partial), "ceiling": ceiling(partial, weights)},
+        "from_start": {
+            **_pooled(full), "ceiling": ceiling(full, weights), "bound_demonstrations": ceiling(full, shown),
+        },
+        "jump_in": {
+            **_pooled(partial), "ceiling": ceiling(partial, weights),
+            "bound_demonstrations": ceiling(partial, shown),
+        },
         "runs": runs,
-    }
+    }  # fmt: skip
+
+
+def demonstrated(orderings: Sequence[str]) -> dict[str, float]:
+    """The weights of a predictor that knows only the demonstrations: each demonstrated ordering
+    counts once (the majority of them at each state), a tie going to the one shown first.
+
+    >>> demonstrated(["ROBOT", "ROMOT", "BOAT"])
+    {'ROBOT': 1.0002, 'ROMOT': 1.0001, 'BOAT': 1.0}
+    >>> runs = [{"word": w, "head_start": "R"} for w in ("ROBOT", "ROMOT")]
+    >>> ceiling(runs, demonstrated(["ROBOT", "ROMOT", "BOAT"]))   # O, then B at RO: right for ROBOT only
+    0.875
+    """
+    n = len(orderings)
+    out: dict[str, float] = {}
+    for k, word in enumerate(orderings):
+        out[word] = out.get(word, 0.0) + 1.0 + 1e-4 * (n - 1 - k)  # the first shown wins a tie
+    return out
 
 
 def ceiling(runs: Sequence[Mapping[str, Any]], weights: Mapping[str, float]) -> float | None:
@@ -321,7 +349,11 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
     people = [p.name for p in setup.participants]
     figures: dict[str, Any] = {
         "hyperparameters": {
-            "protocol": {**settings, "adapted_above": ADAPTED},
+            "protocol": {
+                **settings,
+                "adapted_above": ADAPTED,
+                "tests_from_start": "after the person's head start, drawn from their profile",
+            },
             "learners": {
                 learner: policy_config(variant(tree, learner, dqfd=settings.get("dqfd"))[0], POLICY)
                 for learner in LEARNERS
@@ -353,6 +385,19 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
         runs, people, _measure("after_pretraining", "from_start", "ceiling")
     )
     figures["jump_in_ceiling"] = _keyed(runs, people, _measure("after_pretraining", "jump_in", "ceiling"))
+    # What the demonstrations can teach, and what knowing the person's habits could: issue 26
+    figures["first_fetch_bound_demonstrations"] = _keyed(
+        runs, people, _measure("after_pretraining", "from_start", "bound_demonstrations")
+    )
+    figures["first_fetch_bound_habits"] = figures["first_fetch_ceiling"]
+    figures["adaptation_collaborations"]["dqfd"]["adapted_within_5"] = sum(
+        1
+        for r in runs
+        if r["learner"] == "dqfd"
+        and r["adaptation_collaborations"] is not None
+        and r["adaptation_collaborations"] <= 5
+    )
+    figures["adaptation_collaborations"]["dqfd"]["sessions"] = sum(1 for r in runs if r["learner"] == "dqfd")
     figures["never_adapted"] = {
         learner: sum(1 for r in runs if r["learner"] == learner and r["adaptation_collaborations"] is None)
         for learner in LEARNERS
@@ -381,6 +426,22 @@ def summary(figures: dict[str, Any]) -> list[str]:
             ok = v and v["mean"] is not None
             cells.append(f"{learner} {v['mean']:.2f} ± {v['sd']:.2f}" if ok else f"{learner} -")
         lines.append(f"  {name}: " + ", ".join(cells))
+    bounds = [
+        f"{label} {figures[key]['dqfd']['mean']:.2f}"
+        for key, label in (
+            ("first_fetch_bound_demonstrations", "the demonstrations' majority"),
+            ("first_fetch_bound_habits", "the habits"),
+        )
+        if figures.get(key, {}).get("dqfd", {}).get("mean") is not None
+    ]
+    if bounds:
+        lines.append("  first fetches a fixed predictor from " + ", from ".join(bounds) + " gets right")
+    adapted = figures.get("adaptation_collaborations", {}).get("dqfd", {})
+    if "adapted_within_5" in adapted:
+        lines.append(
+            f"  dqfd adapted within 5 collaborations in {adapted['adapted_within_5']} of "
+            f"{adapted['sessions']} sessions"
+        )
     return lines
 
 

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -60,6 +60,8 @@ class TlpcProfile:
     change_mind: float
     switch_after: int | None
     switch_to: dict[str, float]
+    #: Where each head start count is written (for warnings at its line).
+    head_start_locs: dict[int, Location] = field(default_factory=dict, compare=False)
 
 
 def _weights(
@@ -169,7 +171,8 @@ def read_profile(doc: YMap, file: str, letters: str | None = SCENE_LETTERS) -> T
         name=profile_name(doc, file),
         orderings=orderings,
         demonstrate=tuple(shown_words),
-        head_start=head_start or {0: 1.0},
+        head_start=head_start or {1: 1.0},  # default: the first part, as the paper instructs
+        head_start_locs={n: head.where(n) for n in head_start} if isinstance(head, YMap) else {},
         change_mind=float(change),
         switch_after=after,
         switch_to=switch_to,
@@ -189,8 +192,8 @@ class TlpcTeacher(Participant):
         self._minded: str | None = None  # the sequence they last made up their mind at
         #: What the next collaborations are, set by an experiment's test phase: (ordering, head
         #: start) pairs taken in turn instead of drawing them; a head start of -1 is drawn from
-        #: 1 to len - 1 (a random partial state to jump into).
-        self.script: list[tuple[str, int]] = []
+        #: 1 to len - 1 (a random partial state to jump into), None from the profile's head_start.
+        self.script: list[tuple[str, int | None]] = []
 
     @classmethod
     def from_profile(cls, doc: YMap, file: str) -> TlpcTeacher:
@@ -224,11 +227,13 @@ class TlpcTeacher(Participant):
         self.collaborations += 1
         self._minded = None
         if self.script:
-            self.word, head = self.script.pop(0)
-            if head < 0:
-                head = int(self.rng.integers(1, len(self.word))) if len(self.word) > 1 else 0
-            return self.word, min(head, len(self.word))
-        self.word = self._draw(self.current_orderings())
+            self.word, scripted = self.script.pop(0)
+            if scripted is not None and scripted < 0:
+                scripted = int(self.rng.integers(1, len(self.word))) if len(self.word) > 1 else 0
+            if scripted is not None:
+                return self.word, min(scripted, len(self.word))
+        else:
+            self.word = self._draw(self.current_orderings())
         counts = sorted(self.profile.head_start)
         chances = np.array([self.profile.head_start[n] for n in counts])
         head = counts[int(self.rng.choice(len(counts), p=chances / chances.sum()))]
@@ -262,6 +267,25 @@ class TlpcTeacher(Participant):
         """They keep a part handed to them until they have put it into their workspace or back
         (the hand's default puts a part down by their side after a second at rest)."""
         return {"hold_time_s": HOLD_TIME_S}
+
+    def calibration(self) -> list[Diagnostic]:
+        """A warning where the profile lets them begin with no part of their own: the paper's
+        participants "are instructed to take the first one or few parts of their sequence"
+        (papers/001 line 112)."""
+        p = self.profile
+        if p.head_start.get(0, 0.0) <= 0.0:
+            return []
+        where = p.head_start_locs.get(0, Location(p.name, 1, 1))
+        return [
+            Diagnostic(
+                where,
+                f"head_start: {p.head_start[0]:g} of their collaborations begin from an empty workspace, "
+                "which the paper's instructions rule out; this teacher departs from the calibration",
+                "give chances of one or more parts only, e.g. head_start: {1: 0.7, 2: 0.3} "
+                "(docs/participants.md#the-tlpc-teacher-model-tlpc)",
+                severity="warning",
+            )
+        ]
 
     def describe(self) -> dict[str, Any]:
         return {"participant": self.name, "model": "tlpc"}

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from hrc.policies.dqfd import Dqfd, encode, huber_loss, margin_loss, n_step_return
-from hrc.policies.policy import PolicyError
+from hrc.policies.policy import Decision, PolicyError
 from hrc.policies.store import load_state, save_state
 
 PARTS = ["R", "O", "B", "M", "T"]
@@ -170,3 +170,38 @@ def test_online_the_demonstrations_can_be_only_a_starting_point():
     assert shares == [0.0, 0.0, 0.0]
     with pytest.raises(PolicyError, match="online_demo_fraction"):
         Dqfd(online_demo_fraction=1.5)
+
+
+def test_the_robots_own_transitions_carry_their_n_step_returns_by_hand():
+    """n = 3, gamma = 0.5, a weight of 1: reject B at the empty row (-1), accept A (+1), then B
+    (+1), then C ends it (+1). Each transition's return is along the collaboration, cut at n and
+    at its end: -1 + 0.5 + 0.25 = -0.25 (bootstrapped from AB), 1 + 0.5 + 0.25 = 1.75, 1.5, 1."""
+    parts = ["A", "B", "C"]
+    d = Dqfd(
+        np.random.default_rng(0), max_length=4, n_step=3, gamma=0.5, physical_weight=1.0, retrain_steps=0
+    )
+    d.demonstrate(parts, parts)
+    steps = [
+        ([], "B", -1.0, []),
+        ([], "A", 1.0, ["A"]),
+        (["A"], "B", 1.0, ["A", "B"]),
+        (["A", "B"], "C", 1.0, None),
+    ]
+    for before, part, reward, after in steps:
+        decision = Decision(part, tuple(parts), {"sequence": before}, {}, False)
+        d.learn(decision, reward, None if after is None else {"sequence": after})
+    assert [(t[1], t[2]) for t in d.own] == [(1, -1.0), (0, 1.0), (1, 1.0), (2, 1.0)]
+    assert [t[5] for t in d.own] == pytest.approx([-0.25, 1.75, 1.5, 1.0])
+    assert [t[8] for t in d.own] == [3, 3, 2, 1]
+    assert [t[7] for t in d.own] == [False, True, True, True]  # the first bootstraps from AB
+    assert np.array_equal(d.own[0][6], d._flat(["A", "B"]))
+    # A new collaboration (another state than the last led to) starts a new return:
+    d.learn(Decision("A", tuple(parts), {"sequence": []}, {}, False), 1.0, {"sequence": ["A"]})
+    assert d.own[-1][8] == 1 and d.own[3][8] == 1
+    # The ablation, 1-step only, as before issue 26:
+    old = Dqfd(np.random.default_rng(0), max_length=4, n_step=3, own_n_step=False, retrain_steps=0)
+    old.demonstrate(parts, parts)
+    for before, part, reward, after in steps:
+        old.learn(Decision(part, tuple(parts), {"sequence": before}, {}, False), reward,
+                  None if after is None else {"sequence": after})  # fmt: skip
+    assert [t[8] for t in old.own] == [1, 1, 1, 1] and [t[5] for t in old.own] == [-2.0, 2.0, 2.0, 2.0]
