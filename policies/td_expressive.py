@@ -25,10 +25,15 @@ nearest integer in [-2, 2] (very_sad, sad, neutral, happy, very_happy)::
     policy.learn(d, 0.9, {"step": 1})           # {'td': 0.9, 'face': 'happy', ...}; step 5: final
     policy.act({"step": 0}, [...]).info["movement"]   # 'certain'
 
-Selection is epsilon-decreasing (Sec. IV-A: "after each action, the probability to choose the
-best action increased"): epsilon = max(epsilon_min, epsilon_start * epsilon_decay ** n) after n
-actions (``epsilon_schedule: linear``: epsilon_start * (1 - n / epsilon_horizon)). The paper
-gives no numbers for it; the defaults are ours and are ``Param``s. Ties among
+Selection is epsilon-decreasing (Sec. IV-A, papers/003 line 190: "after each action, the
+probability to choose the best action—according to the Q-Table—increased"; "a maximum of 20
+epochs for each learning session"). The paper gives no numbers. The default reads it as a
+decrease after every action of the whole session, to the session's end:
+``epsilon_schedule: linear``, epsilon = max(epsilon_min, epsilon_start * (1 - n /
+epsilon_horizon)) after n actions, with the horizon the 100 actions of 20 epochs of five, so the
+robot still explores in its last epochs (0.2 at the 16th, 0.05 at the 20th). Before issue 26 the
+default was ``exponential``, epsilon_start * epsilon_decay ** n (x 0.95: below 0.01 after 90
+actions, no exploration in the last two epochs), kept as the ablation. Ties among
 the best actions are broken at random (an all-zero row at the start is a uniform choice).
 """
 
@@ -88,7 +93,7 @@ class TdExpressive(Policy):
         Param(
             "epsilon_schedule",
             str,
-            "exponential",
+            "linear",
             "exponential: start * decay ** n; linear: start * (1 - n / horizon)",
             choices=("exponential", "linear"),
         ),

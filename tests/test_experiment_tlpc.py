@@ -97,3 +97,11 @@ def test_every_test_from_the_start_begins_with_the_persons_head_start_and_has_it
 def test_the_figures_are_the_ones_saved_before_the_runner_changed(tiny_run):
     """The same seeds give the same figures as the code before the experiment runner (issue 25)."""
     assert same_as_saved("tlpc", tiny_run[2]) == []
+
+
+def test_the_doctests_hold():
+    """The demonstrations' majority predictor (ties to the first shown) and the habit predictor by hand."""
+    import doctest
+
+    failed, tried = doctest.testmod(tlpc)
+    assert tried > 0 and failed == 0

@@ -20,8 +20,9 @@ TINY = {"epochs": 6, "period_s": 0.05, "horizon_s": 16.0}
 def tiny_run(tmp_path_factory):
     out, folder = tmp_path_factory.mktemp("transparency"), tmp_path_factory.mktemp("people")
     person = folder / "td_01.yaml"  # the shipped teacher, making no sign errors
+    lines = (profiles_dir() / "td_01.yaml").read_text().splitlines()
     person.write_text(
-        (profiles_dir() / "td_01.yaml").read_text().replace("wrong_feedback: 0.05", "wrong_feedback: 0.0")
+        "\n".join("wrong_feedback: 0.0" if ln.startswith("wrong_feedback:") else ln for ln in lines)
     )
     return tiny_experiment(transparency, TINY, out, [person], "--seeds", "1")
 
@@ -109,6 +110,47 @@ def test_the_experiments_balls_are_the_trees():
     assert tuple(cues.params["targets"]) == transparency.BALLS
 
 
+def test_fig6s_windows_are_measured_beside_the_papers(tiny_run):
+    """Issue 26: the mean feedback per sub-action, per teacher, with the paper's mean, sd and SE."""
+    windows = tiny_run[2]["fig6_windows"]
+    assert set(windows) == {c for c in transparency.CONDITIONS if c != "mechanical"}
+    cell = windows["transparent"]["uncertain.gaze.wrong"]
+    assert cell["paper"] == {"mean": -21.24, "sd": 40.29, "se": pytest.approx(40.29 / 23**0.5)}
+    assert len(windows["transparent"]) == len(transparency.PAPER_FIG6)
+    for c in windows.values():
+        for v in c.values():
+            assert v["n"] in (0, 1) and (v["mean"] is None or -100 <= v["mean"] <= 100)
+    whole = tiny_run[2]["epochs_to_highest_accuracy_whole"]
+    for condition in transparency.CONDITIONS:
+        sessions = [
+            s for s in tiny_run[2]["sessions"] if s["condition"] == condition and not s["never_whole"]
+        ]
+        assert whole[condition]["n"] == len(sessions)
+
+
+def test_the_sub_action_windows_by_hand():
+    action = {
+        "hesitate_s": 0.0,
+        "gaze_s": 6.0,
+        "point_s": 9.0,
+        "readings": [-10.0] * 600 + [50.0] * 300 + [0.0] * 300,
+    }
+    assert transparency.window_mean(action, "hesitation") == -10.0
+    assert (
+        transparency.window_mean(action, "gaze") == 50.0
+        and transparency.window_mean(action, "pointing") == 0.0
+    )
+    assert transparency.window_mean(action, "gaze_to_pointing") == 25.0  # 8.5-9 s at 50, 9-9.5 s at 0
+    assert transparency.window_mean({**action, "gaze_s": None}, "gaze") is None
+
+
 def test_the_figures_are_the_ones_saved_before_the_runner_changed(tiny_run):
     """The same seeds give the same figures as the code before the experiment runner (issue 25)."""
     assert same_as_saved("transparency", tiny_run[2]) == []
+
+
+def test_the_doctests_hold():
+    import doctest
+
+    failed, tried = doctest.testmod(transparency)
+    assert tried > 0 and failed == 0

@@ -135,3 +135,71 @@ def test_a_tree_with_a_joystick_needs_a_teacher_who_has_one():
     with pytest.raises(ParticipantError, match="joystick"):
         check_participant(open_participant("tlpc_01"), {"joystick"})
     check_participant(open_participant("td_01"), {"joystick"})
+
+
+def habits(tmp_path, extra: str) -> TdTeacher:
+    path = tmp_path / "habits.yaml"
+    path.write_text(PROFILE.replace("WRONG", "0.0") + extra)
+    person = open_participant(str(path))
+    assert isinstance(person, TdTeacher)
+    person.reset(0)
+    return person
+
+
+def test_a_gaze_is_answered_after_its_own_delay_unless_the_pointing_comes_first(tmp_path):
+    """gaze_reaction_s 1.5 s (sd 0): a gaze at 0 s is answered from 1.5 s; when the pointing at the
+    same ball begins at 0.6 s, they answer it after their 0.5 s reaction, from 1.1 s."""
+    person = habits(tmp_path, "gaze_reaction_s: {mean: 1.5, sd: 0.0}\n")
+    person.joystick_begin(0.0)
+    late = [person.joystick(seen(0, gaze="ball_red"), t / 100) for t in range(300)]
+    assert late[150] == 0.0 and late[160] == pytest.approx(45.0) and late[200] == pytest.approx(90.0)
+    person = habits(tmp_path, "gaze_reaction_s: {mean: 1.5, sd: 0.0}\n")
+    person.joystick_begin(0.0)
+    cues = [seen(0, gaze="ball_red", pointing="ball_red" if t >= 60 else None) for t in range(300)]
+    early = [person.joystick(c, t / 100) for t, c in enumerate(cues)]
+    assert early[110] == 0.0 and early[120] == pytest.approx(45.0) and early[140] == pytest.approx(90.0)
+
+
+def test_turning_the_stick_from_negative_to_positive_takes_reverse_s_longer(tmp_path):
+    """Hesitation over the right ball (-5, held), then the gaze at it at 2 s: the reaction (0.5 s)
+    plus reverse_s (0.8 s): the stick leaves -5 at 3.3 s and is at +90 at 3.5 s."""
+    person = habits(tmp_path, "reverse_s: 0.8\n")
+    person.joystick_begin(0.0)
+    cues = [seen(0, hand="ball_red") if t < 200 else seen(0, gaze="ball_red") for t in range(500)]
+    values = [person.joystick(c, t / 100) for t, c in enumerate(cues)]
+    assert values[199] == pytest.approx(-5.0) and values[330] == pytest.approx(-5.0)
+    assert values[340] == pytest.approx(-5.0 + 95.0 / 2) and values[350] == pytest.approx(90.0)
+
+
+def test_a_carried_move_is_held_into_the_next_action_until_something_new_is_judged(tmp_path):
+    person = habits(tmp_path, "carry: 1.0\n")
+    person.joystick_begin(0.0)
+    for t in range(300):
+        person.joystick(seen(0, pointing="ball_red"), t / 100)  # hold_s 1 s would have let go by 2.2 s
+    person.joystick_begin(3.0)
+    assert person.joystick(seen(1), 5.0) == pytest.approx(90.0)  # still held in the next action
+    values = [person.joystick(seen(1, pointing="ball_red"), 5.0 + t / 100) for t in range(100)]
+    assert values[0] == pytest.approx(90.0) and values[-1] == pytest.approx(-90.0)  # step 1 wants blue
+    assert values[60] == pytest.approx(0.0)  # half-way through the 0.2 s rise from +90 to -90
+
+
+def test_without_the_new_habits_a_profile_moves_as_before(tmp_path):
+    """A profile without gaze_reaction_s, reverse_s and carry draws and answers as before issue 26."""
+    old, new = teacher(tmp_path), habits(tmp_path, "")
+    for person in (old, new):
+        person.joystick_begin(0.0)
+    a = [old.joystick(seen(0, gaze="ball_red"), t / 100) for t in range(300)]
+    b = [new.joystick(seen(0, gaze="ball_red"), t / 100) for t in range(300)]
+    assert a == b and a[49] == 0.0 and a[60] == pytest.approx(45.0)
+
+
+def test_a_teacher_who_flips_more_than_the_calibration_allows_is_warned_at_the_line(tmp_path):
+    (warning,) = teacher(tmp_path, wrong=0.1).calibration()
+    assert (
+        warning.severity == "warning"
+        and warning.location.line == 10
+        and "0.1 of the actions" in warning.message
+    )
+    assert teacher(tmp_path, wrong=0.03).calibration() == []
+    for k in range(1, 6):
+        assert open_participant(f"td_{k:02d}").calibration() == []

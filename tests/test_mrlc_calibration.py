@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import doctest
 from collections import Counter
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,8 +13,9 @@ import pytest
 import hrc.orchestrator.hri.mrlc_participant as mrlc_participant
 import hrc.policies.ddqn as ddqn
 import hrc.policies.naive_bayes as naive_bayes
+from hrc.orchestrator.experiments import make_setup
 from hrc.orchestrator.hri.mrlc_participant import bayes_ceiling, modality_chances, questionnaire
-from hrc.orchestrator.hri.participant import open_participant
+from hrc.orchestrator.hri.participant import open_participant, profiles_dir
 from hrc.orchestrator.hri.perception import keyword_class
 from hrc.orchestrator.treefile import load_tree
 from hrc.policies.ddqn import INTENTIONS, Ddqn, feedback_reward, without_memory
@@ -125,3 +127,15 @@ def test_a_new_users_learner_keeps_its_networks_and_starts_an_empty_memory():
     fresh = Ddqn(np.random.default_rng(1))
     fresh.load(emptied)
     assert fresh.stored == 0 and fresh.learn_steps == 40
+
+
+def test_a_profile_that_departs_from_the_calibration_is_named_and_recorded(caplog):
+    """--participants with the old mrlc_07: a warning at each misread sentence, in the log and in
+    the run's participants (figures.json records them); a calibrated profile has none."""
+    old = Path(__file__).parents[1] / "docs" / "ablations" / "profiles" / "mrlc_before_26" / "mrlc_07.yaml"
+    with caplog.at_level("WARNING", logger="hrc.experiments"):
+        setup = make_setup("mrlc", quick=True, participants=[old, profiles_dir() / "mrlc_01.yaml"])
+    departures, calibrated = (p["calibration"] for p in setup.provenance())
+    assert len(departures) == 2 and calibrated == []
+    assert all(str(old) in d and ": warning: feedback.negative" in d for d in departures)
+    assert [r.getMessage() for r in caplog.records if r.name == "hrc.experiments"] == departures

@@ -23,9 +23,9 @@ blackboard:
   reward_window: action     # action: Eq. 10's mean over the action; anticipatory: Sec. VI-B's window
   reward_sign: false        # with reward_window anticipatory: the reward is the sign of the peak
   face_hold_s: 3.0          # how long the face shows the TD error before going back to neutral
-  gaze_hold_s: 2.0          # how long the robot looks at the ball before pointing
+  gaze_hold_s: 3.0          # how long the robot looks at the ball before pointing (Fig. 5(b): 0-3 s)
   point_hold_s: 2.0         # the pointing's maintenance phase (the arm held still)
-  hesitation_s: 5.0         # the thoughtful mid-air movement of an uncertain action
+  hesitation_s: 6.0         # the thoughtful mid-air movement of an uncertain action (Fig. 5(c): 0-6 s)
 
 # Q-learning 5 x 5 of Sec. III-E (policies/td_expressive.py): the states are the steps 0..4 (5 is
 # the final state), the options the five balls of the choose below.

@@ -31,16 +31,28 @@ def case(which: str) -> dict:
         who, seed = person("mrlc_01"), mrlc._test_seed(0, 4)
     elif which == "new_user":  # (b): mrlc_01 800 steps, then mrlc_02 1000 steps
         base = mrlc.learn(tree, person("mrlc_01"), 0, (800,), period_s=p)["snapshots"][800]
-        state = mrlc.learn(tree, person("mrlc_02"), 100, (0, 400, 600, 800, 1000), start=base, period_s=p)[
-            "snapshots"
-        ][1000]
+        state = mrlc.learn(
+            tree,
+            person("mrlc_02"),
+            100,
+            (0, 400, 600, 800, 1000),
+            start=base,
+            period_s=p,
+            memory=FULL["new_user_memory"],
+        )["snapshots"][1000]
         who, seed = person("mrlc_02"), mrlc._test_seed(0, 14)
     else:  # (c): ddqn, mrlc_01 700 steps, then mrlc_02 700 steps
         tree = mrlc.variant(tree, "ddqn")
         first = mrlc.learn(tree, person("mrlc_01"), 0, (300, 500, 700), period_s=p)["snapshots"][700]
-        state = mrlc.learn(tree, person("mrlc_02"), 500, (300, 500, 700), start=first, period_s=p)[
-            "snapshots"
-        ][700]
+        state = mrlc.learn(
+            tree,
+            person("mrlc_02"),
+            500,
+            (300, 500, 700),
+            start=first,
+            period_s=p,
+            memory=FULL["new_user_memory"],
+        )["snapshots"][700]
         who, seed = person("mrlc_02"), mrlc._test_seed(0, 62)
     kinematic = mrlc.test(tree, who, seed, state, 100, period_s=p)
     dynamic = mrlc.test(tree, who, seed, state, 100, physics="dynamic", period_s=0.02)

@@ -30,6 +30,12 @@ executed in the tree and judged the same way. The figures:
   highest it reaches in the session (the paper's "number of epochs needed to reach the highest
   accuracy"; it may be lost again, which ``test_accuracy`` and ``failed_sessions`` show), keyed
   by condition (mean, sd, n over teachers and seeds), ``per_participant`` beside it;
+  ``epochs_to_highest_accuracy_whole`` the same over the sessions that had the whole sequence
+  (the paper does not say over which sessions it counted);
+- ``fig6_windows``: per transparent condition, the mean feedback in each sub-action Fig. 6
+  reports (certain: the gaze, a second either side of the pointing's start; uncertain: the
+  hesitation, the gaze and its second half), right and wrong, over the teachers (each one's
+  mean over their actions), with the paper's mean, sd and standard error beside it;
 - ``failed_sessions``: sessions whose test epoch does not point the whole sequence (the paper's
   "not able to learn the entire sequence"), per condition: ``failed`` (the count), ``n``, and
   ``mean`` (= ``share``) and ``sd`` of the per-session 0 / 1;
@@ -76,7 +82,7 @@ from hrc.orchestrator.experiments import (
 from hrc.orchestrator.experiments.units import ExperimentRun, Unit
 from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import run_policies
-from hrc.orchestrator.hri.td_teacher import TdTeacher, check_sequence
+from hrc.orchestrator.hri.td_teacher import TdTeacher, TdTeacherProfile, check_sequence
 from hrc.orchestrator.runner import EpisodeResult, Runner
 from hrc.orchestrator.spec import TreeSpec
 from hrc.orchestrator.treefile import load_tree
@@ -110,6 +116,7 @@ SETTINGS: dict[str, dict[str, Any]] = {
 def blackboard_for(condition: str, settings: Mapping[str, Any]) -> dict[str, Any]:
     """The tree's blackboard values for ``condition``."""
     return {
+        **dict(settings.get("blackboard") or {}),  # the protocol's own values of the tree's keys
         "condition": "mechanical" if condition == "mechanical" else "transparent",
         "reward_window": "anticipatory" if condition.startswith("transparent_anticipatory") else "action",
         "reward_sign": condition == "transparent_anticipatory_sign",
@@ -328,6 +335,9 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
         },
     }
     figures["epochs_to_highest_accuracy"] = _keyed(runs, people, lambda r: r["epochs_to_highest_accuracy"])
+    figures["epochs_to_highest_accuracy_whole"] = _keyed(
+        runs, people, lambda r: r["epochs_to_highest_accuracy"] if not r["never_whole"] else None
+    )  # over the sessions that had the whole sequence at some epoch (issue 26: read two ways)
     figures["highest_accuracy"] = _keyed(runs, people, lambda r: r["highest_accuracy"])
     figures["test_accuracy"] = _keyed(runs, people, lambda r: r["test_accuracy"])
     figures["failed_sessions"] = _failed(runs, people, "failed")
@@ -358,6 +368,23 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
     }
     figures["feedback_onset_s"] = {c: _onsets(acts, c) for c, acts in actions.items()}
     figures["joystick_use"] = {c: _use(acts) for c, acts in actions.items()}
+    figures["fig6_windows"] = {
+        c: fig6(
+            {
+                p: [
+                    a
+                    for r in runs
+                    if r["condition"] == c and r["person"] == p
+                    for e in r["epochs"]
+                    for a in e["actions"]
+                ]
+                for p in people
+            },
+            c,
+        )
+        for c in CONDITIONS
+        if c != "mechanical"
+    }  # per teacher: each one's mean over their sessions' actions, then over the teachers
     figures["sessions"] = [{k: v for k, v in r.items() if k != "epochs"} for r in runs]
     figures["figures"] = [
         "fig5_feedback.png",
@@ -454,6 +481,121 @@ def _over_time(actions: Sequence[Mapping[str, Any]], condition: str, horizon_s: 
                 sds.append(round(float(np.std(values)), 3) if values else None)
             entry[verdict] = {"mean": means, "sd": sds, "actions": len(series)}
         out[kind] = entry
+    return out
+
+
+#: Fig. 6 and Sec. V-B (papers/003 line 236): the mean feedback of the paper's 23 teachers in a
+#: window of the action, and its sd over them: (kind, window, right/wrong) -> (mean, sd).
+PAPER_FIG6: dict[tuple[str, str, str], tuple[float, float]] = {
+    ("certain", "gaze", "right"): (6.81, 16.25),
+    ("certain", "gaze", "wrong"): (0.65, 14.68),
+    ("certain", "gaze_to_pointing", "wrong"): (-5.58, 26.6),  # "from second 2.5 to the second 3.5"
+    ("uncertain", "hesitation", "right"): (-4.86, 17.9),
+    ("uncertain", "hesitation", "wrong"): (-6.59, 28.62),
+    ("uncertain", "gaze", "right"): (1.41, 35.2),
+    ("uncertain", "gaze", "wrong"): (-21.24, 40.29),
+    ("uncertain", "gaze_second_half", "right"): (4.69, 34.38),
+}
+PAPER_TEACHERS = 23
+
+
+def windows_of(action: Mapping[str, Any]) -> dict[str, tuple[float, float]]:
+    """The sub-actions of Fig. 6 of one action, as [start, end) in seconds from its start: the
+    hesitation (uncertain), the gaze, its second half, a second either side of the pointing's
+    start, and the pointing to the end.
+
+    >>> a = {"hesitate_s": 0.0, "gaze_s": 5.0, "point_s": 7.0, "readings": [0.0] * 1200}
+    >>> windows_of(a)["gaze_second_half"], windows_of(a)["pointing"]
+    ((6.0, 7.0), (7.0, 12.0))
+    """
+    end = len(action["readings"]) / RATE_HZ
+    gaze, point, hesitate = action.get("gaze_s"), action.get("point_s"), action.get("hesitate_s")
+    out: dict[str, tuple[float, float]] = {}
+    if point is not None:
+        out["pointing"] = (point, end)
+        out["gaze_to_pointing"] = (max(0.0, point - 0.5), min(end, point + 0.5))
+    if gaze is not None and point is not None and gaze < point:
+        out["gaze"] = (gaze, point)
+        out["gaze_second_half"] = ((gaze + point) / 2, point)
+    if hesitate is not None and gaze is not None and hesitate < gaze:
+        out["hesitation"] = (hesitate, gaze)
+    return out
+
+
+def window_mean(action: Mapping[str, Any], window: str) -> float | None:
+    """The mean joystick reading of ``action`` in its sub-action ``window`` (None: it has none)."""
+    span = windows_of(action).get(window)
+    if span is None:
+        return None
+    a, b = round(span[0] * RATE_HZ), round(span[1] * RATE_HZ)
+    values = action["readings"][a:b]
+    return float(np.mean(values)) if values else None
+
+
+def fig6(groups: Mapping[str, Sequence[Mapping[str, Any]]], condition: str = "transparent") -> dict[str, Any]:
+    """Fig. 6's window means measured: for every (kind, window, verdict) the paper reports, the
+    mean of each group's (a teacher's, or a session's) mean over its actions, their sd over the
+    groups, and the paper's mean, sd and standard error (sd / sqrt 23) beside it."""
+    out: dict[str, Any] = {}
+    for (kind, window, verdict), (mean, spread) in PAPER_FIG6.items():
+        means = []
+        for actions in groups.values():
+            values = [
+                window_mean(a, window)
+                for a in actions
+                if _kind(condition, a) == kind and a["right"] == (verdict == "right")
+            ]
+            known = [v for v in values if v is not None]
+            if known:
+                means.append(float(np.mean(known)))
+        out[f"{kind}.{window}.{verdict}"] = {
+            **(stats(means) if means else {"mean": None, "sd": None, "n": 0}),
+            "paper": {"mean": mean, "sd": spread, "se": spread / PAPER_TEACHERS**0.5},
+        }
+    return out
+
+
+def cue_segments(seen: Sequence[tuple[float, Mapping[str, Any]]]) -> dict[str, Any]:
+    """What a teacher saw of one action, compactly: the step, the first reading's time, the
+    number of readings (at :data:`RATE_HZ`), and each cue's runs as ``[kind, ball, first, last]``
+    (reading indices; ``seen`` is the action's ``(t, {"step", "gaze", "pointing", "hand"})``).
+
+    >>> seen = [(0.0, {"step": 2, "gaze": None}), (0.01, {"step": 2, "gaze": "ball_red"}),
+    ...         (0.02, {"step": 2, "gaze": "ball_red"})]
+    >>> cue_segments(seen)
+    {'step': 2, 't0': 0.0, 'n': 3, 'runs': [['gaze', 'ball_red', 1, 2]]}
+    """
+    runs: list[list[Any]] = []
+    for k, (_, cues) in enumerate(seen):
+        for kind in ("gaze", "pointing", "hand"):
+            ball = cues.get(kind)
+            if not isinstance(ball, str):
+                continue
+            run = next((r for r in reversed(runs) if r[0] == kind), None)
+            if run is not None and run[1] == ball and run[3] == k - 1:
+                run[3] = k
+            else:
+                runs.append([kind, ball, k, k])
+    return {"step": seen[0][1].get("step"), "t0": seen[0][0], "n": len(seen), "runs": runs}
+
+
+def replay(profile: TdTeacherProfile, actions: Sequence[Mapping[str, Any]], seed: int) -> list[list[float]]:
+    """The readings a teacher of ``profile`` gives to recorded ``actions`` (each with ``cues``, from
+    :func:`cue_segments`), in turn, the stick carried from one to the next; the robot is not run."""
+    teacher = TdTeacher(profile)
+    teacher.reset(seed)
+    out = []
+    for action in actions:
+        cues = action["cues"]
+        teacher.joystick_begin(cues["t0"])
+        readings = []
+        for k in range(cues["n"]):
+            seen: dict[str, Any] = {"step": cues["step"], "gaze": None, "pointing": None, "hand": None}
+            for kind, ball, first, last in cues["runs"]:
+                if first <= k <= last:
+                    seen[kind] = ball
+            readings.append(teacher.joystick(seen, cues["t0"] + k / RATE_HZ))
+        out.append(readings)
     return out
 
 

@@ -13,8 +13,13 @@ front of while it hesitates (``hand``). The habits are those Sec. V-B measured:
 - during an uncertain, hesitating movement their feedback is negative, weakly for a right choice
   and strongly for a wrong one (``hesitation``);
 - with chance ``wrong_feedback`` per action they give the opposite of what the action deserves
-  (Sec. V-C counts wrong feedback; its cause there is partly the reward window, which the
-  experiment measures apart);
+  on purpose (Sec. V-C traces the wrong feedback to the reward window, not to such flips: the
+  shipped teachers flip at most 0.03 of actions);
+- they answer an anticipatory gaze later than a pointing (``gaze_reaction_s``: Fig. 6's weak
+  feedback during the gaze), take longer to turn the stick from negative to positive
+  (``reverse_s``: "more time is required to turn negative feedback into positive feedback"), and
+  with chance ``carry`` hold a move until the next thing they judge, into the next action (Sec.
+  VI-B: the gaze's feedback "strongly influenced by the previous movement by the robot");
 - the stick is one continuous signal: a move begun for one action is still held, or on its way
   back, when the next action begins.
 
@@ -29,7 +34,10 @@ A profile (``orchestrator/hri/profiles/<name>.yaml``, ``model: td_teacher``)::
     hold_s: {mean: 2.5, sd: 0.6}
     release_s: 0.3
     hesitation: {right: -10, wrong: -25}
-    wrong_feedback: 0.10
+    wrong_feedback: 0.02
+    gaze_reaction_s: {mean: 1.2, sd: 0.3}   # default: as reaction_s
+    reverse_s: 0.5                          # default 0
+    carry: 0.3                              # default 0
 
 The sequence is what the experiment judges the robot against; the robot never reads it. Docs:
 ``docs/participants.md``::
@@ -65,7 +73,14 @@ KEYS = (
     "release_s",
     "hesitation",
     "wrong_feedback",
+    "gaze_reaction_s",
+    "reverse_s",
+    "carry",
 )
+
+
+#: The most deliberate sign errors a calibrated teacher makes (issue 26; papers/003 line 248).
+MAX_FLIPS = 0.03
 
 
 @dataclass(frozen=True)
@@ -82,6 +97,10 @@ class TdTeacherProfile:
     hesitation: tuple[float, float]  # right, wrong
     wrong_feedback: float
     sequence_at: Location | None = None  # where the profile file gives the sequence
+    gaze_reaction_s: tuple[float, float] | None = None  # mean, sd; None: as reaction_s
+    reverse_s: float = 0.0
+    carry: float = 0.0
+    wrong_feedback_at: Location | None = None
 
 
 def _number(
@@ -157,6 +176,12 @@ def read_profile(doc: YMap, file: str) -> TdTeacherProfile:
         release_s=_number(doc, "release_s", 0.3, 0.0, 5.0, problems),
         hesitation=(right, wrong),
         wrong_feedback=_number(doc, "wrong_feedback", 0.0, 0.0, 1.0, problems),
+        gaze_reaction_s=_mean_sd(doc, "gaze_reaction_s", (0.0, 0.0), problems)
+        if "gaze_reaction_s" in doc
+        else None,
+        reverse_s=_number(doc, "reverse_s", 0.0, 0.0, 10.0, problems),
+        carry=_number(doc, "carry", 0.0, 0.0, 1.0, problems),
+        wrong_feedback_at=doc.where("wrong_feedback"),
     )
     if problems:
         raise TreeError(problems)
@@ -175,11 +200,12 @@ class _Response:
     rise: float
     hold: float | None
     release: float
+    before: _Response | None = None  # the move it follows: the stick does that until ``start``
 
     def value(self, t: float) -> float:
         dt = t - self.start
         if dt <= 0.0:
-            return self.origin
+            return self.before.value(t) if self.before is not None else self.origin
         if dt < self.rise:
             return self.origin + (self.target - self.origin) * dt / self.rise
         if self.hold is None or dt < self.rise + self.hold:
@@ -203,6 +229,9 @@ class TdTeacher(Participant):
         self.delay = profile.reaction_s[0]
         self.peak = profile.peak[1]
         self.hold = profile.hold_s[0]
+        self.gaze_delay = (profile.gaze_reaction_s or profile.reaction_s)[0]
+        self.carried = False  # this action's move is held until the next thing they judge
+        self.confirmed = False  # a pointing has confirmed the gaze being judged
         self.last = 0.0
         #: For each action begun, whether they gave it the wrong sign on purpose (their
         #: ``wrong_feedback``): what an experiment compares the rewards' wrong signs with.
@@ -231,6 +260,11 @@ class TdTeacher(Participant):
         self.delay = max(0.05, float(self.rng.normal(*p.reaction_s)))
         self.peak = float(self.rng.uniform(*p.peak))
         self.hold = max(0.1, float(self.rng.normal(*p.hold_s)))
+        # Drawn only when the profile has them, so that a profile without them draws as before:
+        if p.gaze_reaction_s is not None:
+            self.gaze_delay = max(0.05, float(self.rng.normal(*p.gaze_reaction_s)))
+        if p.carry > 0.0:
+            self.carried = bool(self.rng.random() < p.carry)
 
     def joystick(self, seen: Mapping[str, Any], t: float) -> float:
         step = seen.get("step")
@@ -248,25 +282,67 @@ class TdTeacher(Participant):
             and cue != self.judged
             and not (self.judged is not None and self.judged[0] != "hand" and cue[1] == self.judged[1])
         ):  # something new to judge (a gaze then a pointing at the same ball is one judgement)
-            self.judged = cue
+            self.judged, self.confirmed = cue, False
             right = cue[1] == want
+            p = self.profile
             if cue[0] == "hand":
-                target, hold = self.profile.hesitation[0 if right else 1], None
+                target, hold = p.hesitation[0 if right else 1], None
             else:
-                target, hold = (self.peak if right else -self.peak), self.hold
+                target, hold = (self.peak if right else -self.peak), None if self.carried else self.hold
             if self.flip:
                 target = -target
-            origin = self.response.value(t + self.delay) if self.response is not None else 0.0
-            self.response = _Response(
-                t + self.delay, origin, target, self.profile.rise_s, hold, self.profile.release_s
-            )
+            delay = self.gaze_delay if cue[0] == "gaze" and p.gaze_reaction_s is not None else self.delay
+            self._move(t + delay, target, hold)
+        elif (
+            cue is not None
+            and cue[0] == "pointing"
+            and self.judged is not None
+            and self.judged[0] == "gaze"
+            and self.response is not None
+            and self.response.start > t + self.delay
+            and not self.confirmed
+        ):  # the pointing confirms the gaze they had not answered yet: they answer now
+            self.confirmed = True
+            self._move(t + self.delay, self.response.target, self.response.hold)
         self.last = (
             float(np.clip(self.response.value(t), -100.0, 100.0)) if self.response is not None else 0.0
         )
         return self.last
 
+    def _move(self, start: float, target: float, hold: float | None) -> None:
+        """Begin a move of the stick to ``target`` at ``start`` (from wherever it is then)."""
+        before = self.response
+        if before is not None and before.start > start:
+            before = before.before  # a move that had not begun yet is replaced
+        origin = before.value(start) if before is not None else 0.0
+        if origin < 0.0 < target:
+            start += self.profile.reverse_s  # slower to turn negative feedback into positive (Sec. V-B)
+            origin = before.value(start) if before is not None else 0.0
+        if before is not None:
+            before.before = None  # only the last move before this one matters now
+        self.response = _Response(
+            start, origin, target, self.profile.rise_s, hold, self.profile.release_s, before
+        )
+
     def describe(self) -> dict[str, Any]:
         return {"participant": self.name, "model": "td_teacher"}
+
+    def calibration(self) -> list[Diagnostic]:
+        """A warning when they flip the sign of more than 0.03 of actions on purpose: the paper
+        traces its wrong feedback to the reward window (Sec. V-C, papers/003 line 248)."""
+        p = self.profile
+        if p.wrong_feedback <= MAX_FLIPS:
+            return []
+        return [
+            Diagnostic(
+                p.wrong_feedback_at or Location(p.name, 1, 1),
+                f"wrong_feedback: {p.wrong_feedback:g} of the actions get the wrong sign on purpose, above "
+                f"{MAX_FLIPS:g}; the paper's wrong feedback came from the reward window, and this teacher "
+                "departs from the calibration",
+                "at most 0.03; wrong signs then come from the timing (docs/participants.md)",
+                severity="warning",
+            )
+        ]
 
 
 def check_sequence(profile: TdTeacherProfile, balls: Sequence[str]) -> None:

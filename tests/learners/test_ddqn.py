@@ -126,7 +126,8 @@ def test_eq2_feedback_reward():
     assert feedback_reward(0.8) == 10.0  # positive sentiment
     assert feedback_reward(None) == 10.0  # silence is tacit approval
     assert feedback_reward(0.2) == -10.0  # read as -10 (the printed Eq. 2 shows 10 twice)
-    assert feedback_reward(0.5) == -10.0  # neutral is not "higher than 0.5": not approval
+    assert feedback_reward(0.5) == 10.0  # neutral, as Fig. 7 reads "That is it": approval (issue 26)
+    assert feedback_reward(0.5, neutral="negative") == -10.0  # the ablation: not "higher than 0.5"
     assert feedback_reward(0.5000001) == 10.0
     with pytest.raises(PolicyError):
         feedback_reward(1.5)

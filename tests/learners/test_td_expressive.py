@@ -3,6 +3,8 @@ stored TD error that picks the next epoch's movement and gaze."""
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -91,11 +93,25 @@ def test_the_stored_td_error_of_a_state_picks_the_next_epochs_movement_and_gaze(
 
 
 def test_epsilon_decreases_after_each_action():
-    policy = TdExpressive(np.random.default_rng(0), epsilon_start=1.0, epsilon_decay=0.5)
+    """The ablation's schedule (before issue 26): x decay per action."""
+    policy = TdExpressive(
+        np.random.default_rng(0), epsilon_start=1.0, epsilon_decay=0.5, epsilon_schedule="exponential"
+    )
     assert policy.epsilon == 1.0
     policy.act({"step": 0}, BALLS)
     policy.act({"step": 1}, BALLS)
     assert policy.epsilon == pytest.approx(0.25)
+
+
+def test_the_default_schedule_still_explores_in_the_sessions_last_epochs():
+    """Issue 26: linear over the 100 actions of 20 epochs of five (papers/003 line 190)."""
+    policy = TdExpressive(np.random.default_rng(0))
+    seen = []
+    for n in range(100):
+        seen.append(policy.epsilon)
+        policy.act({"step": n % 5}, BALLS)
+    assert seen[80] == pytest.approx(0.2) and seen[95] == pytest.approx(0.05)
+    assert all(b < a for a, b in itertools.pairwise(seen))  # after each action, less
 
 
 def test_the_linear_schedule_reaches_zero_at_its_horizon():

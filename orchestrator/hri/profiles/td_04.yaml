@@ -1,5 +1,4 @@
-# Transparent TD learning teacher 4 of 5: the paper's transparent-session mean of wrong feedback
-# (about 15 %, Sec. V-C), two repetitions in the sequence.
+# Transparent TD learning teacher 4 of 5: two repetitions in the sequence, a long hold.
 model: td_teacher
 name: td_04
 sequence: [ball_green, ball_red, ball_green, ball_red, ball_yellow]
@@ -8,5 +7,16 @@ rise_s: 0.2
 peak: [80, 100]
 hold_s: {mean: 3.0, sd: 0.8}
 release_s: 0.25
-hesitation: {right: -6, wrong: -22}
-wrong_feedback: 0.15
+# Timing fitted to Fig. 6 and Sec. V-B (papers/003 lines 236-240), the same for all five
+# teachers: python docs/calibration/td_teacher_fig6.py OUT (docs/calibration/td_teacher_fig6_fit.json;
+# score 12.4 over 12 numbers, 912 before issue 26). They answer an anticipatory gaze late or
+# not before the pointing, take longer to turn negative into positive, sometimes hold a move
+# into the next action, and hesitation gets -6 (right) and -12 (wrong); before: {right: -6, wrong: -22}.
+hesitation: {right: -6, wrong: -12}
+gaze_reaction_s: {mean: 3.6, sd: 1.1}
+reverse_s: 0.6
+carry: 0.1
+# Deliberate sign errors (issue 26): the paper traces its teachers' wrong feedback to the reward
+# window (papers/003 line 248), not to errors of intent; a tenth of this teacher's rate before
+# issue 26 (0.15), keeping the teachers' order. The wrong signs Eq. 10 gives come from the timing.
+wrong_feedback: 0.015
