@@ -65,6 +65,7 @@ from .validation import blackboard_keys
 from .world import VIDEO_QUALITIES, MemoryWorld, WatchableWorld, World, WorldError, open_world
 
 if TYPE_CHECKING:  # the monitor loads when asked for: its server needs the optional packages
+    from .experiments.units import UnitsFailed
     from .monitor import Hub, LiveWatcher
     from .monitor.server import MonitorServer
 
@@ -446,6 +447,23 @@ def _parse_grid(items: Sequence[str]) -> dict[str, list[Any]]:
     return grid
 
 
+def _units_failed(failed: UnitsFailed, what: str, resume: str) -> int:
+    """Say which units of a run failed (each with the last lines of its traceback), how many were
+    kept, and the command that goes on; returns the exit code (1)."""
+    for failure in failed.failures:
+        print(printable(f"hrc: {failure.line()}"), file=sys.stderr)
+        for line in failure.trace.rstrip().splitlines()[-3:]:
+            print(printable(f"    {line}"), file=sys.stderr)
+    print(
+        printable(
+            f"hrc: {what}: {len(failed.failures)} unit(s) failed, {failed.kept} kept in {failed.folder}; "
+            f"fix the cause and run '{resume}'"
+        ),
+        file=sys.stderr,
+    )
+    return EXIT_FAILED
+
+
 def cmd_sweep(args: argparse.Namespace) -> int:
     from .experiments.sweep import run_sweep
     from .experiments.units import Local, Ray, UnitsFailed
@@ -493,16 +511,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         stopped = stop
     except UnitsFailed as failed:
         progress.close()
-        for failure in failed.failures:
-            print(printable(f"hrc: {failure.line()}"), file=sys.stderr)
-        print(
-            printable(
-                f"hrc: sweep: {len(failed.failures)} unit(s) failed, {failed.kept} kept in {failed.folder}; "
-                f"fix the cause and run 'hrc sweep {args.tree} --resume {out}'"
-            ),
-            file=sys.stderr,
-        )
-        return EXIT_FAILED
+        return _units_failed(failed, "sweep", f"hrc sweep {args.tree} --resume {out}")
     finally:
         progress.close()
     if stopped is not None:
@@ -1157,19 +1166,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
         stopped = stop
     except UnitsFailed as failed:
         progress.close()
-        for failure in failed.failures:
-            print(printable(f"hrc: {failure.line()}"), file=sys.stderr)
-            for line in failure.trace.rstrip().splitlines()[-3:]:
-                print(printable(f"    {line}"), file=sys.stderr)
-        print(
-            printable(
-                f"hrc: experiment {args.name}: {len(failed.failures)} unit(s) failed, {failed.kept} kept "
-                f"in {failed.folder}; fix the cause and run "
-                f"'hrc experiment {args.name} --resume {out}'"
-            ),
-            file=sys.stderr,
-        )
-        return EXIT_FAILED
+        return _units_failed(failed, f"experiment {args.name}", f"hrc experiment {args.name} --resume {out}")
     finally:
         progress.close()
     if stopped is not None:
