@@ -20,7 +20,9 @@ def test_default_setup_is_the_shipped_profiles_and_the_experiments_seeds():
     assert setup.seeds == tuple(range(7, 7 + erao.SEEDS["full"]))
     first = setup.participants[0]
     assert first.sha256 == hashlib.sha256(first.file.read_bytes()).hexdigest()
-    assert setup.provenance()[0] == {"name": first.name, "file": str(first.file), "sha256": first.sha256}
+    assert setup.provenance()[0] == {
+        "name": first.name, "file": str(first.file), "sha256": first.sha256, "calibration": [],
+    }  # fmt: skip
 
 
 def test_any_profile_file_and_any_number_of_seeds(tmp_path):
