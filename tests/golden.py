@@ -61,3 +61,16 @@ def same_as_saved(name: str, figures: dict[str, Any]) -> list[str]:
     saved = json.loads(path.read_text())
     _differences(got, {k: v for k, v in saved.items() if k not in MACHINE_KEYS}, name, out)
     return out
+
+
+def never_flipping_teacher(folder: Path) -> Path:
+    """The teacher of the saved transparency figures: the shipped td_01 without deliberate sign
+    errors (``wrong_feedback: 0.0``), written into ``folder``."""
+    from hrc.orchestrator.hri.participant import profiles_dir
+
+    lines = (profiles_dir() / "td_01.yaml").read_text().splitlines()
+    person = folder / "td_01.yaml"
+    person.write_text(
+        "\n".join("wrong_feedback: 0.0" if ln.startswith("wrong_feedback:") else ln for ln in lines)
+    )
+    return person

@@ -12,10 +12,9 @@ from pathlib import Path
 
 import pytest
 from cli_run import tiny_experiment
-from golden import same_as_saved
+from golden import never_flipping_teacher, same_as_saved
 
 from hrc.orchestrator.experiments import transparency
-from hrc.orchestrator.hri.participant import profiles_dir
 
 ray = pytest.importorskip("ray", reason="the [ray] extra is not installed")
 
@@ -52,10 +51,7 @@ def cluster():
 
 
 def test_a_quick_experiment_on_a_two_node_cluster_gives_the_local_runs_figures(cluster, tmp_path):
-    person = tmp_path / "td_01.yaml"  # the same teacher as the local run's saved figures
-    person.write_text(
-        (profiles_dir() / "td_01.yaml").read_text().replace("wrong_feedback: 0.05", "wrong_feedback: 0.0")
-    )
+    person = never_flipping_teacher(tmp_path)  # the same teacher as the local run's saved figures
     code, _, figures = tiny_experiment(
         transparency, TINY, tmp_path / "out", [person], "--seeds", "1", "--ray", cluster
     )

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 from cli_run import tiny_experiment
-from golden import same_as_saved
+from golden import never_flipping_teacher, same_as_saved
 
 from hrc.orchestrator.cli import main
 from hrc.orchestrator.experiments import transparency
@@ -19,11 +19,7 @@ TINY = {"epochs": 6, "period_s": 0.05, "horizon_s": 16.0}
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
     out, folder = tmp_path_factory.mktemp("transparency"), tmp_path_factory.mktemp("people")
-    person = folder / "td_01.yaml"  # the shipped teacher, making no sign errors
-    lines = (profiles_dir() / "td_01.yaml").read_text().splitlines()
-    person.write_text(
-        "\n".join("wrong_feedback: 0.0" if ln.startswith("wrong_feedback:") else ln for ln in lines)
-    )
+    person = never_flipping_teacher(folder)  # the shipped teacher, making no sign errors
     return tiny_experiment(transparency, TINY, out, [person], "--seeds", "1")
 
 

@@ -210,6 +210,7 @@
     <Action ID="spoken_feedback">
       <input_port name="done" type="std::string">the intention the robot acted on (the choose node's decision)</input_port>
       <input_port name="magnitude" type="double" default="10.0">Eq. 2's reward for approval (and its negative for disapproval)</input_port>
+      <input_port name="neutral" type="std::string" default="positive">Eq. 2's reading of a sentence of sentiment exactly 0.5: 'positive' (Fig. 7 reads 'That is it' as positive) or 'negative'</input_port>
       <output_port name="reward" type="BT::AnyTypeAllowed">the key that receives Eq. 2's reward</output_port>
       <output_port name="sentence" type="BT::AnyTypeAllowed">the key that receives what they said (null: silence)</output_port>
       <output_port name="sentiment" type="BT::AnyTypeAllowed">the key that receives the sentence's sentiment in [0, 1] (null: silence)</output_port>
