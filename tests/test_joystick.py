@@ -203,3 +203,16 @@ def test_a_teacher_who_flips_more_than_the_calibration_allows_is_warned_at_the_l
     assert teacher(tmp_path, wrong=0.03).calibration() == []
     for k in range(1, 6):
         assert open_participant(f"td_{k:02d}").calibration() == []
+
+
+def test_the_timing_habits_errors_name_the_line(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(
+        PROFILE.replace("WRONG", "0.0") + "gaze_reaction_s: {mean: -1, sd: 0.2}\nreverse_s: 99\ncarry: 2\n"
+    )
+    with pytest.raises(TreeError) as info:
+        open_participant(str(path))
+    text = str(info.value)
+    assert "bad.yaml:11" in text and "mean must be a number from 0 to 30, got -1" in text
+    assert "bad.yaml:12" in text and "reverse_s must be a number from 0 to 10, got 99" in text
+    assert "bad.yaml:13" in text and "carry must be a number from 0 to 1, got 2" in text
