@@ -17,6 +17,10 @@
 - ``episode_rtf_kinematic`` and ``kinematic_speedup``: the same tree in kinematic mode, and its
   real-time factor over the dynamic one.
 - ``episode_sim_time_s``: simulated length of one episode (the same in every run for a seed).
+- ``episode_safety_us_per_period`` and ``episode_safety_share``: the world's safety figures
+  (:class:`~hrc.scenes.safety.SafetyMonitor`: every period's sample and the figures worked out
+  of them, docs/safety.md) in wall microseconds per control period of one episode, and as a share of the
+  episode's wall time; the smallest of the episodes timed.
 
 The world is built once (as ``hrc run --episodes N`` does); the first episode is a warm-up.
 Every episode of a seed is the same episode, so the runs differ only in noise.
@@ -26,6 +30,8 @@ from __future__ import annotations
 
 import gc
 import time
+from collections.abc import Callable
+from typing import Any
 
 import mujoco
 
@@ -93,6 +99,37 @@ def _episode_and_physics(world: MujocoWorld, rounds: int) -> tuple[float, float,
     return best_episode, best_physics, sim_time
 
 
+def _safety_cost(world: MujocoWorld, episodes: int) -> tuple[float, float]:
+    """Wall microseconds per control period in the world's safety monitor (its samples and
+    figures, timed around each call), and their share of the episode's wall time: the smallest
+    of ``episodes`` runs."""
+    safety = world.safety
+    spent = [0.0]
+
+    def timed(call: Callable[[], Any]) -> Callable[[], Any]:
+        def wrapper() -> Any:
+            start = time.perf_counter()
+            try:
+                return call()
+            finally:
+                spent[0] += time.perf_counter() - start
+
+        return wrapper
+
+    safety.measure = timed(safety.measure)  # type: ignore[method-assign]
+    safety.report = timed(safety.report)  # type: ignore[method-assign]
+    try:
+        best_us, best_share = float("inf"), float("inf")
+        for _ in range(episodes):
+            spent[0] = 0.0
+            episode = run(load_tree("pick_and_handover"), world=world, seed=0).episodes[0]
+            best_us = min(best_us, spent[0] / episode.ticks * 1e6)
+            best_share = min(best_share, spent[0] / episode.wall_time_s)
+    finally:
+        del safety.measure, safety.report  # the class's own methods again
+    return best_us, best_share
+
+
 def _physics_only(world: MujocoWorld, sim_time_s: float, repeats: int) -> float:
     m = world.model
     d = mujoco.MjData(m)
@@ -116,6 +153,7 @@ def measure(quick: bool) -> dict[str, float]:
         dynamic = MujocoWorld("workcell_demo")
         rtf, physics, sim_time = _episode_and_physics(dynamic, episodes)
         idle = _physics_only(dynamic, sim_time, repeats)
+        safety_us, safety_share = _safety_cost(dynamic, episodes)
         kinematic_rtf, _ = _rtf(MujocoWorld("workcell_demo", physics="kinematic"), episodes)
     finally:
         gc.enable()
@@ -127,4 +165,6 @@ def measure(quick: bool) -> dict[str, float]:
         "episode_rtf_kinematic": round(kinematic_rtf, 3),
         "kinematic_speedup": round(kinematic_rtf / rtf, 3),
         "episode_sim_time_s": sim_time,
+        "episode_safety_us_per_period": round(safety_us, 2),
+        "episode_safety_share": round(safety_share, 4),
     }

@@ -58,6 +58,7 @@ from .hri.participant import PARTICIPANT, open_participant, profiles_by_model
 from .ports import parse_key
 from .registry import Registry
 from .runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
+from .scene_names import look_up_scene
 from .spec import TreeSpec
 from .stopping import STOP, Stopped
 from .treefile import load_tree, shipped_trees
@@ -260,6 +261,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--scene", help="run in this scene instead of the tree's 'scene:' (a name or an MJCF path)"
+    )
+    p.add_argument(
+        "--robot",
+        metavar="NAME_OR_SPEC",
+        help="put this robot in the scene's robot slot instead of the scene's own (a shipped robot: "
+        "panda, ur10, xarm7, icub; or a robot spec file)",
     )
     p.add_argument(
         "--physics",
@@ -786,12 +793,13 @@ def _world_for(tree: TreeSpec, args: argparse.Namespace, progress: RunProgress) 
         if value is not None and not args.video:
             raise UsageError(f"{flag} is a setting of a --video; give --video FILE.mp4 too")
     if scene is None:
-        for flag, value in (("--video", args.video), ("--viewer", args.viewer)):
+        for flag, value in (("--video", args.video), ("--viewer", args.viewer), ("--robot", args.robot)):
             if value:
                 raise UsageError(f"{flag} needs a scene: the tree has no 'scene:' (give one with --scene)")
         return MemoryWorld(args.period)
     try:
-        world = open_world(scene, physics=args.physics, control_period_s=args.period)
+        options = {"robot": args.robot} if args.robot else {}
+        world = open_world(scene, physics=args.physics, control_period_s=args.period, **options)
     except WorldError as exc:
         raise UsageError(f"cannot open scene '{scene}': {exc}") from None
     if not (args.video or args.viewer):
@@ -1005,7 +1013,12 @@ def cmd_validate(args: argparse.Namespace) -> int:
             status = EXIT_INVALID
             continue
         n_nodes = sum(1 for _ in tree.root.walk()) if tree.root is not None else 0
-        print(printable(f"{tree.file}: ok ({n_nodes} nodes, {len(tree.subtrees)} subtrees)"))
+        where = ""
+        if tree.scene:  # the scene was read to check the tree against it: say what robot it runs
+            lookup = look_up_scene(tree.scene)
+            robot = lookup.names.robot if lookup is not None and lookup.names is not None else None
+            where = f"; scene {tree.scene}" + (f", robot {robot}" if robot else "")
+        print(printable(f"{tree.file}: ok ({n_nodes} nodes, {len(tree.subtrees)} subtrees{where})"))
     return status
 
 

@@ -44,7 +44,7 @@ from .section import RunSetup, Session
 from .spec import TreeSpec
 from .stopping import SIGNALS, STOP, Stopped
 from .tree_node import TreeNode
-from .world import MemoryWorld, World, open_world
+from .world import MemoryWorld, ReportingWorld, World, open_world
 
 REPORT_FORMAT = "hrc-report/1"
 DEFAULT_TIME_LIMIT_S = 600.0
@@ -612,6 +612,8 @@ class Runner:
                 episode.halt()
             except Exception as exc:  # a terminate() that raises must not hide the first error
                 error = (error + "; " if error else "") + f"while halting: {type(exc).__name__}: {exc}"
+        if isinstance(world, ReportingWorld):  # the world's own sections (the MuJoCo world's safety)
+            context.record.update(world.episode_report())
         for session in self.sessions:
             try:
                 session.end_episode(context)

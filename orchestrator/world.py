@@ -85,6 +85,17 @@ class WatchableWorld(World, Protocol):
         ...
 
 
+@runtime_checkable
+class ReportingWorld(World, Protocol):
+    """A world that adds sections of its own to every episode's entry in the report (the MuJoCo
+    world adds ``safety``); the runner asks for them once, after the episode's last tick. A world
+    without the method (:class:`MemoryWorld`) adds nothing."""
+
+    def episode_report(self) -> dict[str, Any]:
+        """The sections, by key, for the episode that has just ended (JSON-ready values)."""
+        ...
+
+
 class MemoryWorld(World):
     """A world that is only a clock (and a dictionary ``state`` tests may use)."""
 

@@ -7,10 +7,13 @@
   Names and conventions: scenes/SCENES.md. Parts: base, front_panel, back_panel, left_panel, right_panel, roof_left, roof_right, perch.
 -->
 <mujoco model="birdhouse">
-  <include file="robots/panda/panda.xml"/>
+  <include file="robots/panda.xml"/>
   <include file="common/workcell.xml"/>
+  <include file="common/head.xml"/>
 
   <worldbody>
+    <!-- where the person's hand waits for a part (the part held above the palm) -->
+    <site name="handover_region" type="sphere" size="0.05" pos="0.62 0.0 0.30" group="4" rgba="1 0.8 0.1 0.25"/>
     <!-- the floor of the birdhouse -->
     <body name="base" pos="0.43 -0.24 0.01">
       <freejoint name="base"/>
@@ -65,6 +68,22 @@
     <site name="place_assembly" class="place" pos="0.72 0 0"/>
     <!-- where a rejected (incorrect) part is put back -->
     <site name="place_return" class="place" pos="0.35 -0.42 0"/>
+
+    <!-- where the person builds the birdhouse, board by board, in front of them (the paper's
+         Fig. 4 (d): "the user continues assembly"): each site is the pose of its part's body in
+         the finished birdhouse (scenes/person_build.py). A crib of flat boards around (1.10, 0),
+         its front towards the person: the floor (base) along x; the front and back panels across
+         its ends; the side panels on them, along x; each roof half on its side panel; the perch
+         on the table in front. Each slot rests on the slots below it, so the person builds in
+         the order they ask for the parts (a part asked for early waits by their side). -->
+    <site name="build_base" pos="1.10 0 0.01" group="4" type="box" size="0.06 0.025 0.01" rgba="0.2 0.6 1 0.2"/>
+    <site name="build_front_panel" pos="1.135 0 0.03" quat="0.70710678 0 0 0.70710678" group="4" type="box" size="0.05 0.025 0.01" rgba="0.2 0.6 1 0.2"/>
+    <site name="build_back_panel" pos="1.065 0 0.03" quat="0.70710678 0 0 0.70710678" group="4" type="box" size="0.05 0.025 0.01" rgba="0.2 0.6 1 0.2"/>
+    <site name="build_left_panel" pos="1.10 -0.0275 0.05" group="4" type="box" size="0.04 0.0225 0.01" rgba="0.2 0.6 1 0.2"/>
+    <site name="build_right_panel" pos="1.10 0.0275 0.05" group="4" type="box" size="0.04 0.0225 0.01" rgba="0.2 0.6 1 0.2"/>
+    <site name="build_roof_left" pos="1.10 -0.0255 0.07" group="4" type="box" size="0.065 0.025 0.01" rgba="0.2 0.6 1 0.2"/>
+    <site name="build_roof_right" pos="1.10 0.0255 0.07" group="4" type="box" size="0.065 0.025 0.01" rgba="0.2 0.6 1 0.2"/>
+    <site name="build_perch" pos="1.175 0 0.01" quat="0.70710678 0 0 0.70710678" group="4" type="box" size="0.045 0.01 0.01" rgba="0.2 0.6 1 0.2"/>
   </worldbody>
 
   <!-- the person takes a part by activating its weld to the hand (set eq_data's relative pose

@@ -9,10 +9,13 @@
   Names and conventions: scenes/SCENES.md. Parts: base, heater, tray, ring.
 -->
 <mujoco model="box_assembly">
-  <include file="robots/panda/panda.xml"/>
+  <include file="robots/ur10.xml"/>
   <include file="common/workcell.xml"/>
+  <include file="common/head.xml"/>
 
   <worldbody>
+    <!-- where the person's hand waits for a part (the part held above the palm) -->
+    <site name="handover_region" type="sphere" size="0.05" pos="0.62 0.0 0.30" group="4" rgba="1 0.8 0.1 0.25"/>
     <!-- the box: open at the top, inside 27 x 24 cm (x in [0.34, 0.61], y in [-0.36, -0.12]),
          floor top at z = 0.01, walls 1 cm thick up to z = 0.05. Each part has its own spot on
          the floor (a 2 x 2 grid, rows x = 0.41 and 0.54, columns y = -0.19 and -0.29), so the
@@ -62,8 +65,9 @@
     <site name="place_tray" class="place" pos="0.41 -0.29 0.01"/>
     <!-- the ring (step 4): near row, in front of the base -->
     <site name="place_ring" class="place" pos="0.41 -0.19 0.01"/>
-    <!-- out of the robot's reach (deviation: object out of reach) -->
-    <site name="place_out_of_reach" class="place" pos="1.05 -0.25 0"/>
+    <!-- out of the robot's reach (deviation: object out of reach): 1.41 m from the base, past the
+         UR10's 1.3 m; on the table's far corner, by the person -->
+    <site name="place_out_of_reach" class="place" pos="1.25 -0.65 0"/>
     <!-- where the person puts down a part they hand over (reachable) -->
     <site name="place_person_side" class="place" pos="0.7 0.32 0"/>
   </worldbody>

@@ -87,10 +87,11 @@ class Deviations:
         """The next grasp of the part slips (once); a later grasp holds again.
 
         Dynamic physics: when the fingers next close on the part (the tool within 2.5 cm of its
-        grasp point), its colliding geoms get a near-zero friction, with a contact priority above
-        the finger pads' so that it is the part's friction that counts; the fingers squeeze it
-        but cannot hold it up, so ``pick`` finds ``grasp_missed`` or ``grasp_lost`` itself. The
-        friction is restored when the gripper is next commanded open. Kinematic physics: the next
+        grasp point), the finger pads get a near-zero friction (their contact priority is above
+        the part's, so theirs is the friction of a pad-part contact; the part keeps its grip on
+        the table); the fingers squeeze it but cannot hold it up, so ``pick`` finds
+        ``grasp_missed`` or ``grasp_lost`` itself. The pads' friction is restored when the
+        gripper is next commanded open. Kinematic physics: the next
         attach of the part is refused, so the fingers close on nothing (``grasp_missed``). Adds a
         ``deviation`` event of kind ``slip``.
         """

@@ -24,7 +24,13 @@ class DynamicPhysics(Physics):
         ctrl, arm = d.ctrl, parts.scene.robot.arm_ctrl
         parts.fingers.ramp(ctrl, parts.period_s)
         tape = self.tape
-        if controller.ref_step >= last and tape is None:  # holding still: one call for all steps
+        if controller.scaled:  # the speed override is at work: commands at the trajectory's own time
+            for row in controller.scaled_rows(n):
+                ctrl[arm] = row
+                if tape is not None:
+                    tape.append((ctrl.copy(), d.mocap_pos.copy(), d.eq_active.copy(), m.eq_data.copy()))
+                mujoco.mj_step(m, d)
+        elif controller.ref_step >= last and tape is None:  # holding still: one call for all steps
             ctrl[arm] = ref[last]
             controller.ref_step += n
             mujoco.mj_step(m, d, n)

@@ -9,10 +9,14 @@
   Names and conventions: scenes/SCENES.md. Parts: jenga_1, jenga_2, jenga_3, jenga_4, jenga_5, jenga_6, jenga_7, jenga_8, jenga_9, jenga_10, jenga_11, jenga_12.
 -->
 <mujoco model="jenga">
-  <include file="robots/panda/panda.xml"/>
+  <include file="robots/xarm7.xml"/>
   <include file="common/workcell.xml"/>
+  <include file="common/head.xml"/>
 
   <worldbody>
+    <!-- where the person's hand waits for a block: 0.52 m out, within the xArm 7's 0.7 m reach with a
+         10 cm lift above it (the workcell's usual 0.62 m is not) -->
+    <site name="handover_region" type="sphere" size="0.05" pos="0.52 0.0 0.30" group="4" rgba="1 0.8 0.1 0.25"/>
     <body name="jenga_1" pos="0.4 0.1 0.0075" quat="0.70710678 0 0 0.70710678">
       <freejoint name="jenga_1"/>
       <geom name="jenga_1" class="part" type="box" size="0.0125 0.0375 0.0075" density="600" rgba="0.92 0.65596 0.598 1"/>

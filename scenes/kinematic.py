@@ -32,7 +32,11 @@ class KinematicPhysics(Physics):
         d, parts = self.data, self.parts
         robot, controller = parts.scene.robot, parts.controller
         d.time += parts.period_s
-        q, qd, _ = controller.trajectory.sample(d.time - controller.t0)
+        if controller.scaled:  # the speed override is at work: the trajectory's own time
+            controller.advance_clock(parts.substeps)
+            q, qd, _ = controller.reference_state()
+        else:
+            q, qd, _ = controller.trajectory.sample(d.time - controller.t0)
         d.qpos[robot.arm_qpos] = q
         d.qvel[robot.arm_qvel] = qd
         d.qpos[robot.grip_qpos] = parts.fingers.command

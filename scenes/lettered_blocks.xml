@@ -10,10 +10,13 @@
   Names and conventions: scenes/SCENES.md. Parts: block_R, block_O1, block_B, block_O2, block_T, block_M, block_A, block_C, block_E, block_H, block_I, block_L, block_N, block_S, block_U.
 -->
 <mujoco model="lettered_blocks">
-  <include file="robots/panda/panda.xml"/>
+  <include file="robots/panda.xml"/>
   <include file="common/workcell.xml"/>
+  <include file="common/head.xml"/>
 
   <worldbody>
+    <!-- where the person's hand waits for a part (the part held above the palm) -->
+    <site name="handover_region" type="sphere" size="0.05" pos="0.62 0.0 0.30" group="4" rgba="1 0.8 0.1 0.25"/>
     <body name="block_R" pos="0.4 -0.26 0.0225">
       <freejoint name="block_R"/>
       <geom name="block_R" class="part" type="box" size="0.0225 0.0225 0.0225" density="500" rgba="0.9 0.495 0.495 1"/>

@@ -7,8 +7,10 @@ robot holds a part out to it — the part in the gripper, near the region, the t
 site, takes it: the world welds the part to the palm (a MuJoCo equality constraint, so the part
 is carried by constraint forces, not teleported). Then the hand goes back to rest with the part.
 
-A :class:`PlaceTask` is a scripted motion of the same hand for a step only the person does: it
-takes a part from where it lies and puts it on a place (the eIRL box assembly's base).
+The scripted motions of the same hand — a step only the person does, such as the eIRL box
+assembly's base, their share of the Jenga tower, building with what they are handed — are
+hand tasks (:class:`~hrc.scenes.person_blocks.HandTask`, :mod:`hrc.scenes.person_tasks`). Their arm
+follows the hand (:mod:`hrc.scenes.person_arm`).
 
 >>> body = PersonBody(PersonParams(reach_speed=0.4))
 >>> body.state
@@ -34,16 +36,17 @@ class PersonParams:
     offer_radius: float = 0.25  # m, the tool this close to the handover region counts as offering
     offer_speed: float = 0.05  # m/s, the tool slower than this counts as holding the part out
     hold_time_s: float = 1.0  # how long the person holds a part at rest before putting it down
-    palm_below: float = 0.03  # m, the palm comes this far under the part's grasp point
+    palm_below: float = 0.04  # m, the palm (its centre) comes this far under the part's grasp point
 
 
 class PersonBody:
     """The state machine of the hand: rest → expecting → reaching → holding → rest.
 
     ``step`` returns the hand's new position and an event for the world to carry out:
-    ``("take", part)`` (weld the part to the palm), ``("put_down", part)`` (release it: the
-    person puts it on the table by their side, and the hand is free for the next part) or
-    ``("reject", part)`` (it is not the part they asked for: they do not take it).
+    ``("take", part)`` (weld the part to the palm; where the person builds, they carry it to
+    the assembly at once), ``("put_down", part)`` (they put it on the table by their side, and
+    the hand is free for the next part) or ``("reject", part)`` (it is not the part they asked
+    for: they do not take it).
     """
 
     def __init__(self, params: PersonParams | None = None):
@@ -165,93 +168,3 @@ def _toward(current: np.ndarray, target: np.ndarray, step: float) -> np.ndarray:
     if dist <= step or dist == 0.0:
         return target.copy()
     return current + delta * (step / dist)
-
-
-@dataclass
-class _Leg:
-    """One straight move of the hand, then a pause, then an event (or none)."""
-
-    target: np.ndarray
-    speed: float
-    pause_s: float = 0.0
-    event: str | None = None
-
-
-class PlaceTask:
-    """A scripted motion of the hand: the person puts a part from where it lies onto a place.
-
-    The hand goes above the part, comes down onto it (slowing down for the last 3 cm), takes it
-    (event ``"take"``: the world welds the part to the palm), lifts it to ``carry_height`` above
-    the higher of the two ends, carries it above the place, lowers it (slowly again) until the
-    part's bottom is just above the place, holds still a moment so that the part stops swinging,
-    releases it (event ``"place"``: the world undoes the weld and the part settles on the place),
-    rises and goes back to rest. The hand moves at the person's reach speed, and back to rest at
-    their retract speed, as after a handover.
-
-    ``take_at`` and ``put_at`` are the palm's positions where the part is taken and released:
-    the world computes them (the palm on the part's top, and the same offset over the place).
-
-    >>> task = PlaceTask("base", np.array([0.4, 0.0, 0.04]), np.array([0.5, -0.2, 0.05]),
-    ...                  np.array([1.0, 0.15, 0.05]), PersonParams())
-    >>> task.done, task.phase
-    (False, 0)
-    """
-
-    gentle_speed = 0.1  # m/s, the last few cm down onto the part and onto the place
-    gentle_height = 0.03  # m, where the hand slows down above the part and the place
-    carry_height = 0.10  # m, how high the hand carries the part above the higher end
-    grip_pause_s = 0.1  # the hand closes on the part before lifting it
-    settle_pause_s = 0.15  # the part held still just above the place before it is let go
-    release_pause_s = 0.1  # the hand opens before it rises
-    rise = 0.05  # m, straight up from the released part before going back to rest
-
-    def __init__(
-        self,
-        part: str,
-        take_at: np.ndarray,
-        put_at: np.ndarray,
-        rest: np.ndarray,
-        params: PersonParams,
-        place: str | None = None,
-    ):
-        self.part, self.place = part, place
-        take_at, put_at = np.asarray(take_at, dtype=float), np.asarray(put_at, dtype=float)
-        up = np.array([0.0, 0.0, 1.0])
-        z = max(take_at[2], put_at[2]) + self.carry_height
-        above_part = np.array([take_at[0], take_at[1], z])
-        above_place = np.array([put_at[0], put_at[1], z])
-        reach, gentle = params.reach_speed, min(params.reach_speed, self.gentle_speed)
-        self.legs = [
-            _Leg(above_part, reach),
-            _Leg(take_at + self.gentle_height * up, reach),
-            _Leg(take_at, gentle, self.grip_pause_s, "take"),
-            _Leg(above_part, reach),
-            _Leg(above_place, reach),
-            _Leg(put_at + self.gentle_height * up, reach),
-            _Leg(put_at, gentle, self.settle_pause_s, "place"),
-            _Leg(put_at, reach, self.release_pause_s),
-            _Leg(put_at + self.rise * up, reach),
-            _Leg(np.asarray(rest, dtype=float).copy(), params.retract_speed),
-        ]
-        self.phase = 0
-        self.paused_s = 0.0
-
-    @property
-    def done(self) -> bool:
-        """The part is placed and the hand is back at rest."""
-        return self.phase >= len(self.legs)
-
-    def step(self, dt: float, hand: np.ndarray) -> tuple[np.ndarray, str | None]:
-        """Advance by ``dt``: the hand's new position, and ``"take"``, ``"place"`` or None."""
-        while not self.done:
-            leg = self.legs[self.phase]
-            if math.dist(hand, leg.target) > 1e-9:
-                return _toward(hand, leg.target, leg.speed * dt), None
-            if self.paused_s < leg.pause_s - 1e-9:
-                self.paused_s += dt
-                return hand, None
-            self.phase += 1
-            self.paused_s = 0.0
-            if leg.event is not None:  # the world acts with the hand where it is now
-                return hand, leg.event
-        return hand, None

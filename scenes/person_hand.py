@@ -4,7 +4,7 @@ moves, the part the robot offers it, and what the hand does to parts (take, put 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import mujoco
@@ -40,6 +40,11 @@ class PersonHand:
         self.offering: str | None = None
         self.region = self.rest = np.zeros(3)
         self.still_since: float | None = None  # the robot's tool has been still since then
+        #: What the person does with a part they take or put down: ``keeper(kind, part, events)``
+        #: starts carrying it where it goes and says so (PersonTasks is it: they build with it, or
+        #: set it by their side); without one, or when it returns False, a part put down is let go
+        #: where the hand is.
+        self.keeper: Callable[[str, str, list[dict[str, Any]]], bool] | None = None
 
     def reset(self) -> None:
         """The hand at rest, nothing offered (after the model's reset and kinematics)."""
@@ -121,9 +126,10 @@ class PersonHand:
         kind, which = event
         if kind == "take":
             self.grasp(which, pose_matrix(d.xpos[self.scene.person_hand], d.xmat[self.scene.person_hand]))
-        elif kind == "put_down":
-            self.physics.hand_puts_down(which)
         events.append({"event": "person", "action": kind, "part": which})
+        kept = kind in ("take", "put_down") and self.keeper is not None and self.keeper(kind, which, events)
+        if kind == "put_down" and not kept:
+            self.physics.hand_puts_down(which)
 
     def grasp(self, part: str, T_hand: np.ndarray) -> None:
         """The part moves with the hand (at ``T_hand``) from now on, where it is now."""

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from hrc.errors import RobotSpecError
+from hrc.errors import Diagnostic, Location, RobotSpecError
 from hrc.skills.motion.robot_spec import Limits, RobotSpec, position_limits, read_robot_spec
 
 ROBOTS_DIR = Path(__file__).resolve().parent / "robots"
@@ -25,6 +25,7 @@ __all__ = [
     "find_robot_spec",
     "load_robot_spec",
     "position_limits",
+    "shipped_robots",
 ]
 
 
@@ -36,7 +37,17 @@ def find_robot_spec(name_or_path: str | Path) -> Path:
     return ROBOTS_DIR / str(name_or_path) / f"{name_or_path}.yaml"
 
 
+def shipped_robots() -> list[str]:
+    """Names of the robots shipped in ``scenes/robots/``."""
+    return sorted(p.parent.name for p in ROBOTS_DIR.glob("*/*.yaml") if p.stem == p.parent.name)
+
+
 def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
     """Read and check a robot spec (a shipped robot by name, or a spec file); raises
     :class:`RobotSpecError` listing every problem."""
-    return read_robot_spec(find_robot_spec(name_or_path))
+    path = find_robot_spec(name_or_path)
+    if not path.exists() and path.parent.parent == ROBOTS_DIR:
+        where = Location(str(name_or_path), 1, 1)
+        shipped = ", ".join(shipped_robots())
+        raise RobotSpecError([Diagnostic(where, f"no robot '{name_or_path}'; shipped robots: {shipped}")])
+    return read_robot_spec(path)

@@ -11,9 +11,8 @@ import numpy as np
 from hrc.errors import SceneError
 from hrc.skills.motion.robot_spec import RobotSpec
 
-from .catalog import check_scene_file
 from .robot_index import RobotIndex
-from .scene_names import parts_of
+from .scene_names import parts_of, scene_spec
 
 
 def _add_person_welds(spec: mujoco.MjSpec, parts: list[str]) -> None:
@@ -46,8 +45,7 @@ class SceneModel:
 
     def __init__(self, path: Path, robot: RobotSpec):
         self.path = path
-        check_scene_file(path)
-        spec = mujoco.MjSpec.from_file(str(path))
+        spec, _ = scene_spec(path, robot)
         self.parts = parts_of(spec)
         self.has_person = any(b.name == "person_hand" for b in spec.bodies)
         if self.has_person:

@@ -1,5 +1,6 @@
 """Slipping grasps (the eIRL ``slip`` deviation): a part whose next grasp slips, physically by a
-near-zero friction while the fingers hold it."""
+near-zero friction between the finger pads and the part while the fingers hold it (an oily
+part: it slides out of the fingers, not across the table)."""
 
 from __future__ import annotations
 
@@ -9,8 +10,7 @@ import numpy as np
 
 from .scene_model import SceneModel
 
-SLIP_FRICTION = (1e-4, 1e-6, 1e-6)  # a slippery part's sliding, torsional and rolling friction
-SLIP_PRIORITY = 10  # above the finger pads' contact priority, so that the part's friction counts
+SLIP_FRICTION = (1e-4, 1e-6, 1e-6)  # the slipping pads' sliding, torsional and rolling friction
 GRASP_RADIUS = 0.025  # m, a part whose grasp point is this close to the tool is the one grasped
 
 
@@ -25,13 +25,11 @@ class Slips:
         self.scene = scene
         m = scene.model
         self.friction0 = m.geom_friction.copy()  # changed while a part slips, restored after
-        self.priority0 = m.geom_priority.copy()
         self.state: dict[str, str] = {}  # part -> "armed" or "slipping"
 
     def reset(self) -> None:
         m = self.scene.model
         m.geom_friction[:] = self.friction0  # the last episode's slips are undone
-        m.geom_priority[:] = self.priority0
         self.state = {}
 
     def arm(self, part: str, tool: np.ndarray, grasp_point: Callable[[str], np.ndarray]) -> None:
@@ -45,16 +43,16 @@ class Slips:
         return self.state.pop(part, None) is not None
 
     def on_grip(self, closing: bool, tool: np.ndarray, grasp_point: Callable[[str], np.ndarray]) -> None:
-        """The fingers close (an armed part at the tool gets slippery) or open (friction restored)."""
+        """The fingers close on an armed part at the tool (the pads get slippery: their contact
+        priority is above the part's, so theirs is the friction of a pad-part contact) or open
+        (friction restored)."""
         m = self.scene.model
+        pads = sorted(self.scene.robot.pad_geoms)
         for part, state in list(self.state.items()):
-            geoms = self.scene.part_geoms[part]
             if closing and state == "armed":
                 if float(np.linalg.norm(grasp_point(part) - tool)) < GRASP_RADIUS:
-                    m.geom_friction[geoms] = SLIP_FRICTION
-                    m.geom_priority[geoms] = SLIP_PRIORITY
+                    m.geom_friction[pads] = SLIP_FRICTION
                     self.state[part] = "slipping"
             elif not closing and state == "slipping":
-                m.geom_friction[geoms] = self.friction0[geoms]
-                m.geom_priority[geoms] = self.priority0[geoms]
+                m.geom_friction[pads] = self.friction0[pads]
                 del self.state[part]

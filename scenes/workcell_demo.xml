@@ -5,10 +5,13 @@
   Names and conventions: scenes/SCENES.md. Parts: block_red, block_green, block_blue.
 -->
 <mujoco model="workcell_demo">
-  <include file="robots/panda/panda.xml"/>
+  <include file="robots/panda.xml"/>
   <include file="common/workcell.xml"/>
+  <include file="common/head.xml"/>
 
   <worldbody>
+    <!-- where the person's hand waits for a part (the part held above the palm) -->
+    <site name="handover_region" type="sphere" size="0.05" pos="0.62 0.0 0.30" group="4" rgba="1 0.8 0.1 0.25"/>
     <body name="block_red" pos="0.45 -0.12 0.02">
       <freejoint name="block_red"/>
       <geom name="block_red" class="part" type="box" size="0.02 0.02 0.02" mass="0.09" rgba="0.85 0.15 0.12 1"/>

@@ -22,11 +22,13 @@ thin facade over parts that each do one thing::
 | :class:`Lookups` | ``lookups`` | sites, bodies, parts by name |
 | :class:`Contacts` | ``contacts`` | what touches what |
 | :class:`PersonHand` | ``person_hand`` | the person's hand in handovers |
+| :class:`PersonArm` | ``person_arm`` | the person's arms, following the hand (IK on the human model) |
 | :class:`PersonTasks` | ``person_tasks`` | the person's scripted steps |
 | :class:`PersonShare` | ``person_blocks`` | the person's share of the Jenga tower (hand tasks with a block) |
 | :class:`Deviations` | ``deviations`` | the eIRL deviations (moved, taken, slipping parts) |
 | :class:`Slips` | ``slips`` | slipping grasps |
 | :class:`ArmMonitor` | ``monitor`` | the tool's speed, the joints' margins |
+| :class:`SafetyMonitor` | ``safety`` | the safety figures (ISO/TS 15066 SSM), the scene's speed rule |
 | :class:`DynamicPhysics` | ``dynamic`` | the backend of contact physics |
 | :class:`KinematicPhysics` | ``kinematic`` | the backend of kinematics alone |
 
@@ -59,12 +61,16 @@ from .kinematic import KinematicPhysics
 from .lookups import Lookups, Pose
 from .monitor import ArmMonitor
 from .person import PersonBody, PersonParams
+from .person_arm import PersonArm
 from .person_hand import PersonHand
 from .person_tasks import PersonTasks
 from .physics import Physics, WorldParts
 from .robot import load_robot_spec
+from .safety import SafetyMonitor
 from .scene_model import SceneModel
+from .scene_names import DEFAULT_ROBOT, robot_slot
 from .slips import Slips
+from .ssm import SsmParams
 from .video import VideoError, VideoRecorder, VideoSettings, Viewer  # imageio, the viewer: on use
 
 #: The physics backends by the name ``physics=`` takes.
@@ -80,7 +86,7 @@ class MujocoWorld:
     def __init__(
         self,
         scene: str | Path = "workcell_demo",
-        robot: str | Path = "panda",
+        robot: str | Path | None = None,
         physics: str = "dynamic",
         control_period_s: float = 0.02,
         person: PersonParams | None = None,
@@ -95,7 +101,8 @@ class MujocoWorld:
             )
         self.scene_path = path
         self.physics = physics
-        self.robot: RobotSpec = load_robot_spec(robot)
+        slot = robot_slot(path)
+        self.robot: RobotSpec = load_robot_spec(robot or (slot[1] if slot else DEFAULT_ROBOT))
         self.scene = SceneModel(path, self.robot)
         self.model, self.data = self.scene.model, self.scene.data
         timestep = self.model.opt.timestep
@@ -122,7 +129,13 @@ class MujocoWorld:
         )  # fmt: skip
         self.backend: Physics = BACKENDS[physics](parts)
         self.monitor = ArmMonitor(self.data, index, self.control_period_s)
+        #: The scene's speed-and-separation parameters and rule (its ``hrc_ssm_*`` numerics).
+        self.ssm = SsmParams.from_model(self.model, str(path))
+        self.safety = SafetyMonitor(
+            self.scene, self.controller, self.monitor, self.control_period_s, self.ssm
+        )
         self.hand = PersonHand(self.lookups, self.backend, self.monitor, person, self.control_period_s)
+        self.arm = PersonArm(self.scene)
         self.tasks = PersonTasks(self.hand)
         self.deviations = Deviations(
             self.lookups, self.backend, self.slips, self.contacts, self._held, self.tasks_busy_with
@@ -137,6 +150,14 @@ class MujocoWorld:
     def reset(self, seed: int) -> None:
         m, d, robot = self.model, self.data, self.robot
         mujoco.mj_resetData(m, d)
+        if robot.rest:  # the robot's other joints (a free arm) where its spec keeps them
+            for name, value in robot.rest:
+                d.qpos[m.joint(name).qposadr[0]] = value
+            for a in range(m.nu):
+                joint = m.actuator_trnid[a, 0]
+                for name, value in robot.rest:
+                    if m.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT and m.joint(name).id == joint:
+                        d.ctrl[a] = value
         index = self.scene.robot
         d.qpos[index.arm_qpos] = robot.home
         d.qpos[index.grip_qpos] = robot.gripper_open
@@ -151,9 +172,11 @@ class MujocoWorld:
         self.slips.reset()
         mujoco.mj_kinematics(m, d)  # site positions, before the person's hand is put at rest
         self.hand.reset()
+        self.arm.reset()
         mujoco.mj_forward(m, d)
         self.contacts.forget()
         self.monitor.reset()
+        self.safety.reset()
         self.face.show("neutral")
         self._face_until = None
         self.events = []
@@ -170,8 +193,10 @@ class MujocoWorld:
                 self.tasks.step(self.events)
             else:
                 self.hand.step(self.events)
+            self.arm.follow()  # the arms follow the hand (the body's frames, for the next step)
         self.backend.after_person()
         self.monitor.measure()
+        self.safety.measure()
         if self._face_until is not None and self.time_s >= self._face_until - 1e-9:
             self._face_until = None
             self.face.show("neutral")
@@ -448,6 +473,10 @@ class MujocoWorld:
             self.viewer = Viewer(self)
         except VideoError as exc:
             raise SceneError(str(exc)) from None
+
+    def episode_report(self) -> dict[str, Any]:
+        """The episode's own sections of the report: ``safety`` (docs/safety.md)."""
+        return {"safety": self.safety.report()}
 
     def describe(self) -> dict[str, Any]:
         return {

@@ -35,7 +35,7 @@ from hrc.orchestrator import Context, Input, Node, NodeType, Output, TreeNode
 from hrc.orchestrator.registry import BuildArgs
 
 from .gaze import gaze_error_deg
-from .poses import looking_along, ray_miss
+from .poses import ray_miss
 from .skill import Run, Skill, target_point
 from .world import FACE_EXPRESSIONS, FaceWorld, RobotWorld, require_robot_world
 
@@ -105,14 +105,12 @@ class Hesitate(Skill):
         towards = np.array([target[0] - base[0], target[1] - base[1], 0.0])
         towards /= np.linalg.norm(towards) or 1.0
         hover = np.array([target[0] - self.input("standoff"), target[1], self.input("height")])
-        rot = looking_along(
-            np.array([towards[0], towards[1], -self.input("droop")]), world.robot.approach_axis
-        )
+        aim = np.array([towards[0], towards[1], -self.input("droop")])
         side = np.array([-towards[1], towards[0], 0.0]) * self.input("sway")
         self.measurements.update(target=name, hover_y_m=round(float(hover[1]), 4))
         deadline = self.started + self.input("duration_s")
         for pos in (hover, hover + side, hover - side, hover):
-            yield from self.move_pose(pos, rot)
+            yield from self.move_aimed(pos, aim)
             if self.now >= deadline:
                 break
         yield from self.wait(max(0.0, deadline - self.now))

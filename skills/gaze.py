@@ -43,10 +43,11 @@ class Gaze(Skill):
             raise SkillFailed(FailureReason.OBJECT_MISSING, "the scene has no pan-tilt head")
         target = self.target_point(name, "to look at")
         self.measurements["target"] = name
-        pan, tilt, clipped = world.head_aim(target)
-        world.set_head(pan, tilt)
         start = self.now
         while True:
+            # aimed again every tick: the head moves with the torso of a robot that has one (the iCub)
+            pan, tilt, clipped = world.head_aim(target)
+            world.set_head(pan, tilt)
             error = gaze_error_deg(world, target)
             if error <= self.input("tolerance_deg"):
                 break

@@ -7,7 +7,7 @@ from py_trees.common import Status
 
 from hrc.orchestrator import Input
 
-from .poses import looking_along, ray_miss
+from .poses import ray_miss
 from .skill import Run, Skill
 
 
@@ -26,6 +26,13 @@ class Point(Skill):
         Input("target", str, doc="what to point at: a site, body or part name", names="frame"),
         Input("style", str, "certain", "certain or uncertain", choices=("certain", "uncertain")),
         Input("distance", float, 0.22, "distance of the tool from the target (m)", minimum=0.05),
+        Input(
+            "elevation_deg",
+            float,
+            45.0,
+            "how high above the target the tool is, seen from it (degrees)",
+            minimum=0.0,
+        ),
         Input("hesitation_s", float, 0.8, "how long an uncertain point hesitates (s)", minimum=0.0),
         Input("hold_s", float, 0.1, "how long to hold the pointing pose still (s)", minimum=0.0),
     )
@@ -36,15 +43,16 @@ class Point(Skill):
         base = world.body_pose(world.robot_base)[0]
         back = np.array([base[0] - target[0], base[1] - target[1], 0.0])
         back = back / (np.linalg.norm(back) or 1.0)
-        direction = back * np.cos(np.pi / 4) + np.array([0.0, 0.0, np.sin(np.pi / 4)])
+        elevation = np.radians(self.input("elevation_deg"))
+        direction = back * np.cos(elevation) + np.array([0.0, 0.0, np.sin(elevation)])
         pose = target + self.input("distance") * direction
         self.measurements.update(target=name, style=self.input("style"))
         if self.input("style") == "uncertain":
             tool, _ = world.tool_pose()
             halfway = tool + 0.5 * (pose - tool)
-            yield from self.move_pose(halfway, looking_along(target - halfway, world.robot.approach_axis))
+            yield from self.move_aimed(halfway, target - halfway)
             yield from self.wait(self.input("hesitation_s"))
-        yield from self.move_pose(pose, looking_along(target - pose, world.robot.approach_axis))
+        yield from self.move_aimed(pose, target - pose)
         yield from self.wait(self.input("hold_s"))
         tool, rot = world.tool_pose()
         self.measurements["ray_miss_m"] = round(ray_miss(tool, rot[:, world.robot.approach_axis], target), 4)

@@ -32,14 +32,16 @@ def top_down(yaw: float, axis: int = 2) -> np.ndarray:
     return with_approach_axis(np.column_stack([x, y, z]), axis)
 
 
-def looking_along(direction: np.ndarray, axis: int = 2) -> np.ndarray:
-    """A rotation whose approach axis points along ``direction``."""
+def looking_along(direction: np.ndarray, axis: int = 2, roll: float = 0.0) -> np.ndarray:
+    """A rotation whose approach axis points along ``direction``, turned by ``roll`` (rad) about it."""
     z = np.asarray(direction, dtype=float)
     z = z / np.linalg.norm(z)
     helper = np.array([0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
     x = np.cross(helper, z)
     x /= np.linalg.norm(x)
     y = np.cross(z, x)
+    c, s = np.cos(roll), np.sin(roll)
+    x, y = c * x + s * y, c * y - s * x
     return with_approach_axis(np.column_stack([x, y, z]), axis)
 
 

@@ -39,8 +39,12 @@ from py_trees.common import Status
 from hrc.errors import FailureReason, HrcError
 from hrc.orchestrator import Input, Node, Output, Port
 
-from .motion import MotionError, MotionPlanner, Plan, planner_for
+from .motion import MotionError, MotionPlanner, Plan, Unreachable, planner_for
+from .poses import looking_along
 from .world import RobotWorld, require_robot_world
+
+#: The rolls about the approach axis :meth:`Skill.move_aimed` tries (rad), nearest the tool's first.
+ROLLS = (0.0, np.pi / 2, np.pi, -np.pi / 2, np.pi / 4, 3 * np.pi / 4, -3 * np.pi / 4, -np.pi / 4)
 
 Run = Generator[None, None, Status]
 Wait = Generator[None, None, None]
@@ -201,6 +205,28 @@ class Skill(Node):
         yield from self.settle()
         q0, _, _ = self.world.reference_state()
         plan = self.planner.to_pose(q0, pos, rot, speed or self.speed)
+        yield from self.follow(plan)
+
+    def move_aimed(self, pos: np.ndarray, direction: np.ndarray, speed: float | None = None) -> Wait:
+        """Move the tool to ``pos``, its approach axis along ``direction``: an aim is the same
+        whatever the roll about that axis, so the rolls of :data:`ROLLS` are tried from the one
+        nearest the tool's orientation now (the least turn of the wrist) and the first the arm
+        reaches is taken (a short arm with stiff wrists, the iCub's, reaches some and not others)."""
+        yield from self.settle()
+        q0, _, _ = self.world.reference_state()
+        axis = self.world.robot.approach_axis
+        _, now = self.world.tool_pose()
+        options = [looking_along(direction, axis, roll) for roll in ROLLS]
+        options.sort(key=lambda rot: -float(np.trace(now.T @ rot)))  # the least turn of the wrist first
+        plan = None
+        for i, rot in enumerate(options):
+            try:
+                plan = self.planner.to_pose(q0, pos, rot, speed or self.speed)
+                break
+            except Unreachable:
+                if i == len(options) - 1:
+                    raise
+        assert plan is not None
         yield from self.follow(plan)
 
     def move_line(self, pos: np.ndarray, rot: np.ndarray, speed: float | None = None) -> Wait:

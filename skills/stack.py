@@ -90,6 +90,8 @@ class Stack(Skill):
                 if angle != turn:
                     raise
         assert goal_tool is not None and rot_goal is not None
+        # the block may have shifted in the fingers on the way: aim the descent by where it is now
+        goal_tool = centre + np.array([0.0, 0.0, 0.002]) + (world.tool_pose()[0] - world.part_pos(part))
         yield from self.move_line(goal_tool, rot_goal, speed=min(self.speed, 0.3))
         self.carrying = None
         yield from self.grip(world.robot.gripper_open)

@@ -37,6 +37,8 @@ FIGURES = [
     "episode_rtf_kinematic",
     "kinematic_speedup",
     "episode_sim_time_s",
+    "episode_safety_us_per_period",
+    "episode_safety_share",
     "video_ms_per_frame",
     "video_ms_scene",
     "video_ms_draw",

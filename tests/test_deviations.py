@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from hrc.orchestrator import Registry, load_tree_text, run
-from hrc.scenes.person import PersonParams, PlaceTask
+from hrc.scenes.person import PersonParams
 from hrc.scenes.world import MujocoWorld
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
@@ -218,23 +218,20 @@ def test_deviations_refuse_a_held_part_and_unknown_names():
 
 
 def test_the_persons_hand_moves_at_their_speeds_and_takes_before_it_places():
+    world = MujocoWorld("box_assembly", physics="kinematic")
     params = PersonParams(reach_speed=0.4, retract_speed=0.25)
-    rest = np.array([1.0, 0.15, 0.05])
-    take_at, put_at = np.array([0.44, 0.06, 0.0375]), np.array([0.54, -0.19, 0.0495])
-    task, hand, dt = PlaceTask("base", take_at, put_at, rest, params), rest.copy(), 0.02
-    events = []
-    for _ in range(2000):
-        last_leg = task.phase == len(task.legs) - 1
-        new, event = task.step(dt, hand)
-        speed = float(np.linalg.norm(new - hand)) / dt
-        assert speed <= (params.retract_speed if last_leg else params.reach_speed) + 1e-9
-        if event is not None:  # the world welds or releases the part with the hand right there
-            assert np.allclose(new, take_at if event == "take" else put_at)
-            events.append(event)
+    world.set_person_body({"reach_speed": params.reach_speed, "retract_speed": params.retract_speed})
+    world.person_pick_place("base", "place_box")
+    world.pop_events()
+    hand, dt, actions = world.hand.mocap_pos(), world.control_period_s, []
+    while world.person_busy():
+        world.advance()
+        new = world.hand.mocap_pos()
+        assert float(np.linalg.norm(new - hand)) / dt <= params.reach_speed + 1e-9  # never faster
         hand = new
-        if task.done:
-            break
-    assert task.done and events == ["take", "place"] and np.allclose(hand, rest)
+        actions += [e["action"] for e in world.pop_events() if e.get("event") == "person"]
+    assert actions == ["take", "place"]  # it takes the base, then places it
+    assert np.allclose(hand, world.site_pos("person_rest"))
 
 
 @pytest.mark.parametrize("physics", PHYSICS)

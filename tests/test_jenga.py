@@ -251,7 +251,10 @@ def test_the_person_holds_the_block_out_on_their_palm(kinematic):
     assert result.ok
     palm, block = kinematic.person_hand_pos(), kinematic.part_pos("jenga_7")
     np.testing.assert_allclose(palm, kinematic.site_pos("handover_region"), atol=1e-9)
-    np.testing.assert_allclose(block - palm, [0.0, 0.0, 0.0125 + 0.0075], atol=1e-6)  # lying on the palm
+    # level, on the hand's fingers (taken with the hand tipped 20°, it is held out tipped back)
+    assert abs(kinematic.lookups.part_matrix("jenga_7")[2, 2]) > 0.9999
+    in_hand = kinematic.hand.mocap_matrix().T @ (block - palm)
+    assert 0.02 <= in_hand[2] <= 0.04 and np.linalg.norm(in_hand[:2]) <= 0.02
     assert kinematic.in_person_hand("jenga_7") and kinematic.person_holding_out() == "jenga_7"
 
 

@@ -106,7 +106,7 @@ def test_within_a_layer_no_two_packages_import_each_other(graph):
 
 #: Imports that may stand inside a function: optional or heavy third-party modules, loaded when
 #: the feature that needs them is used (a video, a viewer window, plots).
-LAZY_THIRD_PARTY = {"imageio", "imageio.v2", "mujoco.viewer", "matplotlib", "matplotlib.figure"}
+LAZY_THIRD_PARTY = {"imageio", "imageio.v2", "mujoco.viewer", "matplotlib", "matplotlib.figure", "trimesh"}
 
 
 def test_no_import_inside_a_function_outside_the_apps():

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from hrc.scenes.person import PersonBody, PersonParams
 
-REST, REGION = np.array([1.0, 0.15, 0.05]), np.array([0.62, 0.0, 0.30])
+REST, REGION = np.array([1.12, 0.2, 0.22]), np.array([0.62, 0.0, 0.30])
 
 
 def test_the_hand_takes_an_offered_part_and_puts_it_down_later():
@@ -32,7 +33,7 @@ def test_the_hand_takes_an_offered_part_and_puts_it_down_later():
         took_at
         >= offered_from + params.reaction_time_s + (0.1 - params.grasp_distance) / params.reach_speed - dt
     )
-    assert body.waited_s == took_at
+    assert body.waited_s == pytest.approx(took_at)
     assert np.allclose(hand, REST)
 
 

@@ -156,11 +156,12 @@ def test_the_face_is_drawn_on_the_head(expression):
         assert heights[-1] - heights[0] == pytest.approx(0.008, abs=1e-6)  # slanted
     else:
         assert corners - middle == pytest.approx(rise[expression], abs=1e-6)
-    # the geoms themselves moved: the rendered face shows it
+    # the geoms themselves moved: the rendered face shows it (to a micrometre: the iCub's URDF turns
+    # its head by rpy values of 1.5708, not quite pi / 2)
     m = world.model
     mouth = [m.geom(f"head_mouth_{i}").id for i in range(1, 6)]
     drawn = world.data.geom_xpos[mouth][:, 2]
-    assert np.allclose(drawn - drawn[2], heights - middle, atol=1e-9)
+    assert np.allclose(drawn - drawn[2], heights - middle, atol=1e-6)
     world.close()
 
 

@@ -10,11 +10,17 @@ from hrc.scenes.robot import RobotSpecError, load_robot_spec
 
 def test_the_panda_spec():
     spec = load_robot_spec("panda")
-    assert spec.arm_joints == tuple(f"joint{i}" for i in range(1, 8))
+    assert spec.arm_joints == tuple(f"panda_joint{i}" for i in range(1, 8))
     assert spec.tool_site == "tool" and spec.approach_axis == 2
     assert spec.limits.velocity.tolist() == [2.175] * 4 + [2.61] * 3
     assert spec.limits.jerk[1] == 3750 and spec.limits.torque[4] == 12
-    assert spec.mjcf_path.is_file()
+    assert spec.mjcf_path.is_file() and spec.urdf_path is not None and spec.urdf_path.name == "panda.urdf"
+
+
+def test_a_hand_written_robot_spec_names_its_mjcf():
+    spec = load_robot_spec("panda_dh")
+    assert spec.arm_joints == tuple(f"joint{i}" for i in range(1, 8))
+    assert spec.mjcf_path.name == "panda_dh.xml" and spec.urdf_path is None
 
 
 def test_speed_scaling_makes_motions_proportionally_slower():
@@ -26,11 +32,11 @@ def test_speed_scaling_makes_motions_proportionally_slower():
 
 
 def test_a_broken_spec_lists_every_problem(tmp_path):
-    good = load_robot_spec("panda").file.read_text()
+    good = load_robot_spec("panda_dh").file.read_text()
     broken = good.replace(
         "velocity: [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]", "velocity: [2.175, 2.175]"
     )
-    broken = broken.replace("mjcf: panda.xml", "mjcf: nowhere.xml").replace(
+    broken = broken.replace("mjcf: panda_dh.xml", "mjcf: nowhere.xml").replace(
         "approach_axis: z", "approach_axis: w"
     )
     path = tmp_path / "robot.yaml"

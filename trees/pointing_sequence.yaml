@@ -26,6 +26,12 @@ blackboard:
   gaze_hold_s: 3.0          # how long the robot looks at the ball before pointing (Fig. 5(b): 0-3 s)
   point_hold_s: 2.0         # the pointing's maintenance phase (the arm held still)
   hesitation_s: 6.0         # the thoughtful mid-air movement of an uncertain action (Fig. 5(c): 0-6 s)
+  # where the iCub's short arm can point from and hover (m, degrees): measured within its reach
+  point_distance: 0.15      # the hand this far from the ball ...
+  point_elevation_deg: 20   # ... and this high above it, seen from the ball
+  hover_height: 0.12        # an uncertain action's hand over the table ...
+  hover_standoff: 0.05      # ... short of the ball ...
+  hover_droop: 0.5          # ... looking forward and down
 
 # Q-learning 5 x 5 of Sec. III-E (policies/td_expressive.py): the states are the steps 0..4 (5 is
 # the final state), the options the five balls of the choose below.
@@ -73,23 +79,23 @@ root:
                                       children:
                                         - check: {key: condition, op: "==", value: mechanical}
                                         - stamp: {key: signal_at}
-                                        - point: {target: "{ball}", hold_s: "{point_hold_s}"}
+                                        - point: {target: "{ball}", hold_s: "{point_hold_s}", distance: "{point_distance}", elevation_deg: "{point_elevation_deg}"}
                                   - sequence:
                                       name: certain             # TD >= 0: anticipatory gaze, then the pointing
                                       children:
                                         - check: {key: movement, op: "==", value: certain}
                                         - stamp: {key: signal_at}
                                         - gaze: {target: "{ball}", hold_s: "{gaze_hold_s}"}
-                                        - point: {target: "{ball}", hold_s: "{point_hold_s}"}
+                                        - point: {target: "{ball}", hold_s: "{point_hold_s}", distance: "{point_distance}", elevation_deg: "{point_elevation_deg}"}
                                   - sequence:
                                       name: uncertain           # TD < 0: Fig. 3's thoughtful movement, final gaze, pointing
                                       children:
                                         - face: {expression: doubt}
-                                        - hesitate: {target: "{ball}", duration_s: "{hesitation_s}"}
+                                        - hesitate: {target: "{ball}", duration_s: "{hesitation_s}", height: "{hover_height}", standoff: "{hover_standoff}", droop: "{hover_droop}"}
                                         - face: {expression: neutral}
                                         - stamp: {key: signal_at}
                                         - gaze: {target: "{ball}", hold_s: "{gaze_hold_s}"}
-                                        - point: {target: "{ball}", hold_s: "{point_hold_s}"}
+                                        - point: {target: "{ball}", hold_s: "{point_hold_s}", distance: "{point_distance}", elevation_deg: "{point_elevation_deg}"}
               - joystick_reward:
                   samples: "{feedback}"
                   window: "{reward_window}"

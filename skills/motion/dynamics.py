@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import mujoco
 import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
@@ -40,12 +41,95 @@ class DynamicsReport:
         return self.max_ratio <= 1.0
 
 
+def pinocchio_model(spec: RobotSpec) -> pin.Model:
+    """pinocchio's model of the robot: its URDF, with what its additions attached, or its MJCF.
+
+    A robot built from a URDF (:mod:`hrc.skills.motion.robot_build`) carries bodies, sites and rotor
+    inertia the URDF does not have (a gripper, the tool site). They are read from MuJoCo's model
+    of the robot, with the gripper open, and added to the URDF's: each body's inertia to the joint
+    of the nearest URDF link above it (``appendBodyToJoint``), each body and site as a frame.
+    """
+    if spec.urdf_path is None:
+        try:
+            return pin.buildModelFromMJCF(str(spec.mjcf_path))
+        except (RuntimeError, ValueError) as exc:
+            raise ArmDefinitionError(f"pinocchio cannot read {spec.mjcf_path}: {exc}") from None
+    try:
+        model = pin.buildModelFromUrdf(str(spec.urdf_path))
+    except (RuntimeError, ValueError) as exc:
+        raise ArmDefinitionError(f"pinocchio cannot read {spec.urdf_path}: {exc}") from None
+    mj = mujoco.MjModel.from_xml_path(str(spec.mjcf_path))
+    root = int(mj.body_rootid[mj.jnt_bodyid[mj.joint(spec.arm_joints[0]).id]])
+    turn = np.zeros(9)
+    mujoco.mju_quat2Mat(turn, mj.body_quat[root])
+    base = pin.SE3(turn.reshape(3, 3), mj.body_pos[root].copy())  # where the robot stands (model.base)
+    if not base.isIdentity():
+        for joint in range(1, model.njoints):
+            if model.parents[joint] == 0:
+                model.jointPlacements[joint] = base * model.jointPlacements[joint]
+        for i in range(model.nframes):
+            frame = model.frames[i]
+            if frame.parentJoint == 0:
+                frame.placement = base * frame.placement
+                model.frames[i] = frame
+    data = mujoco.MjData(mj)
+    for name in spec.gripper_joints:
+        data.qpos[mj.jnt_qposadr[mj.joint(name).id]] = spec.gripper_open
+    for name, value in spec.rest:
+        data.qpos[mj.jnt_qposadr[mj.joint(name).id]] = value
+    mujoco.mj_kinematics(mj, data)
+
+    def pose(pos: np.ndarray, mat: np.ndarray) -> pin.SE3:
+        return pin.SE3(np.asarray(mat, dtype=float).reshape(3, 3), np.asarray(pos, dtype=float))
+
+    def link_above(body: int) -> tuple[pin.Frame, pin.SE3]:
+        """The nearest URDF link at or above a MuJoCo body, and the body's pose relative to it."""
+        anchor = body
+        while not model.existBodyName(mj.body(anchor).name):
+            anchor = int(mj.body_parentid[anchor])
+        frame = model.frames[model.getBodyId(mj.body(anchor).name)]
+        relative = pose(data.xpos[anchor], data.xmat[anchor]).actInv(pose(data.xpos[body], data.xmat[body]))
+        return frame, relative
+
+    for body in range(1, mj.nbody):
+        if model.existBodyName(mj.body(body).name):
+            continue
+        frame, relative = link_above(body)
+        placement = frame.placement * relative  # relative to the joint the link moves with
+        if mj.body_mass[body] > 0:
+            rot = np.zeros(9)
+            mujoco.mju_quat2Mat(rot, mj.body_iquat[body])
+            r = rot.reshape(3, 3)
+            inertia = pin.Inertia(float(mj.body_mass[body]), mj.body_ipos[body].copy(),
+                                  r @ np.diag(mj.body_inertia[body]) @ r.T)  # fmt: skip
+            model.appendBodyToJoint(frame.parentJoint, inertia, placement)
+        model.addFrame(pin.Frame(mj.body(body).name, frame.parentJoint, placement, pin.FrameType.OP_FRAME))
+    for site in range(mj.nsite):
+        name = mj.site(site).name
+        if not name or model.existFrame(name):
+            continue
+        body = int(mj.site_bodyid[site])
+        frame, relative = link_above(body)
+        at_site = pose(data.xpos[body], data.xmat[body]).actInv(
+            pose(data.site_xpos[site], data.site_xmat[site])
+        )
+        model.addFrame(
+            pin.Frame(name, frame.parentJoint, frame.placement * relative * at_site, pin.FrameType.OP_FRAME)
+        )
+    for joint in range(mj.njnt):  # rotor inertia, which MuJoCo's model has from the build
+        name = mj.joint(joint).name
+        if model.existJointName(name):
+            model.armature[model.joints[model.getJointId(name)].idx_v] = mj.dof_armature[mj.jnt_dofadr[joint]]
+    return model
+
+
 class DynamicsChecker:
     """Inverse dynamics of the robot (gravity, inertia including rotor armature, Coriolis) along
     trajectories, from the robot's own MJCF read by pinocchio.
 
-    pinocchio reads the first root body of the MJCF with all its joints; the joints that are not
-    arm joints (the gripper fingers) are held still, the gripper at its open position.
+    pinocchio reads the robot's URDF (:func:`pinocchio_model`), or its hand-written MJCF (the first
+    root body, with all its joints); the joints that are not arm joints (the gripper fingers) are
+    held still, the gripper at its open position.
 
     Example:
 
@@ -66,10 +150,7 @@ class DynamicsChecker:
             raise ValueError(f"dt must be positive, got {dt}")
         self.spec = spec
         self.dt = dt
-        try:
-            self.model = pin.buildModelFromMJCF(str(spec.mjcf_path))
-        except (RuntimeError, ValueError) as exc:
-            raise ArmDefinitionError(f"pinocchio cannot read {spec.mjcf_path}: {exc}") from None
+        self.model = pinocchio_model(spec)
         self.data = self.model.createData()
         idx_q, idx_v = [], []
         for name in spec.arm_joints:
@@ -86,6 +167,9 @@ class DynamicsChecker:
         self.idx_q = np.array(idx_q)
         self.idx_v = np.array(idx_v)
         self.q_rest = pin.neutral(self.model)
+        for name, value in spec.rest:  # the other joints where the robot keeps them (its spec's rest)
+            if self.model.existJointName(name):
+                self.q_rest[self.model.joints[self.model.getJointId(name)].idx_q] = value
         for name in spec.gripper_joints:
             if self.model.existJointName(name):
                 i = self.model.joints[self.model.getJointId(name)].idx_q

@@ -25,6 +25,8 @@ import numpy as np
 from hrc.errors import Diagnostic, Location, RobotSpecError, TreeError
 from hrc.source import YMap, load_yaml_file
 
+from .robot_build import RobotBuildError, RobotDescription, build_robot_mjcf
+
 
 @dataclass(frozen=True)
 class Limits:
@@ -49,7 +51,7 @@ class RobotSpec:
 
     name: str
     file: Path
-    mjcf_path: Path
+    mjcf_path: Path  # the robot's own MJCF file: written by hand, or built from its URDF
     arm_joints: tuple[str, ...]
     arm_actuators: tuple[str, ...]
     home: np.ndarray
@@ -62,6 +64,8 @@ class RobotSpec:
     gripper_closed: float
     gripper_pads: tuple[str, ...]
     gripper_max_force: float
+    urdf_path: Path | None = None  # the URDF it was built from (pinocchio reads it), if any
+    rest: tuple[tuple[str, float], ...] = ()  # where its other joints rest (model.rest), e.g. a free arm
 
     @property
     def dof(self) -> int:
@@ -158,29 +162,92 @@ def read_robot_spec(path: str | Path) -> RobotSpec:
     if axis_name not in ("x", "y", "z"):
         r.problem(tool.where("approach_axis"), f"approach_axis must be x, y or z, got {axis_name!r}")
         axis_name = "z"
-    mjcf = path.parent / r.text(doc, "mjcf")
-    if r.text(doc, "mjcf") and not mjcf.is_file():
-        r.problem(doc.where("mjcf"), f"MJCF file '{doc.get('mjcf')}' not found (looked for {mjcf})")
+    name = r.text(doc, "name")
+    home = r.numbers(arm, "home", n, positive=False)
+    gripper_joints, gripper_open = r.names(gripper, "joints"), r.number(gripper, "open")
+    rest = _rest(r, doc)
+    home_of = (*zip(joints, home.tolist(), strict=False), *((j, gripper_open) for j in gripper_joints), *rest)
+    mjcf, urdf = _robot_model(r, doc, path, name, home_of)
     spec = RobotSpec(
-        name=r.text(doc, "name"),
+        name=name,
         file=path,
         mjcf_path=mjcf,
         arm_joints=joints,
         arm_actuators=r.names(arm, "actuators", n),
-        home=r.numbers(arm, "home", n, positive=False),
+        home=home,
         limits=limits,
         tool_site=r.text(tool, "site"),
         approach_axis="xyz".index(str(axis_name)),
-        gripper_joints=r.names(gripper, "joints"),
+        gripper_joints=gripper_joints,
         gripper_actuators=r.names(gripper, "actuators"),
-        gripper_open=r.number(gripper, "open"),
+        gripper_open=gripper_open,
         gripper_closed=r.number(gripper, "closed"),
         gripper_pads=r.names(gripper, "pads"),
         gripper_max_force=r.number(gripper, "max_force"),
+        urdf_path=urdf,
+        rest=rest,
     )
     if r.problems:
         raise RobotSpecError(r.problems)
     return spec
+
+
+def _rest(r: _Reader, doc: YMap) -> tuple[tuple[str, float], ...]:
+    """``model.rest``: joint -> position of joints that are neither the arm's nor the gripper's."""
+    model = doc.get("model")
+    rest = model.get("rest", {}) if isinstance(model, YMap) else {}
+    if not isinstance(rest, dict) or not all(
+        isinstance(k, str) and isinstance(v, int | float) and not isinstance(v, bool) for k, v in rest.items()
+    ):
+        assert isinstance(model, YMap)
+        r.problem(model.where("rest"), f"'rest' must map joint names to positions, got {rest!r}")
+        return ()
+    return tuple((k, float(v)) for k, v in rest.items())
+
+
+def _robot_model(
+    r: _Reader, doc: YMap, path: Path, name: str, home: tuple[tuple[str, float], ...]
+) -> tuple[Path, Path | None]:
+    """The robot's MJCF file (``mjcf: FILE``, written by hand) or the one built from its URDF
+    (``model:``, see :mod:`hrc.skills.motion.robot_build`), and that URDF."""
+    if "model" not in doc:
+        mjcf = path.parent / r.text(doc, "mjcf")
+        if r.text(doc, "mjcf") and not mjcf.is_file():
+            r.problem(doc.where("mjcf"), f"MJCF file '{doc.get('mjcf')}' not found (looked for {mjcf})")
+        return mjcf, None
+    model = r.section(doc, "model")
+    urdf = r.text(model, "urdf")
+    additions = model.get("additions")
+    if additions is not None and not isinstance(additions, str):
+        r.problem(model.where("additions"), f"'additions' must be a file name, got {additions!r}")
+        additions = None
+    drop = model.get("drop_collisions", [])
+    if not isinstance(drop, list) or not all(isinstance(v, str) for v in drop):
+        r.problem(model.where("drop_collisions"), f"'drop_collisions' must be a list of links, got {drop!r}")
+        drop = []
+    links = model.get("drop_links", [])
+    if not isinstance(links, list) or not all(isinstance(v, str) for v in links):
+        r.problem(model.where("drop_links"), f"'drop_links' must be a list of links, got {links!r}")
+        links = []
+    armature = r.number(model, "armature") if "armature" in model else 0.1
+    base = tuple(r.numbers(model, "base", 3, positive=False).tolist()) if "base" in model else (0.0, 0.0, 0.0)
+    if r.problems or not urdf or not name:
+        return path.parent / f"{name}.xml", None
+    description = RobotDescription(
+        urdf=urdf,
+        additions=path.parent / additions if additions else None,
+        drop_collisions=tuple(drop),
+        drop_links=tuple(links),
+        base=(float(base[0]), float(base[1]), float(base[2])),
+        base_yaw=r.number(model, "base_yaw") if "base_yaw" in model else 0.0,
+        armature=armature,
+        home=home,
+    )
+    try:
+        return build_robot_mjcf(description, name), description.urdf_path()
+    except RobotBuildError as exc:
+        r.problem(model.where("urdf"), str(exc))
+        return path.parent / f"{name}.xml", None
 
 
 def position_limits(model: mujoco.MjModel, spec: RobotSpec) -> tuple[np.ndarray, np.ndarray]:

@@ -1,15 +1,13 @@
-"""Torques: plans stay within the torque limits, a plan over them is slowed down or refused, and
-pinocchio's model of the robot matches MuJoCo's."""
+"""Torques: plans stay within the torque limits, and a plan over them is slowed down or refused."""
 
 from __future__ import annotations
 
 import dataclasses
 
-import mujoco
 import numpy as np
 import pytest
 
-from hrc.skills.motion import DynamicsChecker, MotionPlanner, TorqueLimit, plan_joint_motion
+from hrc.skills.motion import MotionPlanner, TorqueLimit, plan_joint_motion
 from hrc.skills.motion.robot_spec import Limits
 
 GOAL = np.array([0.45, -0.2, 0.25])  # above the table, in front of the robot
@@ -52,42 +50,5 @@ def test_a_tiny_torque_limit_is_refused(spec, down):
     assert exc.joint in str(exc) and "Nm" in str(exc)
 
 
-def test_pinocchio_tool_frame_matches_mujoco_tool_site(spec, planner):
-    checker = DynamicsChecker(spec)
-    full = mujoco.MjModel.from_xml_path(str(spec.mjcf_path))  # the robot with its gripper
-    data = mujoco.MjData(full)
-    site = full.site(spec.tool_site).id
-    arm_qpos = [full.jnt_qposadr[full.joint(name).id] for name in spec.arm_joints]
-    rng = np.random.default_rng(3)
-    worst = 0.0
-    for _ in range(50):
-        q = rng.uniform(planner.arm.lower, planner.arm.upper)
-        data.qpos[arm_qpos] = q
-        mujoco.mj_kinematics(full, data)
-        pos, rot = checker.tool_pose(q)
-        arm_pos, arm_rot = planner.arm.fk(q)
-        worst = max(
-            worst,
-            np.abs(pos - data.site_xpos[site]).max(),
-            np.abs(rot - data.site_xmat[site].reshape(3, 3)).max(),
-            np.abs(arm_pos - pos).max(),
-            np.abs(arm_rot - rot).max(),
-        )
-    assert worst < 1e-9, f"pinocchio and MuJoCo differ by {worst:.2e}"
-
-
-def test_gravity_torques_match_mujoco(spec, planner):
-    # At rest the torques are gravity's: MuJoCo's bias force of the same configuration.
-    checker = DynamicsChecker(spec)
-    full = mujoco.MjModel.from_xml_path(str(spec.mjcf_path))
-    data = mujoco.MjData(full)
-    arm_dof = [full.jnt_dofadr[full.joint(name).id] for name in spec.arm_joints]
-    arm_qpos = [full.jnt_qposadr[full.joint(name).id] for name in spec.arm_joints]
-    for q in (spec.home, np.zeros(spec.dof), planner.arm.lower + 0.2):
-        data.qpos[:] = 0.0
-        data.qpos[arm_qpos] = q
-        for name in spec.gripper_joints:
-            data.qpos[full.jnt_qposadr[full.joint(name).id]] = spec.gripper_open
-        mujoco.mj_forward(full, data)
-        tau = checker.torques(q[None], np.zeros((1, spec.dof)), np.zeros((1, spec.dof)))[0]
-        np.testing.assert_allclose(tau, data.qfrc_bias[arm_dof], atol=1e-9)
+# pinocchio's tool frame and gravity torques against MuJoCo's: tests/robots/test_robots.py, for
+# every shipped robot

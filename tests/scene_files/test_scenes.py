@@ -10,13 +10,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hrc.scenes.robot import load_robot_spec
+from hrc.scenes.scene_names import robot_slot, scene_spec
+
 mujoco = pytest.importorskip("mujoco")
 
 SCENES_DIR = Path(__file__).resolve().parents[2] / "scenes"
-ROBOT_XML = SCENES_DIR / "robots" / "panda" / "panda.xml"
 SCENES = ["workcell_demo", "birdhouse", "lettered_blocks", "box_assembly", "coloured_balls", "jenga"]
-ARM_JOINTS = [f"joint{i}" for i in range(1, 8)]
-ARM_ACTUATORS = [f"actuator{i}" for i in range(1, 8)]
+#: The scenes whose parts the robot picks (the iCub points at the coloured balls).
+GRASP_SCENES = [name for name in SCENES if name != "coloured_balls"]
 CAMERAS = ["overview", "top", "head_camera"]
 
 EXPECTED_PARTS = {
@@ -64,13 +66,35 @@ def scene_path(name: str) -> Path:
     return SCENES_DIR / f"{name}.xml"
 
 
+def robot_of(name: str):
+    """The spec of the robot the scene names in its robot slot."""
+    slot = robot_slot(scene_path(name))
+    assert slot is not None, f"{name} has no robot slot"
+    return load_robot_spec(slot[1])
+
+
+_NAME_OF: dict[int, str] = {}
+
+
+def compile_scene(name: str):
+    """A fresh compiled scene, its robot in its robot slot."""
+    m = scene_spec(scene_path(name))[0].compile()
+    _NAME_OF[id(m)] = name
+    return m
+
+
+def robot_model(name: str):
+    """The scene's robot alone, compiled from its own MJCF file."""
+    return mujoco.MjModel.from_xml_path(str(robot_of(name).mjcf_path))
+
+
 _MODELS: dict[str, object] = {}
 
 
 def load(name: str):
     """The compiled scene (cached: MjModel is not modified by the tests)."""
     if name not in _MODELS:
-        _MODELS[name] = mujoco.MjModel.from_xml_path(str(scene_path(name)))
+        _MODELS[name] = compile_scene(name)
     return _MODELS[name]
 
 
@@ -85,8 +109,13 @@ def site_names(m) -> list[str]:
     return [m.site(i).name for i in range(m.nsite)]
 
 
+def robot_root(m) -> int:
+    """The robot's root body: the one the tool site hangs from."""
+    return int(m.body_rootid[m.site_bodyid[m.site("tool").id]])
+
+
 def robot_body_ids(m) -> set[int]:
-    root = m.body("link0").id
+    root = robot_root(m)
     return {b for b in range(m.nbody) if m.body_rootid[b] == root}
 
 
@@ -111,18 +140,23 @@ def extent(m, d, geoms: list[int], axis: np.ndarray) -> tuple[float, float]:
 
 
 def home_state(m):
-    """Data at the robot's home pose, holding it, with everything else at qpos0.
-
-    Built by hand from qpos0 and the robot's own keyframe (panda.xml), not from the scene's key.
-    """
-    robot = mujoco.MjModel.from_xml_path(str(ROBOT_XML))
-    key = robot.key("home")
+    """Data at the robot's home pose (from its spec), holding it, the gripper open, with
+    everything else at qpos0. Built by hand, not from the scene's key."""
+    spec = robot_of(_NAME_OF[id(m)])
     d = mujoco.MjData(m)
     d.qpos[:] = m.qpos0
-    for j in range(robot.njnt):
-        d.qpos[m.joint(robot.joint(j).name).qposadr[0]] = key.qpos[robot.joint(j).qposadr[0]]
-    for a in range(robot.nu):
-        d.ctrl[m.actuator(robot.actuator(a).name).id] = key.ctrl[a]
+    for j, a, value in zip(spec.arm_joints, spec.arm_actuators, spec.home, strict=True):
+        d.qpos[m.joint(j).qposadr[0]] = value
+        d.ctrl[m.actuator(a).id] = value
+    for j in spec.gripper_joints:
+        d.qpos[m.joint(j).qposadr[0]] = spec.gripper_open
+    for a in spec.gripper_actuators:
+        d.ctrl[m.actuator(a).id] = spec.gripper_open
+    for j, value in spec.rest:  # the robot's other joints (the iCub's left arm)
+        d.qpos[m.joint(j).qposadr[0]] = value
+        for a in range(m.nu):
+            if m.actuator_trnid[a, 0] == m.joint(j).id:
+                d.ctrl[a] = value
     mujoco.mj_forward(m, d)
     return d
 
@@ -139,7 +173,7 @@ def contacts(m, d) -> list[tuple[int, int, float]]:
 @pytest.mark.parametrize("name", SCENES)
 def test_scene_loads_by_absolute_path_from_another_directory(name, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    m = mujoco.MjModel.from_xml_path(str(scene_path(name)))
+    m = compile_scene(name)
     assert m.nbody > 1
     assert m.opt.timestep == pytest.approx(0.002)
     assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
@@ -151,7 +185,7 @@ def test_scene_loads_by_absolute_path_from_another_directory(name, tmp_path, mon
 @pytest.mark.parametrize("name", SCENES)
 def test_scene_includes_the_robot_and_workcell_files(name):
     text = scene_path(name).read_text()
-    assert '<include file="robots/panda/panda.xml"/>' in text
+    assert f'<include file="robots/{robot_of(name).name}.xml"/>' in text
     assert '<include file="common/workcell.xml"/>' in text
 
 
@@ -160,14 +194,19 @@ def test_every_scene_file_is_tested():
     assert shipped == sorted(SCENES)
 
 
-def test_robot_file_still_loads_in_pinocchio():
-    pinocchio = pytest.importorskip("pinocchio")
-    model = pinocchio.buildModelFromMJCF(str(ROBOT_XML))
+@pytest.mark.parametrize("name", SCENES)
+def test_robot_file_still_loads_in_pinocchio(name):
+    from hrc.skills.motion.dynamics import pinocchio_model
+
+    spec = robot_of(name)
+    model = pinocchio_model(spec)
     names = list(model.names)
-    for j in ARM_JOINTS:
+    for j in spec.arm_joints:
         assert j in names
-    assert model.nq == 9  # 7 arm joints + 2 fingers: nothing of the scenes leaked into the robot file
-    assert model.existFrame("tool")
+    robot = robot_model(name)
+    if not spec.file.read_text().count("drop_links"):  # (a robot with links left out has more in pinocchio)
+        assert model.nq <= robot.nq  # nothing of the scenes leaked into the robot's model
+    assert model.existFrame(spec.tool_site)
 
 
 # ---------------------------------------------------------------------------------------- the workcell
@@ -176,12 +215,15 @@ def test_robot_file_still_loads_in_pinocchio():
 @pytest.mark.parametrize("name", SCENES)
 def test_scene_has_robot_person_head_and_cameras(name):
     m = load(name)
-    for j in ARM_JOINTS:
+    spec = robot_of(name)
+    for j in spec.arm_joints:
         assert m.joint(j).type[0] == mujoco.mjtJoint.mjJNT_HINGE
-    for a in ARM_ACTUATORS:
+    for a in spec.arm_actuators:
         m.actuator(a)
-    m.site("tool")
-    assert m.body("link0").pos.tolist() == [0.0, 0.0, 0.0]
+    m.site(spec.tool_site)
+    # the robot stands where its spec puts it: the world origin, or (the iCub) its model.base
+    base = [0.0, 0.0, 0.1] if spec.name == "icub" else [0.0, 0.0, 0.0]
+    assert m.body(robot_root(m)).pos.tolist() == base
 
     hand = m.body("person_hand")
     assert m.body_mocapid[hand.id] >= 0
@@ -194,21 +236,26 @@ def test_scene_has_robot_person_head_and_cameras(name):
     np.testing.assert_allclose(m.site("person_rest").pos, hand.pos)
     m.site("handover_region")
 
-    for j, limit in [("head_pan", 2.6), ("head_tilt", 1.2)]:
-        joint = m.joint(j)
-        assert joint.type[0] == mujoco.mjtJoint.mjJNT_HINGE
-        np.testing.assert_allclose(joint.range, [-limit, limit])
-        act = m.actuator(j)
-        assert act.trnid[0] == joint.id
-        assert act.gainprm[0] > 0
-        np.testing.assert_allclose(act.ctrlrange, [-limit, limit])
-    np.testing.assert_allclose(m.joint("head_pan").axis, [0, 0, 1])
-    np.testing.assert_allclose(m.joint("head_tilt").axis, [0, 1, 0])
-    assert m.site("head_gaze").bodyid[0] == m.body("head_tilt").id
-    head_bodies = {m.body("head_pan").id, m.body("head_tilt").id}
-    for g in range(m.ngeom):
-        if m.geom_bodyid[g] in head_bodies:
-            assert m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0, m.geom(g).name
+    for j in ("head_pan", "head_tilt"):
+        assert m.joint(j).type[0] == mujoco.mjtJoint.mjJNT_HINGE
+        m.actuator(j)
+    m.site("head_gaze")
+    m.camera("head_camera")
+    if '<include file="common/head.xml"/>' in scene_path(name).read_text():  # the pan-tilt head on a post
+        for j, limit in [("head_pan", 2.6), ("head_tilt", 1.2)]:
+            joint = m.joint(j)
+            np.testing.assert_allclose(joint.range, [-limit, limit])
+            act = m.actuator(j)
+            assert act.trnid[0] == joint.id
+            assert act.gainprm[0] > 0
+            np.testing.assert_allclose(act.ctrlrange, [-limit, limit])
+        np.testing.assert_allclose(m.joint("head_pan").axis, [0, 0, 1])
+        np.testing.assert_allclose(m.joint("head_tilt").axis, [0, 1, 0])
+        assert m.site("head_gaze").bodyid[0] == m.body("head_tilt").id
+        head_bodies = {m.body("head_pan").id, m.body("head_tilt").id}
+        for g in range(m.ngeom):
+            if m.geom_bodyid[g] in head_bodies:
+                assert m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0, m.geom(g).name
     for c in CAMERAS:
         m.camera(c)
 
@@ -224,7 +271,7 @@ def test_workcell_coordinates():
     m = load("workcell_demo")
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
-    np.testing.assert_allclose(d.site("person_rest").xpos, [1.0, 0.15, 0.05])
+    np.testing.assert_allclose(d.site("person_rest").xpos, [1.12, 0.2, 0.22])  # forearm forward, palm up
     np.testing.assert_allclose(d.site("handover_region").xpos, [0.62, 0.0, 0.30])
     assert np.linalg.norm(d.site("handover_region").xpos) < 0.8
     np.testing.assert_allclose(m.geom("person_palm").size, [0.04, 0.05, 0.0125])
@@ -251,7 +298,7 @@ def test_person_hand_can_be_moved():
 
 def test_person_takes_a_part_with_its_weld():
     """Activating person_grasp_<part> (relative pose set to the current one) carries the part."""
-    m = mujoco.MjModel.from_xml_path(str(scene_path("workcell_demo")))  # eq_data is written: a fresh copy
+    m = compile_scene("workcell_demo")  # eq_data is written: a fresh copy
     d = home_state(m)
     part, hand = m.body("block_red").id, m.body("person_hand").id
     mocap = m.body_mocapid[hand]
@@ -277,9 +324,9 @@ def test_person_takes_a_part_with_its_weld():
 
 
 def test_head_actuators_turn_the_gaze():
-    m = load("coloured_balls")
+    m = load("workcell_demo")
     d = home_state(m)
-    target = d.site("ball_red_target").xpos.copy()
+    target = d.site("block_red_grasp").xpos.copy()
     eye = d.site("head_gaze").xpos.copy()  # where the pan and tilt axes cross: the angles are exact
     delta = target - eye
     pan = np.arctan2(delta[1], delta[0])
@@ -295,6 +342,53 @@ def test_head_actuators_turn_the_gaze():
     angle = np.arccos(np.clip(gaze @ to_target / np.linalg.norm(to_target), -1, 1))
     assert angle < 0.015
     np.testing.assert_allclose(d.site("head_gaze").xpos, eye, atol=1e-9)
+
+
+def test_the_icub_points_at_every_ball_with_physics():
+    """Each ball of coloured_balls, pointed at by the shipped tree's settings (the hand 0.15 m from
+    it, 20 degrees up), in dynamic physics: the pointing ray passes within 1.5 cm of the ball's
+    centre, no joint leaves its range and the arm touches nothing."""
+    from hrc.orchestrator import load_tree_text, run
+    from hrc.scenes.world import MujocoWorld
+
+    world = MujocoWorld("coloured_balls", physics="dynamic")
+    steps = "".join(
+        f"    - point: {{target: {b}, distance: 0.15, elevation_deg: 20}}\n    - go_home: {{}}\n"
+        for b in world.parts
+    )
+    result = run(
+        load_tree_text(f"version: 1\nscene: coloured_balls\nroot:\n  sequence:\n{steps}"), world=world
+    )
+    episode = result.episodes[0]
+    assert result.ok, (episode.outcomes, episode.error)
+    points = [s for s in episode.record["skills"] if s["type"] == "point"]
+    assert [p["target"] for p in points] == list(world.parts)
+    assert max(p["ray_miss_m"] for p in points) <= 0.015
+    assert world.min_limit_margin >= 0.0
+
+
+def test_the_icubs_neck_and_eyes_bring_its_gaze_onto_every_ball():
+    """The iCub's head (coloured_balls): the neck pitches, rolls and yaws, and its eyes tilt; the
+    world's aim (Gauss-Newton on the kinematics) gives angles whose gaze falls on each ball, and
+    the actuators get the head there within 2 degrees in 3 s, the neck taking the tilt it can and
+    the eyes the rest."""
+    from hrc.scenes.world import MujocoWorld
+
+    world = MujocoWorld("coloured_balls", physics="dynamic")
+    assert world.robot.name == "icub" and world.head.eyes
+    for ball in world.parts:
+        world.reset(0)
+        target = world.part_pos(ball)
+        pan, tilt, clipped = world.head_aim(target)
+        assert not clipped, ball
+        world.set_head(pan, tilt)
+        for _ in range(150):  # 3 s
+            world.advance()
+        origin, axis = world.head.gaze()
+        to = (target - origin) / np.linalg.norm(target - origin)
+        assert np.degrees(np.arccos(np.clip(axis @ to, -1, 1))) < 2.0, ball
+        neck, eyes = world.head.split(tilt)
+        assert neck == pytest.approx(world.head.neck_range[1]) and eyes > 0, ball  # the balls lie below
 
 
 # ------------------------------------------------------------------------------------ parts and places
@@ -339,7 +433,8 @@ def test_parts_start_in_reach_on_the_table_and_graspable(name):
         geoms = part_geoms(m, part)
         grasp = d.site(f"{part}_grasp")
         x, y, z = grasp.xpos
-        assert 0.35 <= x <= 0.65 and abs(y) <= 0.35, (part, grasp.xpos)
+        near = 0.25 if name == "coloured_balls" else 0.35  # the child-size iCub's balls are nearer
+        assert near <= x <= 0.65 and abs(y) <= 0.35, (part, grasp.xpos)
         bottom, top = extent(m, d, geoms, up)
         if not part.startswith("ball_"):  # the balls rest on static cups
             assert bottom == pytest.approx(0.0, abs=1e-9), (part, bottom)
@@ -360,7 +455,7 @@ def test_grasp_and_place_sites_are_in_front_of_the_robot_within_reach(name):
     m = load(name)
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
-    base = d.body("link0").xpos
+    base = d.xpos[robot_root(m)]
     for s in site_names(m):
         if not (s.endswith("_grasp") or s.startswith("place_") or s.endswith("_target")):
             continue
@@ -375,46 +470,32 @@ def test_grasp_and_place_sites_are_in_front_of_the_robot_within_reach(name):
             assert abs(p[1]) <= 0.5 and -1e-9 <= p[2] <= 0.1, (s, p)
 
 
-def _top_down_ik(arm, data, pos, rot, q0, iters=300):
-    """Damped least squares to put the arm's tool frame at (pos, rot) within joint limits."""
-    tool = arm.site("tool").id
-    lo, hi = arm.jnt_range[:7, 0] + 0.02, arm.jnt_range[:7, 1] - 0.02
-    q = q0.copy()
-    quat, err_rot = np.zeros(4), np.zeros(3)
-    jp, jr = np.zeros((3, arm.nv)), np.zeros((3, arm.nv))
-    for _ in range(iters):
-        data.qpos[:] = q
-        mujoco.mj_kinematics(arm, data)
-        mujoco.mj_comPos(arm, data)
-        err_pos = pos - data.site_xpos[tool]
-        mujoco.mju_mat2Quat(quat, (rot @ data.site_xmat[tool].reshape(3, 3).T).flatten())
-        mujoco.mju_quat2Vel(err_rot, quat, 1.0)
-        if np.linalg.norm(err_pos) < 1e-4 and np.linalg.norm(err_rot) < 1e-3:
-            return q
-        mujoco.mj_jacSite(arm, data, jp, jr, tool)
-        jac = np.vstack([jp, jr])[:, :7]
-        err = np.concatenate([err_pos, err_rot])
-        q[:7] = np.clip(q[:7] + 0.5 * jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(6), err), lo, hi)
-    return None
+def _top_down_ik(name, pos, rot, q0):
+    """The arm joints that put the scene's robot's tool frame at (pos, rot), by the planner's own IK
+    (mink, joint limits kept), or None when it cannot."""
+    from hrc.skills.motion import MotionError, planner_for
+
+    try:
+        return planner_for(robot_of(name)).ik.solve(np.asarray(pos, dtype=float), rot, q0).q.copy()
+    except MotionError:
+        return None
 
 
-@pytest.mark.parametrize("name", SCENES)
+@pytest.mark.parametrize("name", GRASP_SCENES)
 def test_every_grasp_is_reachable_top_down(name):
     """The arm reaches every grasp frame (or its 180° twin) and a pre-grasp pose 12 cm above it."""
     m = load(name)
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
-    arm = mujoco.MjModel.from_xml_path(str(ROBOT_XML))
-    data = mujoco.MjData(arm)
-    home = arm.key("home").qpos.copy()
+    home = robot_of(name).home
     flip = np.diag([-1.0, -1.0, 1.0])
     for part in parts_of(m):
         site = d.site(f"{part}_grasp")
         rot = site.xmat.reshape(3, 3)
         ok = False
         for r in (rot, rot @ flip):
-            above = _top_down_ik(arm, data, site.xpos + np.array([0.0, 0.0, 0.12]), r, home)
-            if above is not None and _top_down_ik(arm, data, site.xpos.copy(), r, above) is not None:
+            above = _top_down_ik(name, site.xpos + np.array([0.0, 0.0, 0.12]), r, home)
+            if above is not None and _top_down_ik(name, site.xpos.copy(), r, above) is not None:
                 ok = True
                 break
         assert ok, f"{part} at {site.xpos} is not reachable top-down"
@@ -428,7 +509,6 @@ PICK_CHECKS = [
     ("lettered_blocks", "block_U"),
     ("box_assembly", "tray"),
     ("box_assembly", "ring"),
-    ("coloured_balls", "ball_blue"),
     ("jenga", "jenga_12"),
 ]
 
@@ -437,17 +517,17 @@ PICK_CHECKS = [
 def test_a_top_down_grasp_at_the_grasp_site_lifts_the_part(name, part):
     m = load(name)
     d = home_state(m)
-    arm = mujoco.MjModel.from_xml_path(str(ROBOT_XML))
-    data = mujoco.MjData(arm)
+    spec = robot_of(name)
     site = d.site(f"{part}_grasp")
     grasp, rot = site.xpos.copy(), site.xmat.reshape(3, 3).copy()
     up = np.array([0.0, 0.0, 1.0])
-    above = _top_down_ik(arm, data, grasp + 0.1 * up, rot, arm.key("home").qpos.copy())
-    at = _top_down_ik(arm, data, grasp, rot, above)
-    lifted = _top_down_ik(arm, data, grasp + 0.12 * up, rot, at)
+    above = _top_down_ik(name, grasp + 0.1 * up, rot, spec.home)
+    at = _top_down_ik(name, grasp, rot, above)
+    lifted = _top_down_ik(name, grasp + 0.12 * up, rot, at)
     assert above is not None and at is not None and lifted is not None
-    arm_act = [m.actuator(a).id for a in ARM_ACTUATORS]
-    fingers = [m.actuator("finger_actuator1").id, m.actuator("finger_actuator2").id]
+    arm_act = [m.actuator(a).id for a in spec.arm_actuators]
+    fingers = [m.actuator(a).id for a in spec.gripper_actuators]
+    dof, opened, closed = spec.dof, spec.gripper_open, spec.gripper_closed
     robot = robot_body_ids(m)
 
     def move(q_goal, seconds, grip, settle=0.3):
@@ -455,22 +535,22 @@ def test_a_top_down_grasp_at_the_grasp_site_lifts_the_part(name, part):
         n = round(seconds / m.opt.timestep)
         for i in range(n + round(settle / m.opt.timestep)):
             s = min(1.0, (i + 1) / max(n, 1))
-            d.ctrl[arm_act] = q_start + (3 * s**2 - 2 * s**3) * (q_goal[:7] - q_start)
+            d.ctrl[arm_act] = q_start + (3 * s**2 - 2 * s**3) * (q_goal[:dof] - q_start)
             # the fingers' command moves at the world's gripper speed (slammed shut, they knock parts)
             step = GRIPPER_SPEED * m.opt.timestep
             d.ctrl[fingers] += np.clip(grip - d.ctrl[fingers], -step, step)
             mujoco.mj_step(m, d)
 
-    move(above, 0.8, 0.04)
-    move(at, 0.6, 0.04)
+    move(above, 0.8, opened)
+    move(at, 0.6, opened)
     for g1, g2, _ in contacts(m, d):  # the open fingers came down around the part, touching nothing
         b1, b2 = m.geom_bodyid[g1], m.geom_bodyid[g2]
         assert not ((b1 in robot) ^ (b2 in robot)), (m.geom(g1).name, m.geom(g2).name)
     z0 = d.body(part).xpos[2]
-    move(at, 0.0, 0.0, settle=0.4)
-    move(lifted, 0.6, 0.0)
+    move(at, 0.0, closed, settle=0.4)
+    move(lifted, 0.6, closed)
     assert d.body(part).xpos[2] - z0 > 0.1, f"{part} was not lifted"
-    pads = {m.geom("left_pad").id, m.geom("right_pad").id}
+    pads = {m.geom(p).id for p in spec.gripper_pads}
     held = {g for g1, g2, _ in contacts(m, d) for g in (g1, g2) if m.geom_bodyid[g] == m.body(part).id}
     touching = {g2 if g1 in held else g1 for g1, g2, _ in contacts(m, d) if g1 in held or g2 in held}
     assert pads <= touching, f"{part} is not between the pads"
@@ -481,7 +561,7 @@ def test_a_top_down_grasp_at_the_grasp_site_lifts_the_part(name, part):
 
 @pytest.mark.parametrize("name", SCENES)
 def test_scene_key_home_is_the_start_state(name):
-    """panda.xml's key 'home', padded by MuJoCo with qpos0: the parts at their start poses."""
+    """The robot's key 'home' (its additions), padded by MuJoCo with qpos0: the parts at their start poses."""
     m = load(name)
     d = home_state(m)
     key = m.key("home")
@@ -511,14 +591,15 @@ def test_parts_stay_at_rest_while_the_robot_holds_home(name):
     d = home_state(m)
     parts = parts_of(m)
     start = {p: d.body(p).xpos.copy() for p in parts}
-    q_home = np.array([d.joint(j).qpos[0] for j in ARM_JOINTS])
+    arm_joints = robot_of(name).arm_joints
+    q_home = np.array([d.joint(j).qpos[0] for j in arm_joints])
     for _ in range(round(1.0 / m.opt.timestep)):
         mujoco.mj_step(m, d)
     for p in parts:
         moved = np.linalg.norm(d.body(p).xpos - start[p])
         assert moved < 0.002, f"{p} moved {moved * 1000:.2f} mm"
         assert np.linalg.norm(d.joint(p).qvel) < 0.01, p
-    q = np.array([d.joint(j).qpos[0] for j in ARM_JOINTS])
+    q = np.array([d.joint(j).qpos[0] for j in arm_joints])
     assert np.max(np.abs(q - q_home)) < 0.01
     robot = robot_body_ids(m)
     for g1, g2, _ in contacts(m, d):
@@ -585,19 +666,18 @@ def test_open_fingers_releasing_a_part_clear_its_neighbours_and_the_walls(part, 
     3 mm from the box floor: the steps can be done in any order."""
     m = load("box_assembly")
     d = box_assembled(m)
-    arm = mujoco.MjModel.from_xml_path(str(ROBOT_XML))
-    data = mujoco.MjData(arm)
+    spec = robot_of("box_assembly")
     site = d.site(f"{part}_grasp")
     release = site.xpos + np.array([0.0, 0.0, 0.002])
     rot = site.xmat.reshape(3, 3).copy()
-    above = _top_down_ik(arm, data, release + np.array([0.0, 0.0, 0.1]), rot, arm.key("home").qpos.copy())
+    above = _top_down_ik("box_assembly", release + np.array([0.0, 0.0, 0.1]), rot, spec.home)
     assert above is not None
-    q = _top_down_ik(arm, data, release, rot, above)
+    q = _top_down_ik("box_assembly", release, rot, above)
     assert q is not None, f"{part} cannot be released at {place}"
-    for j in range(arm.njnt):
-        d.qpos[m.joint(arm.joint(j).name).qposadr[0]] = q[arm.joint(j).qposadr[0]]
-    for finger in ("finger_joint1", "finger_joint2"):
-        d.qpos[m.joint(finger).qposadr[0]] = 0.04  # wide open
+    for j, value in zip(spec.arm_joints, q, strict=True):
+        d.qpos[m.joint(j).qposadr[0]] = value
+    for finger in spec.gripper_joints:
+        d.qpos[m.joint(finger).qposadr[0]] = spec.gripper_open  # wide open
     mujoco.mj_forward(m, d)
     robot = robot_body_ids(m)
     held = m.body(part).id

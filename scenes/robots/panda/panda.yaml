@@ -1,9 +1,17 @@
-# Robot spec of the Franka Panda: what the skills need to know, beside its MJCF.
-# Position limits are the joint ranges of panda.xml; the rest are the published Panda limits.
+# Franka Emika Panda with the Franka Hand: example-robot-data's URDF (the Pinocchio ecosystem's
+# robot descriptions), compiled by MuJoCo and completed by panda_additions.xml.
+# Limits: Franka Control Interface documentation, "Robot and interface specifications"
+# (https://frankaemika.github.io/docs/control_parameters.html, the table of joint-space limits);
+# position limits are the URDF's joint ranges, which are the same table's q_min / q_max.
+# Franka Hand: 80 mm stroke (0.04 m a finger), 70 N continuous grasp force (same page).
 name: panda
-mjcf: panda.xml
+model:
+  urdf: example-robot-data/robots/panda_description/urdf/panda.urdf
+  additions: panda_additions.xml
+  drop_collisions: [panda_leftfinger, panda_rightfinger]   # replaced by the additions' pads
+  armature: 0.1
 arm:
-  joints: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
+  joints: [panda_joint1, panda_joint2, panda_joint3, panda_joint4, panda_joint5, panda_joint6, panda_joint7]
   actuators: [actuator1, actuator2, actuator3, actuator4, actuator5, actuator6, actuator7]
   home: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
   limits:
@@ -12,10 +20,10 @@ arm:
     jerk: [7500, 3750, 5000, 6250, 7500, 10000, 10000]                 # rad/s^3
     torque: [87, 87, 87, 87, 12, 12, 12]                               # Nm
 tool:
-  site: tool            # the tool centre point, between the finger pads
+  site: tool            # the URDF's panda_hand_tcp, between the finger pads
   approach_axis: z      # the tool frame axis that points out of the gripper
 gripper:
-  joints: [finger_joint1, finger_joint2]
+  joints: [panda_finger_joint1, panda_finger_joint2]
   actuators: [finger_actuator1, finger_actuator2]
   open: 0.04            # finger joint position when open (m)
   closed: 0.0

@@ -2,7 +2,7 @@
 <root BTCPP_format="4" main_tree_to_execute="pointing_sequence">
   <BehaviorTree ID="pointing_sequence">
     <Sequence name="hrc_start">
-      <Script name="hrc_blackboard" code="condition := 'transparent'; reward_window := 'action'; reward_sign := false; face_hold_s := 3.0; gaze_hold_s := 3.0; point_hold_s := 2.0; hesitation_s := 6.0" />
+      <Script name="hrc_blackboard" code="condition := 'transparent'; reward_window := 'action'; reward_sign := false; face_hold_s := 3.0; gaze_hold_s := 3.0; point_hold_s := 2.0; hesitation_s := 6.0; point_distance := 0.15; point_elevation_deg := 20; hover_height := 0.12; hover_standoff := 0.05; hover_droop := 0.5" />
       <Sequence>
         <check key="{condition}" op="in" value="json:[&quot;mechanical&quot;,&quot;transparent&quot;]" />
         <for_each items="json:[1,2,3,4,5]" as="{next}" index="{step}">
@@ -22,21 +22,21 @@
                     <Sequence name="mechanical">
                       <check key="{condition}" op="==" value="mechanical" />
                       <stamp key="{signal_at}" />
-                      <point target="{ball}" hold_s="{point_hold_s}" />
+                      <point target="{ball}" hold_s="{point_hold_s}" distance="{point_distance}" elevation_deg="{point_elevation_deg}" />
                     </Sequence>
                     <Sequence name="certain">
                       <check key="{movement}" op="==" value="certain" />
                       <stamp key="{signal_at}" />
                       <gaze target="{ball}" hold_s="{gaze_hold_s}" />
-                      <point target="{ball}" hold_s="{point_hold_s}" />
+                      <point target="{ball}" hold_s="{point_hold_s}" distance="{point_distance}" elevation_deg="{point_elevation_deg}" />
                     </Sequence>
                     <Sequence name="uncertain">
                       <face expression="doubt" />
-                      <hesitate target="{ball}" duration_s="{hesitation_s}" />
+                      <hesitate target="{ball}" duration_s="{hesitation_s}" height="{hover_height}" standoff="{hover_standoff}" droop="{hover_droop}" />
                       <face expression="neutral" />
                       <stamp key="{signal_at}" />
                       <gaze target="{ball}" hold_s="{gaze_hold_s}" />
-                      <point target="{ball}" hold_s="{point_hold_s}" />
+                      <point target="{ball}" hold_s="{point_hold_s}" distance="{point_distance}" elevation_deg="{point_elevation_deg}" />
                     </Sequence>
                   </Fallback>
                 </Sequence>
@@ -125,6 +125,7 @@
       <input_port name="target" type="std::string">what to point at: a site, body or part name</input_port>
       <input_port name="style" type="std::string" default="certain">certain or uncertain</input_port>
       <input_port name="distance" type="double" default="0.22">distance of the tool from the target (m)</input_port>
+      <input_port name="elevation_deg" type="double" default="45.0">how high above the target the tool is, seen from it (degrees)</input_port>
       <input_port name="hesitation_s" type="double" default="0.8">how long an uncertain point hesitates (s)</input_port>
       <input_port name="hold_s" type="double" default="0.1">how long to hold the pointing pose still (s)</input_port>
     </Action>
