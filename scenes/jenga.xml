@@ -13,6 +13,13 @@
   <include file="common/workcell.xml"/>
   <include file="common/head.xml"/>
 
+  <!-- the robot and the person face each other across a Jenga-sized table (Sec. 4.2: "in a
+       face-to-face position"): the person stands at x = 1.1, where both reach the tower and the
+       pile; the workcell's 1.45 m puts the tower 0.95 m from them, a 70 degree lean -->
+  <custom>
+    <numeric name="hrc_person_x" data="1.1"/>
+  </custom>
+
   <worldbody>
     <!-- where the person's hand waits for a block: 0.52 m out, within the xArm 7's 0.7 m reach with a
          10 cm lift above it (the workcell's usual 0.62 m is not) -->

@@ -38,7 +38,7 @@ import numpy.typing as npt
 
 from hrc.errors import SceneError
 
-from .person_model import PREFIX, TRUNK_JOINTS, person_ik_model
+from .person_model import PELVIS_X, PREFIX, TRUNK_JOINTS, person_ik_model, person_x
 from .scene_model import SceneModel
 
 Vector = npt.NDArray[np.float64]
@@ -129,6 +129,8 @@ ELBOW_OUT_DOWN, ELBOW_GAIN = np.array([0.0, 0.15, -0.12]), 0.15
 #: and outside the shoulder but not nearer the person than ``LEFT_REST_X_MAX`` (the table's edge),
 #: once they lean over the table (the shoulder within ``LEFT_REST_X``); in between it rises above
 #: the table's top first (``LEFT_ARC`` above where it rests), then goes over it and down (m).
+#: (The x values are for the workcell's person, whose pelvis is at x = 1.45; a scene that stands them
+#: elsewhere, ``hrc_person_x``, moves them with the person.)
 LEFT_HANG_BELOW, LEFT_HANG_X, LEFT_REST_X = 0.6, 1.425, 1.36
 LEFT_REST_HEIGHT, LEFT_REST_AHEAD, LEFT_OUT, LEFT_REST_X_MAX, LEFT_ARC = 0.032, 0.05, 0.03, 1.25, 0.1
 #: The left palm hanging (its x axis, to the wrist, up; the palm to the thigh, +y) and resting palm
@@ -148,7 +150,10 @@ class PersonArm:
             scene.has_person
             and mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_BODY, f"{PREFIX}stance") >= 0
         )
-        self.ik = ik = person_ik_model()
+        shift = person_x(scene.model) - PELVIS_X  # where the scene stands the person
+        self._hang_x, self._rest_x = LEFT_HANG_X + shift, LEFT_REST_X + shift
+        self._rest_x_max = LEFT_REST_X_MAX + shift
+        self.ik = ik = person_ik_model(PELVIS_X + shift)
         self.ik_data = mujoco.MjData(ik)
         names = [ik.joint(j).name[len(PREFIX) :] for j in range(ik.njnt)]  # in dof order
         self._inv_stiffness = np.array([1.0 / STIFFNESS.get(n, 1.0) for n in names])
@@ -308,12 +313,12 @@ class PersonArm:
         orientation (see :data:`LEFT_HANG_X`)."""
         x, y, z = float(shoulder[0]), float(shoulder[1]) - LEFT_OUT, float(shoulder[2])
         target = self._left_target
-        on_table = min(1.0, max(0.0, (LEFT_HANG_X - x) / (LEFT_HANG_X - LEFT_REST_X)))
+        on_table = min(1.0, max(0.0, (self._hang_x - x) / (self._hang_x - self._rest_x)))
         on_table = _smooth(on_table)
         if on_table == 0.0:
             target[:] = (x, y, z - LEFT_HANG_BELOW)
             return LEFT_HANG
-        rest = (min(LEFT_REST_X_MAX, x - LEFT_REST_AHEAD), y, LEFT_REST_HEIGHT)
+        rest = (min(self._rest_x_max, x - LEFT_REST_AHEAD), y, LEFT_REST_HEIGHT)
         if on_table == 1.0:
             target[:] = rest
             return LEFT_REST

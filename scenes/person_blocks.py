@@ -23,6 +23,7 @@ import numpy as np
 
 from .lookups import pose_matrix
 from .person_hand import PersonHand
+from .person_model import PELVIS_X, person_x
 from .scene_model import SceneModel
 
 #: The hand palm up (its rest orientation), w x y z.
@@ -38,8 +39,13 @@ PALM_DOWN = np.array([0.0, math.cos(GRASP_PITCH / 2), 0.0, math.sin(GRASP_PITCH 
 PALM_DOWN_HEIGHT = 0.0287
 #: The hand palm down, flat: half a turn about x from palm up.
 PALM_UP_TURNED = np.array([0.0, 1.0, 0.0, 0.0])
-#: Where the person's right shoulder joint is when they stand upright (scenes/person_model.py).
+#: Where the person's right shoulder joint is when they stand upright (scenes/person_model.py), for
+#: the workcell's person (pelvis at x = 1.45; :func:`~hrc.scenes.person_model.person_x` moves it).
 SHOULDER = (1.442, 0.21, 0.63)
+#: A part is set down on its largest face instead of the one nearest the table when that one is this
+#: many times thicker (a Jenga block on its 2.5 cm edge instead of its 1.5 cm face; a cube or a board
+#: lying as it lay keeps its face).
+EDGE_RATIO = 1.2
 #: How fast the hand turns where it stands (rad/s), e.g. palm up again at rest.
 TURN_SPEED = 3.0
 
@@ -342,8 +348,9 @@ class PersonShare:
         lifted: bool = False,
     ) -> list[Move]:
         """The legs that carry ``part``, in the hand at ``start`` turned ``quat``, down at ``pos``:
-        the hand turns palm down, then as much as it takes for the part to sit level, then about
-        the vertical for the part's y axis to lie along ``yaw``."""
+        the hand turns palm down, then as much as it takes for the part to sit level (on its largest
+        face if it would sit on an edge, :data:`EDGE_RATIO`), then about the vertical for the part's y
+        axis to lie along ``yaw``."""
         hand = self.hand
         reach = hand.params.reach_speed
         rel, hand_final = self._final_hand(part, pos, yaw, start, quat)
@@ -375,7 +382,13 @@ class PersonShare:
         turns that do, the one with the wrist towards the shoulder."""
         rel = np.linalg.inv(pose_matrix(start, _quat_matrix(quat))) @ self.lookups.part_matrix(part)
         flat = _quat_matrix(PALM_UP_TURNED) @ rel[:3, :3]  # the part, the hand flat palm down
-        level = _levelling(flat) @ _quat_matrix(PALM_UP_TURNED)  # the hand that holds it level
+        # it goes down on the face nearest the table, unless that is a narrow one (a block on its
+        # edge, turned in the hand by a knock): then on its largest face, its thinnest axis vertical
+        corners = part_corners(self.scene, part)
+        size = corners.max(axis=0) - corners.min(axis=0)
+        nearest, thinnest = int(np.argmax(np.abs(flat[2]))), int(np.argmin(size))
+        upright = thinnest if size[nearest] > EDGE_RATIO * size[thinnest] else nearest
+        level = _levelling(flat, upright) @ _quat_matrix(PALM_UP_TURNED)  # the hand that holds it level
         axis = level @ rel[:3, 1]  # its y axis
         turn = float(np.angle(np.exp(2j * (yaw - math.atan2(axis[1], axis[0]))))) / 2  # an axis: mod pi
         towards = self._shoulder()[:2] - pos[:2]
@@ -428,7 +441,7 @@ class PersonShare:
     def _shoulder(self) -> np.ndarray:
         """Where the person's right shoulder is when they stand upright (their arm reaches from
         there: the hand's wrist points back towards it)."""
-        return np.array(SHOULDER)
+        return np.array(SHOULDER) + np.array([person_x(self.scene.model) - PELVIS_X, 0.0, 0.0])
 
     def _mocap_quat(self) -> np.ndarray:
         return self.hand.data.mocap_quat[self.scene.person_mocap].copy()
@@ -478,9 +491,11 @@ def _about_z(angle: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def _levelling(rot: np.ndarray) -> np.ndarray:
-    """The smallest rotation that turns the axis of ``rot`` nearest the vertical (up or down) vertical."""
-    column = int(np.argmax(np.abs(rot[2])))
+def _levelling(rot: np.ndarray, column: int | None = None) -> np.ndarray:
+    """The smallest rotation that turns axis ``column`` of ``rot`` (default: the one nearest the
+    vertical) vertical, up or down."""
+    if column is None:
+        column = int(np.argmax(np.abs(rot[2])))
     axis = rot[:, column] * np.sign(rot[2, column])
     up = np.array([0.0, 0.0, 1.0])
     cross, dot = np.cross(axis, up), float(axis @ up)

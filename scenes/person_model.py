@@ -1,5 +1,6 @@
 """The person's body: the human model of ``example-robot-data`` (``human_description``, a 1.79 m
-ISB-convention body of STL meshes), standing across the table at x = 1.45, facing -x.
+ISB-convention body of STL meshes), standing across the table at x = 1.45, facing -x (a scene
+may stand them nearer or farther with the numeric ``hrc_person_x``, :func:`stand_person`).
 
 Two copies are made of it. The scene's copy (:func:`add_person`, which
 :func:`hrc.scenes.scene_names.scene_spec` calls for every scene with a person) has no joints:
@@ -66,6 +67,19 @@ PELVIS_X = 1.45
 #: -x (their x is the world's -x, their y the world's z, their z the world's y).
 STANCE_POS = (PELVIS_X - HIP_AXIS[0], 0.0, FLOOR_Z + SOLE_BELOW_HIP)
 STANCE_QUAT = (0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5))
+#: The MJCF numeric with which a scene stands the person elsewhere (their pelvis's x, m): the
+#: table's far edge, the hand's rest and the person's body move with them (:func:`stand_person`).
+PERSON_X_NUMERIC = "hrc_person_x"
+#: Where the person may stand (pelvis x, m): at least a forearm from the robot's base, at most
+#: where the workcell's table still reaches them.
+PERSON_X_RANGE = (0.9, 1.6)
+#: What moves with the person (workcell.xml): the hand and its rest, and the table's far legs.
+_MOVES_WITH_PERSON = (
+    ("body", "person_hand"),
+    ("site", "person_rest"),
+    ("geom", "table_leg_3"),
+    ("geom", "table_leg_4"),
+)
 
 #: The joints the IK moves (unprefixed): the hips' lean, the lumbar spine's flexion and side bend
 #: and the thoracic twist (the trunk); the right arm from the clavicle to the wrist (the hand that
@@ -224,23 +238,70 @@ def person_spec(joints: Iterable[str] = (), meshes: bool = True) -> mujoco.MjSpe
     return spec
 
 
+def person_x(source: mujoco.MjSpec | mujoco.MjModel) -> float:
+    """Where the person's pelvis stands along x (m): the scene's numeric ``hrc_person_x``, or
+    :data:`PELVIS_X`. Raises :class:`SceneError` for a value outside :data:`PERSON_X_RANGE`::
+
+        person_x(model)      # 1.45 in most scenes, 1.1 in jenga.xml
+    """
+    if isinstance(source, mujoco.MjSpec):
+        values = [list(n.data) for n in source.numerics if n.name == PERSON_X_NUMERIC]
+    else:
+        found = mujoco.mj_name2id(source, mujoco.mjtObj.mjOBJ_NUMERIC, PERSON_X_NUMERIC)
+        values = [] if found < 0 else [source.numeric(found).data.tolist()]
+    if not values:
+        return PELVIS_X
+    low, high = PERSON_X_RANGE
+    if len(values[0]) != 1 or not low <= values[0][0] <= high:
+        raise SceneError(
+            f"numeric '{PERSON_X_NUMERIC}' is {values[0]}: expected one number, the person's pelvis x in "
+            f"[{low}, {high}] m (the robot's base is at x = 0, the workcell's person at {PELVIS_X})"
+        )
+    return float(values[0][0])
+
+
+def stance_pos(pelvis_x: float) -> tuple[float, float, float]:
+    """The ``stance`` frame's position for a person whose pelvis is at ``pelvis_x``."""
+    return (pelvis_x - HIP_AXIS[0], STANCE_POS[1], STANCE_POS[2])
+
+
+def stand_person(spec: mujoco.MjSpec) -> float:
+    """Move what stands with the person (the hand, its rest, the table's far edge and legs) by
+    where the scene stands them (:func:`person_x`), before :func:`add_person`; returns their x.
+    The table keeps its near edge: it ends 0.15 m before their pelvis, as in the workcell."""
+    x = person_x(spec)
+    shift = x - PELVIS_X
+    if shift == 0.0:
+        return x
+    for kind, name in _MOVES_WITH_PERSON:
+        element = getattr(spec, kind)(name)
+        if element is not None:
+            element.pos[0] += shift
+    table = spec.geom("table")
+    if table is not None:
+        near, far = table.pos[0] - table.size[0], table.pos[0] + table.size[0] + shift
+        table.pos[0], table.size[0] = (near + far) / 2, (far - near) / 2
+    return x
+
+
 def add_person(spec: mujoco.MjSpec) -> None:
-    """Put the person's body into a scene's spec, standing across the table (see the module's
-    docstring); every name gets the prefix ``person_``. Raises :class:`SceneError` if the scene has
-    one already or the human model cannot be read."""
+    """Put the person's body into a scene's spec, standing across the table where the scene puts
+    them (see the module's docstring and :func:`person_x`); every name gets the prefix
+    ``person_``. Raises :class:`SceneError` if the scene has one already or the human model cannot
+    be read."""
     if any(b.name == f"{PREFIX}stance" for b in spec.bodies):
         raise SceneError("the scene has a person's body already (a body 'person_stance')")
-    frame = spec.worldbody.add_frame(pos=list(STANCE_POS), quat=list(STANCE_QUAT))
+    frame = spec.worldbody.add_frame(pos=list(stance_pos(person_x(spec))), quat=list(STANCE_QUAT))
     spec.attach(person_spec(), prefix=PREFIX, frame=frame)
 
 
-@functools.lru_cache(maxsize=1)
-def person_ik_model() -> mujoco.MjModel:
-    """The person alone where they stand in the workcell (world coordinates as in a scene), the
-    joints of :data:`IK_JOINTS` free, no geoms: the model :class:`PersonArm`'s IK works on.
-    Shared: do not modify it."""
+@functools.lru_cache(maxsize=4)
+def person_ik_model(pelvis_x: float = PELVIS_X) -> mujoco.MjModel:
+    """The person alone where they stand in the workcell (world coordinates as in a scene, the
+    pelvis at ``pelvis_x``), the joints of :data:`IK_JOINTS` free, no geoms: the model
+    :class:`PersonArm`'s IK works on. Shared: do not modify it."""
     spec = mujoco.MjSpec()
     spec.modelname = "person_ik"
-    frame = spec.worldbody.add_frame(pos=list(STANCE_POS), quat=list(STANCE_QUAT))
+    frame = spec.worldbody.add_frame(pos=list(stance_pos(pelvis_x)), quat=list(STANCE_QUAT))
     spec.attach(person_spec(IK_JOINTS, meshes=False), prefix=PREFIX, frame=frame)
     return spec.compile()

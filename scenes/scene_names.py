@@ -25,7 +25,7 @@ from hrc.files import read_bytes
 from hrc.skills.motion.robot_spec import RobotSpec
 
 from .catalog import MAX_SCENE_BYTES, check_scene_file, find_scene, shipped_scenes
-from .person_model import add_person
+from .person_model import PERSON_X_NUMERIC, add_person, stand_person
 from .robot import ROBOTS_DIR, load_robot_spec
 
 #: The robot a world opens with unless told otherwise (``MujocoWorld(robot=...)``).
@@ -87,7 +87,13 @@ def scene_spec(path: Path, robot: RobotSpec | None = None) -> tuple[mujoco.MjSpe
             ) from None
         raise SceneError(f"{path}: {exc}") from None
     if any(b.name == "person_hand" for b in scene.bodies):
-        add_person(scene)  # the person's body, whose hand the mocap body person_hand leads
+        try:
+            stand_person(scene)  # where the scene stands them (hrc_person_x): the hand, table edge move
+            add_person(scene)  # the person's body, whose hand the mocap body person_hand leads
+        except SceneError as exc:  # at the numeric's line, when the scene file itself sets it
+            lines = path.read_text(encoding="utf-8").splitlines()
+            at = next((f":{i}" for i, line in enumerate(lines, 1) if f'"{PERSON_X_NUMERIC}"' in line), "")
+            raise SceneError(f"{path}{at}: {exc}") from None
     return scene, name
 
 

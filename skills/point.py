@@ -15,9 +15,13 @@ class Point(Skill):
     """Point the tool's approach axis at a target (a site, body or part) from ``distance`` away.
 
     ``certain`` goes straight to the pointing pose; ``uncertain`` stops half-way, hesitates for
-    ``hesitation_s`` while already aiming at the target, then commits. The pointing pose is held
-    still for ``hold_s`` (paper 003's maintenance phase). Records ``ray_miss_m``, how
-    far the pointing ray passes from the target's centre.
+    ``hesitation_s`` while already aiming at the target, then commits. The gesture to the pointing
+    pose takes at least ``gesture_s`` (0: as fast as ``speed`` allows; paper 003 made it last as
+    long as the maintenance phase), and the pose is held still for ``hold_s`` (the maintenance
+    phase). Records ``gesture_s``, how long the gesture took, and ``ray_miss_m``, how far the
+    pointing ray passes from the target's centre::
+
+        - point: {target: ball_red, gesture_s: 2.0, hold_s: 2.0}
     """
 
     type_name = "point"
@@ -35,6 +39,13 @@ class Point(Skill):
         ),
         Input("hesitation_s", float, 0.8, "how long an uncertain point hesitates (s)", minimum=0.0),
         Input("hold_s", float, 0.1, "how long to hold the pointing pose still (s)", minimum=0.0),
+        Input(
+            "gesture_s",
+            float,
+            0.0,
+            "the gesture to the pointing pose lasts at least this long (s; 0: as fast as speed allows)",
+            minimum=0.0,
+        ),
     )
 
     def run(self) -> Run:
@@ -52,7 +63,9 @@ class Point(Skill):
             halfway = tool + 0.5 * (pose - tool)
             yield from self.move_aimed(halfway, target - halfway)
             yield from self.wait(self.input("hesitation_s"))
-        yield from self.move_aimed(pose, target - pose)
+        gesture_from = self.now
+        yield from self.move_aimed(pose, target - pose, min_duration=self.input("gesture_s"))
+        self.measurements["gesture_s"] = round(self.now - gesture_from, 4)
         yield from self.wait(self.input("hold_s"))
         tool, rot = world.tool_pose()
         self.measurements["ray_miss_m"] = round(ray_miss(tool, rot[:, world.robot.approach_axis], target), 4)

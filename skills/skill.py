@@ -207,11 +207,14 @@ class Skill(Node):
         plan = self.planner.to_pose(q0, pos, rot, speed or self.speed)
         yield from self.follow(plan)
 
-    def move_aimed(self, pos: np.ndarray, direction: np.ndarray, speed: float | None = None) -> Wait:
-        """Move the tool to ``pos``, its approach axis along ``direction``: an aim is the same
-        whatever the roll about that axis, so the rolls of :data:`ROLLS` are tried from the one
-        nearest the tool's orientation now (the least turn of the wrist) and the first the arm
-        reaches is taken (a short arm with stiff wrists, the iCub's, reaches some and not others)."""
+    def move_aimed(
+        self, pos: np.ndarray, direction: np.ndarray, speed: float | None = None, min_duration: float = 0.0
+    ) -> Wait:
+        """Move the tool to ``pos``, its approach axis along ``direction``, in at least
+        ``min_duration`` s: an aim is the same whatever the roll about that axis, so the rolls of
+        :data:`ROLLS` are tried from the one nearest the tool's orientation now (the least turn of
+        the wrist) and the first the arm reaches is taken (a short arm with stiff wrists, the
+        iCub's, reaches some and not others)."""
         yield from self.settle()
         q0, _, _ = self.world.reference_state()
         axis = self.world.robot.approach_axis
@@ -221,7 +224,7 @@ class Skill(Node):
         plan = None
         for i, rot in enumerate(options):
             try:
-                plan = self.planner.to_pose(q0, pos, rot, speed or self.speed)
+                plan = self.planner.to_pose(q0, pos, rot, speed or self.speed, min_duration=min_duration)
                 break
             except Unreachable:
                 if i == len(options) - 1:

@@ -55,6 +55,10 @@ class TowerLayout:
         return centre, yaw
 
 
+#: How far a block in a slot may tilt from lying flat (rad).
+FLAT_TOLERANCE = math.radians(10.0)
+
+
 def part_yaw(world: RobotWorld, part: str) -> float:
     """Direction of a part's y axis projected on the table (rad)."""
     y = world.body_pose(part)[1][:, 1]
@@ -75,14 +79,17 @@ def in_slot(
     yaw_tolerance: float = math.radians(15.0),
 ) -> bool:
     """The part rests in slot ``n``: its centre within ``tolerance`` horizontally and 5 mm in
-    height of the slot's, its axis within ``yaw_tolerance``, and nobody holds it."""
+    height of the slot's, its axis within ``yaw_tolerance``, lying flat (its z axis within
+    :data:`FLAT_TOLERANCE` of the vertical, up or down: a block on its edge is 5 mm higher, and
+    the next layer would not rest on it), and nobody holds it."""
     if world.in_gripper(part) or world.in_person_hand(part):
         return False
     centre, yaw = layout.slot(n)
-    pos = world.part_pos(part)
+    pos, rot = world.body_pose(part)
     return (
         float(np.linalg.norm(pos[:2] - centre[:2])) <= tolerance
         and abs(float(pos[2] - centre[2])) <= 0.005
+        and abs(float(rot[2, 2])) >= math.cos(FLAT_TOLERANCE)
         and yaw_error(part_yaw(world, part), yaw) <= yaw_tolerance
     )
 

@@ -57,8 +57,9 @@ def test_a_quick_experiment_on_a_two_node_cluster_gives_the_local_runs_figures(c
     )
     assert code == 0
     runner = figures["runner"]
-    assert runner["backend"] == f"ray ({cluster})" and runner["ran"] == runner["units"] == 4
-    assert runner["nodes"] == 2  # one CPU a node: four units at once go to both
+    units = len(transparency.CONDITIONS)  # one teacher, one seed: a session per condition
+    assert runner["backend"] == f"ray ({cluster})" and runner["ran"] == runner["units"] == units
+    assert runner["nodes"] == 2  # one CPU a node: six units at once go to both
     assert same_as_saved("transparency", figures) == []
     assert not ray.is_initialized()  # the driver left the cluster
 

@@ -64,7 +64,8 @@ def test_the_anticipatory_gaze_comes_first_only_in_certain_transparent_actions(t
     _, _, figures = tiny_run
     gaze = figures["anticipatory_gaze"]
     assert gaze["mechanical"]["mechanical"]["share"] == 0.0
-    for condition in transparency.CONDITIONS[1:]:
+    assert gaze["mechanical_quick_gesture"]["mechanical"]["share"] == 0.0
+    for condition in (c for c in transparency.CONDITIONS if not c.startswith("mechanical")):
         assert gaze[condition]["uncertain"]["share"] == 0.0
         if "certain" in gaze[condition]:
             assert gaze[condition]["certain"]["share"] == 1.0
@@ -89,6 +90,16 @@ def test_the_measures_by_hand():
     assert transparency._order(0)[0] == "mechanical" and transparency._order(1)[-1] == "mechanical"
 
 
+def test_the_quick_gesture_ablations_point_as_fast_as_the_skill_allows_the_others_as_long_as_they_hold():
+    tree = load_tree(transparency.TREE)
+    assert tree.blackboard["point_gesture_s"] == tree.blackboard["point_hold_s"] == 2.0  # papers/003 l. 202
+    for condition in transparency.CONDITIONS:
+        board = {**tree.blackboard, **transparency.blackboard_for(condition, {})}
+        quick = condition.endswith("_quick_gesture")
+        assert board["point_gesture_s"] == (0.0 if quick else 2.0), condition
+        assert board["condition"] == ("mechanical" if condition.startswith("mechanical") else "transparent")
+
+
 def test_a_teacher_wanting_a_ball_the_scene_lacks_is_refused_at_its_line(tmp_path, capsys):
     person = tmp_path / "bad.yaml"
     text = (profiles_dir() / "td_01.yaml").read_text().replace("ball_green", "ball_orange")
@@ -109,7 +120,7 @@ def test_the_experiments_balls_are_the_trees():
 def test_fig6s_windows_are_measured_beside_the_papers(tiny_run):
     """Issue 26: the mean feedback per sub-action, per teacher, with the paper's mean, sd and SE."""
     windows = tiny_run[2]["fig6_windows"]
-    assert set(windows) == {c for c in transparency.CONDITIONS if c != "mechanical"}
+    assert set(windows) == {c for c in transparency.CONDITIONS if not c.startswith("mechanical")}
     cell = windows["transparent"]["uncertain.gaze.wrong"]
     assert cell["paper"] == {"mean": -21.24, "sd": 40.29, "se": pytest.approx(40.29 / 23**0.5)}
     assert len(windows["transparent"]) == len(transparency.PAPER_FIG6)

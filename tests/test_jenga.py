@@ -6,14 +6,16 @@ from __future__ import annotations
 
 import math
 
+import mujoco
 import numpy as np
 import pytest
 
 from hrc.errors import TreeError
 from hrc.orchestrator import Node, Registry, Status, load_tree_text, run
+from hrc.orchestrator.treefile import load_tree
 from hrc.scenes.world import MujocoWorld
 from hrc.skills.motion import planner_for
-from hrc.skills.tower import TowerLayout, part_yaw, yaw_error
+from hrc.skills.tower import TowerLayout, in_slot, part_yaw, tower_blocks, yaw_error
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
@@ -83,10 +85,36 @@ def jenga_registry() -> Registry:
             world.data.xfrc_applied[body] = 0.0
             return Status.SUCCESS
 
+    class TurnInHand(Node):
+        """Turn the part the person holds a quarter turn about its y axis in their palm, as a knock
+        would (the hand's weld takes the new pose), and succeed once it has turned."""
+
+        type_name = "turn_in_hand"
+        ports = (Input("part", str),)
+
+        def initialise(self):
+            world, part = self.context.world, self.input("part")
+            hand = world.lookups.body_pose("person_hand")
+            rel = np.linalg.inv(_matrix(*hand)) @ world.lookups.part_matrix(part)
+            quarter = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # about y
+            rel[:3, :3] = rel[:3, :3] @ quarter
+            world.hand.physics.hand_grasps(part, rel)
+            self.due = self.now + 0.3
+
+        def update(self):
+            return Status.RUNNING if self.now < self.due - 1e-9 else Status.SUCCESS
+
     registry = Registry.default().copy()
     registry.register(Kick)
     registry.register(Shove)
+    registry.register(TurnInHand)
     return registry
+
+
+def _matrix(pos, rot):
+    out = np.eye(4)
+    out[:3, :3], out[:3, 3] = rot, pos
+    return out
 
 
 REGISTRY = jenga_registry()
@@ -196,6 +224,31 @@ def test_a_block_the_person_puts_over_an_empty_layer_falls_misplaced_with_physic
     _, episode = run_tree(dynamic, "  person_stack: {part: jenga_4, slot: 3}\n")
     assert episode.outcomes["person_stack"]["reasons"] == {"misplaced": 1}
     assert dynamic.part_pos("jenga_4")[2] < 0.012 and not dynamic.in_person_hand("jenga_4")
+
+
+def test_a_block_turned_on_its_edge_in_the_hand_goes_down_flat_and_one_on_its_edge_is_in_no_slot(dynamic):
+    _, episode = run_tree(
+        dynamic,
+        "  sequence:\n    - person_fetch: {part: jenga_1}\n    - turn_in_hand: {part: jenga_1}\n"
+        "    - tower_state: {person_holds: held}\n    - person_stack: {part: jenga_1, slot: 0}\n"
+        "    - tower_state: {next_slot: next}\n",
+    )
+    assert episode.blackboard["held"] == "jenga_1"
+    assert episode.outcomes["person_stack"]["SUCCESS"] == 1, episode.outcomes
+    assert_in_slot(dynamic, "jenga_1", 0)
+    assert abs(dynamic.body_pose("jenga_1")[1][2, 2]) > math.cos(math.radians(3.0))  # flat
+    assert episode.blackboard["next"] == 1
+    # the same block on its edge, where it stood in the slot: 5 mm higher, and in no slot
+    layout = TowerLayout(dynamic.site_pos("place_tower"))
+    centre, _ = layout.slot(0)
+    body = dynamic.scene.part_bodies["jenga_1"]
+    adr = dynamic.model.jnt_qposadr[dynamic.model.body_jntadr[body]]
+    rot = dynamic.body_pose("jenga_1")[1] @ np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, rot.ravel())
+    dynamic.data.qpos[adr : adr + 7] = [*centre[:2], centre[2] + 0.0049, *quat]
+    mujoco.mj_forward(dynamic.model, dynamic.data)
+    assert not in_slot(dynamic, layout, "jenga_1", 0)
 
 
 @pytest.mark.parametrize(
@@ -371,3 +424,14 @@ def test_each_intention_of_table_2_does_what_it_says_with_physics(dynamic, inten
     untouched = {1: 12, 2: 11, 3: 11, 4: 11, 5: 11, 6: 10}[intention]  # the rest of the pile stays put
     still = [p for p in w.parts if np.linalg.norm(w.part_pos(p) - w.start_pos(p)) < 1e-3]
     assert len(still) == untouched, still
+
+
+def test_the_shipped_tree_builds_the_whole_tower_with_physics():
+    """``hrc run jenga_tower`` as shipped (seed 0, dynamic physics): the untrained policy, the
+    person fetching, stacking and handing blocks, the robot's skills — twelve blocks in their slots."""
+    world = MujocoWorld("jenga", physics="dynamic")
+    result = run(load_tree("jenga_tower"), world=world, seed=0)
+    episode = result.episodes[0]
+    assert result.ok, (episode.failure, episode.error)
+    layout = TowerLayout(world.site_pos("place_tower"))
+    assert sorted(tower_blocks(world, layout)) == list(range(12))  # every slot holds a block

@@ -224,4 +224,8 @@ def test_each_branch_of_the_shipped_tree_does_what_table_2_says_with_physics(dyn
         "stop": "stop", "give_block": "handover", "pick_block": "pick", "take_from_user": "receive",
         "put_aside": "place", "put_on_tower": "stack",
     }[intention]  # fmt: skip
-    assert motions[-1] == expected, motions
+    if intention in ("put_aside", "put_on_tower"):  # then out of the person's way, home
+        assert motions[-2:] == [expected, "go_home"], motions
+        assert np.abs(w.robot_q() - w.robot.home).max() < 0.01
+    else:
+        assert motions[-1] == expected, motions

@@ -86,6 +86,17 @@ def test_point_ray_passes_within_2_cm_of_the_target(world):
     assert uncertain > certain  # the hesitation shows
 
 
+def test_a_pointing_gesture_lasts_its_gesture_s_and_the_pose_is_held_its_hold_s(world):
+    fast = skills_of(run_tree("root:\n  point: {target: block_blue, hold_s: 0.5}\n", world), "point")[0]
+    assert 0.2 < fast["gesture_s"] < 4.0
+    slow = skills_of(
+        run_tree("root:\n  point: {target: block_blue, gesture_s: 5.0, hold_s: 0.5}\n", world), "point"
+    )[0]
+    assert slow["gesture_s"] == pytest.approx(5.0, abs=0.05)  # the motion, at the control period
+    assert slow["duration_s"] == pytest.approx(slow["gesture_s"] + 0.5, abs=0.05)
+    assert slow["ray_miss_m"] <= 0.02
+
+
 def test_gaze_points_the_head_within_3_degrees(world):
     from hrc.skills.gaze import gaze_error_deg
 

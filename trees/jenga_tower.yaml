@@ -99,12 +99,14 @@ subtrees:
                     - check: {key: motion, op: "==", value: robot puts the block aside}
                     - check: {key: held, op: exists}
                     - place: {part: "{held}", place: place_aside}
+                    - go_home: {}           # out of the person's way
               - sequence:
                   name: stacks
                   children:
                     - check: {key: motion, op: "==", value: robot puts the block on the tower}
                     - check: {key: held, op: exists}
                     - stack: {part: "{held}"}
+                    - go_home: {}           # away from the tower, where the person stacks too
               - always_failure: {reason: unreachable}   # a motion the robot cannot do
 
   intention:
@@ -147,7 +149,7 @@ root:
     - force_success:
         child:
           repeat:
-            times: 60              # rounds at most; a tower takes about 20
+            times: 150             # rounds at most; from scratch the policy took 16-80 (seeds 0-5)
             child:
               sequence:
                 name: round

@@ -25,6 +25,7 @@ blackboard:
   face_hold_s: 3.0          # how long the face shows the TD error before going back to neutral
   gaze_hold_s: 3.0          # how long the robot looks at the ball before pointing (Fig. 5(b): 0-3 s)
   point_hold_s: 2.0         # the pointing's maintenance phase (the arm held still)
+  point_gesture_s: 2.0      # the gesture towards the ball: "The duration of both was the same" (Sec. IV-B)
   hesitation_s: 6.0         # the thoughtful mid-air movement of an uncertain action (Fig. 5(c): 0-6 s)
   # where the iCub's short arm can point from and hover (m, degrees): measured within its reach
   point_distance: 0.15      # the hand this far from the ball ...
@@ -79,14 +80,14 @@ root:
                                       children:
                                         - check: {key: condition, op: "==", value: mechanical}
                                         - stamp: {key: signal_at}
-                                        - point: {target: "{ball}", hold_s: "{point_hold_s}", distance: "{point_distance}", elevation_deg: "{point_elevation_deg}"}
+                                        - point: {target: "{ball}", gesture_s: "{point_gesture_s}", hold_s: "{point_hold_s}", distance: "{point_distance}", elevation_deg: "{point_elevation_deg}"}
                                   - sequence:
                                       name: certain             # TD >= 0: anticipatory gaze, then the pointing
                                       children:
                                         - check: {key: movement, op: "==", value: certain}
                                         - stamp: {key: signal_at}
                                         - gaze: {target: "{ball}", hold_s: "{gaze_hold_s}"}
-                                        - point: {target: "{ball}", hold_s: "{point_hold_s}", distance: "{point_distance}", elevation_deg: "{point_elevation_deg}"}
+                                        - point: {target: "{ball}", gesture_s: "{point_gesture_s}", hold_s: "{point_hold_s}", distance: "{point_distance}", elevation_deg: "{point_elevation_deg}"}
                                   - sequence:
                                       name: uncertain           # TD < 0: Fig. 3's thoughtful movement, final gaze, pointing
                                       children:
@@ -95,7 +96,7 @@ root:
                                         - face: {expression: neutral}
                                         - stamp: {key: signal_at}
                                         - gaze: {target: "{ball}", hold_s: "{gaze_hold_s}"}
-                                        - point: {target: "{ball}", hold_s: "{point_hold_s}", distance: "{point_distance}", elevation_deg: "{point_elevation_deg}"}
+                                        - point: {target: "{ball}", gesture_s: "{point_gesture_s}", hold_s: "{point_hold_s}", distance: "{point_distance}", elevation_deg: "{point_elevation_deg}"}
               - joystick_reward:
                   samples: "{feedback}"
                   window: "{reward_window}"

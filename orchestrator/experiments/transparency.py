@@ -6,7 +6,7 @@ learns a pointing sequence of five balls from a teacher's joystick, mechanical o
 the joystick is read at 100 Hz whatever the period). Every action is the tree running in the
 ``coloured_balls`` scene: the robot's hesitation, gaze and pointing are skills, and the
 simulated teacher (``model: td_teacher``) moves the joystick from what ``robot_cues`` measures
-of them. Per teacher and seed, four sessions (conditions), each of at most ``epochs`` epochs
+of them. Per teacher and seed, six sessions (conditions), each of at most ``epochs`` epochs
 with a fresh Q-table ("after every learning session, the Q-Table was cleaned"):
 
 - ``mechanical``: the robot only points; the reward is Eq. 10's mean over the action;
@@ -14,9 +14,13 @@ with a fresh Q-table ("after every learning session, the Q-Table was cleaned"):
 - ``transparent_anticipatory_window``: transparent, with the reward window the paper's
   discussion proposes (from the anticipatory signal to half the action, the peak reading);
 - ``transparent_anticipatory_sign``: the same window, the reward its peak's sign (the
-  discussion's "approximate the reward received depending on its sign").
+  discussion's "approximate the reward received depending on its sign");
+- ``mechanical_quick_gesture``, ``transparent_quick_gesture`` (ablations): as ``mechanical`` and
+  ``transparent``, the pointing gesture as quick as the skill's speed allows (about 1.4 s on the
+  iCub) instead of as long as the 2 s maintenance ("The duration of both was the same", papers/003
+  line 202; the tree's ``point_gesture_s``).
 
-The order of the sessions is counterbalanced over seeds (a rotation of the four), as the
+The order of the sessions is counterbalanced over seeds (a rotation of the six), as the
 paper's within-subject study was; the simulated teacher carries nothing from one session to the
 next, so the order only changes which random draws a session gets.
 
@@ -98,7 +102,12 @@ CONDITIONS = (
     "transparent",
     "transparent_anticipatory_window",
     "transparent_anticipatory_sign",
+    "mechanical_quick_gesture",
+    "transparent_quick_gesture",
 )
+#: The ablations' suffix: the pointing gesture as quick as the skill's speed allows (the tree's
+#: ``point_gesture_s`` 0, the choice before the paper's "the duration of both was the same" was read).
+QUICK_GESTURE = "_quick_gesture"
 #: The kinds of action Fig. 5 tells apart.
 KINDS = ("mechanical", "certain", "uncertain")
 #: The balls of the tree's scene (``coloured_balls``), which a teacher's sequence must name.
@@ -117,7 +126,8 @@ def blackboard_for(condition: str, settings: Mapping[str, Any]) -> dict[str, Any
     """The tree's blackboard values for ``condition``."""
     return {
         **dict(settings.get("blackboard") or {}),  # the protocol's own values of the tree's keys
-        "condition": "mechanical" if condition == "mechanical" else "transparent",
+        "condition": "mechanical" if condition.startswith("mechanical") else "transparent",
+        **({"point_gesture_s": 0.0} if condition.endswith(QUICK_GESTURE) else {}),
         "reward_window": "anticipatory" if condition.startswith("transparent_anticipatory") else "action",
         "reward_sign": condition == "transparent_anticipatory_sign",
     }
@@ -383,7 +393,7 @@ def run(ctx: ExperimentRun) -> dict[str, Any]:
             c,
         )
         for c in CONDITIONS
-        if c != "mechanical"
+        if not c.startswith("mechanical")
     }  # per teacher: each one's mean over their sessions' actions, then over the teachers
     figures["sessions"] = [{k: v for k, v in r.items() if k != "epochs"} for r in runs]
     figures["figures"] = [
@@ -423,7 +433,7 @@ def summary(figures: dict[str, Any]) -> list[str]:
 
 
 def _kind(condition: str, action: Mapping[str, Any]) -> str:
-    return "mechanical" if condition == "mechanical" else str(action["movement"])
+    return "mechanical" if condition.startswith("mechanical") else str(action["movement"])
 
 
 def _wrong_rate(run: Mapping[str, Any]) -> float:

@@ -3,7 +3,9 @@
 
   World frame: the robot's base (link0 of robots/panda/panda.xml) is at the origin, standing on
   the table top, which is the plane z = 0; the robot faces +x. The person stands across the
-  table at x = 1.45, facing -x. Units: m, kg, rad (the robot file sets angle="radian").
+  table at x = 1.45, facing -x (a scene's numeric hrc_person_x stands them elsewhere: the hand,
+  its rest and the table's far edge move with them). Units: m, kg, rad (the robot file sets
+  angle="radian").
 
   What is here (names other code relies on, see scenes/SCENES.md):
     - physics options (timestep 0.002, implicitfast, elliptic cones, impratio 10: grasps hold)

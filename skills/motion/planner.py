@@ -153,15 +153,17 @@ class MotionPlanner:
         rot: npt.ArrayLike,
         speed: float = 1.0,
         posture: npt.ArrayLike | None = None,
+        min_duration: float = 0.0,
     ) -> Plan:
-        """IK for the tool pose (``pos``, ``rot``), started from ``q0``, then a joint motion there.
+        """IK for the tool pose (``pos``, ``rot``), started from ``q0``, then a joint motion there
+        (lasting at least ``min_duration`` s: a gesture of a set length).
 
         Raises:
             Unreachable: IK failed (reason ``unreachable``).
             TorqueLimit: Over the torque limits even slowed down (reason ``torque_limit``).
         """
-        key = ("pose", _bits(q0), _bits(pos), _bits(rot), float(speed), _bits(posture))
-        return self._cached(key, lambda: self._to_pose(q0, pos, rot, speed, posture))
+        key = ("pose", _bits(q0), _bits(pos), _bits(rot), float(speed), _bits(posture), float(min_duration))
+        return self._cached(key, lambda: self._to_pose(q0, pos, rot, speed, posture, min_duration))
 
     def _to_pose(
         self,
@@ -170,13 +172,18 @@ class MotionPlanner:
         rot: npt.ArrayLike,
         speed: float,
         posture: npt.ArrayLike | None,
+        min_duration: float = 0.0,
     ) -> Plan:
         check_speed(speed)
         start = time.perf_counter()
         result = self.ik.solve(pos, rot, q0, posture=posture)
         ik_ms = _ms_since(start)
         return self._plan(
-            lambda s: self._joint_motion(q0, result.q, s), speed, result.pos_error, result.rot_error, ik_ms
+            lambda s: self._joint_motion(q0, result.q, s, min_duration),
+            speed,
+            result.pos_error,
+            result.rot_error,
+            ik_ms,
         )
 
     def line(
@@ -211,7 +218,9 @@ class MotionPlanner:
         """
         return plan_brake(q, qd, qdd, self.spec.limits)
 
-    def _joint_motion(self, q0: npt.ArrayLike, q_goal: npt.ArrayLike, speed: float) -> Trajectory:
+    def _joint_motion(
+        self, q0: npt.ArrayLike, q_goal: npt.ArrayLike, speed: float, min_duration: float = 0.0
+    ) -> Trajectory:
         return plan_joint_motion(
             q0,
             q_goal,
@@ -220,6 +229,7 @@ class MotionPlanner:
             self.arm.lower,
             self.arm.upper,
             joint_names=self.spec.arm_joints,
+            min_duration=min_duration,
         )
 
     def _plan(

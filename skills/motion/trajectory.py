@@ -4,6 +4,7 @@ with ruckig (:func:`plan_joint_motion` to a goal, :func:`plan_brake` to rest).""
 from __future__ import annotations
 
 import abc
+import math
 import numbers
 from collections.abc import Sequence
 
@@ -199,6 +200,7 @@ def plan_joint_motion(
     *,
     joint_names: Sequence[str] | None = None,
     synchronization: ruckig.Synchronization = ruckig.Synchronization.Time,
+    min_duration: float = 0.0,
 ) -> JointMotion:
     """A time-optimal jerk-limited motion from ``q0`` (with velocity ``v0``, acceleration ``a0``)
     to rest at ``q_goal``, within ``limits`` scaled by ``speed``.
@@ -220,6 +222,8 @@ def plan_joint_motion(
         v0, a0: Start velocity and acceleration (default rest).
         joint_names: Names of the joints, for the error messages.
         synchronization: ruckig synchronisation (default: all joints arrive together).
+        min_duration: The motion lasts at least this long (s): ruckig's ``minimum_duration``,
+            within the same limits (a motion that is slower anyway is unchanged).
 
     Raises:
         JointLimitViolation: The goal (or the start, or the motion from a moving start) is outside
@@ -250,6 +254,10 @@ def plan_joint_motion(
     inp.max_velocity = scaled.velocity
     inp.max_acceleration = scaled.acceleration
     inp.max_jerk = scaled.jerk
+    if not math.isfinite(min_duration) or min_duration < 0.0:
+        raise ValueError(f"min_duration must be a finite number >= 0, got {min_duration!r}")
+    if min_duration > 0.0:
+        inp.minimum_duration = float(min_duration)
     motion = JointMotion(_calculate(inp, dof), goal)
     if np.any(inp.current_velocity) or np.any(inp.current_acceleration):
         # From rest each joint moves monotonically to its goal; from a moving start it may

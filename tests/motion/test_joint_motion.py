@@ -117,3 +117,20 @@ def test_vectorised_sampling_equals_ruckigs_own(planner):
         assert np.allclose(q[:-1], exact[:-1, 0], atol=1e-10)
         assert np.allclose(qd[:-1], exact[:-1, 1], atol=1e-9)
         assert np.allclose(qdd[:-1], exact[:-1, 2], atol=1e-7)
+
+
+def test_a_minimum_duration_stretches_a_motion_within_the_same_limits(
+    planner, spec, finite_difference_ratios
+):
+    arm = planner.arm
+    q_goal = arm.lower + 0.4 * (arm.upper - arm.lower)
+    fastest = plan_joint_motion(spec.home, q_goal, spec.limits, 0.5, arm.lower, arm.upper)
+    wanted = fastest.duration + 1.5
+    slow = plan_joint_motion(spec.home, q_goal, spec.limits, 0.5, arm.lower, arm.upper, min_duration=wanted)
+    assert slow.duration == pytest.approx(wanted, abs=1e-6)
+    assert np.array_equal(slow.q_end, q_goal)
+    assert max(finite_difference_ratios(slow, spec.limits.scaled(0.5))) <= TOLERANCE
+    shorter = plan_joint_motion(spec.home, q_goal, spec.limits, 0.5, arm.lower, arm.upper, min_duration=0.1)
+    assert shorter.duration == pytest.approx(fastest.duration)  # a slower motion is unchanged
+    with pytest.raises(ValueError, match="min_duration"):
+        plan_joint_motion(spec.home, q_goal, spec.limits, 0.5, arm.lower, arm.upper, min_duration=-1.0)

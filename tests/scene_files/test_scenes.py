@@ -283,6 +283,32 @@ def test_workcell_coordinates():
     np.testing.assert_allclose(d.site("head_gaze").xpos, [-0.15, 0.35, 0.61], atol=1e-12)
 
 
+def test_a_scene_stands_the_person_nearer_and_the_table_hand_and_arm_model_come_with_them(tmp_path):
+    from hrc.errors import SceneError
+    from hrc.scenes.person_model import PELVIS_X, person_ik_model, person_x
+
+    usual, jenga = load("workcell_demo"), load("jenga")
+    assert person_x(usual) == PELVIS_X and person_x(jenga) == 1.1
+    shift = 1.1 - PELVIS_X
+    for kind, name in (("body", "person_stance"), ("body", "person_hand"), ("site", "person_rest")):
+        a, b = getattr(usual, kind)(name).pos, getattr(jenga, kind)(name).pos
+        np.testing.assert_allclose(b - a, [shift, 0.0, 0.0], atol=1e-12)
+    d = mujoco.MjData(jenga)
+    mujoco.mj_forward(jenga, d)
+    lo, hi = extent(jenga, d, [jenga.geom("table").id], np.array([1.0, 0.0, 0.0]))
+    assert (lo, hi) == (pytest.approx(-0.3), pytest.approx(1.3 + shift))  # the near edge stays
+    assert jenga.geom("table_leg_3").pos[0] == pytest.approx(1.25 + shift)
+    ik = person_ik_model(1.1)  # the arms' IK stands where the body does
+    np.testing.assert_allclose(ik.body("person_stance").pos, jenga.body("person_stance").pos)
+    for bad in ("0.5", "1.1 0.2", "2.0"):
+        scene = tmp_path / "bad.xml"
+        text = scene_path("jenga").read_text().replace('data="1.1"', f'data="{bad}"')
+        scene.write_text(text.replace('file="common/', f'file="{scene_path("jenga").parent}/common/'))
+        wanted = r"bad\.xml:\d+: numeric 'hrc_person_x' is .*expected one number"
+        with pytest.raises(SceneError, match=wanted):
+            scene_spec(scene)
+
+
 def test_person_hand_can_be_moved():
     m = load("workcell_demo")
     d = mujoco.MjData(m)

@@ -5,7 +5,7 @@
       <Script name="hrc_blackboard" code="keywords := 'json:{&quot;stop&quot;:1,&quot;take a block&quot;:2,&quot;put the block on&quot;:3,&quot;hand me the block&quot;:4,&quot;take the block&quot;:5,&quot;put the block aside&quot;:6,&quot;there is your block&quot;:7}'; reward := 0.0; complete := false; blocks := 12" />
       <Sequence>
         <ForceSuccess>
-          <Repeat num_cycles="60">
+          <Repeat num_cycles="150">
             <Sequence name="round">
               <tower_state next_slot="{slot}" person_holds="{in_hand}" gripper_holds="{held}" />
               <check key="{slot}" op="&lt;" value="{blocks}" />
@@ -74,11 +74,13 @@
           <check key="{motion}" op="==" value="robot puts the block aside" />
           <check key="{held}" op="exists" />
           <place part="{held}" place="place_aside" />
+          <go_home />
         </Sequence>
         <Sequence name="stacks">
           <check key="{motion}" op="==" value="robot puts the block on the tower" />
           <check key="{held}" op="exists" />
           <stack part="{held}" />
+          <go_home />
         </Sequence>
         <always_failure reason="unreachable" />
       </Fallback>
@@ -135,6 +137,10 @@
       <output_port name="as" type="BT::AnyTypeAllowed">the key each item is written to while the child runs for it</output_port>
       <output_port name="index" type="BT::AnyTypeAllowed">the key the item's 0-based position is written to</output_port>
     </Decorator>
+    <Action ID="go_home">
+      <input_port name="speed" type="double" default="0.5">speed scale of the motions, in (0, 1]</input_port>
+      <output_port name="reason" type="BT::AnyTypeAllowed">the key that receives the failure reason (null on success)</output_port>
+    </Action>
     <Action ID="handover">
       <input_port name="speed" type="double" default="0.5">speed scale of the motions, in (0, 1]</input_port>
       <output_port name="reason" type="BT::AnyTypeAllowed">the key that receives the failure reason (null on success)</output_port>

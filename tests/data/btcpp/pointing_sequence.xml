@@ -2,7 +2,7 @@
 <root BTCPP_format="4" main_tree_to_execute="pointing_sequence">
   <BehaviorTree ID="pointing_sequence">
     <Sequence name="hrc_start">
-      <Script name="hrc_blackboard" code="condition := 'transparent'; reward_window := 'action'; reward_sign := false; face_hold_s := 3.0; gaze_hold_s := 3.0; point_hold_s := 2.0; hesitation_s := 6.0; point_distance := 0.15; point_elevation_deg := 20; hover_height := 0.12; hover_standoff := 0.05; hover_droop := 0.5" />
+      <Script name="hrc_blackboard" code="condition := 'transparent'; reward_window := 'action'; reward_sign := false; face_hold_s := 3.0; gaze_hold_s := 3.0; point_hold_s := 2.0; point_gesture_s := 2.0; hesitation_s := 6.0; point_distance := 0.15; point_elevation_deg := 20; hover_height := 0.12; hover_standoff := 0.05; hover_droop := 0.5" />
       <Sequence>
         <check key="{condition}" op="in" value="json:[&quot;mechanical&quot;,&quot;transparent&quot;]" />
         <for_each items="json:[1,2,3,4,5]" as="{next}" index="{step}">
@@ -22,13 +22,13 @@
                     <Sequence name="mechanical">
                       <check key="{condition}" op="==" value="mechanical" />
                       <stamp key="{signal_at}" />
-                      <point target="{ball}" hold_s="{point_hold_s}" distance="{point_distance}" elevation_deg="{point_elevation_deg}" />
+                      <point target="{ball}" gesture_s="{point_gesture_s}" hold_s="{point_hold_s}" distance="{point_distance}" elevation_deg="{point_elevation_deg}" />
                     </Sequence>
                     <Sequence name="certain">
                       <check key="{movement}" op="==" value="certain" />
                       <stamp key="{signal_at}" />
                       <gaze target="{ball}" hold_s="{gaze_hold_s}" />
-                      <point target="{ball}" hold_s="{point_hold_s}" distance="{point_distance}" elevation_deg="{point_elevation_deg}" />
+                      <point target="{ball}" gesture_s="{point_gesture_s}" hold_s="{point_hold_s}" distance="{point_distance}" elevation_deg="{point_elevation_deg}" />
                     </Sequence>
                     <Sequence name="uncertain">
                       <face expression="doubt" />
@@ -36,7 +36,7 @@
                       <face expression="neutral" />
                       <stamp key="{signal_at}" />
                       <gaze target="{ball}" hold_s="{gaze_hold_s}" />
-                      <point target="{ball}" hold_s="{point_hold_s}" distance="{point_distance}" elevation_deg="{point_elevation_deg}" />
+                      <point target="{ball}" gesture_s="{point_gesture_s}" hold_s="{point_hold_s}" distance="{point_distance}" elevation_deg="{point_elevation_deg}" />
                     </Sequence>
                   </Fallback>
                 </Sequence>
@@ -128,6 +128,7 @@
       <input_port name="elevation_deg" type="double" default="45.0">how high above the target the tool is, seen from it (degrees)</input_port>
       <input_port name="hesitation_s" type="double" default="0.8">how long an uncertain point hesitates (s)</input_port>
       <input_port name="hold_s" type="double" default="0.1">how long to hold the pointing pose still (s)</input_port>
+      <input_port name="gesture_s" type="double" default="0.0">the gesture to the pointing pose lasts at least this long (s; 0: as fast as speed allows)</input_port>
     </Action>
     <Action ID="reward">
       <input_port name="value" type="double" default="0.0">the reward (a number or a {key}); unused when 'signal' is given</input_port>
