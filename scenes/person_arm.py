@@ -161,25 +161,74 @@ class PersonArm:
         self._trunk = len(TRUNK_JOINTS)  # the first dofs (the body's tree order): the trunk's
         if names[: self._trunk] != list(TRUNK_JOINTS):
             raise SceneError(f"the IK model's first joints are not the trunk's {TRUNK_JOINTS}: {names}")
-        self._right_palm, self._left_palm = (
-            ik.site(f"{PREFIX}right_palm").id,
-            ik.site(f"{PREFIX}left_palm").id,
-        )
+        right_palm, left_palm = ik.site(f"{PREFIX}right_palm").id, ik.site(f"{PREFIX}left_palm").id
+        if sorted((right_palm, left_palm)) != list(range(ik.nsite)):
+            raise SceneError("the IK model's sites are not its two palms'")
+        self._right_palm, self._left_palm = right_palm, left_palm
         self._left_shoulder = ik.body(f"{PREFIX}left_upperarm_virtual").id
-        self._jac = np.zeros((12, ik.nv))  # the right palm's 6 rows, then the left palm's
+        tol, d, nv = self.tolerance, self.ik_data, ik.nv
+        # The solve's rows: the palms' positions (0:6), then their orientations (6:12), each palm's
+        # three at 3 x its site's id (the order of site_xpos); then the right elbow's position
+        # (12:15, for the posture's pull). Its Jacobian is taken as MuJoCo gives it and multiplied by
+        # ``_rows``: the left hand and the elbow's pull follow the trunk, they do not move it.
+        self._jac, self._weighted = np.zeros((15, nv)), np.zeros((15, nv))
+        self._rows = np.ones((15, nv))
         self._err = np.zeros(12)
-        tol = self.tolerance
-        weighted = [tol.position_m**2, (tol.rotation_weight * tol.angle_rad) ** 2]
-        # right position, orientation, left position, orientation (the left hand: 4 and 10 times looser)
-        self._err_bound = [*weighted, 16 * weighted[0], 100 * weighted[1]]
+        self._err_pos = self._err[:6].reshape(2, 3)
+        self._targets, self._hand_targets = np.zeros((2, 3)), np.zeros((2, 4))  # (rows: sites)
+        positions = {site: slice(3 * site, 3 * site + 3) for site in (right_palm, left_palm)}
+        turns = {site: slice(6 + 3 * site, 9 + 3 * site) for site in (right_palm, left_palm)}
+        self._jac_right = (self._jac[positions[right_palm]], self._jac[turns[right_palm]])
+        self._jac_left = (self._jac[positions[left_palm]], self._jac[turns[left_palm]])
+        self._err_right, self._err_left = self._err[turns[right_palm]], self._err[turns[left_palm]]
+        self._right_target, self._left_target = self._targets[right_palm], self._targets[left_palm]
+        self._right_hand_target = self._hand_targets[right_palm]
+        self._left_hand_target = self._hand_targets[left_palm]
+        self._rows[positions[left_palm], : self._trunk] = 0.0
+        self._rows[turns[left_palm], : self._trunk] = 0.0
+        self._rows[12:, : self._trunk] = 0.0
+        self._palm_jac, self._palm_weighted = self._jac[:12], self._weighted[:12]
+        self._elbow_jac, self._elbow_weighted = self._jac[12:], self._weighted[12:]
+        # An orientation counts rotation_weight m per rad against a position: in this form, where
+        # the rows are not scaled, in the damping (with S the rows' scale, W⁻¹(SJ)ᵀ(SJW⁻¹(SJ)ᵀ + λI)⁻¹Se
+        # = W⁻¹Jᵀ(JW⁻¹Jᵀ + λS⁻²)⁻¹e; without damping the rows' scale would not matter).
+        self._damping = np.diag([tol.damping] * 6 + [tol.damping / tol.rotation_weight**2] * 6)
+        self._elbow_damping = tol.damping * np.eye(3)
+        # when the solve stops: position of site 0, of site 1, orientation of site 0, of site 1 (the
+        # left hand: 4 and 10 times looser)
+        looser = {right_palm: (1.0, 1.0), left_palm: (16.0, 100.0)}
+        self._err_bound = (
+            *(tol.position_m**2 * looser[s][0] for s in (0, 1)),
+            *(tol.angle_rad**2 * looser[s][1] for s in (0, 1)),
+        )
+        # A palm's orientation is worked out from its hand's frame (mj_kinematics gives the bodies'
+        # quaternions, a site only its matrix): the hand's target is the palm's, turned back by the
+        # site's frame in the hand.
+        self._site_inv: dict[int, Vector] = {}
+        for site in (right_palm, left_palm):
+            self._site_inv[site] = np.zeros(4)
+            mujoco.mju_negQuat(self._site_inv[site], ik.site_quat[site])
+        self._left_hang, self._left_rest = np.zeros(4), np.zeros(4)  # the left hand's, for LEFT_HANG, _REST
+        mujoco.mju_mulQuat(self._left_hang, LEFT_HANG, self._site_inv[left_palm])
+        mujoco.mju_mulQuat(self._left_rest, LEFT_REST, self._site_inv[left_palm])
         self._hang_to_rest = np.zeros(4)
         mujoco.mju_mulQuat(self._hang_to_rest, np.array([0.5, 0.5, 0.5, 0.5]), LEFT_REST)  # hang⁻¹ rest
+        # the IK data's arrays the solve reads (views: MjData keeps its buffers)
+        self._qpos, self._site_xpos = d.qpos, d.site_xpos
+        self._right_hand = d.xquat[ik.site_bodyid[right_palm]]
+        self._left_hand = d.xquat[ik.site_bodyid[left_palm]]
+        self._shoulder_pos = d.xpos[self._left_shoulder]
+        self._elbow = ik.body(f"{PREFIX}right_lowerarm").id
+        self._elbow_chain = tuple(
+            d.xpos[ik.body(f"{PREFIX}right_{b}").id] for b in ("upperarm", "lowerarm", "hand")
+        )
+        self._elbow_out = tuple(ELBOW_OUT_DOWN.tolist())
         self._pull_gain = self.posture.gain
-        self._left_target = np.zeros(3)  # where the left palm goes (for where the trunk is)
         self._quat, self._vel = np.zeros(4), np.zeros(3)
-        self._gram, self._step, self._no_pull = np.zeros((12, 12)), np.zeros(12), np.zeros(ik.nq)
-        self._elbow_chain = [ik.body(f"{PREFIX}right_{b}").id for b in ("upperarm", "lowerarm", "hand")]
-        self._elbow_jac = np.zeros((3, ik.nv))
+        self._gram, self._step, self._rhs = np.zeros((12, 12)), np.zeros(12), np.zeros(12)
+        self._elbow_gram, self._elbow_step = np.zeros((3, 3)), np.zeros(3)
+        self._pull, self._no_pull, self._pulled = np.zeros(ik.nq), np.zeros(ik.nq), np.zeros(ik.nq)
+        self._held, self._moved, self._clipped = np.zeros(ik.nq), np.zeros(ik.nq), np.zeros(ik.nq)
         self.converged = False
         self.lower, self.upper = ik.jnt_range[:, 0].copy(), ik.jnt_range[:, 1].copy()
         for i, name in enumerate(names):  # the solver's own limits, inside the model's
@@ -198,6 +247,9 @@ class PersonArm:
             axis=1,
         )  # (joints, 4, 4)
         self._turn_a, self._turn_b = left[:, :, 0], np.einsum("nij,nj->ni", left[:, :, 1:], axes)
+        self._half, self._cos, self._sin = np.zeros(ik.nq), np.zeros(ik.nq), np.zeros(ik.nq)
+        self._cos_column, self._sin_column = self._cos[:, None], self._sin[:, None]
+        self._body_quat, self._turn = np.zeros((ik.nq, 4)), np.zeros((ik.nq, 4))
         self._bodies = (
             np.array([scene.model.body(ik.body(b).name).id for b in bodies]) if self.present else bodies
         )
@@ -212,6 +264,8 @@ class PersonArm:
         self.q[:] = self._preferred
         self._target = None
         self.follow(iterations=300)
+        if not self.iterations:  # already there: follow() poses only what it moved
+            self._pose()
 
     def follow(self, iterations: int | None = None) -> None:
         """Solve the arms for the hand's target (the mocap body ``person_hand``) and pose the body;
@@ -224,104 +278,133 @@ class PersonArm:
         if self.converged and target == self._target:
             self.iterations = 0
             return
-        self.iterations = self._solve(pos.copy(), quat.copy(), iterations or self.tolerance.iterations)
+        self.iterations = self._solve(pos, quat, iterations or self.tolerance.iterations)
         self._target = target
-        self._pose()
+        if self.iterations:  # (none: the posture is the last one)
+            self._pose()
 
     def _solve(self, pos: Vector, quat: Vector, iterations: int) -> int:
         """Damped least squares for both palms, from the last solution; returns the iterations it
         took. A step from a small error (:data:`SMALL`: a hand that moved for a period) is the last
         of its period: :attr:`converged` is then False and the next period checks it, rather than
         this one spending a second solve to confirm it."""
-        m, d, q, tol = self.ik, self.ik_data, self.q, self.tolerance
-        jac, err, left_target, gram, step = self._jac, self._err, self._left_target, self._gram, self._step
+        m, d, q = self.ik, self.ik_data, self.q
+        jac, (b0, b1, b2, b3) = self._jac, self._err_bound
+        right, left = self._jac_right, self._jac_left
+        self._right_target[:] = pos
+        mujoco.mju_mulQuat(self._right_hand_target, quat, self._site_inv[self._right_palm])
         previous = math.inf
         for done in range(iterations):
-            d.qpos[:] = q
+            self._qpos[:] = q
             mujoco.mj_kinematics(m, d)
-            left_quat = self._place_left(d.xpos[self._left_shoulder])
-            self._error(err[:6], self._right_palm, pos, quat)
-            self._error(err[6:], self._left_palm, left_target, left_quat)
-            e = err.tolist()
-            squares = [e[i] ** 2 + e[i + 1] ** 2 + e[i + 2] ** 2 for i in (0, 3, 6, 9)]
-            if all(sq <= bound for sq, bound in zip(squares, self._err_bound, strict=True)):
+            self._place_left()
+            e0, e1, e2, e3, e4, e5, e6, e7, e8, e9, e10, e11 = self._errors()
+            # the squared errors: position of site 0, of site 1, orientation of site 0, of site 1
+            pos_0, pos_1 = e0 * e0 + e1 * e1 + e2 * e2, e3 * e3 + e4 * e4 + e5 * e5
+            rot_0, rot_1 = e6 * e6 + e7 * e7 + e8 * e8, e9 * e9 + e10 * e10 + e11 * e11
+            if pos_0 <= b0 and pos_1 <= b1 and rot_0 <= b2 and rot_1 <= b3:
                 self.converged = True
                 return done
-            total = sum(sq / bound for sq, bound in zip(squares, self._err_bound, strict=True))
+            total = pos_0 / b0 + pos_1 / b1 + rot_0 / b2 + rot_1 / b3
             if total > STALLED * previous:  # no better than the last step: near, as near as it
                 self.converged = total <= NEAR  # gets; far, on
                 return done  # the next period again
             previous = total
-            small = all(sq <= SMALL * bound for sq, bound in zip(squares, self._err_bound, strict=True))
+            small = (
+                pos_0 <= SMALL * b0 and pos_1 <= SMALL * b1 and rot_0 <= SMALL * b2 and rot_1 <= SMALL * b3
+            )
             mujoco.mj_comPos(m, d)
-            mujoco.mj_jacSite(m, d, jac[0:3], jac[3:6], self._right_palm)
-            mujoco.mj_jacSite(m, d, jac[6:9], jac[9:12], self._left_palm)
-            jac[6:, : self._trunk] = 0.0  # the left hand follows the trunk, it does not move it
-            jac[3:6] *= tol.rotation_weight
-            jac[9:12] *= tol.rotation_weight
+            mujoco.mj_jacSite(m, d, right[0], right[1], self._right_palm)
+            mujoco.mj_jacSite(m, d, left[0], left[1], self._left_palm)
+            if small:
+                mujoco.mj_jacBody(m, d, self._elbow_jac, None, self._elbow)
+            jac *= self._rows
+            np.multiply(jac, self._inv_stiffness, out=self._weighted)  # J W^-1
             # towards the posture (once the palms are nearly there: it would slow them down), in
-            # the null space of the palms' tasks: dq = pull + W^-1 J^T (J W^-1 J^T + λI)^-1 (e - J pull);
-            # a joint the step would take past a limit stops there, and the others make up for it
-            inv_stiffness = self._inv_stiffness
-            pull = self._posture_pull(q) if small else self._no_pull
-            for _ in range(3):
-                weighted = jac * inv_stiffness  # J W^-1
-                np.matmul(weighted, jac.T, out=gram)
-                gram.flat[:: len(gram) + 1] += tol.damping
-                mujoco.mju_cholFactor(gram, 0.0)
-                mujoco.mju_cholSolve(step, gram, err - jac @ pull)
-                moved = q + pull + weighted.T @ step
-                over = (moved < self.lower) | (moved > self.upper)
-                if not over.any():
-                    break
-                # those joints stop at their limit (their step is fixed, in pull), the rest re-solve
-                over &= inv_stiffness > 0.0
-                pull = np.where(over, np.clip(moved, self.lower, self.upper) - q, pull)
-                inv_stiffness = np.where(over, 0.0, inv_stiffness)
+            # the null space of the palms' tasks
+            moved = self._step_to(q, self._posture_pull(q) if small else self._no_pull)
             if not small:  # a far target: in steps the linearisation holds for
                 moved -= q
                 largest = float(np.abs(moved).max())
                 if largest > MAX_STEP:
                     moved *= MAX_STEP / largest
                 moved += q
-            np.clip(moved, self.lower, self.upper, out=q)
-            if small:
+                np.clip(moved, self.lower, self.upper, out=q)
+            else:
+                q[:] = moved
                 break
         self.converged = False
         return done + 1
 
-    def _posture_pull(self, q: Vector) -> Vector:
-        """The change of the joints towards the preferred posture: the joints' preferred angles,
-        and the right elbow towards a point below and outside the middle of the arm (down and
-        out) through the arm's joints alone (the solve keeps it out of the palms' way)."""
-        m, d = self.ik, self.ik_data
-        pull = self._pull_gain * (self._preferred - q)
-        shoulder, elbow, wrist = (d.xpos[b] for b in self._elbow_chain)
-        towards = ELBOW_GAIN * ((shoulder + wrist) / 2 + ELBOW_OUT_DOWN - elbow)
-        jac = self._elbow_jac
-        mujoco.mj_jacBody(m, d, jac, None, self._elbow_chain[1])
-        jac[:, : self._trunk] = 0.0
-        weighted = jac * self._inv_stiffness
-        gram = weighted @ jac.T
-        gram.flat[::4] += self.tolerance.damping
-        mujoco.mju_cholFactor(gram, 0.0)
-        mujoco.mju_cholSolve(towards, gram, towards.copy())
-        return pull + weighted.T @ towards
+    def _step_to(self, q: Vector, pull: Vector) -> Vector:
+        """The joints after one step, within their limits (into ``_clipped``):
+        dq = pull + W^-1 J^T (J W^-1 J^T + Λ)^-1 (e - J pull), Λ the damping (``_damping``). A joint
+        the step would take past a limit stops there (its step is fixed, in pull), and the others
+        make up for it."""
+        jac, weighted, step, rhs = self._palm_jac, self._palm_weighted, self._step, self._rhs
+        gram, moved, clipped = self._gram, self._moved, self._clipped
+        for attempt in range(3):
+            np.dot(weighted, jac.T, out=gram)
+            gram += self._damping
+            mujoco.mju_cholFactor(gram, 0.0)
+            np.dot(jac, pull, out=rhs)
+            np.subtract(self._err, rhs, out=rhs)
+            mujoco.mju_cholSolve(step, gram, rhs)
+            np.dot(weighted.T, step, out=moved)
+            moved += pull
+            moved += q
+            np.maximum(moved, self.lower, out=clipped)  # (np.clip's wrapper costs more than both)
+            np.minimum(clipped, self.upper, out=clipped)
+            free, held = moved.tolist(), clipped.tolist()
+            if attempt == 2 or free == held:
+                break
+            if pull is not self._held:  # (the caller's pull is left as it is)
+                np.copyto(self._held, pull)
+                pull = self._held
+            for j, (a, b) in enumerate(zip(free, held, strict=True)):
+                if a != b:  # this joint stops at its limit, the rest re-solve without it
+                    pull[j] = b - q[j]
+                    weighted[:, j] = 0.0
+        return clipped
 
-    def _place_left(self, shoulder: Vector) -> Vector:
-        """Where the left palm goes for where the left shoulder is (into ``_left_target``), and its
-        orientation (see :data:`LEFT_HANG_X`)."""
-        x, y, z = float(shoulder[0]), float(shoulder[1]) - LEFT_OUT, float(shoulder[2])
-        target = self._left_target
+    def _posture_pull(self, q: Vector) -> Vector:
+        """The change of the joints towards the preferred posture (into ``_pull``): the joints'
+        preferred angles, and the right elbow towards a point below and outside the middle of the
+        arm (down and out) through the arm's joints alone (the solve keeps it out of the palms'
+        way). Needs the elbow's rows of the solve's Jacobian."""
+        pull, towards, gram, weighted = self._pull, self._elbow_step, self._elbow_gram, self._elbow_weighted
+        np.subtract(self._preferred, q, out=pull)
+        pull *= self._pull_gain
+        shoulder, elbow, wrist = self._elbow_chain
+        (sx, sy, sz), (ex, ey, ez), (wx, wy, wz) = shoulder.tolist(), elbow.tolist(), wrist.tolist()
+        out_x, out_y, out_z = self._elbow_out
+        towards[0] = ELBOW_GAIN * ((sx + wx) / 2 + out_x - ex)
+        towards[1] = ELBOW_GAIN * ((sy + wy) / 2 + out_y - ey)
+        towards[2] = ELBOW_GAIN * ((sz + wz) / 2 + out_z - ez)
+        np.dot(weighted, self._elbow_jac.T, out=gram)
+        gram += self._elbow_damping
+        mujoco.mju_cholFactor(gram, 0.0)
+        mujoco.mju_cholSolve(towards, gram, towards)
+        pull += np.dot(weighted.T, towards, out=self._pulled)
+        return pull
+
+    def _place_left(self) -> None:
+        """Where the left palm goes for where the left shoulder is, and how its hand is turned for
+        it (into ``_left_target``, ``_left_hand_target``; see :data:`LEFT_HANG_X`)."""
+        x, y, z = self._shoulder_pos.tolist()
+        y -= LEFT_OUT
+        target, hand = self._left_target, self._left_hand_target
         on_table = min(1.0, max(0.0, (self._hang_x - x) / (self._hang_x - self._rest_x)))
         on_table = _smooth(on_table)
         if on_table == 0.0:
             target[:] = (x, y, z - LEFT_HANG_BELOW)
-            return LEFT_HANG
+            hand[:] = self._left_hang
+            return
         rest = (min(self._rest_x_max, x - LEFT_REST_AHEAD), y, LEFT_REST_HEIGHT)
         if on_table == 1.0:
             target[:] = rest
-            return LEFT_REST
+            hand[:] = self._left_rest
+            return
         # up first, above the table's top, then over it and down onto it
         hang = (x, y, z - LEFT_HANG_BELOW)
         up, over = _smooth(min(1.0, 2.0 * on_table)), _smooth(max(0.0, (on_table - 0.3) / 0.7))
@@ -330,27 +413,33 @@ class PersonArm:
         target[2] = (
             hang[2] + up * (rest[2] + LEFT_ARC - hang[2]) - _smooth(max(0.0, 2.0 * on_table - 1.0)) * LEFT_ARC
         )
-        quat = np.zeros(4)
-        mujoco.mju_mulQuat(quat, LEFT_HANG, _pow(self._hang_to_rest, on_table))
-        return quat
+        palm = self._quat
+        mujoco.mju_mulQuat(palm, LEFT_HANG, _pow(self._hang_to_rest, on_table))
+        mujoco.mju_mulQuat(hand, palm, self._site_inv[self._left_palm])
 
-    def _error(self, out: Vector, site: int, pos: Vector, quat: Vector) -> None:
-        """The pose error of a palm: its position's, then its orientation's (a rotation vector in
-        the world frame, weighted)."""
-        d, current, local = self.ik_data, self._quat, self._vel
-        np.subtract(pos, d.site_xpos[site], out=out[:3])
-        mujoco.mju_mat2Quat(current, d.site_xmat[site])
-        mujoco.mju_subQuat(local, quat, current)  # current ⊗ exp(local) = target
-        local *= self.tolerance.rotation_weight
-        mujoco.mju_rotVecQuat(out[3:], local, current)
+    def _errors(self) -> list[float]:
+        """The palms' pose errors, into ``_err`` (see the solve's rows: positions, then orientations
+        as rotation vectors in the world frame) and as a list."""
+        local, right, left = self._vel, self._right_hand, self._left_hand
+        np.subtract(self._targets, self._site_xpos, out=self._err_pos)
+        # hand ⊗ exp(local) = the hand's target: the palm's error, in the hand's frame
+        mujoco.mju_subQuat(local, self._right_hand_target, right)
+        mujoco.mju_rotVecQuat(self._err_right, local, right)
+        mujoco.mju_subQuat(local, self._left_hand_target, left)
+        mujoco.mju_rotVecQuat(self._err_left, local, left)
+        return self._err.tolist()
 
     def _pose(self) -> None:
         """Write the solution into the scene's bodies: each joint's turn about its axis, after the
         body's frame with the joint at zero."""
-        half = self.q / 2  # the IK model's qpos is in the order of its joints
-        self.model.body_quat[self._bodies] = (
-            np.cos(half)[:, None] * self._turn_a + np.sin(half)[:, None] * self._turn_b
-        )
+        half, quat, turn = self._half, self._body_quat, self._turn
+        np.multiply(self.q, 0.5, out=half)  # the IK model's qpos is in the order of its joints
+        np.cos(half, out=self._cos)
+        np.sin(half, out=self._sin)
+        np.multiply(self._turn_a, self._cos_column, out=quat)
+        np.multiply(self._turn_b, self._sin_column, out=turn)
+        quat += turn
+        self.model.body_quat[self._bodies] = quat
 
     # -- what tests and monitors ask ---------------------------------------------------------------
     def palm_error(self) -> tuple[float, float]:

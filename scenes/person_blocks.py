@@ -158,6 +158,18 @@ class HandTask:
         """The hand has arrived at a leg that holds and waits there for :meth:`release`."""
         return self.waiting
 
+    @property
+    def on_hold_leg(self) -> bool:
+        """The hand is on its way to, or at, a leg that holds (not yet released)."""
+        return not self.done and self.legs[self.phase].hold and not self.released
+
+    def keep_clear(self, hand: np.ndarray, away: np.ndarray, step: float) -> np.ndarray:
+        """The hand ``step`` (m) nearer ``away`` instead of holding out (the robot is busy with
+        something else): it holds out no more and goes back to the holding leg's target after."""
+        self.waiting, self._from = False, None
+        dist = math.dist(hand, away)
+        return away.copy() if dist <= step else hand + (away - hand) * (step / dist)
+
     def release(self) -> None:
         """Let go at the holding leg (the robot has the block)."""
         self.released = True
@@ -211,6 +223,13 @@ REGRIP_REACH = (0.45, 0.65)
 #: How far the hand backs away from the robot's open fingers with a part just handed over, and
 #: how much lower it goes on the way (m).
 BACK_AWAY, BACK_AWAY_DROP = 0.12, 0.02
+#: A person holding a block out keeps it from where they would hold it out while the robot's tool
+#: is within this of it (m): the robot holds its fingers there (its home pose is 8.6 cm from the
+#: jenga scene's region).
+KEEP_CLEAR_M = 0.06
+#: ... and until the robot's tool has been still this long (s): the gripper closing on a block
+#: (about 0.6 s) is a pause of a pick, not its end.
+STILL_FOR_S = 1.0
 #: How the hand moves with a block of the person's own share (m, m/s, s).
 CARRY_HEIGHT, GENTLE_HEIGHT, GENTLE_SPEED = 0.10, 0.03, 0.1
 GRIP_PAUSE_S, SETTLE_PAUSE_S, RELEASE_PAUSE_S, RISE = 0.1, 0.15, 0.1, 0.05
@@ -227,6 +246,10 @@ class PersonShare:
     def __init__(self, hand: PersonHand):
         self.hand = hand
         self.lookups, self.scene = hand.lookups, hand.scene
+        #: The block the robot comes to take from the hand (``receive`` says so), or None.
+        self.taking: str | None = None
+        #: When the person last saw the robot's tool move (s, simulated), while holding a block out.
+        self.robot_moved_at: float | None = None
         # where a part from the hand goes, once the hand is still: pos, yaw, surface, place, purpose
         self._pending: tuple[np.ndarray, float, bool, str | None, str | None] = (
             np.zeros(3),
@@ -438,6 +461,17 @@ class PersonShare:
             Move(above, down, reach),
         ]
 
+    def _robot_in_the_way(self) -> bool:
+        """The robot moves or has moved within :data:`STILL_FOR_S` (its tool faster than the
+        person's ``offer_speed``: a pause in a motion is not its end), or holds its tool where
+        they would hold the block out (within :data:`KEEP_CLEAR_M` of the handover region)."""
+        hand, now = self.hand, float(self.hand.data.time)
+        if hand.monitor.tool_speed > hand.params.offer_speed:
+            self.robot_moved_at = now
+        if self.robot_moved_at is not None and now - self.robot_moved_at < STILL_FOR_S:
+            return True
+        return math.dist(hand.data.site_xpos[self.scene.robot.tool_site], hand.region) < KEEP_CLEAR_M
+
     def _shoulder(self) -> np.ndarray:
         """Where the person's right shoulder is when they stand upright (their arm reaches from
         there: the hand's wrist points back towards it)."""
@@ -447,11 +481,22 @@ class PersonShare:
         return self.hand.data.mocap_quat[self.scene.person_mocap].copy()
 
     def step(self, task: HandTask, events: list[dict[str, Any]]) -> HandTask | None:
-        """One control period of ``task``: the hand's task after it (None once it is done)."""
+        """One control period of ``task``: the hand's task after it (None once it is done).
+
+        A hand on its way to hold a block out, or holding it out, keeps out of the robot's way
+        while the robot moves for something else (its tool faster than the person's
+        ``offer_speed`` within the last :data:`STILL_FOR_S`, or still within :data:`KEEP_CLEAR_M`
+        of the handover region, and not coming for this block, :attr:`taking`): it goes back
+        towards its rest with the block, and holds it out again once the robot has been still
+        elsewhere for a second, or comes for it."""
         hand = self.hand
         d, mocap = hand.data, self.scene.person_mocap
         if task.wait_for_robot and hand.physics.in_gripper(task.part):
             return task  # the robot's fingers still hold it: the hand holds still
+        if task.on_hold_leg and self._robot_in_the_way() and self.taking != task.part:
+            step = hand.params.retract_speed * hand.period_s
+            d.mocap_pos[mocap] = task.keep_clear(d.mocap_pos[mocap].copy(), hand.rest, step)
+            return task
         at, quat, event = task.step(hand.period_s, d.mocap_pos[mocap].copy(), self._mocap_quat())
         d.mocap_pos[mocap], d.mocap_quat[mocap] = at, quat
         rate = task.spin_rate

@@ -39,6 +39,7 @@ class PersonTasks:
     def reset(self) -> None:
         self.task = None
         self.waiting = []
+        self.share.taking = self.share.robot_moved_at = None
 
     def busy(self) -> bool:
         """The person's hand is doing a task (placing, fetching, building with a part)."""
@@ -138,6 +139,11 @@ class PersonTasks:
         """The part the hand holds out to the robot now (:meth:`fetch`), if any."""
         task = self.task
         return task.part if isinstance(task, HandTask) and task.holding_out else None
+
+    def expect_taker(self, part: str | None) -> None:
+        """The robot comes to take ``part`` from the hand (None: no more): the hand holds it out
+        even while the robot moves (:meth:`PersonShare.step`)."""
+        self.share.taking = part
 
     def let_go(self, part: str) -> None:
         """The person lets go of the part they hold out (the robot has it); ValueError if they

@@ -416,6 +416,10 @@ class MujocoWorld:
         """The person lets go of the part they hold out (the robot has it)."""
         self.tasks.let_go(part)
 
+    def person_expect_taker(self, part: str | None) -> None:
+        """The robot comes to take ``part`` from the person's hand (None: it does not any more)."""
+        self.tasks.expect_taker(part)
+
     def tasks_busy_with(self, part: str) -> bool:
         task = self.tasks.task
         return task is not None and task.part == part

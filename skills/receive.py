@@ -70,6 +70,17 @@ class Receive(Skill):
         self.require_free_gripper()
         self.measurements["part"] = part
         self.allowed_contacts = {part}
+        person.person_expect_taker(part)  # the person holds it out for the robot, moving or not
+        try:
+            yield from self._take(part)
+        finally:
+            person.person_expect_taker(None)
+        self.output("holding", part)
+        return Status.SUCCESS
+
+    def _take(self, part: str) -> Run:
+        world = self.world
+        person = cast(PersonShareWorld, world)
         while person.person_holding_out() != part:
             if not world.in_person_hand(part):
                 raise SkillFailed(FailureReason.OBJECT_MISSING, f"the person put '{part}' away")
@@ -102,5 +113,4 @@ class Receive(Skill):
             yield
         self.carrying = part
         yield from self.move_line(grasp + self.input("lift") * up, rot, speed=min(self.speed, 0.4))
-        self.output("holding", part)
         return Status.SUCCESS

@@ -264,6 +264,11 @@ class PersonShareWorld(Protocol):
         """The person lets go of the part they hold out (the robot has it)."""
         ...
 
+    def person_expect_taker(self, part: str | None) -> None:
+        """The robot comes to take ``part`` from the person's hand (None: it does not any more);
+        until then a person holding a part out keeps their hand out of the moving robot's way."""
+        ...
+
     def person_busy(self) -> bool:
         """The person's hand is still doing a scripted task."""
         ...

@@ -92,11 +92,12 @@ def test_the_measures_by_hand():
 
 def test_the_quick_gesture_ablations_point_as_fast_as_the_skill_allows_the_others_as_long_as_they_hold():
     tree = load_tree(transparency.TREE)
-    assert tree.blackboard["point_gesture_s"] == tree.blackboard["point_hold_s"] == 2.0  # papers/003 l. 202
+    assert tree.blackboard["point_gesture_s"] == tree.blackboard["point_hold_s"] == 2.5  # papers/003 l. 202
     for condition in transparency.CONDITIONS:
         board = {**tree.blackboard, **transparency.blackboard_for(condition, {})}
         quick = condition.endswith("_quick_gesture")
-        assert board["point_gesture_s"] == (0.0 if quick else 2.0), condition
+        assert board["point_gesture_s"] == (0.0 if quick else 2.5), condition
+        assert board["point_hold_s"] == (2.0 if quick else 2.5), condition
         assert board["condition"] == ("mechanical" if condition.startswith("mechanical") else "transparent")
 
 

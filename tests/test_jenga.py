@@ -435,3 +435,37 @@ def test_the_shipped_tree_builds_the_whole_tower_with_physics():
     assert result.ok, (episode.failure, episode.error)
     layout = TowerLayout(world.site_pos("place_tower"))
     assert sorted(tower_blocks(world, layout)) == list(range(12))  # every slot holds a block
+
+
+def test_a_person_holding_a_block_out_keeps_their_hand_out_of_the_robots_way_until_it_comes_for_it():
+    """While the robot picks and puts aside another block, the hand with the block held out goes
+    back towards the person (never inside the robot); when the robot comes to take it, the hand
+    holds it out where the robot takes it."""
+    world = MujocoWorld("jenga", physics="kinematic")
+    scratch, advance, seen = mujoco.MjData(world.model), world.advance, []
+
+    def measured() -> None:
+        advance()
+        mujoco.mj_copyData(scratch, world.model, world.data)
+        mujoco.mj_kinematics(world.model, scratch)
+        held = [p for p in world.parts if world.in_person_hand(p) or world.in_gripper(p)]
+        hand = world.data.mocap_pos[world.scene.person_mocap]
+        clear = world.arm.clearance(scratch, held)[0]
+        seen.append((world.time_s, clear, float(np.linalg.norm(hand - region))))
+
+    region = world.site_pos("handover_region")
+    world.advance = measured  # type: ignore[method-assign]
+    result, episode = run_tree(
+        world,
+        "  sequence:\n    - person_fetch: {part: jenga_1}\n    - pick: {part: jenga_2}\n"
+        "    - place: {part: jenga_2, place: place_aside}\n    - go_home: {}\n"
+        "    - receive: {holding: got}\n",
+    )
+    assert result.ok, (episode.outcomes, episode.error)
+    assert episode.blackboard["got"] == "jenga_1" and world.in_gripper("jenga_1")
+    assert min(c for _, c, _ in seen) >= -0.0002  # the arm and hand never inside the robot
+    pick = skills_of(episode, "pick")[0]
+    during = [d for t, _, d in seen if pick["t_start"] + 0.5 <= t <= pick["t_start"] + pick["duration_s"]]
+    assert min(during) > 0.1  # away from where they hold it out while the robot picks
+    receive = skills_of(episode, "receive")[0]
+    assert receive["waited_s"] < 2.0

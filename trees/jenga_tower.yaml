@@ -87,7 +87,13 @@ subtrees:
                   children:
                     - check: {key: motion, op: "==", value: robot hands the block to the user}
                     - check: {key: held, op: exists}
-                    - handover: {part: "{held}"}
+                    - selector:
+                        children:
+                          - handover: {part: "{held}"}
+                          - sequence:       # not taken: out of the person's way, and it failed
+                              children:
+                                - go_home: {speed: 0.25}   # slowly, the block still in the fingers
+                                - always_failure: {reason: failed}
               - sequence:
                   name: takes
                   children:

@@ -24,8 +24,11 @@ blackboard:
   reward_sign: false        # with reward_window anticipatory: the reward is the sign of the peak
   face_hold_s: 3.0          # how long the face shows the TD error before going back to neutral
   gaze_hold_s: 3.0          # how long the robot looks at the ball before pointing (Fig. 5(b): 0-3 s)
-  point_hold_s: 2.0         # the pointing's maintenance phase (the arm held still)
-  point_gesture_s: 2.0      # the gesture towards the ball: "The duration of both was the same" (Sec. IV-B)
+  # the pointing: the gesture towards the ball, then its maintenance phase (the arm held still);
+  # "The duration of both was the same" (Sec. IV-B): 2.5 s each, as long as the iCub's slowest
+  # gesture from rest at the skill's speed (2.3-2.5 s to the five balls; shorter ones are stretched)
+  point_gesture_s: 2.5
+  point_hold_s: 2.5
   hesitation_s: 6.0         # the thoughtful mid-air movement of an uncertain action (Fig. 5(c): 0-6 s)
   # where the iCub's short arm can point from and hover (m, degrees): measured within its reach
   point_distance: 0.15      # the hand this far from the ball ...

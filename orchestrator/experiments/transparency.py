@@ -16,9 +16,9 @@ with a fresh Q-table ("after every learning session, the Q-Table was cleaned"):
 - ``transparent_anticipatory_sign``: the same window, the reward its peak's sign (the
   discussion's "approximate the reward received depending on its sign");
 - ``mechanical_quick_gesture``, ``transparent_quick_gesture`` (ablations): as ``mechanical`` and
-  ``transparent``, the pointing gesture as quick as the skill's speed allows (about 1.4 s on the
-  iCub) instead of as long as the 2 s maintenance ("The duration of both was the same", papers/003
-  line 202; the tree's ``point_gesture_s``).
+  ``transparent``, the pointing gesture as quick as the skill's speed allows (1.4-2.5 s on the
+  iCub, by where the arm starts) and held 2 s, instead of both 2.5 s ("The duration of both was
+  the same", papers/003 line 202; the tree's ``point_gesture_s`` and ``point_hold_s``).
 
 The order of the sessions is counterbalanced over seeds (a rotation of the six), as the
 paper's within-subject study was; the simulated teacher carries nothing from one session to the
@@ -105,9 +105,11 @@ CONDITIONS = (
     "mechanical_quick_gesture",
     "transparent_quick_gesture",
 )
-#: The ablations' suffix: the pointing gesture as quick as the skill's speed allows (the tree's
-#: ``point_gesture_s`` 0, the choice before the paper's "the duration of both was the same" was read).
+#: The ablations' suffix: the choice before the paper's "the duration of both was the same" was
+#: read — the pointing gesture as quick as the skill's speed allows, the pose held 2 s (the tree's
+#: ``point_gesture_s`` 0, ``point_hold_s`` 2).
 QUICK_GESTURE = "_quick_gesture"
+QUICK_GESTURE_BLACKBOARD = {"point_gesture_s": 0.0, "point_hold_s": 2.0}
 #: The kinds of action Fig. 5 tells apart.
 KINDS = ("mechanical", "certain", "uncertain")
 #: The balls of the tree's scene (``coloured_balls``), which a teacher's sequence must name.
@@ -127,7 +129,7 @@ def blackboard_for(condition: str, settings: Mapping[str, Any]) -> dict[str, Any
     return {
         **dict(settings.get("blackboard") or {}),  # the protocol's own values of the tree's keys
         "condition": "mechanical" if condition.startswith("mechanical") else "transparent",
-        **({"point_gesture_s": 0.0} if condition.endswith(QUICK_GESTURE) else {}),
+        **(QUICK_GESTURE_BLACKBOARD if condition.endswith(QUICK_GESTURE) else {}),
         "reward_window": "anticipatory" if condition.startswith("transparent_anticipatory") else "action",
         "reward_sign": condition == "transparent_anticipatory_sign",
     }

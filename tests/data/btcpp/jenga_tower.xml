@@ -64,7 +64,13 @@
         <Sequence name="hands_over">
           <check key="{motion}" op="==" value="robot hands the block to the user" />
           <check key="{held}" op="exists" />
-          <handover part="{held}" />
+          <Fallback>
+            <handover part="{held}" />
+            <Sequence>
+              <go_home speed="0.25" />
+              <always_failure reason="failed" />
+            </Sequence>
+          </Fallback>
         </Sequence>
         <Sequence name="takes">
           <check key="{motion}" op="==" value="robot takes the block from the user's hand" />

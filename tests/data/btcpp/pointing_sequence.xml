@@ -2,7 +2,7 @@
 <root BTCPP_format="4" main_tree_to_execute="pointing_sequence">
   <BehaviorTree ID="pointing_sequence">
     <Sequence name="hrc_start">
-      <Script name="hrc_blackboard" code="condition := 'transparent'; reward_window := 'action'; reward_sign := false; face_hold_s := 3.0; gaze_hold_s := 3.0; point_hold_s := 2.0; point_gesture_s := 2.0; hesitation_s := 6.0; point_distance := 0.15; point_elevation_deg := 20; hover_height := 0.12; hover_standoff := 0.05; hover_droop := 0.5" />
+      <Script name="hrc_blackboard" code="condition := 'transparent'; reward_window := 'action'; reward_sign := false; face_hold_s := 3.0; gaze_hold_s := 3.0; point_gesture_s := 2.5; point_hold_s := 2.5; hesitation_s := 6.0; point_distance := 0.15; point_elevation_deg := 20; hover_height := 0.12; hover_standoff := 0.05; hover_droop := 0.5" />
       <Sequence>
         <check key="{condition}" op="in" value="json:[&quot;mechanical&quot;,&quot;transparent&quot;]" />
         <for_each items="json:[1,2,3,4,5]" as="{next}" index="{step}">
