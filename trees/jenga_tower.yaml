@@ -155,7 +155,7 @@ root:
     - force_success:
         child:
           repeat:
-            times: 150             # rounds at most; from scratch the policy took 16-80 (seeds 0-5)
+            times: 150             # rounds at most; from scratch the policy took 15-95 (seeds 0-9)
             child:
               sequence:
                 name: round
