@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, Any
 
 from hrc.errors import RegistryError
 
-from .btcpp_rules import btcpp_name, model_name_problem, port_name_problem
+from .btcpp.rules import btcpp_name, model_name_problem, port_name_problem
 from .carry import CarrySection
 from .node import Context
 from .ports import Port

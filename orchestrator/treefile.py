@@ -21,8 +21,8 @@ from typing import Any
 from hrc.errors import Diagnostic, Location, TreeError, did_you_mean, shown
 from hrc.source import YMap, YSeq, load_yaml_file, load_yaml_text, location_of, plain
 
-from .btcpp_import import load_btcpp_file
-from .btcpp_rules import btcpp_name, model_name_problem, port_name_problem
+from .btcpp.reader import load_btcpp_file
+from .btcpp.rules import btcpp_name, model_name_problem, port_name_problem
 from .ports import KEY_PATTERN, REQUIRED, TYPE_NAMES, parse_key, type_matches
 from .registry import Registry
 from .section import top_level_keys

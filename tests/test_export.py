@@ -11,8 +11,9 @@ from pathlib import Path
 import pytest
 
 from hrc.orchestrator import Input, MemoryWorld, Node, Output, Registry, Status, load_tree, load_tree_text
+from hrc.orchestrator.btcpp.writer import BTCPP_RESERVED
 from hrc.orchestrator.build import build_tree, new_context
-from hrc.orchestrator.export import BTCPP_RESERVED, to_btcpp, to_dot, to_text
+from hrc.orchestrator.export import to_btcpp, to_dot, to_text
 from hrc.orchestrator.spec import NodeSpec, TreeSpec
 
 TREES = Path(__file__).resolve().parent.parent / "trees"

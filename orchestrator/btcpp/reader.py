@@ -42,10 +42,10 @@ from hrc.errors import Diagnostic, FileError, Location, TreeError, did_you_mean
 from hrc.files import read_bytes
 from hrc.source import MAX_DEPTH, MAX_FILE_BYTES, MAX_INT_BITS, YMap, YSeq, load_yaml_text
 
-from .btcpp_rules import JSON_PREFIX
-from .export import BTCPP_BUILTINS, BTCPP_RESERVED, ID_WRAPPER, SETTINGS, START_SEQUENCE, START_WRITER
-from .ports import Key, KeyMap, Port, parse_key, parse_ref
-from .registry import Registry
+from ..ports import Key, KeyMap, Port, parse_key, parse_ref
+from ..registry import Registry
+from .rules import JSON_PREFIX
+from .writer import BTCPP_BUILTINS, BTCPP_RESERVED, ID_WRAPPER, SETTINGS, START_SEQUENCE, START_WRITER
 
 __all__ = ["load_btcpp_file", "load_btcpp_text"]
 

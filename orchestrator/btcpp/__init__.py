@@ -1,0 +1,7 @@
+"""BehaviorTree.CPP v4 XML: reading it (:mod:`.reader`), writing it (:mod:`.writer`) and the
+naming and value rules both follow (:mod:`.rules`).
+
+Most code reaches these through :func:`hrc.orchestrator.load_tree` (which reads ``.xml`` files)
+and :func:`hrc.orchestrator.export.to_btcpp`; this package holds nothing itself, so that the tree
+core can import the rules without loading the reader and writer.
+"""
