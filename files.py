@@ -64,6 +64,20 @@ def _why(exc: OSError) -> str:
     return exc.strerror or str(exc) or type(exc).__name__
 
 
+def beside(file: str, name: str | Path) -> Path:
+    """The path of ``name`` as a file named in ``file`` means it: relative to ``file``'s folder
+    (an absolute ``name`` as it is; a ``file`` that is no path, like ``<string>``, is in the
+    working folder). Every file a tree names is found this way, so that a tree runs the same
+    from any working folder::
+
+        beside("trees/demo.yaml", "people/alice.yaml")   # Path('trees/people/alice.yaml')
+    """
+    path = Path(name)
+    if path.is_absolute() or not file or file.startswith("<"):
+        return path
+    return Path(file).parent / path
+
+
 def is_devnull(path: str | Path) -> bool:
     """``path`` names the null device (``/dev/null`` itself, not a copy of its name elsewhere)."""
     try:

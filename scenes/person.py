@@ -20,6 +20,7 @@ follows the hand (:mod:`hrc.scenes.person_arm`).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,6 +52,9 @@ class PersonBody:
 
     def __init__(self, params: PersonParams | None = None):
         self.params = params or PersonParams()
+        #: ``accepts(part, requested)``: whether they take an offered part (a participant's rule,
+        #: kept across episodes); None: only the part they asked for.
+        self.accepts: Callable[[str, str | None], bool] | None = None
         self.reset()
 
     def reset(self) -> None:
@@ -65,6 +69,13 @@ class PersonBody:
         self.rejected: str | None = None  # the last part they refused
         self.wanting = False  # they want a part: they come to the region as soon as their hand is free
         self.ready_since: float | None = None  # the hand waits in the region, expecting, since then
+
+    def refuses(self, part: str) -> bool:
+        """Whether they refuse the offered ``part``: by :attr:`accepts` when a participant set it,
+        else any part but the one they asked for."""
+        if self.accepts is not None:
+            return not self.accepts(part, self.expected)
+        return self.expected is not None and part != self.expected
 
     def expect(self, part: str | None, now: float) -> None:
         """The person wants a part (None: any part) and brings the hand to the handover region."""
@@ -118,7 +129,7 @@ class PersonBody:
                 if self.offered_since is None:
                     self.offered_since = now
                 if now - self.offered_since >= p.reaction_time_s - 1e-9:
-                    if self.expected is not None and offered_part != self.expected:
+                    if self.refuses(offered_part):
                         if self.rejected != offered_part:  # not the part they asked for: they refuse it
                             self.rejected = offered_part
                             event = ("reject", offered_part)

@@ -393,6 +393,12 @@ class MujocoWorld:
         """Move the person's hand as a participant's profile says (reach speed, reaction time)."""
         self.hand.set_body(body)
 
+    def set_person_accepts(self, accepts: Callable[[str, str | None], bool] | None) -> None:
+        """The person takes an offered part when ``accepts(part, requested)`` (a participant's
+        :meth:`~hrc.orchestrator.hri.participant.Participant.hand_accepts`); None: only the part
+        they asked for."""
+        self.hand.body.accepts = accepts
+
     def person_pick_place(self, part: str, place: str) -> None:
         """The person puts ``part`` onto ``place`` with their hand (see :meth:`PersonTasks.pick_place`)."""
         self.tasks.pick_place(part, place, self.events)

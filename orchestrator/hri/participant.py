@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import re
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from importlib import metadata
 from pathlib import Path
 from typing import Any, Protocol, TextIO, runtime_checkable
@@ -57,6 +57,16 @@ class PersonBodyWorld(Protocol):
 
     def set_person_body(self, body: Mapping[str, float]) -> None:
         """Move the person's hand with these values (see :meth:`Participant.body`)."""
+        ...
+
+
+@runtime_checkable
+class PersonAcceptWorld(Protocol):
+    """A world whose simulated person decides at the handover whether to take a part."""
+
+    def set_person_accepts(self, accepts: Callable[[str, str | None], bool] | None) -> None:
+        """The person takes an offered part when ``accepts(part, requested)`` (see
+        :meth:`Participant.hand_accepts`); None: only the part they asked for."""
         ...
 
 
@@ -144,6 +154,12 @@ class Participant:
     def accept(self, part: str, requested: str | None) -> bool:
         """Whether the person accepts ``part`` when they asked for ``requested``."""
         return requested is None or part == requested
+
+    def hand_accepts(self) -> Callable[[str, str | None], bool] | None:
+        """What the world's simulated person takes when the robot holds a part out, as
+        ``accepts(part, requested)`` (usually :meth:`accept`); None, the default: the part they
+        asked for (any part when they asked for none)."""
+        return None
 
     def body(self) -> Mapping[str, float]:
         """How the person's hand moves, as their profile's ``body:`` section says (``reach_speed``,
