@@ -275,8 +275,12 @@ class FailureReason(StrEnum):
     # -- nodes of the tree core ---------------------------------------------------------------
     #: ``check``: the key's value does not compare as the node asks.
     CONDITION = "condition"
-    #: ``append``: the key holds something other than a list.
+    #: ``append``, ``remove``, ``pop``, ``length``, ``loop``: the key holds something other than a list.
     NOT_A_LIST = "not_a_list"
+    #: ``pop``: the list is empty (``loop`` over an empty queue ends with its ``if_empty`` instead).
+    EMPTY = "empty"
+    #: ``remove``: the list does not hold the value.
+    NOT_FOUND = "not_found"
     #: ``guard``: the condition stopped holding while the child ran.
     GUARD = "guard"
     #: ``for_each``: the child failed for an item.

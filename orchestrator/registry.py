@@ -268,11 +268,17 @@ def builtin_factory(
     ports: tuple[Port, ...],
     doc: str,
     check: Callable[[dict[str, Any], int], list[tuple[str, str]]] | None = None,
+    *,
+    check_tree: TreeCheck | None = None,
+    max_children: int | None = None,
 ) -> Callable[[Factory], Factory]:
     """Decorator that registers a built-in factory function (for wrapped py_trees classes)."""
 
     def wrap(factory: Factory) -> Factory:
-        BUILTINS.register(NodeType(name, kind, ports, doc, factory, check=check))
+        node_type = NodeType(
+            name, kind, ports, doc, factory, check=check, check_tree=check_tree, max_children=max_children
+        )
+        BUILTINS.register(node_type)
         return factory
 
     return wrap

@@ -355,7 +355,8 @@ class _Validator:
                         self.error(
                             loc,
                             f"subtree '{shown(used)}' instantiates itself: {' -> '.join(cycle)}",
-                            "trees are finite: use for_each or repeat to do something several times",
+                            "trees are finite: use repeat, repeat_until, loop or for_each to do something "
+                            "several times",
                         )
                 elif state.get(used) is None and used in graph:
                     visit(used, [*chain, used])

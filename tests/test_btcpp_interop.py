@@ -364,6 +364,20 @@ def test_convert_writes_btcpp_from_yaml_and_refuses_a_bad_file(tmp_path, capsys)
     assert "missing.xml" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("text", [DEMO, EVERY_BUILTIN], ids=["demo", "every_builtin"])
+def test_the_export_tests_trees_read_back_as_the_same_tree(tmp_path, text):
+    """Every built-in and its BT.CPP mapping (loops and list nodes included) comes back as itself."""
+    xml = to_btcpp(load(text))
+    back = load_tree(xml_file(tmp_path, xml))
+    assert to_btcpp(back) == xml
+    assert back.blackboard == load(text).blackboard
+    yaml_file = tmp_path / "back.yaml"
+    yaml_file.write_text(to_yaml(back))
+    assert to_btcpp(load_tree(yaml_file)) == xml
+    types = {spec.type for spec in load(text).root.walk()}
+    assert types <= {spec.type for spec in back.root.walk()}
+
+
 def test_the_export_tests_trees_pass_the_checker(tmp_path):
     """test_export's trees: every built-in and its mapping build in BT.CPP; the demo also ticks
     to SUCCESS with no warning (EVERY_BUILTIN keeps running by design, so it is built, not ticked)."""

@@ -23,7 +23,7 @@ DEMO = (Path(__file__).resolve().parent / "data" / "demo.yaml").read_text()
 EVERY_BUILTIN = """\
 version: 1
 name: every
-blackboard: {n: 0.5, ready: true}
+blackboard: {n: 0.5, ready: true, parts: [bolt, nut]}
 subtrees:
   fetch:
     ports:
@@ -45,6 +45,14 @@ root:
     - guard: {key: ready, child: {wait_for: {key: ready, op: "==", value: true}}}
     - check: {name: is ready, key: "{ready}", op: "!=", value: [1, x]}
     - fetch: {part: bolt, done: "{got}"}
+    - repeat_until:
+        attempts: 2
+        children: [{contains: {key: parts, value: bolt}}, {remove: {key: parts, value: bolt}}]
+    - while_do_else:
+        - check: {key: ready, value: true}
+        - keep_running_until_failure: {child: {pop: {key: parts, value: part}}}
+        - length: {key: parts, count: n_parts}
+    - loop: {queue: "{parts}", value: item, if_empty: FAILURE, child: {append: {key: seen, value: "{item}"}}}
 """
 
 
@@ -284,7 +292,7 @@ def test_btcpp_maps_builtins_with_the_same_semantics():
     root = btcpp(load(EVERY_BUILTIN))
     top = tree_root(behavior_trees(root)["every"])
     assert top.tag == "ReactiveSequence"
-    fallback, reactive_fallback, timeout, retry, inverter, wait, guard, check, instance = top
+    fallback, reactive_fallback, timeout, retry, inverter, wait, guard, check, instance, *loops = top
     assert fallback.tag == "Fallback"
     assert [(p.tag, p.attrib) for p in fallback] == [
         ("Parallel", {"success_count": "3", "failure_count": "1"}),
@@ -315,17 +323,41 @@ def test_btcpp_maps_builtins_with_the_same_semantics():
     assert check.attrib == {"name": "is ready", "key": "{ready}", "op": "!=", "value": 'json:[1,"x"]'}
     # an input left at its default is written: BT.CPP has no defaults for subtree ports
     assert instance.attrib == {"ID": "fetch", "part": "bolt", "tries": "2", "done": "{got}"}
+    repeat_until, while_do_else, loop = loops
+    # repeat_until is a Fallback of its condition and its body forced to fail, retried
+    assert (repeat_until.tag, repeat_until.attrib) == ("RetryUntilSuccessful", {"num_attempts": "2"})
+    (fallback,) = repeat_until
+    assert (fallback.tag, fallback.attrib) == ("Fallback", {"name": "hrc_repeat_until"})
+    assert [(e.tag, e.attrib) for e in fallback.iter()][1:] == [
+        ("contains", {"key": "{parts}", "value": "bolt"}),
+        ("ForceFailure", {}),
+        ("remove", {"key": "{parts}", "value": "bolt"}),
+    ]
+    assert [e.tag for e in while_do_else.iter()] == [
+        *("WhileDoElse", "check", "KeepRunningUntilFailure", "pop", "length"),
+    ]
+    # a list of texts is popped by BT.CPP's LoopString; its starting value is LoopNode's text a;b
+    assert (loop.tag, loop.attrib) == (
+        "LoopString",
+        {"queue": "{parts}", "value": "{item}", "if_empty": "FAILURE"},
+    )
+    (script,) = behavior_trees(root)["every"].iter("Script")
+    assert "parts := 'bolt;nut'" in script.get("code")
 
 
 def test_btcpp_model_declares_the_other_types_with_their_ports():
     root = btcpp(load(EVERY_BUILTIN))
     declared = models(root)
-    assert sorted(declared) == ["always_failure", "check", "guard", "running", "set", "wait", "wait_for"]
     kinds = {name: m.tag for name, m in declared.items()}
     assert kinds == {
         "always_failure": "Action",
+        "append": "Action",
         "check": "Condition",
+        "contains": "Condition",
         "guard": "Decorator",
+        "length": "Action",
+        "pop": "Action",
+        "remove": "Action",
         "running": "Action",
         "set": "Action",
         "wait": "Action",
@@ -344,6 +376,10 @@ def test_btcpp_model_declares_the_other_types_with_their_ports():
         ("input_port", "value"),
     ]
     assert [(p.tag, p.get("type")) for p in declared["wait"]] == [("input_port", "double")]
+    assert [(p.tag, p.get("name")) for p in declared["length"]] == [
+        ("input_port", "key"),
+        ("output_port", "count"),
+    ]
     assert len(declared["running"]) == 0
     # neither BT.CPP's built-ins nor the subtrees are declared
     used = {e.tag for bt in root.findall("BehaviorTree") for e in bt.iter()} - {"BehaviorTree"}
@@ -351,6 +387,7 @@ def test_btcpp_model_declares_the_other_types_with_their_ports():
         *("ReactiveSequence", "Fallback", "ReactiveFallback", "Parallel", "SubTree"),
         *("Timeout", "RetryUntilSuccessful", "Repeat", "Inverter", "ForceSuccess", "ForceFailure"),
         *("AlwaysSuccess", "AlwaysFailure", "Sleep"),
+        *("WhileDoElse", "KeepRunningUntilFailure", "LoopString"),
     }
     assert used == btcpp_builtins | set(declared) | {"Sequence", "Script"}  # the starting blackboard
     assert not btcpp_builtins & set(declared)

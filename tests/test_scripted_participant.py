@@ -203,3 +203,15 @@ def test_a_missing_profile_file_is_a_validation_error_with_the_path_tried(tmp_pa
 def test_an_unknown_profile_name_is_a_validation_error(tmp_path):
     with pytest.raises(TreeError, match="unknown participant 'cautios'"):
         load_tree_text("version: 1\nname: t\nparticipant: cautios\nroot: always_success\n")
+
+
+def test_the_shipped_loop_tree_hands_every_part_to_the_picky_person_refusals_included():
+    # trees/hand_over_until_done.yaml with its participant, the shipped scripted profile 'picky'
+    world = MujocoWorld("birdhouse", physics="kinematic")
+    result = run(load_tree("hand_over_until_done"), world=world)
+    episode = result.episodes[0]
+    assert result.ok, episode.failure_message
+    assert episode.outcomes["handover"]["SUCCESS"] == 3
+    assert episode.outcomes["handover"]["reasons"] == {"rejected": 2}
+    assert episode.blackboard["refused"] == ["base", "front_panel"] and episode.blackboard["parts_left"] == []
+    assert result.world["participant"] == "picky"

@@ -63,14 +63,14 @@ def test_direct_self_recursion():
         """\
         version: 1
         subtrees:
-          loop:
-            root: {sequence: [always_success, loop]}
-        root: loop
+          again:
+            root: {sequence: [always_success, again]}
+        root: again
         """
     )
     assert found == [
-        "t.yaml:4:39: error: subtree 'loop' instantiates itself: loop -> loop\n"
-        "  hint: trees are finite: use for_each or repeat to do something several times"
+        "t.yaml:4:39: error: subtree 'again' instantiates itself: again -> again\n"
+        "  hint: trees are finite: use repeat, repeat_until, loop or for_each to do something several times"
     ]
 
 

@@ -61,6 +61,27 @@ def test_an_integer_of_thousands_of_digits_in_the_starting_blackboard_is_refused
     assert "number too large" in err
 
 
+@pytest.mark.parametrize(
+    "loop",
+    [
+        f'<LoopInt queue="1;{BIG}">',  # a LoopNode's literal queue, item by item
+        f'<LoopDouble queue="0.5;{BIG}">',
+        '<LoopInt queue="{q}">',  # its starting list, a Script's queue text
+    ],
+)
+def test_a_queue_item_of_thousands_of_digits_is_refused(tmp_path, capsys, loop):
+    script = f'<Sequence name="hrc_start"><Script name="hrc_blackboard" code="q := \'1;{BIG}\'"/>'
+    tag = loop[1 : loop.index(" ")]
+    text = (
+        f'<root BTCPP_format="4"><BehaviorTree ID="t">{script}\n  {loop}<AlwaysSuccess/></{tag}>'
+        "</Sequence></BehaviorTree></root>"
+    )
+    err, locations = located(tmp_path, capsys, text)
+    assert "number too large (5000 characters)" in err
+    needle = 'queue="' if "{q}" not in loop else 'code="'
+    assert where(text, needle) in locations  # at the attribute that holds it
+
+
 @pytest.mark.parametrize("depth", [200_000, 65])
 def test_json_nested_too_deep_is_refused(tmp_path, capsys, demo, depth):
     script = re.search(r"code=\"parts := ('[^']*')\"", demo)

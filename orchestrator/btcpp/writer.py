@@ -30,6 +30,7 @@ from ..ports import REQUIRED, Key, KeyMap, Port, parse_key, parse_ref
 from ..registry import NodeType, Registry
 from ..spec import NodeSpec, SubtreeDef, SubtreePort, TreeSpec
 from .rules import JSON_PREFIX, reads_as_key
+from .values import queue_item_type, queue_text
 
 _RESOLVER = yaml.resolver.Resolver()
 _YAML_STR = "tag:yaml.org,2002:str"
@@ -51,7 +52,13 @@ BTCPP_BUILTINS = {
     "always_success": "AlwaysSuccess",
     "always_failure": "AlwaysFailure",
     "wait": "Sleep",
+    "while_do_else": "WhileDoElse",
+    "keep_running_until_failure": "KeepRunningUntilFailure",
 }
+#: ``loop`` is BT.CPP's LoopNode of its items' type (a queue of no known type: ``LoopString``).
+LOOP_ELEMENTS: dict[type, str] = {str: "LoopString", int: "LoopInt", float: "LoopDouble", bool: "LoopBool"}
+#: hrc types whose models are BT.CPP Conditions (the other leaves are Actions).
+CONDITIONS = frozenset({"check", "contains"})
 
 # Names BT.CPP gives a meaning of its own: a plug-in type called so is written in the explicit
 # form `<Action ID="...">` so that it is not read as BT.CPP's node. The node IDs are every one
@@ -107,9 +114,12 @@ ANY_CPP_TYPE = "BT::AnyTypeAllowed"
 #: BT.CPP's check of a ReactiveSequence cannot see through (``<Action ID="...">``) is wrapped in a one-child
 #: ``<Sequence name="hrc_wrap">``, which passes its child's status through; ``<hrc>`` holds the
 #: tree file's other parts (scene, sections, description, keys declared without a value) as YAML.
+#: ``repeat_until`` is ``RetryUntilSuccessful(Fallback(condition, ForceFailure(body)))``, its
+#: Fallback named ``hrc_repeat_until`` so that the import knows it for one node.
 START_SEQUENCE = "hrc_start"
 START_WRITER = "hrc_blackboard"
 ID_WRAPPER = "hrc_wrap"
+REPEAT_UNTIL = "hrc_repeat_until"
 SETTINGS = "hrc"
 _SCRIPT_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
@@ -211,12 +221,20 @@ class _BtcppWriter:
         self.tree = tree
         self.registry = registry
         self.models: dict[str, NodeType] = {}  # the types written as themselves
+        self.in_main = True  # writing the main tree (else a subtree, whose keys are its own)
+        self.queues = _popped_starting_lists(tree)
 
     def node(self, spec: NodeSpec, parent: ET.Element, parent_tag: str = "") -> None:
         node_type = self.registry.get(spec.type)
         subtree = self.tree.subtrees.get(spec.type) if node_type is None else None
         attrs: dict[str, str] = {}
-        if subtree is not None:
+        loop = self.loop_element(spec) if node_type is not None and spec.type == "loop" else None
+        if node_type is not None and spec.type == "repeat_until" and len(spec.children) == 2:
+            self.repeat_until(spec, parent)
+            return
+        if loop is not None:
+            tag, ports = loop
+        elif subtree is not None:
             tag = "SubTree"
             attrs["ID"] = subtree.name
             ports = self.instance_ports(spec, subtree)
@@ -244,6 +262,39 @@ class _BtcppWriter:
         element = ET.SubElement(parent, tag, attrs)
         for child in spec.children:
             self.node(child, element, tag)
+
+    def repeat_until(self, spec: NodeSpec, parent: ET.Element) -> None:
+        """``RetryUntilSuccessful(Fallback(condition, ForceFailure(body)))``: a failed condition
+        runs the body, whose end (forced to FAILURE) makes the Retry run the Fallback again."""
+        attempts = spec.params.get("attempts")
+        attrs = {"name": spec.name} if spec.name is not None else {}
+        attrs["num_attempts"] = "-1" if attempts is None else literal_text(attempts)  # -1: no limit
+        retry = ET.SubElement(parent, "RetryUntilSuccessful", attrs)
+        fallback = ET.SubElement(retry, "Fallback", {"name": REPEAT_UNTIL})
+        condition, body = spec.children
+        self.node(condition, fallback, "Fallback")
+        self.node(body, ET.SubElement(fallback, "ForceFailure"), "ForceFailure")
+
+    def loop_element(self, spec: NodeSpec) -> tuple[str, dict[str, str]] | None:
+        """BT.CPP's LoopNode for a ``loop`` whose items it pops as hrc does, with its attributes;
+        None to write hrc's own ``loop``: a literal list or a starting value of no one item type."""
+        queue = spec.params.get("queue")
+        key = parse_ref(queue) if isinstance(queue, str) else None
+        text: str | None
+        if key:
+            kind = self.queues.get(key, str) if self.in_main else str
+            text = queue if kind is not None else None
+        elif isinstance(queue, list):
+            kind = queue_item_type(queue)
+            text = queue_text(queue, kind) if kind is not None else None
+        else:
+            kind, text = None, None
+        if kind is None or text is None:
+            return None
+        ports: dict[str, str] = {}
+        for pname, value in spec.params.items():
+            ports[pname] = text if pname == "queue" else _key_attr(value) if pname == "value" else str(value)
+        return LOOP_ELEMENTS[kind], ports
 
     @staticmethod
     def port_text(spec: NodeSpec, pname: str, port: Port | None, value: Any) -> str:
@@ -335,7 +386,9 @@ class _BtcppWriter:
             return parent
         script: list[str] = []
         for key, value in values.items():
-            text = _script_value(value)
+            kind = self.queues.get(key)
+            # a list a loop pops is BT.CPP's queue text (`a;b`), which LoopNode splits at each `;`
+            text = f"'{queue_text(value, kind)}'" if kind is not None else _script_value(value)
             if not _SCRIPT_KEY.fullmatch(key) or text is None:
                 raise _refused(
                     self.tree.blackboard_locs.get(key, Location(self.tree.file, 1, 1)),
@@ -399,8 +452,24 @@ def _script_value(value: Any) -> str | None:
     return "'" + (JSON_PREFIX + _json(value)).replace("'", "\\u0027") + "'"
 
 
+def _popped_starting_lists(tree: TreeSpec) -> dict[str, type | None]:
+    """The keys with a starting value that a ``loop`` of the main tree pops, each with the type of
+    BT.CPP LoopNode that pops the value as hrc does (its items of one type, and a queue text a
+    Script can write), or None when none can."""
+    out: dict[str, type | None] = {}
+    for spec in tree.root.walk() if tree.root is not None else ():
+        queue = spec.params.get("queue") if spec.type == "loop" else None
+        key = parse_ref(queue) if isinstance(queue, str) else None
+        value = tree.blackboard.get(key) if key else None
+        if key and value is not None:
+            kind = queue_item_type(value) if isinstance(value, list) else None
+            text = queue_text(value, kind) if kind is not None else None
+            out[key] = kind if text is not None and "'" not in text else None
+    return out
+
+
 def _model_tag(node_type: NodeType) -> str:
-    if node_type.name == "check":
+    if node_type.name in CONDITIONS:
         return "Condition"
     return {"leaf": "Action", "decorator": "Decorator", "composite": "Control"}[node_type.kind]
 
@@ -431,7 +500,9 @@ def to_btcpp(tree: TreeSpec, registry: Registry | None = None) -> str:
     Built-ins map to the BT.CPP built-in of the same semantics (``selector`` is ``Fallback``,
     ``parallel: {success: one}`` is ``Parallel success_count="1" failure_count="N"``, times
     in seconds become ``msec``); every other type is written as an element of its own name and
-    declared with its ports in ``<TreeNodesModel>``. Key-naming ports are written ``{key}``;
+    declared with its ports in ``<TreeNodesModel>``. ``repeat_until`` is the pattern
+    ``RetryUntilSuccessful(Fallback(condition, ForceFailure(body)))``, ``loop`` the LoopNode of its
+    items' type (``LoopString``, ...) with their text ``a;b``. Key-naming ports are written ``{key}``;
     lists, mappings and key mappings as BT.CPP's ``json:`` values, which it keeps literal.
     A subtree becomes a ``<BehaviorTree>`` of its own and each instance a ``<SubTree ID=..>``
     whose attributes remap its ports; an input port left at its default is written with it, and
@@ -454,6 +525,7 @@ def to_btcpp(tree: TreeSpec, registry: Registry | None = None) -> str:
         root.set("main_tree_to_execute", main_id)
         main = ET.SubElement(root, "BehaviorTree", {"ID": main_id})
         writer.node(tree.root, writer.start(main))
+    writer.in_main = False
     for subtree in subtrees:
         element = ET.SubElement(root, "BehaviorTree", {"ID": subtree.name})
         if subtree.root is not None:

@@ -1,6 +1,6 @@
-"""The built-in node types: composites, decorators, blackboard nodes and simple leaves.
+"""The built-in node types: composites, decorators, loops, blackboard and list nodes, simple leaves.
 
 Importing this package registers them in :data:`hrc.orchestrator.registry.BUILTINS`.
 """
 
-from . import blackboard_nodes, composites, decorators, leaves  # noqa: F401
+from . import blackboard_nodes, composites, decorators, leaves, lists, loops  # noqa: F401

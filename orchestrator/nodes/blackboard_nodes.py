@@ -8,6 +8,8 @@
     - check: {key: part, op: "in", value: [bolt, nut]}
     - wait_for: {key: person_ready}            # until the key holds a value
     - wait_for: {key: count, op: ">=", value: 3}
+
+The other list nodes (``remove``, ``pop``, ``contains``, ``length``) are in :mod:`.lists`.
 """
 
 from __future__ import annotations
