@@ -38,52 +38,65 @@ mean and sd over seeds; the headline figures ``success_rate_at_850``, ``success_
 beside the paper's (``paper``); ``seeds``, ``participants``, ``hyperparameters`` (the tree's
 policy parameters, the protocol's settings); plots ``fig9_success.png``, ``fig10_new_user.png``,
 ``fig11_ddqn_vs_naive_bayes.png``.
+
+The experiment is this module (its settings, ``run``, ``summary`` and the units it runs) and three
+beside it, whose names it re-exports: :mod:`~hrc.orchestrator.experiments.mrlc_learning` (a
+learning run and a test phase of the tree), :mod:`~hrc.orchestrator.experiments.mrlc_figures`
+(the figures over seeds, the paper's) and :mod:`~hrc.orchestrator.experiments.mrlc_plots`. From
+Python::
+
+    from hrc.orchestrator.experiments import run_experiment
+    figures = run_experiment("mrlc", Path("out"), quick=True)
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from hrc.errors import UsageError
-from hrc.orchestrator.experiments import (
-    ParticipantFile,
-    clipped,
-    copy_state,
-    drive,
-    figure,
-    policy_variant,
-    save_figure,
-    scene_world,
-    stats,
-)
+from hrc.orchestrator.experiments import ParticipantFile, stats
 from hrc.orchestrator.experiments.units import ExperimentRun, Unit
-from hrc.orchestrator.hri.mrlc_participant import MrlcParticipant, bayes_ceiling, questionnaire
-from hrc.orchestrator.hri.participant import PARTICIPANT
-from hrc.orchestrator.hri.policyset import policy_specs, run_policies
-from hrc.orchestrator.runner import EpisodeResult, Runner
-from hrc.orchestrator.spec import TreeSpec
+from hrc.orchestrator.hri.policyset import policy_specs
 from hrc.orchestrator.treefile import load_tree
-from hrc.policies.ddqn import INTENTIONS, Ddqn, without_memory
-from hrc.policies.naive_bayes import NaiveBayes
 
-TREE = "jenga_tower"
-POLICY = "intent"  # the tree's choose policy
+from .mrlc_figures import (
+    LEARNERS,
+    PAPER,
+    _ablations,
+    _ceilings,
+    _comparison,
+    _hyperparameters,
+    _new_user,
+    _per_participant,
+    _pooled_budgets,
+    _short,
+    _without_state,
+)
+from .mrlc_learning import POLICY, TREE, _test_seed, fitted_naive_bayes, learn, test, variant
+from .mrlc_plots import _plot_fig9, _plot_fig10, _plot_fig11
+
+__all__ = [
+    "LEARNERS",
+    "MODEL",
+    "PAPER",
+    "POLICY",
+    "PROFILES",
+    "SEEDS",
+    "SETTINGS",
+    "TREE",
+    "fitted_naive_bayes",
+    "learn",
+    "run",
+    "summary",
+    "test",
+    "variant",
+]
+
+
 MODEL = "mrlc"
 PROFILES = tuple(f"mrlc_{k:02d}" for k in range(1, 11))
 SEEDS = {"quick": 2, "full": 5}
-#: The paper's figures (Sec. 4.4): Fig. 9 / Table 4 at 850 and 1000 (mean of its two users'
-#: failures out of 100), Table 5 at 800, Fig. 11's user #2 at 700.
-PAPER = {
-    "success_rate_at_850": 0.92,
-    "success_rate_at_1000": 0.815,
-    "new_user_success_rate_at_800": 0.93,
-    "ddqn_accuracy_at_700": 0.907,
-    "naive_bayes_accuracy_at_700": 0.643,
-}
 SETTINGS: dict[str, dict[str, Any]] = {
     "quick": {
         "budgets": (50, 100),
@@ -131,105 +144,6 @@ SETTINGS: dict[str, dict[str, Any]] = {
         "naive_bayes_ablation": ("online", "questionnaire_others"),
     },
 }
-LEARNERS = ("ddqn", "naive_bayes")
-
-
-# -- one learning run, one test phase ------------------------------------------------------------
-
-
-def variant(tree: TreeSpec, kind: str | None = None, frozen: bool = False, **params: Any) -> TreeSpec:
-    """The tree with its policy of ``kind`` (the tree's own when None), learning or frozen, with
-    ``params`` over the tree's own."""
-    return policy_variant(tree, POLICY, kind, **({"frozen": True} if frozen else {}), **params)
-
-
-def _runner(tree: TreeSpec, person: ParticipantFile, physics: str, period_s: float) -> Runner:
-    participant = person.open()
-    if not isinstance(participant, MrlcParticipant):
-        raise UsageError(f"the mrlc experiment needs mrlc participants, got {type(participant).__name__}")
-    return Runner(
-        tree,
-        world=scene_world(tree, physics, period_s),
-        provide={PARTICIPANT: participant},
-        time_limit_s=3600.0,
-    )
-
-
-def learn(
-    tree: TreeSpec,
-    person: ParticipantFile,
-    seed: int,
-    budgets: Sequence[int],
-    start: Mapping[str, Any] | None = None,
-    period_s: float = 0.1,
-    memory: str = "kept",
-) -> dict[str, Any]:
-    """Towers with ``person`` until the policy has learned ``max(budgets)`` steps (from ``start``,
-    a policy state, or from scratch; ``memory="emptied"``: a ddqn ``start`` without its replay
-    memory, a new run of Algorithm 1); returns its state at each budget (``snapshots``) and what
-    the learning run saw."""
-    if start is not None and memory == "emptied" and "memory_s" in start:
-        start = without_memory(start)
-    runner = _runner(tree, person, "kinematic", period_s)
-    snapshots: dict[int, dict[str, Any]] = {}
-    steps = [0]
-    rounds: list[dict[str, Any]] = []
-
-    def hook() -> None:
-        policy = run_policies(runner)[POLICY].policy
-        if start:
-            policy.load(start)
-        if 0 in budgets:
-            snapshots[0] = copy_state(policy.state())
-        original = policy.learn
-
-        def counted(decision: Any, reward: float, next_observation: Any = None) -> dict[str, Any]:
-            info = original(decision, reward, next_observation)
-            steps[0] += 1
-            if steps[0] in budgets:
-                snapshots[steps[0]] = copy_state(policy.state())
-            return info
-
-        policy.learn = counted  # type: ignore[method-assign]
-
-    def go_on(result: EpisodeResult) -> bool:
-        rounds.extend(result.record.get("feedback", []))
-        return steps[0] < max(budgets)
-
-    drive(runner, seed, go_on, start=hook)
-    return {"snapshots": snapshots, "steps": steps[0], "learning_success": _rate(rounds, "right")}
-
-
-def test(
-    tree: TreeSpec,
-    person: ParticipantFile,
-    seed: int,
-    state: Mapping[str, Any],
-    tests: int,
-    physics: str = "kinematic",
-    period_s: float = 0.1,
-) -> dict[str, Any]:
-    """``tests`` rounds with the policy frozen at ``state``; success = it acted on what the person meant."""
-    runner = _runner(variant(tree, frozen=True), person, physics, period_s)
-    rounds: list[dict[str, Any]] = []
-
-    def hook() -> None:
-        if state:
-            run_policies(runner)[POLICY].policy.load(state)
-
-    def go_on(result: EpisodeResult) -> bool:
-        rounds.extend(result.record.get("feedback", []))
-        return len(rounds) < tests
-
-    drive(runner, seed, go_on, start=hook)
-    rounds = rounds[:tests]
-    return {
-        "tests": len(rounds),
-        "success": _rate(rounds, "right"),
-        "feedback_positive": float(np.mean([r["reward"] > 0 for r in rounds])),
-        "meant": _counts(r["meant"] for r in rounds),
-        "wrong": _counts(f"{r['meant']}->{r['done']}" for r in rounds if not r["right"]),
-    }
 
 
 # -- the protocols, one job each (run in worker processes) --------------------------------------
@@ -349,24 +263,6 @@ def _compare_job(
         start = learned["snapshots"][max(budgets)]
     out["last_state"] = start
     return out
-
-
-def fitted_naive_bayes(tree: TreeSpec, people: Sequence[ParticipantFile]) -> dict[str, Any]:
-    """The state of the tree's naive Bayes fitted to ``people``'s questionnaires (one answer per
-    intention each, :func:`~hrc.orchestrator.hri.mrlc_participant.questionnaire`), with the tree's
-    keyword table and the policy's own parameters."""
-    keywords = tree.blackboard.get("keywords") or {}
-    examples = []
-    for person in people:
-        participant = person.open()
-        if not isinstance(participant, MrlcParticipant):
-            raise UsageError(f"the mrlc experiment needs mrlc participants, got {type(participant).__name__}")
-        examples += questionnaire(participant.profile, keywords)
-    spec = policy_specs(tree)[POLICY]
-    params = {k: v for k, v in spec.params.items() if k in {p.name for p in NaiveBayes.params}}
-    nb = NaiveBayes(np.random.default_rng(0), **params)
-    nb.fit(examples, INTENTIONS)
-    return nb.state()
 
 
 def _dynamic_job(
@@ -583,237 +479,3 @@ def summary(figures: dict[str, Any]) -> list[str]:
             + ", ".join(figures["below_paper_ceiling"])
         )
     return lines
-
-
-# -- helpers -------------------------------------------------------------------------------------
-
-
-def _test_seed(seed: int, k: int) -> int:
-    return 10_000 + 1000 * seed + k  # a test's seeds are apart from every learning run's
-
-
-def _rate(rounds: Sequence[Mapping[str, Any]], key: str) -> float | None:
-    return float(np.mean([bool(r[key]) for r in rounds])) if rounds else None
-
-
-def _counts(items: Any) -> dict[str, int]:
-    out: dict[str, int] = {}
-    for item in items:
-        out[item] = out.get(item, 0) + 1
-    return dict(sorted(out.items()))
-
-
-def _short(kind: str) -> str:
-    return "ddqn" if kind == "ddqn" else "naive_bayes"
-
-
-def _without_state(run: Mapping[str, Any]) -> dict[str, Any]:
-    return {k: v for k, v in run.items() if k != "last_state"}
-
-
-def _ablations(settings: Mapping[str, Any]) -> tuple[tuple[str, str], ...]:
-    """(c)'s ablations: the ddqn with the other memory reading, naive Bayes trained the other way."""
-    return (
-        ("ddqn", settings["memory_ablation"]),
-        *(("naive_bayes", h) for h in settings["naive_bayes_ablation"]),
-    )
-
-
-def _ceilings(
-    tree: TreeSpec, people: Sequence[ParticipantFile], runs: Sequence[Mapping[str, Any]], budget: int
-) -> dict[str, dict[str, Any]]:
-    """Per person, the Bayes ceiling (:func:`~hrc.orchestrator.hri.mrlc_participant.bayes_ceiling`)
-    of each seed's test at ``budget``, with the intentions they meant in it, over the seeds."""
-    keywords = tree.blackboard.get("keywords") or {}
-    by_name = {p.name: p for p in people}
-    out: dict[str, list[float]] = {}
-    for r in runs:
-        participant = by_name[r["person"]].open()
-        assert isinstance(participant, MrlcParticipant)
-        meant = r["tests"][str(budget)]["meant"]
-        out.setdefault(r["person"], []).append(bayes_ceiling(participant.profile, keywords, meant))
-    return {name: stats(values) for name, values in out.items()}
-
-
-def _per_participant(runs: Sequence[Mapping[str, Any]], budgets: Sequence[int]) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for name in dict.fromkeys(r["person"] for r in runs):
-        mine = [r for r in runs if r["person"] == name]
-        out[name] = {
-            "success": {str(b): stats([r["tests"][str(b)]["success"] for r in mine]) for b in budgets},
-            "feedback_positive": {
-                str(b): stats([r["tests"][str(b)]["feedback_positive"] for r in mine]) for b in budgets
-            },
-            "learning_success": stats([r["learning_success"] for r in mine]),
-        }
-    return out
-
-
-def _pooled_budgets(runs: Sequence[Mapping[str, Any]], budgets: Sequence[int]) -> dict[str, Any]:
-    """Over people: each seed's mean over the people, then mean and sd over the seeds."""
-    out = {}
-    seeds = sorted({r["seed"] for r in runs})
-    for b in budgets:
-        per_seed = [np.mean([r["tests"][str(b)]["success"] for r in runs if r["seed"] == s]) for s in seeds]
-        out[str(b)] = stats([float(v) for v in per_seed])
-    return out
-
-
-def _new_user(runs: Sequence[Mapping[str, Any]], budgets: Sequence[int]) -> dict[str, Any]:
-    per_person: dict[str, dict[str, list[float]]] = {}
-    for r in runs:
-        for name, tests in r["new_users"].items():
-            for b in budgets:
-                per_person.setdefault(name, {}).setdefault(str(b), []).append(tests[str(b)]["success"])
-    pooled = {}
-    for b in budgets:
-        per_seed = [np.mean([t[str(b)]["success"] for t in r["new_users"].values()]) for r in runs]
-        pooled[str(b)] = stats([float(v) for v in per_seed])
-    return {
-        "memory": next((r["memory"] for r in runs), None),
-        "budgets": list(budgets),
-        "pooled": pooled,
-        "per_participant": {
-            name: {b: stats(v) for b, v in cells.items()} for name, cells in per_person.items()
-        },
-        "first_users": {str(r["seed"]): r["first"] for r in runs},
-    }
-
-
-def _comparison(
-    runs: Sequence[Mapping[str, Any]], budgets: Sequence[int], kinds: Sequence[str] = LEARNERS
-) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for kind in kinds:
-        mine = [r for r in runs if r["kind"] == kind]
-        out[kind] = {}
-        for u in (0, 1):
-            cells = {}
-            for b in budgets:
-                seeds = sorted({r["seed"] for r in mine})
-                per_seed = [
-                    float(np.mean([r["tests"][u][str(b)]["success"] for r in mine if r["seed"] == s]))
-                    for s in seeds
-                ]
-                cells[str(b)] = stats(per_seed)
-            out[kind][f"user_{u + 1}"] = cells
-    out["pairs"] = sorted({tuple(r["users"]) for r in runs})
-    out["how"] = {kind: next((r["how"] for r in runs if r["kind"] == kind), None) for kind in kinds}
-    return out
-
-
-def _hyperparameters(tree: TreeSpec, settings: Mapping[str, Any]) -> dict[str, Any]:
-    spec = policy_specs(tree)[POLICY]
-    learners = {}
-    for cls in (Ddqn, NaiveBayes):
-        given = spec.params if cls.kind == spec.kind else {}
-        learners[cls.kind] = {p.name: given.get(p.name, p.default) for p in cls.params}
-    return {
-        "tree": TREE,
-        "policy": POLICY,
-        "learners": learners,
-        "protocol": {k: list(v) if isinstance(v, tuple) else v for k, v in settings.items()},
-        "physics": "kinematic (learning and tests); dynamic for the dynamic_check sample, period 0.02 s",
-        "eq2_reward": 10.0,
-        "eq2_neutral": "positive (spoken_feedback's 'neutral': Fig. 7 reads 'That is it', VADER 0.5, "
-        "as positive)",
-    }
-
-
-def _plot_fig9(path: Path, figures: Mapping[str, Any], budgets: Sequence[int]) -> None:
-    fig, ax = figure(6, 4)
-    for _name, p in figures["per_participant"].items():
-        ax.plot(budgets, [p["success"][str(b)]["mean"] for b in budgets], color="0.8", lw=1)
-    pooled = figures["success_rate"]
-    mean = [pooled[str(b)]["mean"] for b in budgets]
-    sd = [pooled[str(b)]["sd"] for b in budgets]
-    n = pooled[str(budgets[0])]["n"]
-    ax.errorbar(
-        budgets,
-        mean,
-        yerr=clipped(mean, sd),
-        color="C0",
-        marker="o",
-        capsize=3,
-        label="DDQN, s = [m1, m2, m3]",
-    )
-    for k, (encoding, other) in enumerate(figures["encodings"].items()):
-        cells = [other["success_rate"][str(b)] for b in budgets]
-        ax.errorbar(
-            budgets, [c["mean"] for c in cells],
-            yerr=clipped([c["mean"] for c in cells], [c["sd"] for c in cells]),
-            color=f"C{k + 2}", marker="s", capsize=3, label=f"DDQN, {encoding} state",
-        )  # fmt: skip
-    ax.plot([850, 1000], [PAPER["success_rate_at_850"], PAPER["success_rate_at_1000"]], "k^",
-            label="paper's Fig. 9 / Table 4")  # fmt: skip
-    ax.set(
-        xlabel="learning steps (interactions)",
-        ylabel="test success rate (share of test rounds)",
-        ylim=(0, 1), title="Fig. 9: success vs learning",
-    )  # fmt: skip
-    ax.legend(loc="lower right")
-    save_figure(
-        fig, path, f"n = {n} (participants x seeds) per point; error bars: ± 1 sd, clipped to [0, 1]; "
-        "grey: each participant's mean",
-    )  # fmt: skip
-
-
-def _plot_fig10(path: Path, new_user: Mapping[str, Any], ablations: Mapping[str, Any]) -> None:
-    fig, ax = figure(6, 4)
-    budgets = new_user["budgets"]
-    mean = [new_user["pooled"][str(b)]["mean"] for b in budgets]
-    sd = [new_user["pooled"][str(b)]["sd"] for b in budgets]
-    n = new_user["pooled"][str(budgets[0])]["n"]
-    ax.errorbar(
-        budgets, mean, yerr=clipped(mean, sd), color="C1", marker="o", capsize=3,
-        label=f"DDQN, new user (replay memory {new_user['memory']})",
-    )  # fmt: skip
-    for memory, other in ablations.items():
-        cells = [other["pooled"][str(b)] for b in budgets]
-        means = [c["mean"] for c in cells]
-        ax.errorbar(
-            budgets, means, yerr=clipped(means, [c["sd"] for c in cells]), color="0.5", ls="--",
-            marker="s", capsize=3, label=f"ablation: replay memory {memory}",
-        )  # fmt: skip
-    ax.plot([800], [PAPER["new_user_success_rate_at_800"]], "k^", label="paper's Table 5")
-    ax.set(
-        xlabel="learning steps with the new user (interactions)",
-        ylabel="test success rate (share of test rounds)", ylim=(0, 1), title="Fig. 10: a new user",
-    )  # fmt: skip
-    ax.legend(loc="lower right")
-    save_figure(fig, path, f"n = {n} (new users x seeds) per point; error bars: ± 1 sd, clipped to [0, 1]")
-
-
-def _plot_fig11(
-    path: Path, comparison: Mapping[str, Any], budgets: Sequence[int], ablations: Mapping[str, Any]
-) -> None:
-    fig, ax = figure(9, 4)
-    xs = list(range(2 * len(budgets)))
-    labels = [f"#{u} {b}" for u in (1, 2) for b in budgets]
-    for kind, colour in zip(LEARNERS, ("C0", "C3"), strict=True):
-        cells = [comparison[kind][f"user_{u}"][str(b)] for u in (1, 2) for b in budgets]
-        means = [c["mean"] for c in cells]
-        ax.errorbar(
-            xs, means, yerr=clipped(means, [c["sd"] for c in cells]), marker="o", capsize=3,
-            color=colour, label=f"{kind} ({comparison['how'][kind]})",
-        )  # fmt: skip
-    for k, (name, other) in enumerate(ablations.items()):
-        means = [other[f"user_{u}"][str(b)]["mean"] for u in (1, 2) for b in budgets]
-        colour = "C0" if name.startswith("ddqn") else ("C3", "C1", "C5")[k % 3]
-        ax.plot(xs, means, color=colour, ls=":", marker=".", alpha=0.7, label=f"ablation: {name}")
-    ax.plot([xs[-1]], [PAPER["ddqn_accuracy_at_700"]], "C0^", label="paper: DDQN, user #2, 700 steps")
-    ax.plot(
-        [xs[-1]],
-        [PAPER["naive_bayes_accuracy_at_700"]],
-        "C3v",
-        label="paper: naive Bayes, user #2, 700 steps",
-    )
-    n = comparison[LEARNERS[0]]["user_2"][str(budgets[0])]["n"]
-    ax.set_xticks(xs, labels)
-    ax.set(
-        xlabel="user (#1 then #2) and learning steps",
-        ylabel="test accuracy (share of test rounds)",
-        ylim=(0, 1), title="Fig. 11: DDQN against naive Bayes",
-    )  # fmt: skip
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)  # beside: the bars reach 0 and 1
-    save_figure(fig, path, f"n = {n} (seeds, one pair each) per point; error bars: ± 1 sd, clipped to [0, 1]")

@@ -59,41 +59,104 @@ executed in the tree and judged the same way. The figures:
   on wrong ones in [-25, 0] and [-100, -75] (Sec. V-B's about 60-65 % and 30 %);
 - ``anticipatory_gaze``: for every action, whether the gaze began before the arm moved, by
   condition and movement.
+
+The experiment is this module (its conditions and settings, a session, ``run`` and ``summary``)
+and three beside it, whose names it re-exports:
+:mod:`~hrc.orchestrator.experiments.transparency_task` (the tree, the teacher, an epoch's actions
+judged), :mod:`~hrc.orchestrator.experiments.transparency_feedback` (what the joystick said, the
+paper's Fig. 6) and :mod:`~hrc.orchestrator.experiments.transparency_plots`. From Python::
+
+    from hrc.orchestrator.experiments import run_experiment
+    figures = run_experiment("transparency", Path("out"), quick=True)
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from hrc.errors import UsageError
 from hrc.orchestrator.experiments import (
     ParticipantFile,
     copy_state,
     drive,
-    figure,
     keyed_stats,
     policy_config,
     policy_variant,
-    save_figure,
-    scene_world,
     sd,
     stats,
 )
 from hrc.orchestrator.experiments.units import ExperimentRun, Unit
-from hrc.orchestrator.hri.participant import PARTICIPANT
 from hrc.orchestrator.hri.policyset import run_policies
-from hrc.orchestrator.hri.td_teacher import TdTeacher, TdTeacherProfile, check_sequence
-from hrc.orchestrator.runner import EpisodeResult, Runner
-from hrc.orchestrator.spec import TreeSpec
+from hrc.orchestrator.runner import EpisodeResult
 from hrc.orchestrator.treefile import load_tree
 from hrc.policies.policy import Decision
 
-TREE = "pointing_sequence"
-POLICY = "pointer"  # the tree's choose policy
+from .transparency_feedback import (
+    BIN_S,
+    KINDS,
+    PAPER_FIG6,
+    PAPER_TEACHERS,
+    RATE_HZ,
+    _kind,
+    _onsets,
+    _over_time,
+    _use,
+    _wrong_rate,
+    cue_segments,
+    fig6,
+    replay,
+    window_mean,
+    windows_of,
+)
+from .transparency_plots import _plot_accuracy, _plot_fig5
+from .transparency_task import (
+    BALLS,
+    POLICY,
+    QUICK_GESTURE,
+    QUICK_GESTURE_BLACKBOARD,
+    TREE,
+    _runner,
+    _teacher,
+    actions_of,
+    blackboard_for,
+    epochs_to_highest,
+    greedy_accuracy,
+    record_decisions,
+)
+
+__all__ = [
+    "BALLS",
+    "BIN_S",
+    "CONDITIONS",
+    "KINDS",
+    "MODEL",
+    "PAPER_FIG6",
+    "PAPER_TEACHERS",
+    "POLICY",
+    "PROFILES",
+    "QUICK_GESTURE",
+    "QUICK_GESTURE_BLACKBOARD",
+    "RATE_HZ",
+    "SEEDS",
+    "SETTINGS",
+    "TREE",
+    "actions_of",
+    "blackboard_for",
+    "cue_segments",
+    "epochs_to_highest",
+    "fig6",
+    "greedy_accuracy",
+    "record_decisions",
+    "replay",
+    "run",
+    "session",
+    "summary",
+    "test_epoch",
+    "window_mean",
+    "windows_of",
+]
+
+
 MODEL = "td_teacher"
 PROFILES = tuple(f"td_{k:02d}" for k in range(1, 6))
 SEEDS = {"quick": 2, "full": 5}
@@ -105,125 +168,13 @@ CONDITIONS = (
     "mechanical_quick_gesture",
     "transparent_quick_gesture",
 )
-#: The ablations' suffix: the choice before the paper's "the duration of both was the same" was
-#: read — the pointing gesture as quick as the skill's speed allows, the pose held 2 s (the tree's
-#: ``point_gesture_s`` 0, ``point_hold_s`` 2).
-QUICK_GESTURE = "_quick_gesture"
-QUICK_GESTURE_BLACKBOARD = {"point_gesture_s": 0.0, "point_hold_s": 2.0}
-#: The kinds of action Fig. 5 tells apart.
-KINDS = ("mechanical", "certain", "uncertain")
-#: The balls of the tree's scene (``coloured_balls``), which a teacher's sequence must name.
-BALLS = ("ball_red", "ball_green", "ball_blue", "ball_yellow", "ball_purple")
-RATE_HZ = 100.0  # the joystick's (the tree's joystick node reads at it)
-BIN_S = 0.1
+
 
 #: The protocol's settings (every one is written to ``figures.json``'s ``hyperparameters``).
 SETTINGS: dict[str, dict[str, Any]] = {
     "quick": {"epochs": 12, "period_s": 0.05, "horizon_s": 16.0},
     "full": {"epochs": 20, "period_s": 0.05, "horizon_s": 16.0},
 }
-
-
-def blackboard_for(condition: str, settings: Mapping[str, Any]) -> dict[str, Any]:
-    """The tree's blackboard values for ``condition``."""
-    return {
-        **dict(settings.get("blackboard") or {}),  # the protocol's own values of the tree's keys
-        "condition": "mechanical" if condition.startswith("mechanical") else "transparent",
-        **(QUICK_GESTURE_BLACKBOARD if condition.endswith(QUICK_GESTURE) else {}),
-        "reward_window": "anticipatory" if condition.startswith("transparent_anticipatory") else "action",
-        "reward_sign": condition == "transparent_anticipatory_sign",
-    }
-
-
-def _teacher(person: ParticipantFile) -> TdTeacher:
-    teacher = person.open()
-    if not isinstance(teacher, TdTeacher):
-        raise UsageError(
-            f"the transparency experiment needs td_teacher participants, got {type(teacher).__name__}"
-        )
-    check_sequence(teacher.profile, BALLS)
-    return teacher
-
-
-def _runner(tree: TreeSpec, blackboard: dict[str, Any], teacher: TdTeacher, period_s: float) -> Runner:
-    return Runner(
-        tree,
-        world=scene_world(tree, "kinematic", period_s),
-        blackboard=blackboard,
-        provide={PARTICIPANT: teacher},
-        time_limit_s=600.0,
-    )
-
-
-def greedy_accuracy(best: Sequence[str | None], sequence: Sequence[str]) -> float:
-    """The share of steps whose one best option (a ball's colour) is the ball the teacher wants
-    (None, a tie, counts as not learned).
-
-    >>> greedy_accuracy(["red", "blue", None], ["ball_red", "ball_green", "ball_red"])
-    0.3333333333333333
-    """
-    return sum(b is not None and f"ball_{b}" == want for b, want in zip(best, sequence, strict=True)) / len(
-        sequence
-    )
-
-
-def epochs_to_highest(accuracies: Sequence[float]) -> int:
-    """The first epoch (1-based) at which the accuracy reaches the highest it reaches.
-
-    >>> epochs_to_highest([0.2, 0.6, 1.0, 0.8, 1.0, 1.0])
-    3
-    """
-    return accuracies.index(max(accuracies)) + 1
-
-
-def actions_of(
-    result: EpisodeResult, decisions: Sequence[Decision], sequence: Sequence[str]
-) -> list[dict[str, Any]]:
-    """The epoch's actions: what the robot chose and showed, whether it was right (by the
-    teacher's sequence), the reward, when its gaze, hesitation and pointing began (from the
-    action's start), and the joystick readings."""
-    rewards = result.record.get("joystick_rewards", [])
-    skills = result.record.get("skills", [])
-    out = []
-    for k, (decision, reward) in enumerate(zip(decisions, rewards, strict=True)):
-        t0, t1 = reward["t_start"], reward["t_end"]
-        mine = [s for s in skills if t0 - 1e-9 <= s["t_start"] < t1 - 1e-9]  # not what follows it
-
-        def onset(kind: str, mine: list[dict[str, Any]] = mine, t0: float = t0) -> float | None:
-            starts = [s["t_start"] - t0 for s in mine if s["type"] == kind]
-            return round(min(starts), 4) if starts else None
-
-        arm = [v for v in (onset("hesitate"), onset("point")) if v is not None]
-        gaze = onset("gaze")
-        out.append(
-            {
-                "step": k,
-                "ball": decision.option,
-                "right": f"ball_{decision.option}" == sequence[k % len(sequence)],
-                "movement": decision.info.get("movement"),
-                "explored": decision.explored,
-                "reward": reward["reward"],
-                "gaze_s": gaze,
-                "hesitate_s": onset("hesitate"),
-                "point_s": onset("point"),
-                "gaze_first": gaze is not None and bool(arm) and gaze < min(arm),
-                "readings": reward["readings"],
-            }
-        )
-    return out
-
-
-def record_decisions(runner: Runner, into: list[Decision]) -> None:
-    """Have the run's policy append every decision it makes to ``into`` (once its run started)."""
-    policy = run_policies(runner)[POLICY].policy
-    act = policy.act
-
-    def recording(observation: Mapping[str, Any], options: Sequence[str]) -> Decision:
-        decision = act(observation, options)
-        into.append(decision)
-        return decision
-
-    policy.act = recording  # type: ignore[method-assign]
 
 
 def session(
@@ -434,16 +385,6 @@ def summary(figures: dict[str, Any]) -> list[str]:
 # -- helpers -------------------------------------------------------------------------------------
 
 
-def _kind(condition: str, action: Mapping[str, Any]) -> str:
-    return "mechanical" if condition.startswith("mechanical") else str(action["movement"])
-
-
-def _wrong_rate(run: Mapping[str, Any]) -> float:
-    acts = [a for e in run["epochs"] for a in e["actions"]]
-    wrong = sum(1 for a in acts if (a["reward"] > 0) != a["right"])
-    return wrong / len(acts)
-
-
 def _share(flags: Sequence[bool]) -> dict[str, Any]:
     return {"share": (sum(flags) / len(flags)) if flags else None, "n": len(flags)}
 
@@ -470,230 +411,5 @@ def _failed(runs: Sequence[Mapping[str, Any]], people: Sequence[str], key: str) 
     return out
 
 
-def _over_time(actions: Sequence[Mapping[str, Any]], condition: str, horizon_s: float) -> dict[str, Any]:
-    """Fig. 5: per kind of action and right / wrong, the joystick's mean and sd in 0.1 s bins."""
-    per = round(BIN_S * RATE_HZ)
-    bins = round(horizon_s / BIN_S)
-    out: dict[str, Any] = {}
-    for kind in KINDS:
-        mine = [a for a in actions if _kind(condition, a) == kind]
-        if not mine:
-            continue
-        entry: dict[str, Any] = {
-            "gaze_s": _mean([a["gaze_s"] for a in mine]),
-            "hesitate_s": _mean([a["hesitate_s"] for a in mine]),
-            "point_s": _mean([a["point_s"] for a in mine]),
-        }
-        for verdict, right in (("right", True), ("wrong", False)):
-            series = [a["readings"] for a in mine if a["right"] == right]
-            means, sds = [], []
-            for b in range(bins):
-                values = [v for s in series for v in s[b * per : (b + 1) * per]]
-                means.append(round(float(np.mean(values)), 3) if values else None)
-                sds.append(round(float(np.std(values)), 3) if values else None)
-            entry[verdict] = {"mean": means, "sd": sds, "actions": len(series)}
-        out[kind] = entry
-    return out
-
-
-#: Fig. 6 and Sec. V-B (papers/003 line 236): the mean feedback of the paper's 23 teachers in a
-#: window of the action, and its sd over them: (kind, window, right/wrong) -> (mean, sd).
-PAPER_FIG6: dict[tuple[str, str, str], tuple[float, float]] = {
-    ("certain", "gaze", "right"): (6.81, 16.25),
-    ("certain", "gaze", "wrong"): (0.65, 14.68),
-    ("certain", "gaze_to_pointing", "wrong"): (-5.58, 26.6),  # "from second 2.5 to the second 3.5"
-    ("uncertain", "hesitation", "right"): (-4.86, 17.9),
-    ("uncertain", "hesitation", "wrong"): (-6.59, 28.62),
-    ("uncertain", "gaze", "right"): (1.41, 35.2),
-    ("uncertain", "gaze", "wrong"): (-21.24, 40.29),
-    ("uncertain", "gaze_second_half", "right"): (4.69, 34.38),
-}
-PAPER_TEACHERS = 23
-
-
-def windows_of(action: Mapping[str, Any]) -> dict[str, tuple[float, float]]:
-    """The sub-actions of Fig. 6 of one action, as [start, end) in seconds from its start: the
-    hesitation (uncertain), the gaze, its second half, a second either side of the pointing's
-    start, and the pointing to the end.
-
-    >>> a = {"hesitate_s": 0.0, "gaze_s": 5.0, "point_s": 7.0, "readings": [0.0] * 1200}
-    >>> windows_of(a)["gaze_second_half"], windows_of(a)["pointing"]
-    ((6.0, 7.0), (7.0, 12.0))
-    """
-    end = len(action["readings"]) / RATE_HZ
-    gaze, point, hesitate = action.get("gaze_s"), action.get("point_s"), action.get("hesitate_s")
-    out: dict[str, tuple[float, float]] = {}
-    if point is not None:
-        out["pointing"] = (point, end)
-        out["gaze_to_pointing"] = (max(0.0, point - 0.5), min(end, point + 0.5))
-    if gaze is not None and point is not None and gaze < point:
-        out["gaze"] = (gaze, point)
-        out["gaze_second_half"] = ((gaze + point) / 2, point)
-    if hesitate is not None and gaze is not None and hesitate < gaze:
-        out["hesitation"] = (hesitate, gaze)
-    return out
-
-
-def window_mean(action: Mapping[str, Any], window: str) -> float | None:
-    """The mean joystick reading of ``action`` in its sub-action ``window`` (None: it has none)."""
-    span = windows_of(action).get(window)
-    if span is None:
-        return None
-    a, b = round(span[0] * RATE_HZ), round(span[1] * RATE_HZ)
-    values = action["readings"][a:b]
-    return float(np.mean(values)) if values else None
-
-
-def fig6(groups: Mapping[str, Sequence[Mapping[str, Any]]], condition: str = "transparent") -> dict[str, Any]:
-    """Fig. 6's window means measured: for every (kind, window, verdict) the paper reports, the
-    mean of each group's (a teacher's, or a session's) mean over its actions, their sd over the
-    groups, and the paper's mean, sd and standard error (sd / sqrt 23) beside it."""
-    out: dict[str, Any] = {}
-    for (kind, window, verdict), (mean, spread) in PAPER_FIG6.items():
-        means = []
-        for actions in groups.values():
-            values = [
-                window_mean(a, window)
-                for a in actions
-                if _kind(condition, a) == kind and a["right"] == (verdict == "right")
-            ]
-            known = [v for v in values if v is not None]
-            if known:
-                means.append(float(np.mean(known)))
-        out[f"{kind}.{window}.{verdict}"] = {
-            **(stats(means) if means else {"mean": None, "sd": None, "n": 0}),
-            "paper": {"mean": mean, "sd": spread, "se": spread / PAPER_TEACHERS**0.5},
-        }
-    return out
-
-
-def cue_segments(seen: Sequence[tuple[float, Mapping[str, Any]]]) -> dict[str, Any]:
-    """What a teacher saw of one action, compactly: the step, the first reading's time, the
-    number of readings (at :data:`RATE_HZ`), and each cue's runs as ``[kind, ball, first, last]``
-    (reading indices; ``seen`` is the action's ``(t, {"step", "gaze", "pointing", "hand"})``).
-
-    >>> seen = [(0.0, {"step": 2, "gaze": None}), (0.01, {"step": 2, "gaze": "ball_red"}),
-    ...         (0.02, {"step": 2, "gaze": "ball_red"})]
-    >>> cue_segments(seen)
-    {'step': 2, 't0': 0.0, 'n': 3, 'runs': [['gaze', 'ball_red', 1, 2]]}
-    """
-    runs: list[list[Any]] = []
-    for k, (_, cues) in enumerate(seen):
-        for kind in ("gaze", "pointing", "hand"):
-            ball = cues.get(kind)
-            if not isinstance(ball, str):
-                continue
-            run = next((r for r in reversed(runs) if r[0] == kind), None)
-            if run is not None and run[1] == ball and run[3] == k - 1:
-                run[3] = k
-            else:
-                runs.append([kind, ball, k, k])
-    return {"step": seen[0][1].get("step"), "t0": seen[0][0], "n": len(seen), "runs": runs}
-
-
-def replay(profile: TdTeacherProfile, actions: Sequence[Mapping[str, Any]], seed: int) -> list[list[float]]:
-    """The readings a teacher of ``profile`` gives to recorded ``actions`` (each with ``cues``, from
-    :func:`cue_segments`), in turn, the stick carried from one to the next; the robot is not run."""
-    teacher = TdTeacher(profile)
-    teacher.reset(seed)
-    out = []
-    for action in actions:
-        cues = action["cues"]
-        teacher.joystick_begin(cues["t0"])
-        readings = []
-        for k in range(cues["n"]):
-            seen: dict[str, Any] = {"step": cues["step"], "gaze": None, "pointing": None, "hand": None}
-            for kind, ball, first, last in cues["runs"]:
-                if first <= k <= last:
-                    seen[kind] = ball
-            readings.append(teacher.joystick(seen, cues["t0"] + k / RATE_HZ))
-        out.append(readings)
-    return out
-
-
-def _mean(values: Sequence[float | None]) -> float | None:
-    known = [v for v in values if v is not None]
-    return round(float(np.mean(known)), 3) if known else None
-
-
-def _onsets(actions: Sequence[Mapping[str, Any]], condition: str) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for kind in KINDS:
-        times = []
-        for a in actions:
-            if _kind(condition, a) != kind or a["point_s"] is None:
-                continue
-            first = next((k for k, v in enumerate(a["readings"]) if abs(v) >= 50.0), None)
-            if first is not None:
-                times.append(first / RATE_HZ - a["point_s"])
-        if times:
-            out[kind] = stats(times)
-    return out
-
-
-def _use(actions: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
-    right = np.array([v for a in actions if a["right"] for v in a["readings"]])
-    wrong = np.array([v for a in actions if not a["right"] for v in a["readings"]])
-
-    def share(values: np.ndarray, low: float, high: float) -> float | None:
-        return float(np.mean((values >= low) & (values <= high))) if values.size else None
-
-    return {
-        "right_0_25": share(right, 0.0, 25.0),
-        "right_75_100": share(right, 75.0, 100.0),
-        "wrong_-25_0": share(wrong, -25.0, 0.0),
-        "wrong_-100_-75": share(wrong, -100.0, -75.0),
-    }
-
-
-def _plot_fig5(path: Path, over_time: Mapping[str, Any], conditions: tuple[str, str]) -> None:
-    fig, axes = figure(13.0, 3.6, ncols=3)
-    panels = [(conditions[0], "mechanical"), (conditions[1], "certain"), (conditions[1], "uncertain")]
-    for ax, (condition, kind) in zip(axes, panels, strict=True):
-        entry = over_time.get(condition, {}).get(kind)
-        ax.set_title(f"{condition}: {kind}" if kind != "mechanical" else "mechanical")
-        ax.set_xlabel("time from the action's start (s)")
-        ax.set_ylim(-100, 100)
-        if entry is None:
-            continue
-        for verdict, colour in (("right", "tab:blue"), ("wrong", "tab:red")):
-            means = entry[verdict]["mean"]
-            xs = [k * BIN_S for k, m in enumerate(means) if m is not None]
-            ms = np.array([m for m in means if m is not None])
-            ss = np.array([s for s, m in zip(entry[verdict]["sd"], means, strict=True) if m is not None])
-            if xs:
-                ax.plot(xs, ms, color=colour, label=f"{verdict} (n = {entry[verdict]['actions']} actions)")
-                ax.fill_between(
-                    xs, np.clip(ms - ss, -100, 100), np.clip(ms + ss, -100, 100), color=colour, alpha=0.12
-                )
-        for key, style in (("hesitate_s", ":"), ("gaze_s", "-."), ("point_s", "--")):
-            if entry.get(key) is not None and (kind != "mechanical" or key == "point_s"):
-                label = f"{key.removesuffix('_s')} starts (mean)"
-                ax.axvline(entry[key], color="grey", linestyle=style, linewidth=0.8, label=label)
-        ax.axhline(0.0, color="black", linewidth=0.5)
-        ax.legend(loc="lower right", fontsize=7)
-    axes[0].set_ylabel("joystick feedback (-100 to 100)")
-    save_figure(
-        fig,
-        path,
-        f"Fig. 5. Shaded: ± 1 sd over the actions, clipped to the joystick's range; bins of {BIN_S:g} s",
-    )
-
-
-def _plot_accuracy(path: Path, by_epoch: Mapping[str, Any]) -> None:
-    fig, ax = figure(7.0, 4.0)
-    for condition, points in by_epoch.items():
-        xs = np.arange(1, len(points) + 1)
-        ms = np.array([p["mean"] for p in points])
-        ss = np.array([p["sd"] for p in points])
-        ax.plot(xs, ms, marker="o", label=condition)
-        ax.fill_between(xs, np.clip(ms - ss, 0, 1), np.clip(ms + ss, 0, 1), alpha=0.12)
-    n = next(iter(by_epoch.values()))[0]["n"] if by_epoch else 0
-    ax.set_xlabel("epoch (one pass of the task)")
-    ax.set_ylabel("greedy accuracy (share of the teacher's sequence)")
-    ax.set_ylim(-0.05, 1.05)
-    ax.set_title("Accuracy by epoch (the measure behind Table II's epochs to the highest accuracy)")
-    ax.legend(loc="lower right")
-    save_figure(
-        fig, path, f"n = {n} sessions (teachers x seeds) per condition; shaded: ± 1 sd, clipped to [0, 1]"
-    )
+#: The worked examples of the measures beside this module, run with its own by ``doctest.testmod``.
+__test__ = {f.__name__: f for f in (greedy_accuracy, epochs_to_highest, windows_of, cue_segments)}
