@@ -9,6 +9,15 @@ From the repository root::
 Each benchmark is a module of this folder with ``measure(quick: bool) -> dict[str, float | int]``;
 to add one, add a line to :data:`BENCHMARKS`. Benchmarks measure and report; they assert nothing
 about time. See ``benchmarks/README.md`` for what every figure means.
+
+A benchmark that needs an optional extra of pyproject.toml (``_lazy("monitor", extra="monitor")``)
+runs on the base install too: when a package of its extra is not installed, it is skipped, and
+the object's ``skipped`` mapping (always there, ``{}`` when nothing was) says so under the
+benchmark's name, as stderr does::
+
+    "skipped": {"video": "needs the [video] extra (imageio not installed): pip install -e '.[video]'"}
+
+Its figures are then missing from the object; every figure there is a finite number.
 """
 
 from __future__ import annotations
@@ -20,7 +29,9 @@ import json
 import math
 import os
 import platform
+import re
 import sys
+import tomllib
 from collections.abc import Callable
 from importlib import metadata
 from pathlib import Path
@@ -31,14 +42,20 @@ ROOT = HERE.parent
 Measure = Callable[[bool], dict[str, float | int]]
 
 
-def _lazy(module: str) -> Measure:
-    """The ``measure`` function of benchmark module ``module``, imported when first called."""
+class _Lazy:
+    """The ``measure`` function of benchmark module ``module``, imported when first called;
+    ``extra``: the optional extra (``[project.optional-dependencies]``) it needs, if any."""
 
-    def measure(quick: bool) -> dict[str, float | int]:
-        return importlib.import_module(module).measure(quick)
+    def __init__(self, module: str, extra: str | None = None):
+        self.module, self.extra = module, extra
 
-    measure.__qualname__ = f"{module}.measure"
-    return measure
+    def __call__(self, quick: bool) -> dict[str, float | int]:
+        figures: dict[str, float | int] = importlib.import_module(self.module).measure(quick)
+        return figures
+
+
+def _lazy(module: str, extra: str | None = None) -> Measure:
+    return _Lazy(module, extra)
 
 
 #: Benchmark name -> measure function, run in this order. One line per benchmark.
@@ -46,12 +63,37 @@ BENCHMARKS: dict[str, Measure] = {
     "tick_overhead": _lazy("tick_overhead"),
     "motion": _lazy("motion"),
     "episode": _lazy("episode"),
-    "monitor": _lazy("monitor"),
-    "video": _lazy("video"),
+    "monitor": _lazy("monitor", extra="monitor"),
+    "video": _lazy("video", extra="video"),
     "xml_reader": _lazy("xml_reader"),
     "experiment_round": _lazy("experiment_round"),
     "experiment_units": _lazy("experiment_units"),
+    "cli_startup": _lazy("cli_startup"),
 }
+
+
+def _installed(distribution: str) -> bool:
+    try:
+        metadata.version(distribution)
+    except metadata.PackageNotFoundError:
+        return False
+    return True
+
+
+def missing_extra(benchmark: str) -> str | None:
+    """Why ``benchmark`` cannot run here: ``needs the [EXTRA] extra (... not installed): pip install
+    -e '.[EXTRA]'``, or None when it can (it needs no extra, or its extra's packages are installed).
+    The extra's packages are read from pyproject.toml."""
+    extra = getattr(BENCHMARKS[benchmark], "extra", None)
+    if extra is None:
+        return None
+    with open(ROOT / "pyproject.toml", "rb") as file:
+        requirements = tomllib.load(file)["project"]["optional-dependencies"][extra]
+    names = [re.split(r"[^A-Za-z0-9._-]", requirement.strip(), maxsplit=1)[0] for requirement in requirements]
+    missing = [name for name in names if not _installed(name)]
+    if not missing:
+        return None
+    return f"needs the [{extra}] extra ({', '.join(missing)} not installed): pip install -e '.[{extra}]'"
 
 
 def _importable_orchestrator() -> None:
@@ -77,9 +119,17 @@ def _environment(quick: bool) -> dict[str, object]:
 
 
 def run(names: list[str], quick: bool) -> dict[str, object]:
-    """Run the benchmarks ``names`` and merge their figures after the environment fields."""
+    """Run the benchmarks ``names`` and merge their figures after the environment fields; one
+    whose extra is not installed is skipped, and ``skipped`` says why."""
     result = _environment(quick)
+    skipped: dict[str, str] = {}
+    result["skipped"] = skipped
     for name in names:
+        why = missing_extra(name)
+        if why is not None:
+            skipped[name] = why
+            print(f"benchmarks: {name} skipped: {why}", file=sys.stderr)
+            continue
         figures = BENCHMARKS[name](quick)
         for key, value in figures.items():
             if key in result:

@@ -390,3 +390,70 @@ def test_every_kind_of_bad_input_is_exit_2_and_other_errors_exit_1_without_trace
         assert code == expected, kind.__name__
         assert "bad value 7" in err and "Traceback" not in err, kind.__name__
         assert ("t.yaml:3:5: error: bad value 7" in err) == located, kind.__name__
+
+
+def _loaded_by(*argv: str) -> set[str]:
+    """The modules ``hrc ARGV`` loads, in a fresh process, beyond those ``import hrc.orchestrator``
+    loads (the tree core, which every command needs)."""
+    script = (
+        "import contextlib, io, sys\n"
+        "import hrc.orchestrator\n"
+        "before = set(sys.modules)\n"
+        "from hrc.orchestrator.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    try:\n"
+        f"        main({list(argv)!r})\n"
+        "    except SystemExit:\n"
+        "        pass\n"
+        "print('\\n'.join(sorted(set(sys.modules) - before)))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], cwd=REPO, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    return set(done.stdout.split())
+
+
+def _under(modules: set[str], *packages: str) -> list[str]:
+    return sorted(m for m in modules if any(m == p or m.startswith(p + ".") for p in packages))
+
+
+#: What no command loads before it runs, and a command that does not use them never.
+HEAVY = ("numpy", "py_trees", "mujoco", "mink", "pinocchio", "ruckig", "matplotlib", "tqdm", "starlette")
+HEAVY_HRC = (
+    "hrc.skills",
+    "hrc.scenes",
+    "hrc.policies",
+    "hrc.orchestrator.monitor",
+    "hrc.orchestrator.experiments",
+)
+
+
+def test_help_and_the_parser_load_no_command_and_nothing_heavy():
+    loaded = _loaded_by("--help")
+    assert _under(loaded, *HEAVY, *HEAVY_HRC) == []
+    parser_only = {
+        f"hrc.orchestrator.cli{m}" for m in ("", ".args", ".common", ".monitor_options", ".parser")
+    }
+    assert _under(loaded, "hrc") == sorted(parser_only)
+    # a command's help page writes the texts that need more (the shipped profiles) and no more
+    loaded = _loaded_by("run", "--help")
+    assert _under(loaded, *HEAVY, *HEAVY_HRC, "hrc.orchestrator.cli.run") == []
+
+
+def test_validate_loads_neither_the_other_commands_nor_the_monitor_nor_the_experiments():
+    loaded = _loaded_by("validate", "trees/assembly_demo.yaml", "trees/pick_and_handover.yaml")
+    others = [f"hrc.orchestrator.cli.{m}" for m in ("run", "replay", "experiment", "sweep", "progress")]
+    assert _under(loaded, "matplotlib", "tqdm", "starlette", "uvicorn", *HEAVY_HRC[3:], *others) == []
+
+
+def test_the_names_the_cli_had_as_one_module_read_and_patch_where_they_are_now(monkeypatch):
+    from hrc.orchestrator import cli
+    from hrc.orchestrator.cli import run as run_command
+    from hrc.orchestrator.runner import Runner
+
+    assert cli.Runner is Runner and cli._parse_set(["n=4"]) == {"n": 4}
+    monkeypatch.setattr(cli, "Runner", object)  # as tests patch what `hrc run` builds
+    assert run_command.Runner is object
+    monkeypatch.undo()
+    assert run_command.Runner is Runner

@@ -113,10 +113,10 @@ def test_without_a_name_the_participant_is_named_after_the_files_stem(tmp_path):
 
 
 def test_an_earlier_runs_figures_in_out_are_not_replaced_without_a_word(tmp_path, capsys, monkeypatch):
-    import hrc.orchestrator.experiments as experiments
+    import hrc.orchestrator.cli.experiment as command  # the command's own names, bound at its import
 
-    monkeypatch.setattr(experiments, "run_experiment", lambda *a, **k: {"seeds": [0]})
-    monkeypatch.setattr(experiments, "summary", lambda name, figures: [])
+    monkeypatch.setattr(command, "run_experiment", lambda *a, **k: {"seeds": [0]})
+    monkeypatch.setattr(command, "summary", lambda name, figures: [])
     out = tmp_path / "out"
     assert main(["experiment", "erao", "--quick", "--out", str(out)]) == 0
     assert "replaced" not in capsys.readouterr().err  # a new folder: nothing to say

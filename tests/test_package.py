@@ -42,7 +42,7 @@ def test_the_wheel_adds_exactly_one_top_level_import_name(wheel):
     # the data a run needs comes along: shipped trees, scenes, robots, participant profiles
     for needed in (
         "hrc/__init__.py",
-        "hrc/orchestrator/cli.py",
+        "hrc/orchestrator/cli/__init__.py",
         "hrc/trees/birdhouse_handover.yaml",
         "hrc/scenes/workcell_demo.xml",
         "hrc/scenes/robots/panda/panda.yaml",
@@ -51,6 +51,11 @@ def test_the_wheel_adds_exactly_one_top_level_import_name(wheel):
     ):
         assert needed in names
     assert not any(n.startswith("hrc/tests/") or n.startswith("hrc/benchmarks/") for n in names)
+    # every subpackage comes along (one left out of pyproject's `packages` would be missing)
+    for folder in FOLDERS:
+        for init in sorted((REPO / folder).rglob("__init__.py")):
+            module = "hrc/" + init.relative_to(REPO).as_posix()
+            assert module in names, f"{module} is not in the wheel: add its package to pyproject.toml"
 
 
 def test_the_public_api_is_where_a_user_expects_it():

@@ -25,8 +25,9 @@ from cli_run import hrc as hrc_cli
 from conftest import fake_site
 
 from hrc import files
-from hrc.orchestrator import cli, load_tree_text
+from hrc.orchestrator import load_tree_text
 from hrc.orchestrator.cli import main
+from hrc.orchestrator.cli import run as run_command
 from hrc.orchestrator.runner import Runner
 from hrc.orchestrator.world import MemoryWorld
 
@@ -383,7 +384,7 @@ def test_a_signal_before_the_command_has_started_stops_it_with_its_code(capsys):
 
 
 def test_the_launcher_catches_a_signal_while_the_cli_is_imported(tmp_path):
-    # the signal arrives during the import of hrc.orchestrator.cli (seconds, on a cold start)
+    # the signal arrives during the import of hrc.orchestrator.cli (a cold start loads the tree core)
     script = (
         "import builtins, os, signal, sys\n"
         "real = builtins.__import__\n"
@@ -409,14 +410,14 @@ def test_a_second_signal_after_the_run_has_stopped_keeps_the_first_ones_code(tmp
             os.kill(os.getpid(), signal.SIGTERM)  # the first: the run stops before its first episode
             return super().run(episodes, seed)
 
-    real_say = cli._say
+    real_say = run_command.say
 
     def say_then_signal(line: str) -> None:  # the summary line, after the run's own handling
         real_say(line)
         os.kill(os.getpid(), signal.SIGINT)
 
-    monkeypatch.setattr(cli, "Runner", SignalsTwice)
-    monkeypatch.setattr(cli, "_say", say_then_signal)
+    monkeypatch.setattr(run_command, "Runner", SignalsTwice)
+    monkeypatch.setattr(run_command, "say", say_then_signal)
     tree = tmp_path / "motion.yaml"
     tree.write_text(MOTION)
     assert main(["run", str(tree), "--report", str(tmp_path / "r.json")]) == 143
@@ -463,7 +464,7 @@ def test_hrc_run_with_a_log_on_a_full_disk_says_so_writes_the_report_and_exits_2
         def __init__(self, *args, log=None, **kwargs):
             super().__init__(*args, log=FullDisk(room=2), **kwargs)
 
-    monkeypatch.setattr(cli, "Runner", FullDiskRunner)
+    monkeypatch.setattr(run_command, "Runner", FullDiskRunner)
     tree = tmp_path / "motion.yaml"
     tree.write_text(MOTION)
     log, report = tmp_path / "events.jsonl", tmp_path / "r.json"
@@ -529,7 +530,8 @@ def test_a_log_whose_close_fails_is_a_log_error_too(tmp_path, monkeypatch, capsy
             raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
     # a buffered file flushes at close: a full disk may show only there
-    monkeypatch.setattr(cli, "open_stream", lambda *args, **kwargs: CloseFails())  # hrc.files opens the log
+    # the stream hrc.files would open for the log
+    monkeypatch.setattr(run_command, "open_stream", lambda *args, **kwargs: CloseFails())
     tree = tmp_path / "motion.yaml"
     tree.write_text(MOTION)
     code = main(["run", str(tree), "--log", str(tmp_path / "e.jsonl"), "--report", str(tmp_path / "r.json")])
@@ -550,7 +552,7 @@ def test_a_signal_while_the_report_is_written_lets_it_finish(tmp_path, monkeypat
             result.episodes[-1].record["probe"] = SignalWhenWritten()
             return result
 
-    monkeypatch.setattr(cli, "Runner", ReportSignals)
+    monkeypatch.setattr(run_command, "Runner", ReportSignals)
     tree = tmp_path / "motion.yaml"
     tree.write_text(MOTION)
     report = tmp_path / "r.json"
