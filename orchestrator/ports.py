@@ -66,9 +66,18 @@ class Port:
     ``names`` says what kind of scene name a literal is (``"part"``, ``"place"``, ``"frame"`` or
     ``"camera"``; of a list, its items; of a mapping, its keys): the validator checks it against
     the tree's scene. ``keywords`` are literals with a meaning of their own that are not scene
-    names (``move_to``'s ``home``, ``place``'s ``start``). ``names_as`` names the output port
-    whose key the literal ends up in (``set``'s ``value`` goes to its ``key``): the literal is
-    checked as whatever reads that key takes.
+    names (``move_to``'s ``home``, ``place``'s ``start``).
+
+    Two fields say how scene names flow through the blackboard, so that a literal that reaches a
+    scene-name port through a key is checked where it is written (:mod:`.scene_check`).
+    ``names_as`` names the key-naming port whose key holds what this port's value is: the value
+    is written to it (``set``'s and ``append``'s ``value`` to ``key``, ``for_each``'s ``items`` to
+    ``as``, ``loop``'s ``queue`` to ``value``), taken from it (``pop``'s ``key`` to ``value``; on a
+    port that names a key, its key holds the same) or compared with its items (``remove``'s and
+    ``contains``'s ``value``). A literal is checked as whatever reads that key takes, and a
+    ``{key}`` value's key holds the same. ``child_names``, on a port that names a key, says that
+    the key receives the name of one of the node's children (``choose``'s ``decision``): each
+    child's name is checked as whatever reads that key takes.
     """
 
     name: str
@@ -82,6 +91,7 @@ class Port:
     names: str | None = None
     keywords: tuple[str, ...] = ()
     names_as: str | None = None
+    child_names: bool = False
 
     @property
     def required(self) -> bool:

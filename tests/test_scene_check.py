@@ -8,7 +8,9 @@ import textwrap
 import pytest
 from conftest import errors_of
 
-from hrc.orchestrator import cli, load_tree, load_tree_text, run, scene_names
+from hrc.errors import TreeError
+from hrc.orchestrator import Node, Registry, Status, cli, load_tree, load_tree_text, run, scene_names
+from hrc.orchestrator.ports import REQUIRED, Input, Key, Port
 from hrc.orchestrator.treefile import shipped_trees
 from hrc.scenes.world import MujocoWorld
 
@@ -163,6 +165,161 @@ def test_literals_that_set_append_and_for_each_write_to_a_key_a_part_port_reads_
         "t.yaml:5:28: error: no part 'heatr' in scene 'box_assembly'\n  hint: did you mean 'heater'?",
         "t.yaml:8:23: error: no part 'rnig' in scene 'box_assembly'\n  hint: did you mean 'ring'?",
         "t.yaml:11:35: error: no part 'bse' in scene 'box_assembly'\n  hint: did you mean 'base'?",
+    ]
+
+
+# -- names that reach a scene-name port through the blackboard ------------------------------------
+def test_a_name_copied_from_key_to_key_is_checked_where_it_is_first_written():
+    text = box(
+        "sequence:\n"
+        "  - set: {key: chosen, value: heatr}\n"
+        '  - set: {key: p, value: "{chosen}"}\n'
+        '  - pick: {part: "{p}"}\n'
+    )
+    assert errors_of(text) == [
+        "t.yaml:5:33: error: no part 'heatr' in scene 'box_assembly'\n  hint: did you mean 'heater'?"
+    ]
+
+
+def test_a_list_that_for_each_goes_through_is_checked_item_by_item_where_set_and_append_write_it():
+    text = box(
+        "sequence:\n"
+        "  - set: {key: todo, value: [ring, tary]}\n"
+        "  - append: {key: todo, value: bse}\n"
+        '  - for_each: {items: "{todo}", as: p, child: {pick: {part: "{p}"}}}\n'
+    )
+    assert errors_of(text) == [
+        "t.yaml:5:38: error: no part 'tary' in scene 'box_assembly'\n  hint: did you mean 'tray'?",
+        "t.yaml:6:34: error: no part 'bse' in scene 'box_assembly'\n  hint: did you mean 'base'?",
+    ]
+
+
+def test_the_starting_value_of_a_queue_a_loop_pops_into_a_part_key_is_checked():
+    text = box('loop: {queue: "{todo}", value: p, child: {pick: {part: "{p}"}}}\n', "todo: [heater, rnig]\n")
+    assert errors_of(text) == [
+        "t.yaml:4:18: error: no part 'rnig' in scene 'box_assembly'\n  hint: did you mean 'ring'?"
+    ]
+
+
+def test_what_append_contains_and_remove_give_a_list_that_pop_takes_parts_from_is_checked():
+    text = box(
+        "sequence:\n"
+        "  - append: {key: todo, value: tary}\n"
+        "  - contains: {key: todo, value: rign}\n"
+        "  - remove: {key: todo, value: heatr}\n"
+        "  - pop: {key: todo, value: p}\n"
+        '  - pick: {part: "{p}"}\n'
+    )
+    assert errors_of(text) == [
+        "t.yaml:5:34: error: no part 'tary' in scene 'box_assembly'\n  hint: did you mean 'tray'?",
+        "t.yaml:6:36: error: no part 'rign' in scene 'box_assembly'\n  hint: did you mean 'ring'?",
+        "t.yaml:7:34: error: no part 'heatr' in scene 'box_assembly'\n  hint: did you mean 'heater'?",
+    ]
+
+
+def test_a_name_a_subtree_writes_to_an_out_port_is_checked_inside_the_subtree():
+    subtrees = (
+        "choose_part:\n  ports: {result: {direction: out}}\n  root: {set: {key: result, value: heatr}}\n"
+    )
+    root = 'sequence:\n  - choose_part: {result: wanted}\n  - pick: {part: "{wanted}"}\n'
+    assert errors_of(box(root, subtrees=subtrees)) == [
+        "t.yaml:6:38: error: no part 'heatr' in scene 'box_assembly'\n  hint: did you mean 'heater'?"
+    ]
+
+
+def test_a_name_the_parent_writes_to_a_key_it_gives_a_subtree_in_port_is_checked():
+    subtrees = 'fetch:\n  ports: {part: {}}\n  root: {pick: {part: "{part}"}}\n'
+    root = (
+        "sequence:\n"
+        "  - set: {key: p, value: [tary]}\n"
+        '  - for_each: {items: "{p}", as: q, child: {fetch: {part: "{q}"}}}\n'
+    )
+    assert errors_of(box(root, subtrees=subtrees)) == [
+        "t.yaml:9:29: error: no part 'tary' in scene 'box_assembly'\n  hint: did you mean 'tray'?"
+    ]
+
+
+def test_the_branch_names_of_a_choose_whose_decision_reaches_a_part_port_are_checked():
+    text = (
+        "version: 1\nscene: box_assembly\npolicies:\n  which: {kind: uniform}\nroot:\n  sequence:\n"
+        "    - choose:\n"
+        "        policy: which\n"
+        "        decision: p\n"
+        "        children:\n"
+        "          - always_success: {name: heater}\n"
+        "          - sequence: {name: tary, children: [always_success]}\n"
+        '    - pick: {part: "{p}"}\n'
+    )
+    assert errors_of(text) == [
+        "t.yaml:12:13: error: no part 'tary' in scene 'box_assembly'\n  hint: did you mean 'tray'?"
+    ]
+    load_tree_text(text.replace("tary", "tray"))
+    load_tree_text(text.replace('"{p}"', "ring"))  # a decision no scene-name port reads: any names
+
+
+def test_a_port_of_a_plugin_declares_its_flow_and_is_followed_like_the_builtins():
+    class Shuffle(Node):
+        """Write the items of a list to ``out`` in some order."""
+
+        type_name = "shuffle"
+        ports = (Input("items", list, names_as="out"), Port("out", Key, REQUIRED, "", "out"))
+
+        def update(self) -> Status:
+            return Status.SUCCESS
+
+    registry = Registry.default().copy()
+    registry.register(Shuffle, "test")
+    text = box('sequence:\n  - shuffle: {items: [base, rnig], out: todo}\n  - deviate: {parts: "{todo}"}\n')
+    with pytest.raises(TreeError) as info:
+        load_tree_text(text, file="t.yaml", registry=registry)
+    assert [str(d) for d in info.value.diagnostics] == [
+        "t.yaml:5:31: error: no part 'rnig' in scene 'box_assembly'\n  hint: did you mean 'ring'?"
+    ]
+
+
+def test_keys_that_hold_names_of_two_kinds_keywords_and_references_are_no_errors():
+    text = box(
+        "sequence:\n"
+        "  - set: {key: x, value: heater}\n"  # x holds a part, then a place
+        '  - pick: {part: "{x}"}\n'
+        "  - set: {key: x, value: place_box}\n"
+        '  - place: {part: heater, place: "{x}"}\n'
+        "  - set: {key: back, value: start}\n"  # place's keyword
+        '  - set: {key: there, value: "{back}"}\n'
+        '  - place: {part: heater, place: "{there}"}\n'
+        "  - set: {key: t, value: [home, handover_region]}\n"  # move_to's keyword, a frame
+        '  - for_each: {items: "{t}", as: target, child: {move_to: {target: "{target}"}}}\n'
+        '  - set: {key: todo, value: ["{given}", ring]}\n'  # a reference is not a name
+        '  - loop: {queue: "{todo}", value: p, child: {pick: {part: "{p}"}}}\n'
+        "  - length: {key: todo, count: n}\n"
+        "  - set: {key: n, value: 3}\n"
+    )
+    tree = load_tree_text(text, blackboard_keys=["given"])
+    assert tree.scene == "box_assembly"
+    (error,) = errors_of(text.replace("value: place_box", "value: plce_box"), base_dir=".")
+    assert error.startswith("t.yaml:7:28: error: no part or place 'plce_box' in scene 'box_assembly'")
+
+
+def test_a_list_literal_that_reaches_pick_is_checked_in_a_btcpp_xml_tree_too(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "t.xml").write_text(
+        '<root BTCPP_format="4" main_tree_to_execute="t">\n'
+        '  <BehaviorTree ID="t">\n'
+        "    <Sequence>\n"
+        '      <set key="{todo}" value="json:[&quot;ring&quot;,&quot;tary&quot;]" />\n'
+        '      <append key="{todo}" value="bse" />\n'
+        '      <pop key="{todo}" value="{p}" />\n'
+        '      <pick part="{p}" />\n'
+        "    </Sequence>\n"
+        "  </BehaviorTree>\n"
+        '  <hrc version="1">{scene: box_assembly}</hrc>\n'
+        "</root>\n"
+    )
+    with pytest.raises(TreeError) as info:
+        load_tree("t.xml")
+    assert [str(d) for d in info.value.diagnostics] == [
+        "t.xml:4:32: error: no part 'tary' in scene 'box_assembly'\n  hint: did you mean 'tray'?",
+        "t.xml:5:35: error: no part 'bse' in scene 'box_assembly'\n  hint: did you mean 'base'?",
     ]
 
 

@@ -31,7 +31,7 @@ from py_trees.common import Status
 from hrc.errors import Location
 
 from ..node import Context, Node, PortError
-from ..ports import Input, KeyMap, Output
+from ..ports import Input, Key, KeyMap, Port
 from ..registry import BuildArgs, NodeType
 from ..section import Reporter
 from ..spec import NodeSpec, TreeSpec
@@ -131,7 +131,14 @@ CHOOSE = NodeType(
         Input(
             "observe", KeyMap, {}, "the observation: names mapped to the blackboard keys they are read from"
         ),
-        Output("decision", "the key that receives the name of the chosen branch"),
+        Port(
+            "decision",
+            Key,
+            None,
+            "the key that receives the name of the chosen branch",
+            "out",
+            child_names=True,
+        ),
     ),
     "Let a policy choose which child branch runs (the options are the children's names).",
     _choose,

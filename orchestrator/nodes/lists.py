@@ -77,7 +77,7 @@ class Pop(_ListNode):
 
     type_name = "pop"
     ports = (
-        Port("key", Key, REQUIRED, "the key of the list", "out"),
+        Port("key", Key, REQUIRED, "the key of the list", "out", names_as="value"),
         Output("value", "the key that receives the item taken"),
     )
 
