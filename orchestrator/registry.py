@@ -23,7 +23,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
-from importlib import metadata
+from importlib import import_module, metadata
 from typing import TYPE_CHECKING, Any
 
 from hrc.errors import RegistryError
@@ -41,6 +41,8 @@ if TYPE_CHECKING:
 ENTRY_POINT_GROUP = "hrc_orchestrator.nodes"
 SECTIONS_ENTRY_POINT_GROUP = "hrc_orchestrator.sections"
 _log = logging.getLogger(__name__)  # plug-ins that cannot be loaded are warned of here
+#: The module whose import registers the built-in node types (see :meth:`Registry.default`).
+BUILTIN_NODES = f"{__package__}.nodes"
 KINDS = ("leaf", "decorator", "composite")
 
 
@@ -235,9 +237,13 @@ class Registry:
         """The built-in node types plus every installed plug-in (loaded once per process).
 
         The built-ins register themselves into :data:`BUILTINS` when their modules are imported,
-        which importing :mod:`hrc.orchestrator` does (its package imports :mod:`.nodes`).
+        which the first call does (:data:`BUILTIN_NODES`).
         """
         if cls._default is None:
+            # The built-in nodes' modules (py_trees, numpy) are loaded here, by name, rather than
+            # when the package is imported, so that `hrc --help` starts at once; they import this
+            # module (and register into BUILTINS), never the other way round.
+            import_module(BUILTIN_NODES)
             registry = BUILTINS.copy()
             registry.load_entry_points()
             registry.load_section_entry_points()

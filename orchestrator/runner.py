@@ -52,11 +52,10 @@ from .results import (
 )
 from .section import RunSetup, Session
 from .spec import TreeSpec
-from .stopping import SIGNALS, STOP, Stopped
+from .stopping import DEFAULT_TIME_LIMIT_S, SIGNALS, STOP, Stopped
 from .tree_node import TreeNode
 from .world import MemoryWorld, ReportingWorld, World, open_world
 
-DEFAULT_TIME_LIMIT_S = 600.0
 _RUNNING, _SUCCESS, _FAILURE, _INVALID = Status.RUNNING, Status.SUCCESS, Status.FAILURE, Status.INVALID
 S = TypeVar("S", bound=Session)
 #: A status's name in a status event: what it was, and what it became (INVALID there: halted).

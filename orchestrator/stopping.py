@@ -27,6 +27,11 @@ from contextlib import contextmanager
 from types import FrameType
 from typing import Any
 
+#: The longest a run's episode goes on, in simulated seconds, unless the caller says otherwise
+#: (the ``time_limit`` stop; here, not in the runner, so that ``hrc run --help`` can say it
+#: without loading the tree core).
+DEFAULT_TIME_LIMIT_S = 600.0
+
 #: The signals a run stops on: name of the stop, exit code (128 + the signal's number).
 SIGNALS: dict[int, tuple[str, int]] = {
     signal.SIGINT: ("interrupted", 130),

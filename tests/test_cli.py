@@ -397,7 +397,6 @@ def _loaded_by(*argv: str) -> set[str]:
     loads (the tree core, which every command needs)."""
     script = (
         "import contextlib, io, sys\n"
-        "import hrc.orchestrator\n"
         "before = set(sys.modules)\n"
         "from hrc.orchestrator.cli import main\n"
         "with contextlib.redirect_stdout(io.StringIO()):\n"
@@ -435,7 +434,9 @@ def test_help_and_the_parser_load_no_command_and_nothing_heavy():
     parser_only = {
         f"hrc.orchestrator.cli{m}" for m in ("", ".args", ".common", ".monitor_options", ".parser")
     }
-    assert _under(loaded, "hrc") == sorted(parser_only)
+    # the packages (light: their names load on first use), what stops a run, the World protocol
+    light = {"hrc", "hrc.errors", "hrc.orchestrator", "hrc.orchestrator.stopping", "hrc.orchestrator.world"}
+    assert _under(loaded, "hrc") == sorted(parser_only | light)
     # a command's help page writes the texts that need more (the shipped profiles) and no more
     loaded = _loaded_by("run", "--help")
     assert _under(loaded, *HEAVY, *HEAVY_HRC, "hrc.orchestrator.cli.run") == []

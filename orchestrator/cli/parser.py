@@ -64,7 +64,7 @@ def _profiles() -> str:
 
 
 def _default_time_limit() -> float:
-    from ..runner import DEFAULT_TIME_LIMIT_S
+    from ..stopping import DEFAULT_TIME_LIMIT_S
 
     return DEFAULT_TIME_LIMIT_S
 
