@@ -181,6 +181,21 @@ def test_a_name_copied_from_key_to_key_is_checked_where_it_is_first_written():
     ]
 
 
+def test_a_name_a_condition_compares_with_a_key_of_parts_is_checked():
+    # check, wait_for and guard share their ports: value is compared with what key holds
+    text = box(
+        "sequence:\n"
+        "  - set: {key: p, value: ring}\n"
+        '  - check: {key: p, op: "==", value: rnig}\n'
+        '  - check: {key: p, op: "in", value: [ring, tary]}\n'
+        '  - pick: {part: "{p}"}\n'
+    )
+    assert errors_of(text) == [
+        "t.yaml:6:40: error: no part 'rnig' in scene 'box_assembly'\n  hint: did you mean 'ring'?",
+        "t.yaml:7:47: error: no part 'tary' in scene 'box_assembly'\n  hint: did you mean 'tray'?",
+    ]
+
+
 def test_a_list_that_for_each_goes_through_is_checked_item_by_item_where_set_and_append_write_it():
     text = box(
         "sequence:\n"

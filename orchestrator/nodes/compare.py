@@ -39,7 +39,8 @@ def condition_ports(default_op: str) -> tuple[Port, ...]:
     return (
         Input("key", Key, doc="the blackboard key to look at"),
         Input("op", str, default_op, "comparison: " + ", ".join(OPS), choices=tuple(OPS), static=True),
-        Input("value", object, None, "the value to compare with (a literal or a {key})"),
+        # names_as: a scene name compared with a key that holds scene names is checked as one
+        Input("value", object, None, "the value to compare with (a literal or a {key})", names_as="key"),
     )
 
 
