@@ -23,7 +23,7 @@ value flows into it, to a fixpoint:
   ``value`` (compared with ``key``'s items). Its ``{L}`` makes key ``L`` hold the same; its
   literal is checked (of a list, each item at its own place; of a mapping, each key);
 - a port with ``child_names`` receives the name of one of the node's children (``choose``'s
-  ``decision``): each child's name is checked, at the child;
+  ``decision``): each child's name is checked, at its ``name:``;
 - a subtree port: an in-port that holds names inside makes the instance's ``{L}`` hold them
   (and its literal, and the port's default, are checked); an out-port remapped to a parent key
   that holds names makes the port hold them inside the subtree;
@@ -180,7 +180,7 @@ class SceneCheck:
                 key = self.key_of(node, port.name)
                 if key is not None:
                     for child in node.children:
-                        self.literals.append(((scope, key), child.label, child.loc))
+                        self.literals.append(((scope, key), child.label, child.name_loc or child.loc))
             if port.names_as is not None:
                 into = self.key_of(node, port.names_as)
                 if into is None:

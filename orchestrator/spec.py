@@ -25,6 +25,7 @@ class NodeSpec:
     type: str
     loc: Location
     name: str | None = None
+    name_loc: Location | None = None  # where the file gives ``name:`` (None: it gives none)
     params: dict[str, Any] = field(default_factory=dict)
     param_locs: dict[str, Location] = field(default_factory=dict)
     param_key_locs: dict[str, Location] = field(default_factory=dict)

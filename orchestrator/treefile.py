@@ -389,7 +389,7 @@ class _Reader:
                         vloc, f"a node name is non-empty text without '/' or '#', got {shown(repr(item))}"
                     )
                 else:
-                    spec.name = item
+                    spec.name, spec.name_loc = item, vloc
             elif key == "children":
                 spec.children_form = "children"
                 if not isinstance(item, YSeq):

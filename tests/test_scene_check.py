@@ -266,7 +266,8 @@ def test_the_branch_names_of_a_choose_whose_decision_reaches_a_part_port_are_che
         '    - pick: {part: "{p}"}\n'
     )
     assert errors_of(text) == [
-        "t.yaml:12:13: error: no part 'tary' in scene 'box_assembly'\n  hint: did you mean 'tray'?"
+        # at the branch's name: itself
+        "t.yaml:12:30: error: no part 'tary' in scene 'box_assembly'\n  hint: did you mean 'tray'?"
     ]
     load_tree_text(text.replace("tary", "tray"))
     load_tree_text(text.replace('"{p}"', "ring"))  # a decision no scene-name port reads: any names
