@@ -171,7 +171,9 @@ class WorldError(SceneError):
 
 
 class PolicyError(InputError):
-    """A policy could not be made or used: unknown kind, bad parameter, bad option."""
+    """A policy could not be made or used: unknown kind, bad parameter, bad option, a saved state
+    it cannot load, or (raised by the learner while the tree runs) data it refuses, such as a
+    reward out of its range: the episode fails at the node that asked it and the run exits 2."""
 
 
 class PolicyStateError(PolicyError):
@@ -297,3 +299,7 @@ class FailureReason(StrEnum):
     GAVE_UP = "gave_up"
     #: ``recover``: the step failed for a reason that is not a deviation it handles.
     UNHANDLED = "unhandled"
+    #: ``choose``, ``reward``, ``recover``, ``demonstrations``, ``demonstrate``, ``pretrain``: the
+    #: policy the node asked raised (a ``PolicyError``: bad data for that learner, the run exits 2;
+    #: any other exception: a bug of the learner, exit 1); the message names the policy and its kind.
+    POLICY_ERROR = "policy_error"

@@ -157,6 +157,10 @@ class RunResult:
     #: disk...): the folder keeps the last set saved whole, and the run stopped at the end of
     #: that episode; None when every save was written.
     save_error: str | None = None
+    #: Why the run stopped on bad data for a learner: the PolicyError a policy raised in a tick
+    #: (the node that asked it, the policy and its kind, the message), then the run stopped at the
+    #: end of that episode; None when no policy refused its data.
+    policy_error: str | None = None
 
     def __post_init__(self) -> None:
         if self.interrupted and self.stopped_by is None:
@@ -170,11 +174,12 @@ class RunResult:
 
     @property
     def exit_code(self) -> int:
-        """0 when every episode succeeded, 1 when any failed; 130, 143 or 129 when stopped by
-        SIGINT, SIGTERM or SIGHUP; 2 when the event log or a save could not be written."""
+        """0 when every episode succeeded, 1 when any failed (a learner's bug included); 130, 143
+        or 129 when stopped by SIGINT, SIGTERM or SIGHUP; 2 when the event log or a save could not
+        be written, or a policy refused its data (a ``PolicyError`` in a tick: bad input)."""
         if self.stopped_by is not None:
             return _EXIT_OF_STOP[self.stopped_by]
-        if self.log_error is not None or self.save_error is not None:
+        if self.log_error is not None or self.save_error is not None or self.policy_error is not None:
             return 2
         return 0 if self.ok else 1
 
@@ -200,6 +205,7 @@ class RunResult:
                 **({"stopped_by": self.stopped_by} if self.stopped_by else {}),
                 **({"log_error": self.log_error} if self.log_error else {}),
                 **({"save_error": self.save_error} if self.save_error else {}),
+                **({"policy_error": self.policy_error} if self.policy_error else {}),
                 # the outputs a failure left incomplete ("log": cut at its last whole line;
                 # "profile": the last set saved whole); the report itself is complete if read
                 "incomplete_outputs": [

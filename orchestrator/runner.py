@@ -4,8 +4,9 @@ The runner builds the tree afresh for every episode, ticks it once per control p
 the world advance between ticks, until the root finishes or the simulated-time limit is reached.
 On that limit, on Ctrl-C (or SIGTERM, SIGHUP: :mod:`hrc.orchestrator.stopping`) or on an error in
 a node, it halts the tree so that every running node's ``terminate`` runs; a stop ends the run
-after that episode is closed, and a failed event-log write ends it after the episode has
-finished by itself. A run is deterministic for a seed: the same events and the same report
+after that episode is closed, a failed event-log write ends it after the episode has
+finished by itself, and so does a learner that refused its data (a ``PolicyError`` raised in a
+tick: bad input, exit 2). A run is deterministic for a seed: the same events and the same report
 (but for the wall-clock fields ``wall_time_s`` and ``rtf``). Every episode starts from the
 file's ``blackboard:`` values. The tree's sections take part through their sessions
 (:class:`~hrc.orchestrator.section.Session`): ``carry:`` keys start where the episode before
@@ -34,7 +35,7 @@ from typing import IO, Any, TypeVar
 
 from py_trees.common import Status
 
-from hrc.errors import FileError
+from hrc.errors import FailureReason, FileError, PolicyError
 from hrc.files import close_stream, cut_to_last_line, open_stream
 
 from .build import build_tree, episode_seed, new_context
@@ -309,6 +310,8 @@ class Runner:
         self.time_limit_s = float(time_limit_s)
         self.log = EventLog(log) if log is not None else None
         self.save_error: str | None = None  # the first save an episode's end could not write
+        #: The first PolicyError raised in a tick (a learner refused its data), or None.
+        self.policy_error: str | None = None
         self.blackboard = blackboard or {}
         self.on_episode = on_episode
         self.on_event = on_event
@@ -335,6 +338,7 @@ class Runner:
     def _run(self, episodes: int, seed: int) -> RunResult:
         results: list[EpisodeResult] = []
         stopped_by: str | None = None
+        self.policy_error = None
         for session in self.sessions:
             session.start_run(seed)
         try:
@@ -352,6 +356,8 @@ class Runner:
                     break  # the episode has finished by itself; the next one would go unlogged
                 if self.save_error is not None:
                     break  # the next episode's learning could not be kept
+                if self.policy_error is not None:
+                    break  # bad data for a learner (an input error): nothing more runs
         finally:
             self.world.close()
         world = self.world.describe()
@@ -369,6 +375,7 @@ class Runner:
             stopped_by=stopped_by,
             log_error=log_error,
             save_error=self.save_error,
+            policy_error=self.policy_error,
         )
 
     def run_episode(self, index: int, seed: int) -> EpisodeResult:
@@ -382,6 +389,7 @@ class Runner:
             session.start_episode(context, eseed)
         episode: _Episode | None = None
         stop_reason, error = "finished", None
+        refused = False  # a PolicyError escaped a node: a learner refused its data
         try:
             root = build_tree(self.tree, context, self.registry)
             episode = _Episode(root, context, self.log, self.on_event)
@@ -419,6 +427,7 @@ class Runner:
             where = episode.node_that_raised(exc) if episode is not None else None
             stop_reason = "error"
             error = f"{type(exc).__name__}: {exc}" + (f" (in node {where})" if where else "")
+            refused = isinstance(exc, PolicyError)
         if episode is not None and stop_reason != "finished":
             try:
                 episode.halt()
@@ -450,6 +459,9 @@ class Runner:
             blackboard=context.blackboard.snapshot(),
             record=context.record,
         )
+        if refused and self.policy_error is None:  # said by the node that asked the policy, if one did
+            named = result.failure_reason == FailureReason.POLICY_ERROR and result.failed_node is not None
+            self.policy_error = f"{result.failed_node}: {result.failure_message}" if named else error
         if episode is not None:
             end: dict[str, Any] = {"event": "episode_end", "status": status, "stop_reason": stop_reason}
             if error:

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from conftest import errors_of
 
-from hrc.errors import FileError
+from hrc.errors import FileError, PolicyError
 from hrc.orchestrator import Registry, load_tree_text, run
 from hrc.orchestrator.runner import Runner
 from hrc.policies.baselines import Fixed
@@ -170,3 +170,201 @@ def test_hrc_list_shows_policy_kinds(capsys):
     kinds = {k["kind"]: k for k in json.loads(capsys.readouterr().out)["policy_kinds"]}
     assert {"fixed", "uniform"} <= set(kinds)
     assert kinds["fixed"]["params"][0]["name"] == "option"
+
+
+# -- a learner that raises (docs/policies.md, "When a learner raises") ----------------------------
+
+REFUSING = """\
+version: 1
+name: refuse
+policies:
+  p: {kind: no_negatives, option: a}
+root:
+  sequence:
+    - choose: {policy: p, children: [always_success: {name: a}, always_success: {name: b}]}
+    - reward: {policies: [p], value: -1}
+"""
+
+
+class NoNegatives(Fixed):
+    """Refuses a negative reward: bad data for this learner, a PolicyError."""
+
+    kind = "no_negatives"
+
+    def learn(self, decision, reward, next_observation=None):
+        if reward < 0:
+            raise PolicyError(f"reward must be >= 0, got {reward}")
+        return {}
+
+
+class Buggy(Fixed):
+    """A learner with a bug in act."""
+
+    kind = "buggy"
+
+    def act(self, observation, options):
+        raise ValueError("a bug in act")
+
+
+class Interrupted(Fixed):
+    """Ctrl-C while it learns."""
+
+    kind = "interrupted"
+
+    def learn(self, decision, reward, next_observation=None):
+        raise KeyboardInterrupt
+
+
+@pytest.fixture
+def with_raising_learners(monkeypatch):
+    import hrc.policies.registry as registry
+
+    kinds = {
+        **registry.policy_kinds(),
+        "no_negatives": NoNegatives,
+        "buggy": Buggy,
+        "interrupted": Interrupted,
+    }
+    monkeypatch.setattr(registry, "_cache", kinds)
+
+
+def test_a_policy_error_in_learn_fails_the_episode_at_the_reward_node_and_stops_the_run_with_2(
+    with_raising_learners,
+):
+    log = io.StringIO()
+    result = run(load_tree_text(REFUSING), episodes=3, log=log)
+    (episode,) = result.episodes  # the run stopped after that episode
+    assert (episode.status, episode.stop_reason) == ("FAILURE", "error")
+    assert episode.error == "PolicyError: reward must be >= 0, got -1.0 (in node /sequence/reward)"
+    message = "policy 'p' (no_negatives) refused the reward -1.0: reward must be >= 0, got -1.0"
+    assert (episode.failed_node, episode.failure_reason, episode.failure_message) == (
+        "/sequence/reward",
+        "policy_error",
+        message,
+    )
+    assert episode.outcomes["reward"]["reasons"] == {"policy_error": 1}
+    assert result.exit_code == 2 and result.policy_error == f"/sequence/reward: {message}"
+    report = result.report()
+    assert report["summary"]["policy_error"] == result.policy_error
+    assert report["episodes"][0]["failure"] == {
+        "node": "/sequence/reward",
+        "reason": "policy_error",
+        "message": message,
+    }
+    events = [json.loads(line) for line in log.getvalue().splitlines()]
+    failed = [e for e in events if e["event"] == "status" and e["to"] == "FAILURE"]
+    assert [(e["path"], e["reason"]) for e in failed] == [("/sequence/reward", "policy_error")]
+    assert events[-1]["event"] == "episode_end" and events[-1]["error"] == episode.error
+
+
+def test_hrc_run_exits_2_on_a_policy_error_names_the_node_and_writes_the_report(
+    with_raising_learners, tmp_path, capsys
+):
+    from hrc.orchestrator.cli import main
+
+    tree, report = tmp_path / "t.yaml", tmp_path / "r.json"
+    tree.write_text(REFUSING)
+    code = main(["run", str(tree), "--episodes", "3", "--report", str(report)])
+    out, err = capsys.readouterr()
+    assert code == 2, err
+    assert "error: PolicyError: reward must be >= 0, got -1.0 (in node /sequence/reward)" in out
+    assert (
+        "hrc: error: /sequence/reward: policy 'p' (no_negatives) refused the reward -1.0: reward must be"
+        " >= 0, got -1.0; the run stopped at the end of that episode (1 ran);"
+        f" the report {report} is complete"
+    ) in err
+    data = json.loads(report.read_text())
+    assert len(data["episodes"]) == 1 and data["episodes"][0]["failure"]["reason"] == "policy_error"
+    assert "Traceback" not in err
+
+
+def test_another_exception_from_a_learner_is_its_bug_every_episode_runs_and_the_exit_is_1(
+    with_raising_learners, tmp_path, capsys
+):
+    from hrc.orchestrator.cli import main
+
+    text = REFUSING.replace("{kind: no_negatives, option: a}", "{kind: buggy, option: a}")
+    result = run(load_tree_text(text), episodes=3)
+    assert len(result.episodes) == 3 and result.exit_code == 1 and result.policy_error is None
+    episode = result.episodes[0]
+    assert episode.error == "ValueError: a bug in act (in node /sequence/choose)"
+    assert (episode.failed_node, episode.failure_reason) == ("/sequence/choose", "policy_error")
+    assert (
+        episode.failure_message
+        == "policy 'p' (buggy) raised ValueError on the observation {} (options a, b): a bug in act"
+    )
+    tree = tmp_path / "t.yaml"
+    tree.write_text(text)
+    assert main(["run", str(tree), "--episodes", "2"]) == 1
+    assert "hrc: error" not in capsys.readouterr().err
+
+
+def test_ctrl_c_while_a_policy_learns_is_a_stop_not_a_policy_error(with_raising_learners):
+    text = REFUSING.replace("{kind: no_negatives, option: a}", "{kind: interrupted, option: a}")
+    result = run(load_tree_text(text), episodes=3)
+    (episode,) = result.episodes
+    assert episode.stop_reason == "interrupted" and episode.failure_reason is None
+    assert result.exit_code == 130 and result.policy_error is None
+
+
+TEACHING = """\
+version: 1
+name: teach
+policies:
+  p: {kind: state_machine}
+root:
+  sequence:
+    - demonstrate: {policy: p, sequence: [a, z]}
+    - pretrain: {policy: p, steps: 3}
+    - choose: {policy: p, observe: {}, children: [always_success: {name: a}, always_success: {name: b}]}
+"""
+
+
+def test_demonstrate_and_pretrain_fail_at_their_node_naming_the_policy(monkeypatch):
+    from hrc.policies.state_machine import StateMachine
+
+    result = run(load_tree_text(TEACHING), episodes=2)  # z is not an option: bad data, exit 2
+    (episode,) = result.episodes
+    assert (episode.failed_node, episode.failure_reason) == ("/sequence/demonstrate", "policy_error")
+    assert episode.failure_message == (
+        "policy 'p' (state_machine) refused the demonstration 'az': "
+        "parts ['z'] of the demonstration are not options (a, b)"
+    )
+    assert result.exit_code == 2
+
+    def broken(self, steps):
+        raise ZeroDivisionError("division by zero")
+
+    monkeypatch.setattr(StateMachine, "pretrain", broken)
+    result = run(load_tree_text(TEACHING.replace("[a, z]", "[b, a]")), episodes=2)
+    assert len(result.episodes) == 2 and result.exit_code == 1
+    episode = result.episodes[0]
+    assert (episode.failed_node, episode.failure_message) == (
+        "/sequence/pretrain",
+        "policy 'p' (state_machine) raised ZeroDivisionError on the pre-training of 3 steps: "
+        "division by zero",
+    )
+
+
+def test_recover_fails_at_its_node_when_its_policy_refuses_the_reward(monkeypatch):
+    from test_recover import REG as RECOVER_REG
+    from test_recover import TREE as RECOVER_TREE
+    from test_recover import TableWorld, Teacher
+
+    from hrc.orchestrator.hri.participant import PARTICIPANT
+    from hrc.policies.eirl import DeviationQ
+
+    def refuse(self, decision, reward, next_observation=None):
+        raise PolicyError(f"no reward of {reward} here")
+
+    monkeypatch.setattr(DeviationQ, "learn", refuse)
+    tree = load_tree_text(RECOVER_TREE, registry=RECOVER_REG)
+    teacher = Teacher(["retry"], [True])
+    world = TableWorld({"heater": ["grasp_missed"]})
+    result = Runner(tree, world=world, registry=RECOVER_REG, provide={PARTICIPANT: teacher}).run(3, seed=0)
+    (episode,) = result.episodes
+    assert (episode.failed_node, episode.failure_reason) == ("/sequence/recover", "policy_error")
+    assert (
+        episode.failure_message == "policy 'deviations' (eirl) refused the reward 2.0: no reward of 2.0 here"
+    )
+    assert result.exit_code == 2

@@ -8,6 +8,7 @@ import pytest
 
 from hrc.errors import FailureReason, TreeError
 from hrc.orchestrator import load_tree, load_tree_text, run
+from hrc.orchestrator.export import to_btcpp
 from hrc.orchestrator.hri.participant import PARTICIPANT, open_participant
 from hrc.orchestrator.hri.scripted_participant import ScriptedParticipant
 from hrc.orchestrator.runner import Runner
@@ -215,3 +216,23 @@ def test_the_shipped_loop_tree_hands_every_part_to_the_picky_person_refusals_inc
     assert episode.outcomes["handover"]["reasons"] == {"rejected": 2}
     assert episode.blackboard["refused"] == ["base", "front_panel"] and episode.blackboard["parts_left"] == []
     assert result.world["participant"] == "picky"
+
+
+def test_a_btcpp_xml_tree_finds_its_participant_file_beside_it_too(tmp_path, monkeypatch):
+    (tmp_path / "people").mkdir()
+    (tmp_path / "people" / "asker.yaml").write_text("model: scripted\nasks_for: [block_green]\n")
+    yaml_tree = tmp_path / "tree.yaml"
+    yaml_tree.write_text(
+        "version: 1\nname: t\nparticipant: people/asker.yaml\n"
+        "root:\n  request_part: {parts: [block_red, block_green], part: wanted}\n"
+    )
+    xml_tree = tmp_path / "tree.xml"
+    xml_tree.write_text(to_btcpp(load_tree(yaml_tree)))
+    monkeypatch.chdir(tmp_path / "people")
+    result = run(load_tree(xml_tree))
+    assert result.ok and result.episodes[0].blackboard["wanted"] == "block_green"
+    (tmp_path / "people" / "asker.yaml").unlink()
+    with pytest.raises(TreeError) as err:
+        load_tree(xml_tree)
+    assert err.value.diagnostics[0].location.file == str(xml_tree)
+    assert f"tried {tmp_path / 'people' / 'asker.yaml'}" in err.value.diagnostics[0].message

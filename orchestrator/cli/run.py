@@ -239,6 +239,14 @@ def _run(args: argparse.Namespace, monitor: LiveMonitor) -> int:
             ),
             file=sys.stderr,
         )
+    if result.policy_error is not None:  # a learner refused its data: bad input, exit 2
+        print(
+            printable(
+                f"hrc: error: {result.policy_error}; the run stopped at the end of that episode "
+                f"({len(result.episodes)} ran)" + report
+            ),
+            file=sys.stderr,
+        )
     if report_error is not None:  # each output that failed has been said; this one ends it
         raise UsageError(report_error)
     return result.exit_code

@@ -28,7 +28,7 @@ from collections.abc import Iterator
 import py_trees
 from py_trees.common import Status
 
-from hrc.errors import Location
+from hrc.errors import Location, shown
 
 from ..node import Context, Node, PortError
 from ..ports import Input, Key, KeyMap, Port
@@ -36,7 +36,7 @@ from ..registry import BuildArgs, NodeType
 from ..section import Reporter
 from ..spec import NodeSpec, TreeSpec
 from ..tree_node import TreeNode
-from .policyset import POLICIES, PolicySlot, check_policy_named
+from .policyset import POLICIES, PolicySlot, ask_policy, check_policy_named
 
 
 def _observe(context: Context, keys: dict[str, str]) -> dict:
@@ -69,7 +69,12 @@ class Choose(TreeNode, py_trees.composites.Composite):
         if slot is None:
             raise PortError(f"{self.path}: no policy '{self.policy_name}' in this run")
         observation = _observe(self.context, self.observe)
-        decision = slot.policy.act(observation, self.options)
+        options = self.options
+
+        def asked() -> str:  # made only for the message of a policy that raised
+            return f"the observation {shown(repr(observation), 200)} (options {', '.join(options)})"
+
+        decision = ask_policy(self, slot, asked, slot.policy.act, observation, options)
         if decision.option not in self.options:
             raise PortError(f"{self.path}: policy '{self.policy_name}' chose {decision.option!r}")
         slot.pending, slot.pending_path, slot.last_decision = decision, self.path, decision
@@ -190,7 +195,8 @@ class Reward(Node):
                 raise PortError(f"{self.path}: no policy '{name}' in this run")
             if slot.pending is None:
                 continue
-            info = slot.policy.learn(slot.pending, reward, next_observation)
+            asked = f"the reward {reward!r}"
+            info = ask_policy(self, slot, asked, slot.policy.learn, slot.pending, reward, next_observation)
             slot.rewards.append(reward)
             slot.last_update = dict(info or {})
             self.context.emit(

@@ -7,17 +7,24 @@ episodes (learning carries over), loaded from and saved to a profile folder::
 Each policy has a slot holding the decision that awaits its reward: a ``choose`` node puts it
 there, a ``reward`` node delivers the reward to it and clears it. Nodes find the slots in their
 context (``context.get(POLICIES)``); after a run, :func:`run_policies` gives them by name.
+
+A node calls a method of a policy through :func:`ask_policy`, so that a learner that raises fails
+the episode at that node, naming the policy (docs/policies.md, "When a learner raises")::
+
+    info = ask_policy(self, slot, f"the reward {reward!r}", slot.policy.learn, decision, reward)
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
+from py_trees.common import Status
 
-from hrc.errors import Location, did_you_mean, shown
+from hrc.errors import FailureReason, Location, did_you_mean, shown
 from hrc.policies.policy import Decision, Policy, PolicyError
 from hrc.policies.profile import ProfileFolder
 from hrc.policies.registry import policy_kinds
@@ -31,6 +38,9 @@ from ..registry import Registry
 from ..runner import Runner
 from ..section import Reporter, RunSetup, Section, Session
 from ..spec import NodeSpec, TreeSpec
+from ..tree_node import TreeNode
+
+T = TypeVar("T")
 
 
 @dataclass
@@ -64,6 +74,38 @@ class PolicySlot:
 
 #: The run's policy slots by name, shared with the nodes of every episode.
 POLICIES: ContextKey[dict[str, PolicySlot]] = ContextKey("policies")
+
+
+def ask_policy(
+    node: TreeNode, slot: PolicySlot, asked: str | Callable[[], str], method: Callable[..., T], *args: Any
+) -> T:
+    """``method(*args)``: a method of ``slot``'s policy, called by ``node``; ``asked`` says what
+    the policy was given, for the message (``"the reward -1.0"``, or a function that makes it
+    only when it is needed).
+
+    An exception the policy raises fails the episode at ``node``: the node finishes FAILURE with
+    reason ``policy_error`` and a message that names the policy and its kind (the episode's
+    ``failed_node``, ``failure_reason`` and ``failure_message``), and the exception goes on to end
+    the episode (its ``error``, as any node's). A :class:`PolicyError` is bad data for that learner:
+    the run then stops after the episode and exits 2 (the runner's ``policy_error``); any other
+    exception is a bug of the learner, and the run's exit code is 1. A signal's stop
+    (a ``BaseException``) passes through untouched.
+    """
+    try:
+        return method(*args)
+    except Exception as exc:
+        kind = shown(slot.policy.kind or type(slot.policy).__name__)
+        what = f"policy '{shown(slot.name)}' ({kind})"
+        if callable(asked):
+            asked = asked()
+        if isinstance(exc, PolicyError):
+            message = f"{what} refused {asked}: {shown(str(exc), 300)}"
+        else:
+            message = f"{what} raised {type(exc).__name__} on {asked}: {shown(str(exc), 300)}"
+        node.reason = FailureReason.POLICY_ERROR
+        node.feedback_message = message
+        node.stop(Status.FAILURE)  # its terminate runs; the failure and its reason are counted
+        raise
 
 
 def build_policies(specs: dict[str, PolicySpec], seed: int) -> dict[str, PolicySlot]:

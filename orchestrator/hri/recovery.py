@@ -70,7 +70,7 @@ from ..spec import NodeSpec, TreeSpec
 from ..tree_node import TreeNode
 from .knowledge import KNOWLEDGE, Knowledge, knowledge_of
 from .participant import PARTICIPANT
-from .policyset import POLICIES, check_policy_named
+from .policyset import POLICIES, ask_policy, check_policy_named
 
 
 @runtime_checkable
@@ -284,7 +284,8 @@ class Recover(TreeNode, py_trees.composites.Composite):
             options = self.propose(excluded)  # line 10
             if not options:
                 return None
-            decision = policy.act(observation, options)  # lines 11-17
+            given = f"the deviation '{deviation}' of step '{self.step_name}' (options {', '.join(options)})"
+            decision = ask_policy(self, slot, given, policy.act, observation, options)  # lines 11-17
             if decision.info.get("ask") and getattr(policy, "asks", False):
                 if person is None:
                     raise PortError(
@@ -294,7 +295,9 @@ class Recover(TreeNode, py_trees.composites.Composite):
                 asked_first = asked_first or first
                 yield from self._wait(person.response_time_s("choose"))
                 situation = {**observation, "options": list(options)}
-                decision = policy.told(decision, person.choose(situation, options))  # line 15
+                told = person.choose(situation, options)
+                given = f"the participant's choice {told!r}"
+                decision = ask_policy(self, slot, given, policy.told, decision, told)  # line 15
             slot.decisions += 1
             context.emit(
                 {"event": "decision", "policy": self.policy_name, "path": self.path, **decision.describe()}
@@ -320,13 +323,15 @@ class Recover(TreeNode, py_trees.composites.Composite):
             if not reached:  # line 18: unsuccessful: propose again
                 excluded.add(option)
                 if hasattr(policy, "failed"):
-                    policy.failed(decision)
+                    ask_policy(self, slot, f"the failed handling action '{option}'", policy.failed, decision)
                 continue
             yield from self._wait(person.response_time_s("judge") if person is not None else 0.0)
             situation = {**observation, "options": list(decision.options)}
             liked = bool(person.judge(situation, option)) if person is not None else False  # line 19
-            reward = policy.feedback_reward(liked)  # lines 23-28
-            result = policy.learn(decision, reward, {"state": self.state(), "step": self.step_name})
+            verdict = "the like" if liked else "the dislike"
+            reward = ask_policy(self, slot, verdict, policy.feedback_reward, liked)  # lines 23-28
+            after = {"state": self.state(), "step": self.step_name}
+            result = ask_policy(self, slot, f"the reward {reward!r}", policy.learn, decision, reward, after)
             slot.rewards.append(reward)
             context.emit(
                 {

@@ -44,7 +44,7 @@ from ..ports import Input, Output
 from ..section import Reporter
 from ..spec import NodeSpec, TreeSpec
 from .participant_nodes import participant_of
-from .policyset import POLICIES, PolicySlot, check_policy_named, policy_specs
+from .policyset import POLICIES, PolicySlot, ask_policy, check_policy_named, policy_specs
 
 
 def _letters(value: Any, path: str, port: str) -> list[str]:
@@ -212,8 +212,8 @@ class Demonstrations(_PolicyNode):
     )
 
     def update(self) -> Status:
-        _, policy = self.slot()
-        self.output("count", policy.demonstrations())
+        slot, policy = self.slot()
+        self.output("count", ask_policy(self, slot, "the count of its demonstrations", policy.demonstrations))
         return Status.SUCCESS
 
 
@@ -231,7 +231,8 @@ class Demonstrate(_PolicyNode):
         sequence = _letters(self.input("sequence"), self.path, "sequence")
         if not slot.options:
             raise PortError(f"{self.path}: no 'choose' node of policy '{slot.name}' in this tree")
-        transitions = policy.demonstrate(sequence, slot.options)
+        shown_as = f"the demonstration {''.join(sequence)!r}"
+        transitions = ask_policy(self, slot, shown_as, policy.demonstrate, sequence, slot.options)
         self.context.emit(
             {
                 "event": "demonstration",
@@ -257,10 +258,12 @@ class Pretrain(_PolicyNode):
 
     def update(self) -> Status:
         slot, policy = self.slot()
-        if policy.demonstrations() == 0:
+        if ask_policy(self, slot, "the count of its demonstrations", policy.demonstrations) == 0:
             return self.fail(FailureReason.NO_REQUEST, f"policy '{slot.name}' has no demonstrations")
-        simulated = policy.simulate() if self.input("simulate") else 0
-        losses = policy.pretrain(int(self.input("steps")))
+        simulate = self.input("simulate")
+        simulated = ask_policy(self, slot, "the simulated exploration", policy.simulate) if simulate else 0
+        steps = int(self.input("steps"))
+        losses = ask_policy(self, slot, f"the pre-training of {steps} steps", policy.pretrain, steps)
         event: dict[str, Any] = {"event": "pretrain", "policy": slot.name, "steps": len(losses)}
         event["simulated"] = simulated
         if losses:
