@@ -39,7 +39,7 @@ from typing import Any
 
 from hrc.errors import Diagnostic, FileError, Location, TreeError, did_you_mean
 from hrc.files import read_bytes
-from hrc.source import MAX_FILE_BYTES, YMap, load_yaml_text
+from hrc.source import MAX_FILE_BYTES, YMap, load_yaml_file, load_yaml_text
 
 from ..ports import Key, Port, parse_ref
 from ..registry import Registry
@@ -56,7 +56,7 @@ from .writer import (
     START_WRITER,
 )
 
-__all__ = ["load_btcpp_file", "load_btcpp_text"]
+__all__ = ["load_btcpp_file", "load_btcpp_text", "sidecar_path"]
 
 _HRC_OF = {v: k for k, v in BTCPP_BUILTINS.items()}
 _LOOP_OF = {v: k for k, v in LOOP_ELEMENTS.items()}  # LoopString -> str, ...
@@ -66,7 +66,8 @@ _CPP_TYPE_NAMES = {"std::string": "string", "int": "integer", "double": "number"
 
 # -- the document ---------------------------------------------------------------------------------
 class _Importer:
-    def __init__(self, root: Element, file: str, registry: Registry):
+    def __init__(self, root: Element, file: str, registry: Registry, sidecar: YMap | None = None):
+        self.sidecar = sidecar  # the sections of TREE.hrc.yaml beside the file, if there is one
         self.root = root
         self.file = file
         self.registry = registry
@@ -109,6 +110,15 @@ class _Importer:
         items: list[tuple[str, Any, Location]] = []
         settings = next((c for c in root.children if c.tag == SETTINGS), None)
         extra = self.settings(settings) if settings is not None else None
+        if self.sidecar is not None:
+            if settings is not None:
+                self.error(
+                    settings.loc,
+                    f"both <{SETTINGS}> and {self.sidecar.loc.file} give this tree's sections",
+                    f"keep one: remove <{SETTINGS}> from the XML, or the sidecar file",
+                )
+            else:
+                extra = self.sections(self.sidecar, f"the sidecar {self.sidecar.loc.file}")
         version: Any = settings.attrs.get("version", "1") if settings is not None else "1"
         if INT.fullmatch(version):
             try:
@@ -154,9 +164,13 @@ class _Importer:
         if not isinstance(doc, YMap):
             self.error(loc, f"<{SETTINGS}> holds a YAML mapping of tree-file sections (scene, ...)")
             return None
+        return self.sections(doc, f"<{SETTINGS}>")
+
+    def sections(self, doc: YMap, source: str) -> YMap:
+        """``doc`` (of ``<hrc>`` or of the sidecar file), with the keys the XML's trees give refused."""
         for key in ("version", "name", "root", "subtrees"):
             if key in doc:
-                self.error(doc.key_locs[key], f"'{key}' comes from the XML's trees, not from <{SETTINGS}>")
+                self.error(doc.key_locs[key], f"'{key}' comes from the XML's trees, not from {source}")
         return doc
 
     def main_tree(self) -> Element | None:
@@ -464,13 +478,27 @@ def _type_of(element: Element) -> str:
     return element.tag
 
 
-def load_btcpp_text(text: str | bytes, file: str, registry: Registry | None = None) -> YMap:
-    """The tree-file document of BT.CPP XML ``text``, located in ``file``; raises TreeError."""
+def load_btcpp_text(
+    text: str | bytes, file: str, registry: Registry | None = None, sidecar: YMap | None = None
+) -> YMap:
+    """The tree-file document of BT.CPP XML ``text``, located in ``file``; raises TreeError.
+    ``sidecar``: the sections of the file's sidecar (see :func:`sidecar_path`), if it has one."""
     data = text.encode("utf-8") if isinstance(text, str) else text
     if len(data) > MAX_FILE_BYTES:
         raise TreeError([Diagnostic(Location(file, 1, 1), f"file is larger than {MAX_FILE_BYTES} bytes")])
     root = parse_xml(data, file)
-    return _Importer(root, file, registry or Registry.default()).document()
+    return _Importer(root, file, registry or Registry.default(), sidecar).document()
+
+
+def sidecar_path(path: str | Path) -> Path:
+    """The sidecar of a tree's XML file: ``TREE.hrc.yaml`` beside ``TREE.xml``. It holds what
+    ``<hrc>`` would (the scene, the participant, the blackboard's keys, the sections) as YAML, for
+    a file that an editor saves without hrc's element (Groot2, BT.CPP's own writer)::
+
+        sidecar_path("trees/demo.xml")   # Path('trees/demo.hrc.yaml')
+    """
+    path = Path(path)
+    return path.with_name(path.stem + ".hrc.yaml")
 
 
 def load_btcpp_file(path: str | Path, display: str | None = None, registry: Registry | None = None) -> YMap:
@@ -480,4 +508,11 @@ def load_btcpp_file(path: str | Path, display: str | None = None, registry: Regi
         data = read_bytes(Path(path), MAX_FILE_BYTES, "XML file")
     except FileError as exc:
         raise TreeError([Diagnostic(Location(name, 1, 1), f"cannot read file: {exc}")]) from None
-    return load_btcpp_text(data, name, registry)
+    sidecar, sidecar_doc = sidecar_path(path), None
+    if sidecar.exists():
+        shown_as = str(sidecar_path(name)) if display else str(sidecar)
+        sidecar_doc = load_yaml_file(sidecar, shown_as)
+        if not isinstance(sidecar_doc, YMap):
+            message = "a tree's sidecar holds a YAML mapping of tree-file sections (scene: NAME, ...)"
+            raise TreeError([Diagnostic(Location(shown_as, 1, 1), message)])
+    return load_btcpp_text(data, name, registry, sidecar_doc)
