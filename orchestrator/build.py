@@ -152,7 +152,13 @@ def new_context(
 ) -> Context:
     """The shared context of one episode (blackboard, seeded random generator, world)."""
     rng = np.random.default_rng(np.random.SeedSequence([seed, episode, 1]))
-    return Context(world=world, blackboard=initial_blackboard(tree, blackboard), rng=rng, episode=episode)
+    return Context(
+        world=world,
+        blackboard=initial_blackboard(tree, blackboard),
+        rng=rng,
+        episode=episode,
+        tree_file=tree.file,
+    )
 
 
 def build_tree(tree: TreeSpec, context: Context, registry: Registry | None = None) -> TreeNode:

@@ -79,6 +79,8 @@ class Context:
     blackboard: Blackboard
     rng: np.random.Generator
     episode: int = 0
+    #: The tree file the episode runs (its display name; empty for a tree built in code).
+    tree_file: str = ""
     emit: Callable[[dict[str, Any]], None] = lambda event: None
     record: dict[str, Any] = field(default_factory=dict)
     shared: dict[ContextKey[Any], object] = field(default_factory=dict)  # from the tree's sections

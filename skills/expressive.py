@@ -37,7 +37,7 @@ from hrc.orchestrator.registry import BuildArgs
 from .gaze import gaze_error_deg
 from .poses import ray_miss
 from .skill import Run, Skill, target_point
-from .world import FACE_EXPRESSIONS, FaceWorld, RobotWorld, require_robot_world
+from .world import FACE_EXPRESSIONS, FaceWorld, RobotWorld, node_needs
 
 
 class Face(Node):
@@ -55,7 +55,7 @@ class Face(Node):
     )
 
     def setup(self, **kwargs: Any) -> None:
-        require_robot_world(self.context.world, f"{self.path}: '{self.type_name}'", FaceWorld)
+        node_needs(self, FaceWorld)
 
     def update(self) -> Status:
         world = cast(FaceWorld, self.context.world)
@@ -164,7 +164,7 @@ class RobotCues(TreeNode, py_trees.decorators.Decorator):
         self.out = {k: args.keys[k] for k in ("gaze", "pointing", "hand")}
 
     def setup(self, **kwargs: Any) -> None:
-        require_robot_world(self.context.world, f"{self.path}: '{self.type_name}'")
+        node_needs(self)
 
     def _write(self) -> None:
         world = cast(RobotWorld, self.context.world)

@@ -33,7 +33,7 @@ from .tower import (
     next_free_slot,
     tower_blocks,
 )
-from .world import PersonShareWorld, RobotWorld, require_robot_world
+from .world import PersonShareWorld, RobotWorld, node_needs
 
 
 class _TowerNode(Node):
@@ -43,7 +43,7 @@ class _TowerNode(Node):
 
     def setup(self, **kwargs: Any) -> None:
         for protocol in self.protocols:
-            require_robot_world(self.context.world, f"{self.path}: '{self.type_name}'", protocol)
+            node_needs(self, protocol)
 
     @property
     def world(self) -> RobotWorld:

@@ -13,7 +13,7 @@ from hrc.orchestrator import Input, Output
 from .motion import Unreachable
 from .poses import closing_yaw, rotation_about, top_down
 from .skill import Run, Skill, SkillFailed
-from .world import PersonShareWorld, require_robot_world
+from .world import PersonShareWorld, node_needs
 
 
 class Receive(Skill):
@@ -50,7 +50,7 @@ class Receive(Skill):
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
-        require_robot_world(self.context.world, f"{self.path}: '{self.type_name}'", PersonShareWorld)
+        node_needs(self, PersonShareWorld)
 
     def run(self) -> Run:
         world = self.world

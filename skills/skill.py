@@ -41,7 +41,7 @@ from hrc.orchestrator import Input, Node, Output, Port
 
 from .motion import MotionError, MotionPlanner, Plan, Unreachable, planner_for
 from .poses import looking_along
-from .world import RobotWorld, require_robot_world
+from .world import RobotWorld, node_needs
 
 #: The rolls about the approach axis :meth:`Skill.move_aimed` tries (rad), nearest the tool's first.
 ROLLS = (0.0, np.pi / 2, np.pi, -np.pi / 2, np.pi / 4, 3 * np.pi / 4, -3 * np.pi / 4, -np.pi / 4)
@@ -87,7 +87,7 @@ class Skill(Node):
     def _prepare(self) -> MotionPlanner:
         """Check the world (once) and get the planner of its robot; a node built while the
         episode runs (a handler of ``recover``) is not set up, so it prepares on first use."""
-        require_robot_world(self.context.world, f"{self.path}: the skill '{self.type_name}'")
+        node_needs(self, what=f"the skill '{self.type_name}'")
         self._planner = planner_for(self.world.robot)
         return self._planner
 

@@ -26,7 +26,7 @@ from py_trees.common import Status
 from hrc.errors import FailureReason
 from hrc.orchestrator import Input, Node, Output, PortError
 
-from .world import DeviationWorld, PersonTaskWorld, require_robot_world
+from .world import DeviationWorld, PersonTaskWorld, node_needs
 
 #: The kinds of deviation ``deviate`` can inject, and the skill failure each leads to.
 KINDS = {"out_of_reach": "unreachable", "taken": "object_missing", "slip": "grasp_missed or grasp_lost"}
@@ -54,7 +54,7 @@ class Deviate(Node):
     )
 
     def setup(self, **kwargs: Any) -> None:
-        require_robot_world(self.context.world, f"{self.path}: '{self.type_name}'", DeviationWorld)
+        node_needs(self, DeviationWorld)
 
     def update(self) -> Status:
         world = cast(DeviationWorld, self.context.world)
@@ -122,7 +122,7 @@ class PersonPlace(Node):
     )
 
     def setup(self, **kwargs: Any) -> None:
-        require_robot_world(self.context.world, f"{self.path}: '{self.type_name}'", PersonTaskWorld)
+        node_needs(self, PersonTaskWorld)
 
     def initialise(self) -> None:
         self.started = self.now

@@ -25,7 +25,7 @@ the person's hand does), :class:`PersonShareWorld` the person's share of the Jen
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -298,17 +298,36 @@ class FaceWorld(Protocol):
         ...
 
 
-def require_robot_world(world: object, who: str, protocol: type = RobotWorld) -> None:
+def require_robot_world(world: object, who: str, protocol: type = RobotWorld, tree_file: str = "") -> None:
     """Raise :class:`UsageError` naming ``who`` (a node's path and type) and what is missing,
-    unless ``world`` implements ``protocol``."""
+    unless ``world`` implements ``protocol``; the fix it gives is in the terms of ``tree_file``'s
+    format (a BT.CPP XML file takes its scene from ``<hrc>`` or a sidecar)."""
     if isinstance(world, protocol):
         return
     missing = [name for name in _members(protocol) if not hasattr(world, name)]
+    if tree_file.endswith(".xml"):
+        stem = tree_file[: -len(".xml")]
+        fix = (
+            f'give {tree_file} a scene: <hrc version="1">scene: NAME</hrc> inside its <root>, or a '
+            f"sidecar {stem}.hrc.yaml beside it with 'scene: NAME' (an editor that saves the file "
+            "without <hrc> drops the scene)"
+        )
+    else:
+        fix = "give the tree a 'scene:'"
     raise UsageError(
-        f"{who} needs a robot world ({protocol.__name__}); give the tree a 'scene:' "
+        f"{who} needs a robot world ({protocol.__name__}); {fix} "
         f"(the world here is {type(world).__name__}, without {', '.join(missing[:6])}"
         f"{', ...' if len(missing) > 6 else ''})"
     )
+
+
+def node_needs(node: Any, protocol: type = RobotWorld, what: str | None = None) -> None:
+    """:func:`require_robot_world` for a node of the tree (its world, path, type and tree file):
+    ``node_needs(self, PersonTaskWorld)`` in a node's ``initialise``; ``what`` names the node in
+    the message (default: its type, quoted)."""
+    context = node.context
+    who = f"{node.path}: {what or repr(node.type_name)}"
+    require_robot_world(context.world, who, protocol, context.tree_file)
 
 
 def _members(protocol: type) -> list[str]:

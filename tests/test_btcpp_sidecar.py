@@ -73,3 +73,14 @@ def test_hrc_and_a_sidecar_together_are_refused(tmp_path):
     sidecar_path(path).write_text("scene: workcell_demo\n")
     with pytest.raises(TreeError, match=r"both <hrc> and .*t\.hrc\.yaml give this tree's sections"):
         load_tree(path)
+
+
+def test_an_xml_tree_without_its_scene_is_told_the_fix_in_xml_terms(tmp_path):
+    path = xml_without_hrc(tmp_path)
+    episode = run(load_tree(path)).episodes[0]  # no scene: the plain clock, no robot
+    assert episode.stop_reason == "error"
+    assert f'give {path} a scene: <hrc version="1">scene: NAME</hrc> inside its <root>' in episode.error
+    assert f"or a sidecar {tmp_path / 'pick_and_handover.hrc.yaml'} beside it" in episode.error
+    yaml_tree = tmp_path / "t.yaml"
+    yaml_tree.write_text("version: 1\nname: t\nroot: {go_home: {}}\n")
+    assert "give the tree a 'scene:'" in run(load_tree(yaml_tree)).episodes[0].error
