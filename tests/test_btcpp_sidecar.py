@@ -8,6 +8,7 @@ import pytest
 
 from hrc.orchestrator import TreeError, load_tree, run
 from hrc.orchestrator.btcpp.reader import sidecar_path
+from hrc.orchestrator.cli import main
 from hrc.orchestrator.export import to_btcpp
 from hrc.scenes.world import MujocoWorld
 
@@ -84,3 +85,22 @@ def test_an_xml_tree_without_its_scene_is_told_the_fix_in_xml_terms(tmp_path):
     yaml_tree = tmp_path / "t.yaml"
     yaml_tree.write_text("version: 1\nname: t\nroot: {go_home: {}}\n")
     assert "give the tree a 'scene:'" in run(load_tree(yaml_tree)).episodes[0].error
+
+
+def test_convert_with_sidecar_writes_the_xml_without_hrc_and_the_sections_beside_it(tmp_path, capsys):
+    out = tmp_path / "b.xml"
+    assert main(["convert", "birdhouse_handover", "--to", "btcpp", "--out", str(out), "--sidecar"]) == 0
+    assert "<hrc" not in out.read_text()
+    sections = sidecar_path(out).read_text()
+    assert "scene: birdhouse\n" in sections and "participant: cautious\n" in sections  # one key a line
+    tree, shipped = load_tree(out), load_tree("birdhouse_handover")
+    assert (tree.scene, tree.sections.keys(), tree.blackboard) == (
+        shipped.scene,
+        shipped.sections.keys(),
+        shipped.blackboard,
+    )
+    # converted again without --sidecar, the file has <hrc> and the old sidecar beside it: said
+    assert main(["convert", "birdhouse_handover", "--to", "btcpp", "--out", str(out)]) == 0
+    assert "b.hrc.yaml beside it gives the sections too" in capsys.readouterr().err
+    assert main(["convert", "birdhouse_handover", "--to", "yaml", "--sidecar"]) == 2
+    assert "--sidecar writes FILE.hrc.yaml beside --out FILE.xml" in capsys.readouterr().err

@@ -403,19 +403,9 @@ class _BtcppWriter:
 
     def settings(self, parent: ET.Element) -> None:
         """``<hrc>``: what the tree file says besides its trees, as YAML, when it says anything."""
-        data: dict[str, Any] = {}
-        if self.tree.description:
-            data["description"] = self.tree.description
-        if self.tree.scene is not None:
-            data["scene"] = self.tree.scene
-        unset = {k: None for k, v in self.tree.blackboard.items() if v is None}
-        if unset:
-            data["blackboard"] = unset
-        data.update(self.tree.section_sources)
-        if not data:
-            return
-        text = yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100, default_flow_style=None)
-        ET.SubElement(parent, SETTINGS, {"version": str(self.tree.version)}).text = "\n" + text
+        text = sections_yaml(self.tree)
+        if text:
+            ET.SubElement(parent, SETTINGS, {"version": str(self.tree.version)}).text = "\n" + text
 
     def model(self, parent: ET.Element, subtrees: list[SubtreeDef]) -> None:
         models = ET.SubElement(parent, "TreeNodesModel")
@@ -494,7 +484,26 @@ def _unique_id(name: str, taken: set[str]) -> str:
     return candidate
 
 
-def to_btcpp(tree: TreeSpec, registry: Registry | None = None) -> str:
+def sections_yaml(tree: TreeSpec, block: bool = False) -> str:
+    """What the tree file says besides its trees (description, scene, keys declared without a
+    value, the sections), as the YAML text of ``<hrc>`` or (``block``: one key a line, for a
+    person to edit) of a sidecar ``TREE.hrc.yaml``; empty when it says nothing else."""
+    data: dict[str, Any] = {}
+    if tree.description:
+        data["description"] = tree.description
+    if tree.scene is not None:
+        data["scene"] = tree.scene
+    unset = {k: None for k, v in tree.blackboard.items() if v is None}
+    if unset:
+        data["blackboard"] = unset
+    data.update(tree.section_sources)
+    if not data:
+        return ""
+    flow = False if block else None
+    return yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100, default_flow_style=flow)
+
+
+def to_btcpp(tree: TreeSpec, registry: Registry | None = None, sidecar: bool = False) -> str:
     """BehaviorTree.CPP v4 XML of the tree, as Groot2 opens it and BT.CPP 4.10 reads it.
 
     Built-ins map to the BT.CPP built-in of the same semantics (``selector`` is ``Fallback``,
@@ -511,6 +520,9 @@ def to_btcpp(tree: TreeSpec, registry: Registry | None = None) -> str:
     The starting blackboard is written by a leading ``Script``; the rest of the file (scene,
     sections) is kept in ``<hrc>``, which BT.CPP ignores (see :data:`START_SEQUENCE`), so that
     :func:`hrc.orchestrator.btcpp.reader.load_btcpp_text` reads the file back as the same tree.
+    With ``sidecar``, ``<hrc>`` is left out: the caller writes :func:`sections_yaml` to the
+    sidecar ``TREE.hrc.yaml`` beside the file (``hrc convert --to btcpp --sidecar``), where an
+    editor that drops unknown elements does not lose it.
 
     Raises :class:`~hrc.errors.TreeError`, located at the value, for what BT.CPP cannot hold as
     hrc means it (a number-like text given to a subtree port).
@@ -531,6 +543,7 @@ def to_btcpp(tree: TreeSpec, registry: Registry | None = None) -> str:
         if subtree.root is not None:
             writer.node(subtree.root, element)
     writer.model(root, subtrees)
-    writer.settings(root)
+    if not sidecar:  # with a sidecar, the sections go to TREE.hrc.yaml (sections_yaml) instead
+        writer.settings(root)
     ET.indent(root, space="  ")
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"

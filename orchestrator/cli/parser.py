@@ -240,6 +240,12 @@ def _add_tree_commands(sub: Any) -> None:
     p.add_argument("--to", choices=("yaml", "btcpp"), required=True, help="the format to write")
     p.add_argument("--out", metavar="FILE", help="write to FILE instead of the terminal")
     p.add_argument(
+        "--sidecar",
+        action="store_true",
+        help="with --to btcpp --out FILE.xml: the scene and sections in FILE.hrc.yaml beside it, "
+        "not in <hrc> (for editors that drop it, e.g. Groot2)",
+    )
+    p.add_argument(
         "--allow-include-outside",
         action="store_true",
         help="let the tree include files outside its folder and the shipped trees",

@@ -57,9 +57,31 @@ def cmd_convert(args: argparse.Namespace) -> int:
     """``hrc convert FILE --to yaml|btcpp``: the tree validated, then written in the other format."""
     from .. import export
 
+    if args.sidecar and (args.to != "btcpp" or not args.out or args.out == "-"):
+        raise UsageError(
+            "--sidecar writes FILE.hrc.yaml beside --out FILE.xml: give --to btcpp and --out FILE"
+        )
     tree = load_tree(args.tree, allow_outside=args.allow_include_outside)
+    if args.sidecar:
+        from ..btcpp.reader import sidecar_path
+        from ..btcpp.writer import sections_yaml, to_btcpp
+
+        xml = to_btcpp(tree, sidecar=True)
+        # the sidecar first: the XML, once written without <hrc>, needs it
+        write_out(str(sidecar_path(args.out)), sections_yaml(tree, block=True) or "{}\n")
+        write_out(args.out, xml)
+        return EXIT_OK
     render = {"yaml": export.to_yaml, "btcpp": export.to_btcpp}[args.to]
     write_out(args.out, render(tree))
+    if args.to == "btcpp" and args.out and args.out != "-":
+        from ..btcpp.reader import sidecar_path
+
+        old = sidecar_path(args.out)
+        if old.exists():  # left by an earlier --sidecar: the file now has <hrc> too, which hrc refuses
+            sys.stderr.write(
+                f"hrc: warning: {printable(str(old))} beside it gives the sections too, which hrc "
+                "refuses: remove it, or convert with --sidecar\n"
+            )
     return EXIT_OK
 
 
