@@ -1,10 +1,10 @@
-"""Leaves that work on the blackboard: ``set``, ``append``, ``stamp``, ``check`` and ``wait_for``.
+"""Leaves that work on the blackboard: ``set``, ``stamp``, ``check`` and ``wait_for`` (the list
+nodes, ``append`` among them, are in :mod:`.lists`).
 
 ::
 
     - set: {key: attempts, value: 0}
     - stamp: {key: started_at}                 # the simulated time now (s)
-    - append: {key: handed_over, value: "{part}"}
     - check: {key: part, op: "in", value: [bolt, nut]}
     - wait_for: {key: person_ready}            # until the key holds a value
     - wait_for: {key: count, op: ">=", value: 3}
@@ -38,26 +38,6 @@ class SetValue(Node):
         value = self.input("value")
         self.output("key", value)
         self.feedback_message = f"{self.key('key')} = {value!r}"
-        return Status.SUCCESS
-
-
-@builtin
-class Append(Node):
-    """Append a value to the list held by a blackboard key (an empty list when it holds none)."""
-
-    type_name = "append"
-    ports = (
-        Port("key", Key, REQUIRED, "the key of the list", "out"),
-        Input("value", object, doc="the value to append (a literal or a {key})", names_as="key"),
-    )
-
-    def update(self) -> Status:
-        key = self.key("key") or ""
-        current = self.context.blackboard.data.get(key)
-        if current is not None and not isinstance(current, list):
-            return self.fail(FailureReason.NOT_A_LIST, f"{key} holds {current!r}, not a list")
-        self.context.blackboard.data[key] = [*(current or []), self.input("value")]
-        self.feedback_message = f"{key} has {len(current or []) + 1} items"
         return Status.SUCCESS
 
 
@@ -107,4 +87,4 @@ class WaitFor(Node):
         return Status.RUNNING
 
 
-__all__ = ["Append", "Check", "SetValue", "Stamp", "WaitFor"]
+__all__ = ["Check", "SetValue", "Stamp", "WaitFor"]

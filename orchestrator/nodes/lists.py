@@ -1,13 +1,13 @@
-"""Leaves that work on a list held by a blackboard key: ``remove``, ``pop``, ``contains``, ``length``.
+"""Leaves that work on a list held by a blackboard key: ``append``, ``remove``, ``pop``, ``contains``,
+``length``. ``append`` adds to the end; the others take out, look and count::
 
-``append`` (in :mod:`.blackboard_nodes`) adds to the end; these take out, look and count::
-
+    - append: {key: handed_over, value: "{part}"}     # an empty list first when the key holds none
     - remove: {key: parts_left, value: "{part}"}      # its first occurrence; fails (not_found) if absent
     - pop: {key: parts_left, value: next_part}        # the front item; fails (empty) on an empty list
     - contains: {key: parts_left, value: heater}      # a condition: succeeds when the item is there
     - length: {key: parts_left, count: n_left}        # writes the number of items, an integer
 
-A key that holds no value holds an empty list, as for ``append``; a key that holds anything but a
+A key that holds no value holds an empty list; a key that holds anything but a
 list fails the node with reason ``not_a_list``. A list is never changed in place: the key gets a new
 list, so another key that was given the same list (``set: {key: b, value: "{a}"}``) keeps it.
 """
@@ -42,6 +42,26 @@ class _ListNode(Node):
             self.fail(FailureReason.NOT_A_LIST, f"{key} holds {current!r}, not a list")
             return key, None
         return key, list(current)
+
+
+@builtin
+class Append(_ListNode):
+    """Append a value to the list held by a blackboard key (an empty list when it holds none)."""
+
+    type_name = "append"
+    ports = (
+        Port("key", Key, REQUIRED, "the key of the list", "out"),
+        Input("value", object, doc="the value to append (a literal or a {key})", names_as="key"),
+    )
+
+    def update(self) -> Status:
+        key, items = self.items()
+        if items is None:
+            return Status.FAILURE
+        items.append(self.input("value"))
+        self.context.blackboard.data[key] = items
+        self.feedback_message = f"{key} has {len(items)} items"
+        return Status.SUCCESS
 
 
 @builtin
@@ -134,4 +154,4 @@ class Length(_ListNode):
         return Status.SUCCESS
 
 
-__all__ = ["NOT_FOUND", "Contains", "Length", "Pop", "Remove"]
+__all__ = ["NOT_FOUND", "Append", "Contains", "Length", "Pop", "Remove"]
