@@ -38,6 +38,7 @@ from py_trees.common import Status
 from hrc.errors import FailureReason, FileError, PolicyError
 from hrc.files import close_stream, cut_to_last_line, open_stream
 
+from .blackboard_changes import BlackboardChanges
 from .build import build_tree, episode_seed, new_context
 from .context_key import ContextKey
 from .node import Context
@@ -147,6 +148,8 @@ class _Episode:
         self.listener = listener
         #: Whether events are made at all: a log is open or a listener listens.
         self.recording = log is not None or listener is not None
+        #: The blackboard's values as last logged, while recording (``blackboard_set`` events).
+        self.changes = BlackboardChanges(context.blackboard.data) if self.recording else None
         self.tick_index = 0
         self.counts: dict[str, list[int]] = {}
         self.reasons: dict[str, dict[str, int]] = {}
@@ -238,6 +241,10 @@ class _Episode:
         """Tick the tree once; the nodes report their status changes as it goes."""
         self.tick_index += 1
         self.root.tick_once()
+        if self.recording and self.changes is not None:  # what the tick wrote, for a replay
+            changed = self.changes.look(self.context.blackboard.data)
+            if changed is not None:
+                self.emit({"event": "blackboard_set", **changed})
 
     def halt(self) -> None:
         """Preempt the whole tree: every running node's terminate() runs."""
