@@ -12,6 +12,7 @@ import socket
 import sys
 import urllib.error
 import urllib.request
+from argparse import Namespace
 from pathlib import Path
 
 import pytest
@@ -25,6 +26,7 @@ from starlette.websockets import WebSocketDisconnect
 
 from hrc.errors import UsageError
 from hrc.orchestrator import MemoryWorld, Runner, load_tree, load_tree_text
+from hrc.orchestrator.cli.monitor_options import LiveMonitor, check_monitor_options
 from hrc.orchestrator.monitor import (
     Hub,
     LiveWatcher,
@@ -44,6 +46,20 @@ root:
     name: main
     children:
       - wait: {seconds: 0.1}
+"""
+
+
+COUNTER = """\
+version: 1
+name: counter
+blackboard: {n: 0}
+root:
+  sequence:
+    name: main
+    children:
+      - set: {key: n, value: 1}
+      - wait: {seconds: 0.02}
+      - set: {key: n, value: 2}
 """
 
 
@@ -72,15 +88,20 @@ def test_without_a_page_the_watcher_neither_snapshots_nor_renders():
     assert hub.frame() == (None, 0)
 
 
-def test_with_a_page_the_blackboard_is_snapshot_as_a_monitor_event():
-    tree = load_tree_text(TREE)
+def test_the_blackboard_reaches_the_page_as_the_runs_own_changes():
+    tree = load_tree_text(COUNTER)
     hub = live_hub(tree, MemoryWorld())
-    hub.connect()  # a page is there
+    hub.connect()  # a page is there: still no snapshots of the monitor's own
     watch = LiveWatcher(hub)
-    Runner(tree, on_event=watch.on_event, on_tick=watch.on_tick).run()
+    log = io.StringIO()
+    Runner(tree, log=log, on_event=watch.on_event, on_tick=watch.on_tick).run()
     events = [json.loads(t) for t in (hub.since(0) or ([], 0))[0]]
-    snapshots = [e for e in events if e["event"] == "blackboard"]
-    assert snapshots and snapshots[0]["tick"] == 1 and snapshots[0]["values"] == {}
+    assert events == [json.loads(line) for line in log.getvalue().splitlines()]
+    assert not [e for e in events if e["event"] == "blackboard"]
+    sets = [e for e in events if e["event"] == "blackboard_set"]
+    assert events[0]["blackboard"] == {"n": 0}
+    # the key the tree writes, each time it writes it, at the tick it wrote it
+    assert [(e["tick"], e["set"], e["unset"]) for e in sets] == [(1, {"n": 1}, []), (2, {"n": 2}, [])]
 
 
 def test_the_camera_renders_a_jpeg_only_while_a_page_is_connected():
@@ -246,6 +267,9 @@ def test_a_page_gets_the_tree_the_history_and_then_each_new_event():
         history = ws.receive_json()
         assert history["type"] == "events" and history["events"][0]["event"] == "episode_start"
         n = len(history["events"])
+        told = ws.receive_json()  # what the run thread tells besides events: the debugger, the pace
+        assert told["type"] == "monitor" and told["debug"] == {"paused": False, "breakpoints": []}
+        assert told["pace"]["speed"] is None
         hub.push(json.dumps({"t": 9.0, "tick": 9, "episode": 0, "event": "note"}))
         news = ws.receive_json()
         assert news == {
@@ -354,6 +378,25 @@ def test_a_monitor_option_without_monitor_is_refused(capsys):
     assert code == 2 and "expected a port from 0 (any free port) to 65535, got 70000" in err
     code, _, err = hrc(capsys, "run", "assembly_demo", "--monitor", "--monitor-speed", "0")
     assert code == 2 and "expected a speed from 0.01 to 1000" in err
+    code, _, err = hrc(capsys, "run", "assembly_demo", "--monitor-paused")
+    assert code == 2 and "--monitor-paused is an option of the live monitor; give --monitor too" in err
+
+
+def test_a_paced_run_a_paused_one_and_a_web_participant_wait_for_the_first_page():
+    def args(**given: object) -> Namespace:
+        options = {"monitor": True, "monitor_host": "127.0.0.1", "monitor_port": 0, "monitor_speed": None}
+        options |= {"monitor_start_on_connect": False, "monitor_paused": False, "monitor_wait": False}
+        return Namespace(**(options | {"participant": None} | given))
+
+    assert not LiveMonitor.waits_for_a_page(args())  # unpaced: it starts at once, as before
+    for given in ({"monitor_speed": 1.0}, {"monitor_paused": True}, {"monitor_start_on_connect": True}):
+        assert LiveMonitor.waits_for_a_page(args(**given)), given
+    web = args(monitor=False, participant="web")
+    check_monitor_options(web, run=True)  # a person at the page: the monitor opens, paced at real time
+    assert web.monitor and web.monitor_speed == 1.0 and LiveMonitor.waits_for_a_page(web)
+    slow = args(monitor=False, participant="web", monitor_speed=0.5)
+    check_monitor_options(slow, run=True)
+    assert slow.monitor_speed == 0.5
 
 
 def test_a_port_in_use_exits_2_naming_it(capsys):
@@ -384,8 +427,12 @@ def test_without_the_extra_the_monitor_says_what_to_install(monkeypatch, capsys)
 
 def test_the_page_has_no_html_from_the_run():
     # every text of the run reaches the page as textContent: innerHTML would let a log inject markup
-    script = (Path(__file__).parents[1] / "orchestrator" / "monitor" / "static" / "monitor.js").read_text()
-    assert "innerHTML" not in script and "insertAdjacentHTML" not in script and "eval(" not in script
+    static = Path(__file__).parents[1] / "orchestrator" / "monitor" / "static"
+    for name in ("monitor.js", "graph.js", "person.js"):
+        script = (static / name).read_text()
+        assert "innerHTML" not in script and "insertAdjacentHTML" not in script and "eval(" not in script, (
+            name
+        )
 
 
 def test_monitor_wait_serves_after_the_run_until_a_signal_and_keeps_the_runs_code(tmp_path):

@@ -23,10 +23,15 @@ from . import args as value
 from .common import say
 
 if TYPE_CHECKING:  # the monitor loads when asked for: its server needs the optional packages
+    from ..hri.participant import Participant
     from ..monitor import Hub, LiveWatcher
     from ..monitor.server import MonitorServer
     from ..spec import TreeSpec
     from ..world import World
+
+
+#: ``--participant web``: a person at the monitor's page (:mod:`hrc.orchestrator.monitor.person`).
+WEB_PARTICIPANT = "web"
 
 
 def add_monitor_options(p: argparse.ArgumentParser, run: bool) -> None:
@@ -62,12 +67,20 @@ def add_monitor_options(p: argparse.ArgumentParser, run: bool) -> None:
         "--monitor-speed",
         type=value.speed,
         metavar="X",
-        help="pace the run to X simulated seconds per wall second (1: real time; default: unpaced)",
+        help="pace the run to X simulated seconds per wall second (1: real time; default: unpaced); "
+        "the run then starts once a page has connected, so that the page shows all of it",
     )
     group.add_argument(
         "--monitor-start-on-connect",
         action="store_true",
-        help="start the run only once a page has connected",
+        help="start the run only once a page has connected (implied by --monitor-speed, "
+        "--monitor-paused and --participant web)",
+    )
+    group.add_argument(
+        "--monitor-paused",
+        action="store_true",
+        help="start paused: once a page has connected, the run waits before its first tick until "
+        "the page resumes it or steps it (to set breakpoints first)",
     )
     group.add_argument(
         "--monitor-wait",
@@ -77,7 +90,12 @@ def add_monitor_options(p: argparse.ArgumentParser, run: bool) -> None:
 
 
 def check_monitor_options(args: argparse.Namespace, run: bool) -> None:
-    """Refuse a monitor option without --monitor (it would be ignored)."""
+    """Refuse a monitor option without --monitor (it would be ignored). ``--participant web``
+    turns the monitor on, paced at real time unless ``--monitor-speed`` says otherwise."""
+    if run and args.participant == WEB_PARTICIPANT:
+        args.monitor = True
+        if args.monitor_speed is None:
+            args.monitor_speed = 1.0
     if args.monitor:
         return
     given = [("--monitor-host", args.monitor_host != "127.0.0.1"), ("--monitor-port", args.monitor_port != 0)]
@@ -85,6 +103,7 @@ def check_monitor_options(args: argparse.Namespace, run: bool) -> None:
         given += [
             ("--monitor-speed", args.monitor_speed is not None),
             ("--monitor-start-on-connect", args.monitor_start_on_connect),
+            ("--monitor-paused", args.monitor_paused),
             ("--monitor-wait", args.monitor_wait),
         ]
     for flag, used in given:
@@ -127,8 +146,35 @@ class LiveMonitor:
         from ..monitor import LiveWatcher, live_hub
 
         self.hub = live_hub(tree, world)
-        self.watcher = LiveWatcher(self.hub, speed=args.monitor_speed)
+        self.watcher = LiveWatcher(self.hub, speed=args.monitor_speed, paused=args.monitor_paused)
         self.server = serve(self.hub, args)
+
+    @staticmethod
+    def waits_for_a_page(args: argparse.Namespace) -> bool:
+        """Whether the run starts only once a page has connected: when asked, and whenever the
+        page is needed from the first tick on (a pace, a start paused, a person at the page)."""
+        return bool(
+            args.monitor
+            and (
+                args.monitor_start_on_connect
+                or args.monitor_speed is not None
+                or args.monitor_paused
+                or args.participant == WEB_PARTICIPANT
+            )
+        )
+
+    def participant(self, name: str) -> Participant:
+        """The run's ``--participant``: a person at the page for ``web`` (the monitor is open
+        then), else :func:`~hrc.orchestrator.hri.participant.open_participant`'s."""
+        from ..hri.participant import open_participant  # not for --help: the participants load here
+
+        if name != WEB_PARTICIPANT or self.hub is None:
+            return open_participant(name)
+        from ..monitor import WebParticipant
+
+        person = WebParticipant()
+        person.attach(self.hub)
+        return person
 
     def hooks(self) -> dict[str, Any]:
         """The runner's ``on_event`` and ``on_tick``, or nothing without a monitor."""

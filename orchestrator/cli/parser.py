@@ -176,7 +176,8 @@ def _add_run(sub: Any) -> None:
         help=Later(
             lambda: (
                 f"the participant: a shipped profile ({_profiles()}), a profile file, "
-                "or 'interactive' for a person at the terminal (default: the tree's 'participant:')"
+                "'interactive' for a person at the terminal, or 'web' for a person at the live monitor's "
+                "page (the monitor opens, paced at real time; default: the tree's 'participant:')"
             )
         ),
     )

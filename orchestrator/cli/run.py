@@ -21,7 +21,7 @@ from hrc.files import close_stream, open_stream, writable_target
 from hrc.policies.store import PolicyStateError
 from hrc.source import load_yaml_text
 
-from ..hri.participant import PARTICIPANT, open_participant
+from ..hri.participant import PARTICIPANT
 from ..ports import parse_key
 from ..registry import Registry
 from ..runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
@@ -184,10 +184,10 @@ def _run(args: argparse.Namespace, monitor: LiveMonitor) -> int:
             blackboard=overrides,
             on_episode=on_episode,
             profile_dir=args.profile_dir,
-            provide={PARTICIPANT: open_participant(args.participant)} if args.participant else None,
+            provide={PARTICIPANT: monitor.participant(args.participant)} if args.participant else None,
             **monitor.hooks(),
         )
-        if args.monitor_start_on_connect:
+        if monitor.waits_for_a_page(args):
             monitor.wait_for_a_page()
         try:
             result = runner.run(args.episodes, args.seed)

@@ -32,6 +32,9 @@ PARTICIPANTS_ENTRY_POINT_GROUP = "hrc_orchestrator.participants"
 #: The shipped profiles (``--participant cautious`` is ``PROFILES_DIR / "cautious.yaml"``).
 PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
 
+#: The real people a run can have instead of a profile, as the messages name them.
+PEOPLE = "'interactive' at the terminal, or 'web' at the monitor's page with hrc run --participant web"
+
 #: The seven emotions the ERAO paper recognises, in its order.
 EMOTIONS = ("anger", "disgust", "fear", "happiness", "neutral", "sadness", "surprise")
 
@@ -206,7 +209,7 @@ def check_participant(participant: Participant, node_types: set[str]) -> None:
             raise ParticipantError(
                 f"participant '{participant.name}' ({cls.__name__}) cannot {' or '.join(missing)}, which the "
                 f"tree's '{node_type}' nodes need; pick a participant of a model that does "
-                f"(shipped profiles: {', '.join(shipped_profiles())}; or 'interactive')"
+                f"(shipped profiles: {', '.join(shipped_profiles())}; {PEOPLE})"
             )
 
 
@@ -406,7 +409,7 @@ def open_participant(name_or_file: str) -> Participant:
     if not path.is_file():
         known = ", ".join(shipped_profiles()) or "none"
         raise ParticipantError(
-            f"participant '{name_or_file}' not found (shipped profiles: {known}; or 'interactive')"
+            f"participant '{name_or_file}' not found (shipped profiles: {known}; {PEOPLE})"
         )
     doc = load_yaml_file(path)
     if not isinstance(doc, YMap) or not isinstance(doc.get("model"), str):

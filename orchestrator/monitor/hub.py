@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -48,7 +49,13 @@ class Base:
             self.statuses[str(event.get("path"))] = str(event.get("to"))
         blackboard = event.get("values") if kind == "blackboard" else event.get("blackboard")
         if isinstance(blackboard, dict):
-            self.blackboard = blackboard
+            self.blackboard = dict(blackboard)
+        elif kind == "blackboard_set":
+            board = self.blackboard if self.blackboard is not None else {}
+            board.update(event.get("set") or {})
+            for key in event.get("unset") or []:
+                board.pop(key, None)
+            self.blackboard = board
 
     def describe(self) -> dict[str, Any]:
         return {"episode": self.episode, "statuses": self.statuses, "blackboard": self.blackboard}
@@ -76,8 +83,17 @@ class Hub:
         self._frame: bytes | None = None
         self._frame_seq = 0
         self.camera: str | None = None  # the camera the pages asked for (None: the default)
+        self.camera_fps: float | None = None  # the frame rate the pages asked for (0: camera off)
         self.finished = False  # the run has ended: nothing more will come
         self.closing = False  # the server is shutting down: pages are told and let go
+        #: What the run thread tells the pages besides events (the pace, a pause, a question), sent
+        #: to every page whenever it changes; ``state_seq`` counts the changes.
+        self.state: dict[str, Any] = {}
+        self.state_seq = 0
+        #: Bumped by whoever held the run up on the wall clock (a pause, a person answering), so
+        #: that the pacing counts on from there instead of rushing to catch up.
+        self.held_seq = 0
+        self._handlers: dict[str, Callable[[dict[str, Any]], None]] = {}
 
     # -- the run thread ------------------------------------------------------------------------
     def push(self, text: str) -> None:
@@ -117,6 +133,35 @@ class Hub:
         """Say that the run has ended."""
         self.finished = True
 
+    def set_state(self, **values: Any) -> None:
+        """Tell the pages ``values`` (JSON-ready), e.g. ``hub.set_state(paused=True)``; a value of
+        None takes the key away."""
+        with self._lock:
+            for key, value in values.items():
+                if value is None:
+                    self.state.pop(key, None)
+                else:
+                    self.state[key] = value
+            self.state_seq += 1
+
+    def held(self) -> None:
+        """Say that the run was held up on the wall clock (see ``held_seq``)."""
+        with self._lock:
+            self.held_seq += 1
+
+    def on_command(self, kind: str, handler: Callable[[dict[str, Any]], None]) -> None:
+        """Call ``handler(message)`` for each message ``{"type": kind, ...}`` a page sends (on the
+        server's thread: a handler only sets what the run thread reads)."""
+        self._handlers[kind] = handler
+
+    def command(self, message: dict[str, Any]) -> bool:
+        """Hand a page's message to its handler; False when no handler takes its type."""
+        handler = self._handlers.get(str(message.get("type")))
+        if handler is None:
+            return False
+        handler(message)
+        return True
+
     # -- the server ----------------------------------------------------------------------------
     def connect(self) -> None:
         with self._lock:
@@ -150,6 +195,11 @@ class Hub:
                 return None
             end = self._offset + len(self._events)
             return self._texts(cursor - self._offset), end
+
+    def current_state(self) -> tuple[dict[str, Any], int]:
+        """A copy of :attr:`state` and its number."""
+        with self._lock:
+            return dict(self.state), self.state_seq
 
     def frame(self) -> tuple[bytes | None, int]:
         """The latest frame and its number (0: none yet)."""

@@ -9,7 +9,8 @@
     ...
     server.close()
 
-Routes: ``/`` the page, ``/monitor.js`` and ``/monitor.css`` its code and style (package data),
+Routes: ``/`` the page, its code and style (``/monitor.js``, ``/graph.js``, ``/person.js`` and their
+``.css``; package data),
 ``/ws`` the websocket a page reads the run from. With a ``token`` every route is under
 ``/<token>/`` and anything else is refused (403): the URL is the key. ``hosts`` (the names the
 server may be reached by) refuses a request whose ``Host`` header is another name, so that a
@@ -18,9 +19,11 @@ whose ``Origin`` is another site is refused too.
 
 The websocket sends JSON text messages — ``hello`` (the tree, the mode, the cameras, the state
 the history starts from), ``events`` (a batch, in order), ``state`` (the run has ended, the
-server is closing) — and the camera's frames as binary JPEG messages. A page sends
-``{"camera": NAME}`` to pick the camera. Each page is polled from its own cursor, 20 times a
-second, so the run thread never waits for a page.
+server is closing), ``monitor`` (what the run thread tells the pages besides events: the pace,
+a pause, a question for the person; the whole of it whenever it changes) — and the camera's frames
+as binary JPEG messages. A page sends commands (:func:`take_command`): the camera and its rate,
+the debugger's, the web participant's answers. Each page is polled from its own cursor, 20 times
+a second, so the run thread never waits for a page.
 """
 
 from __future__ import annotations
@@ -51,7 +54,14 @@ from .hub import Hub
 POLL_S = 0.05
 #: Events in one websocket message at most (a long history goes in several).
 BATCH = 5000
-_STATIC = {"monitor.js": "text/javascript", "monitor.css": "text/css"}
+_STATIC = {
+    "monitor.js": "text/javascript",
+    "graph.js": "text/javascript",
+    "person.js": "text/javascript",
+    "monitor.css": "text/css",
+    "graph.css": "text/css",
+    "person.css": "text/css",
+}
 
 
 def is_loopback(host: str) -> bool:
@@ -131,16 +141,39 @@ async def _send_history(ws: WebSocket, hub: Hub) -> int:
     return cursor
 
 
-async def _read_commands(ws: WebSocket, hub: Hub) -> None:
-    """What a page asks: ``{"camera": NAME}``. Ends when the page goes."""
+#: The camera's frame rate a page may ask for, in frames per wall second (0: off).
+MAX_CAMERA_FPS = 30.0
+
+
+def take_command(hub: Hub, message: object) -> None:
+    """One message from a page: ``{"camera": NAME}`` or ``{"type": "camera", "name": NAME,
+    "fps": X}`` (X from 0, off, to :data:`MAX_CAMERA_FPS`) set the camera; any other ``type`` goes
+    to the hub's handlers (the debugger's, the web participant's). What is not understood is
+    ignored: a page of another version."""
+    if not isinstance(message, dict):
+        return
     cameras = hub.info.get("cameras") or []
+    if message.get("camera") in cameras:
+        hub.camera = message["camera"]
+    if message.get("type") != "camera":
+        hub.command(message)
+        return
+    if message.get("name") in cameras:
+        hub.camera = message["name"]
+    fps = message.get("fps")
+    if isinstance(fps, int | float) and not isinstance(fps, bool) and 0 <= fps <= MAX_CAMERA_FPS:
+        hub.camera_fps = float(fps)
+        hub.set_state(camera_fps=hub.camera_fps)
+
+
+async def _read_commands(ws: WebSocket, hub: Hub) -> None:
+    """What a page asks (:func:`take_command`). Ends when the page goes."""
     while True:
         try:
             message = await ws.receive_json()
         except (json.JSONDecodeError, KeyError, TypeError):
             continue  # a page of another version: ignore what is not understood
-        if isinstance(message, dict) and message.get("camera") in cameras:
-            hub.camera = message["camera"]
+        take_command(hub, message)
 
 
 async def _stream(ws: WebSocket) -> None:
@@ -151,6 +184,7 @@ async def _stream(ws: WebSocket) -> None:
     try:
         cursor = await _send_history(ws, hub)
         frame_seq, finished, camera_error = 0, hub.finished, hub.info.get("camera_error")
+        state_seq = 0  # a hub that never told the pages anything sends no monitor message
         while not reader.done() and not hub.closing:
             news = hub.since(cursor)
             if news is None:  # the history was folded under this page: start it again
@@ -160,6 +194,10 @@ async def _stream(ws: WebSocket) -> None:
             for start in range(0, len(texts), BATCH):
                 await ws.send_text(_events_message(texts[start : start + BATCH], cursor + start))
             cursor = end
+            state, seq = hub.current_state()
+            if seq != state_seq:  # the pace, a pause, a question: the whole of it, each time
+                state_seq = seq
+                await ws.send_text(json.dumps({"type": "monitor", **state}))
             frame, seq = hub.frame()
             if frame is not None and seq != frame_seq:
                 await ws.send_bytes(frame)
@@ -172,6 +210,11 @@ async def _stream(ws: WebSocket) -> None:
                 await ws.send_text(json.dumps({"type": "state", "finished": True}))
             await asyncio.wait({reader}, timeout=POLL_S)
         if hub.closing:
+            news = hub.since(cursor)  # the last events, pushed since the last poll, go out first
+            if news is not None:
+                texts, end = news
+                for start in range(0, len(texts), BATCH):
+                    await ws.send_text(_events_message(texts[start : start + BATCH], cursor + start))
             await ws.send_text(json.dumps({"type": "state", "finished": hub.finished, "closing": True}))
             await ws.close(1001)
     except (WebSocketDisconnect, RuntimeError, OSError):
