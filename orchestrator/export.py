@@ -40,9 +40,9 @@ from typing import Any
 
 import yaml
 
-from .btcpp.writer import to_btcpp
-from .build import _child_paths
-from .ports import REQUIRED, TYPE_NAMES, parse_ref
+from .btcpp.writer import CONDITIONS, to_btcpp
+from .build import _child_paths, _Scope
+from .ports import REQUIRED, TYPE_NAMES, KeyMap, parse_key, parse_ref
 from .registry import Registry
 from .spec import NodeSpec, SubtreeDef, TreeSpec
 
@@ -61,10 +61,63 @@ class _Item:
     doc: str = ""
     path: str = ""  # as in the event log: /main/for_each/fetch/sequence
     children: list[_Item] = field(default_factory=list)
+    category: str = "unknown"  # as BT.CPP (and Groot2) tell nodes: action, condition, control, ...
+    keys: dict[str, Any] = field(default_factory=dict)  # port -> the absolute key it reads or writes
+
+
+_TOP = _Scope("", {})
+
+
+def _category(spec: NodeSpec, kind: str) -> str:
+    """BT.CPP's kind of node, as :mod:`.btcpp.writer` writes its model (Groot2 colours by it)."""
+    if kind == "leaf":
+        return "condition" if spec.type in CONDITIONS else "action"
+    return {"composite": "control", "decorator": "decorator"}.get(kind, kind)
+
+
+def _node_keys(spec: NodeSpec, registry: Registry, scope: _Scope) -> dict[str, Any]:
+    """The absolute blackboard key of each port that names one, resolved as :mod:`.build` does
+    (a key mapping's port: a mapping of its names to keys)."""
+    node_type = registry.get(spec.type)
+    keys: dict[str, Any] = {}
+    for port in node_type.ports if node_type is not None else ():
+        value = spec.params.get(port.name, port.default)
+        if port.type is KeyMap:
+            mapping = value if isinstance(value, dict) else {}
+            keys[port.name] = {
+                k: scope.resolve((parse_key(v) if isinstance(v, str) else None) or "")
+                for k, v in mapping.items()
+            }
+        elif port.names_key:
+            key = parse_key(value) if isinstance(value, str) else None
+            if key:
+                keys[port.name] = scope.resolve(key)
+        else:
+            ref = parse_ref(value) if port.name in spec.params else None
+            if ref:
+                keys[port.name] = scope.resolve(ref)
+    return keys
+
+
+def _instance_scope(spec: NodeSpec, subtree: SubtreeDef, scope: _Scope, path: str) -> _Scope:
+    """The scope inside a subtree instance, as :meth:`.build._Builder.instance` makes it."""
+    remap: dict[str, str] = {}
+    for name, port in subtree.ports.items():
+        value = spec.params.get(name)
+        if isinstance(value, str):
+            key = parse_key(value) if port.direction == "out" else parse_ref(value)
+            if key:
+                remap[name] = scope.resolve(key)
+    return _Scope(path + "/", remap)
 
 
 def _expand(
-    spec: NodeSpec, tree: TreeSpec, registry: Registry, path: str, stack: tuple[str, ...] = ()
+    spec: NodeSpec,
+    tree: TreeSpec,
+    registry: Registry,
+    path: str,
+    stack: tuple[str, ...] = (),
+    scope: _Scope = _TOP,
 ) -> _Item:
     node_type = registry.get(spec.type)
     subtree = tree.subtrees.get(spec.type) if node_type is None else None
@@ -72,25 +125,29 @@ def _expand(
         # an unregistered type only in a tree that was not validated: draw what is there
         kind, doc = (node_type.kind, node_type.doc) if node_type is not None else ("unknown", "")
         item = _Item(spec.type, kind, spec.name, dict(spec.params), doc, path)
+        item.category = _category(spec, kind)
+        item.keys = _node_keys(spec, registry, scope)
         paths = _child_paths(spec.children, path)
         item.children = [
-            _expand(c, tree, registry, p, stack) for c, p in zip(spec.children, paths, strict=True)
+            _expand(c, tree, registry, p, stack, scope) for c, p in zip(spec.children, paths, strict=True)
         ]
         return item
     if subtree.name in stack:  # validation reports this; never loop here
         chain = " -> ".join([*stack, subtree.name])
         raise ValueError(f"subtree '{subtree.name}' instantiates itself: {chain}")
-    item = _Item(spec.type, "subtree", spec.name, dict(spec.params), subtree.doc, path)
+    item = _Item(spec.type, "subtree", spec.name, dict(spec.params), subtree.doc, path, category="subtree")
+    inner_scope = _instance_scope(spec, subtree, scope, path)
+    item.keys = {name: inner_scope.resolve(name) for name in subtree.ports}  # a literal: path/name
     if subtree.root is not None:
         inner = f"{path}/{subtree.root.label}"
-        item.children = [_expand(subtree.root, tree, registry, inner, (*stack, subtree.name))]
+        item.children = [_expand(subtree.root, tree, registry, inner, (*stack, subtree.name), inner_scope)]
     return item
 
 
 def _definition(subtree: SubtreeDef, tree: TreeSpec, registry: Registry) -> _Item:
     """A subtree definition as a top-level item, for files that only define subtrees."""
     ports = {name: port.direction for name, port in subtree.ports.items()}
-    item = _Item(subtree.name, "definition", None, ports, subtree.doc)
+    item = _Item(subtree.name, "definition", None, ports, subtree.doc, category="definition")
     if subtree.root is not None:  # paths inside a definition are relative to an instance
         item.children = [_expand(subtree.root, tree, registry, subtree.root.label, (subtree.name,))]
     return item
@@ -190,6 +247,8 @@ def _item_json(item: _Item) -> dict[str, Any]:
         "name": item.name,
         "ports": {} if item.kind == "definition" else {k: _show(v) for k, v in item.params.items()},
         "doc": item.doc,
+        "category": item.category,
+        "keys": item.keys,
         "children": [_item_json(child) for child in item.children],
     }
 
@@ -200,9 +259,18 @@ def to_json(tree: TreeSpec, registry: Registry | None = None) -> dict[str, Any]:
     ``status`` event names (the live monitor does)::
 
         {"name": "demo", "file": "demo.yaml", "roots": [{"path": "/main", "type": "sequence",
-         "kind": "composite", "name": "main", "ports": {}, "doc": "...", "children": [...]}]}
+         "kind": "composite", "name": "main", "ports": {}, "doc": "...", "category": "control",
+         "keys": {}, "children": [...]}]}
 
     ``ports`` holds each port's value as the text view shows it (``{part}``, ``0.2``).
+    ``category`` is the node's kind as BehaviorTree.CPP (and Groot2) tell them: ``action``,
+    ``condition``, ``control``, ``decorator``, ``subtree`` (an instance); ``definition`` and
+    ``unknown`` otherwise. ``keys`` holds, for each port that reads or writes the blackboard, the
+    absolute key it does, resolved as the run resolves it (inside a subtree instance a key is
+    scoped: ``/main/fetch/part``, or the key of the outside a port is remapped to); a key
+    mapping's port maps each of its names to a key. A subtree instance's ``keys`` are those of its
+    ports inside it (a literal port's value is written to its key as the instance starts). In a
+    file of subtrees only, a definition's nodes' keys are relative to an instance.
     """
     registry = registry or Registry.default()
     roots = [_item_json(item) for item in _top_items(tree, registry)]

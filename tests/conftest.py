@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 import textwrap
+from collections.abc import Iterator
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -32,6 +33,15 @@ class _RootIsNotATestPackage:
 def pytest_configure(config: pytest.Config) -> None:
     # registered as a plugin (not a conftest hook), so that it is asked about the root folder too
     config.pluginmanager.register(_RootIsNotATestPackage(), "hrc-root-is-not-a-test-package")
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[object]:
+    """Debian's chromium through Playwright, one per test module (tests/browser.py; skips the
+    module where chromium or Playwright is missing)."""
+    import browser as chromium  # a module of tests/: imported only by the tests that use a browser
+
+    yield from chromium.launch()
 
 
 def fake_site(folder: Path, dist: str, entry_points: str, modules: dict[str, str] | None = None) -> Path:

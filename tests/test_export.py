@@ -612,3 +612,59 @@ def test_json_has_every_node_with_the_path_the_event_log_gives_it():
     assert logged and logged <= set(in_tree)
     fetch = next(i for i in data["roots"][0]["children"][1]["children"][0]["children"])
     assert fetch["kind"] == "subtree" and fetch["ports"]["part"] == "{part}"
+
+
+def test_json_tells_each_node_category_as_btcpp_does():
+    from hrc.orchestrator.export import to_json
+
+    data = to_json(load(EVERY_BUILTIN))
+
+    def categories(item: dict) -> dict[str, str]:
+        return {item["type"]: item["category"]} | {
+            t: c for child in item["children"] for t, c in categories(child).items()
+        }
+
+    found = categories(data["roots"][0])
+    assert found["reactive_sequence"] == found["parallel"] == "control"
+    assert found["retry"] == found["inverter"] == "decorator"
+    assert found["check"] == found["contains"] == "condition"
+    assert found["wait"] == found["set"] == "action"
+    assert found["fetch"] == "subtree"
+
+
+def test_json_gives_each_port_the_absolute_key_the_run_resolves_it_to():
+    from hrc.orchestrator.export import to_json
+    from hrc.orchestrator.node import Ref
+
+    for tree in (load(EVERY_BUILTIN), load(DEMO), load_tree("assembly_demo")):
+        items: dict[str, dict] = {}
+        stack = list(to_json(tree)["roots"])
+        while stack:
+            item = stack.pop()
+            items[item["path"]] = item
+            stack.extend(item["children"])
+        root = build_tree(tree, new_context(MemoryWorld(), tree, seed=0))
+        checked = 0
+        for behaviour in root.iterate():
+            if not hasattr(behaviour, "_inputs"):
+                continue  # a composite's own factory: no ports kept to compare with
+            resolved = {p: v.key for p, v in behaviour._inputs.items() if isinstance(v, Ref)}
+            resolved |= {p: k for p, k in behaviour._keys.items() if k}
+            keys = {p: k for p, k in items[behaviour.path]["keys"].items() if isinstance(k, str)}
+            assert keys == resolved, behaviour.path
+            checked += 1
+        assert checked
+    demo = to_json(load(DEMO))["roots"][0]
+    fetch = demo["children"][0]["children"][0]
+    assert fetch["keys"] == {"part": "part", "done": "fetched"}
+    inner_set = fetch["children"][0]["children"][1]
+    assert inner_set["path"] == "/main/for_each/fetch/sequence/set"
+    assert inner_set["keys"] == {"key": "fetched"}  # `done` of the instance is the outside's `fetched`
+    every = to_json(load(EVERY_BUILTIN))["roots"][0]
+    instance = next(c for c in every["children"] if c["type"] == "fetch")
+    # literal ports (and defaults) are written to keys of the instance's own scope
+    assert instance["keys"] == {
+        "part": f"{instance['path']}/part",
+        "tries": f"{instance['path']}/tries",
+        "done": "got",
+    }

@@ -47,7 +47,13 @@ def test_the_wheel_adds_exactly_one_top_level_import_name(wheel):
         "hrc/scenes/workcell_demo.xml",
         "hrc/scenes/robots/panda/panda.yaml",
         "hrc/orchestrator/hri/profiles/cautious.yaml",
-        *(f"hrc/orchestrator/monitor/static/{page}" for page in ("index.html", "monitor.js", "monitor.css")),
+        *(
+            f"hrc/orchestrator/monitor/static/{page}"
+            for page in (
+                "index.html",
+                *(f"{part}.{ext}" for part in ("monitor", "graph", "person") for ext in ("js", "css")),
+            )
+        ),
     ):
         assert needed in names
     assert not any(n.startswith("hrc/tests/") or n.startswith("hrc/benchmarks/") for n in names)
