@@ -7,10 +7,12 @@ and websockets)::
     hrc run box_assembly --monitor --monitor-speed 1 --monitor-wait   # paced to real time, kept up
     hrc replay events.jsonl --monitor                     # a log of `hrc run --log`, with a timeline
 
-The page shows the tree with each node's status as it changes (the running path highlighted),
-the blackboard, the policies' decisions with their values and the rewards, the skills'
-measurements and the scene's camera at a few frames per second; its timeline scrubs through
-the events. From Python, around a :class:`~hrc.orchestrator.runner.Runner`::
+The page draws the tree as a graph with each node's status as it changes (a node's ports, values
+and history when clicked), the blackboard at any event, the policies' decisions, rewards and reward
+curves, the skills' measurements and the scene's camera at a few frames per second; it pauses,
+steps and resumes the run and sets breakpoints (:mod:`.debug`); its timeline scrubs through the
+events and jumps to an episode. ``hrc run TREE --participant web`` puts a person at the page in
+the participant's place (:mod:`.person`). From Python, around a :class:`~hrc.orchestrator.runner.Runner`::
 
     from hrc.orchestrator.monitor import LiveWatcher, live_hub, start_server
 
@@ -23,9 +25,11 @@ the events. From Python, around a :class:`~hrc.orchestrator.runner.Runner`::
         hub.finish(); watcher.close(); server.close()
 
 The pieces: :mod:`.hub` (what the run's thread and the server share), :mod:`.live` (the
-runner's hooks), :mod:`.camera` (JPEG frames of a MuJoCo camera), :mod:`.replay` (reading a
-log), :mod:`.server` (the Starlette app and its uvicorn thread), ``static/`` (the page: plain
-HTML, JavaScript and CSS, no build step). Only :mod:`.server` needs the optional packages.
+runner's hooks), :mod:`.debug` (pause, step, breakpoints), :mod:`.camera` (JPEG frames of a
+MuJoCo camera, on a thread of their own), :mod:`.person` (the web participant), :mod:`.replay`
+(reading a log), :mod:`.server` (the Starlette app and its uvicorn thread), ``static/`` (the
+page: plain HTML, JavaScript and CSS, no build step; ``monitor.js`` the events, ``graph.js`` the
+tree, ``person.js`` the person). Only :mod:`.server` needs the optional packages.
 """
 
 from __future__ import annotations
@@ -37,8 +41,10 @@ from hrc.errors import UsageError
 from ..export import to_json
 from ..spec import TreeSpec
 from .camera import Camera
+from .debug import Debugger
 from .hub import Hub
 from .live import LiveWatcher
+from .person import WebParticipant
 from .replay import EventLog, LogError, read_log
 
 if TYPE_CHECKING:
@@ -49,10 +55,12 @@ MONITOR_EXTRA = "pip install 'hrc-orchestrator[monitor]'"
 
 __all__ = [
     "MONITOR_EXTRA",
+    "Debugger",
     "EventLog",
     "Hub",
     "LiveWatcher",
     "LogError",
+    "WebParticipant",
     "live_hub",
     "read_log",
     "replay_hub",
