@@ -17,7 +17,9 @@ benchmark's name, as stderr does::
 
     "skipped": {"video": "needs the [video] extra (imageio not installed): pip install -e '.[video]'"}
 
-Its figures are then missing from the object; every figure there is a finite number.
+Its figures are then missing from the object; every figure there is a finite number. A benchmark
+that needs more than a package (``monitor_connected`` needs a browser) returns
+``{"_skipped": "why"}`` when it is missing, and is skipped the same way.
 """
 
 from __future__ import annotations
@@ -64,6 +66,7 @@ BENCHMARKS: dict[str, Measure] = {
     "motion": _lazy("motion"),
     "episode": _lazy("episode"),
     "monitor": _lazy("monitor", extra="monitor"),
+    "monitor_connected": _lazy("monitor_connected", extra="monitor"),
     "video": _lazy("video", extra="video"),
     "xml_reader": _lazy("xml_reader"),
     "experiment_round": _lazy("experiment_round"),
@@ -131,6 +134,10 @@ def run(names: list[str], quick: bool) -> dict[str, object]:
             print(f"benchmarks: {name} skipped: {why}", file=sys.stderr)
             continue
         figures = BENCHMARKS[name](quick)
+        if "_skipped" in figures:  # what it needs beyond an extra (a browser) is not here
+            skipped[name] = str(figures["_skipped"])
+            print(f"benchmarks: {name} skipped: {skipped[name]}", file=sys.stderr)
+            continue
         for key, value in figures.items():
             if key in result:
                 raise RuntimeError(f"benchmark '{name}' reports '{key}', which is already taken")

@@ -139,4 +139,14 @@ def test_the_extras_of_the_benchmarks_are_those_of_pyproject(bench):
     for name, measure in bench.BENCHMARKS.items():
         if measure.extra is not None:  # an extra that pyproject.toml does not declare is a KeyError
             assert bench.missing_extra(name) is None, name  # the test extra has them all
-    assert {n for n, m in bench.BENCHMARKS.items() if m.extra} == {"monitor", "video"}
+    assert {n for n, m in bench.BENCHMARKS.items() if m.extra} == {"monitor", "monitor_connected", "video"}
+
+
+def test_a_benchmark_that_finds_no_browser_is_skipped_and_says_why(bench, tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(bench, "_importable_orchestrator", lambda: None)
+    monkeypatch.setitem(bench.BENCHMARKS, "monitor_connected", lambda quick: {"_skipped": "needs chromium"})
+    out = tmp_path / "bench.json"
+    assert bench.main(["--json", str(out), "--quick", "--only", "monitor_connected"]) == 0
+    figures = json.loads(out.read_text(encoding="utf-8"))
+    assert figures["skipped"] == {"monitor_connected": "needs chromium"} and "_skipped" not in figures
+    assert capsys.readouterr().err == "benchmarks: monitor_connected skipped: needs chromium\n"

@@ -30,7 +30,7 @@ def main() -> int:
     if chromium is None:
         print("needs Debian's chromium: apt-get install chromium", file=sys.stderr)
         return 2
-    args = ["run", TREE, "--monitor", "--monitor-start-on-connect", "--monitor-speed", "1", "--quiet"]
+    args = ["run", TREE, "--monitor", "--monitor-speed", "1", "--quiet"]  # a paced run waits for the page
     proc = subprocess.Popen([sys.executable, "-m", "hrc", *args], stdout=subprocess.PIPE, text=True)
     try:
         assert proc.stdout is not None
@@ -42,7 +42,10 @@ def main() -> int:
             page.goto(url)
             for selector in ("#camera:not([hidden])", "#decisions .reward", "#skills tbody td:not(.note)"):
                 page.wait_for_selector(selector, timeout=120_000)
-            page.wait_for_selector('.node[data-kind="leaf"][data-status="RUNNING"]', timeout=120_000)
+            running_leaf = """() => { const m = window.hrcMonitor, s = m.statusesAt(m.state.position);
+                return [...m.state.nodes.values()]
+                    .some((n) => n.item.kind === "leaf" && s.get(n.path) === "RUNNING"); }"""
+            page.wait_for_function(running_leaf, timeout=120_000)
             png = page.screenshot()
             browser.close()
     finally:

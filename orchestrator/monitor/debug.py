@@ -87,6 +87,8 @@ class Debugger:
     def wait(self, context: Context | None = None) -> bool:
         """After a tick: wait while the run is paused; True when it waited (the wall clock ran on
         while simulated time stood still)."""
+        if not self.paused and self._hit is None:  # the common case, without the lock: nothing to do
+            return False
         with self._lock:
             if self._hit is not None:
                 self.paused, self._steps, self.at, self._hit = True, 0, self._hit, None

@@ -62,8 +62,10 @@ class LiveWatcher:
 
     def on_event(self, event: dict[str, Any]) -> None:
         self.debugger.on_event(event)
-        if any(type(value) not in _SCALARS for value in event.values()):
-            self.hub.push(dumps_event(event))  # a list, a dict, an array: frozen as text now
+        for value in event.values():
+            if type(value) not in _SCALARS:  # a list, a dict, an array: frozen as text now
+                self.hub.push(dumps_event(event))
+                break
         else:
             self.hub.push_event(event)
         if event.get("event") == "episode_start":  # a run started paused waits before its first tick
