@@ -380,7 +380,13 @@
     state.monitor = msg;
     const pace = msg.pace;
     const badge = $("pace");
-    if (pace && state.info.mode !== "replay" && !state.finished) {
+    const held = (msg.debug || {}).paused ? "paused" : msg.person && msg.person.question ? "waiting for the person" : null;
+    if (held && state.info.mode !== "replay" && !state.finished) {
+      badge.dataset.behind = "no"; // simulated time stands still: the pacing starts anew after
+      badge.textContent = `held: ${held}`;
+      badge.title = "simulated time stands still; the run does not rush to make up the wait";
+      badge.hidden = false;
+    } else if (pace && state.info.mode !== "replay" && !state.finished) {
       const rtf = typeof pace.rtf === "number" ? `${pace.rtf.toFixed(2)}x real time` : "";
       const behind = typeof pace.behind_s === "number" && pace.behind_s >= 0.25;
       badge.dataset.behind = behind ? "yes" : "no";
