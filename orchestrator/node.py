@@ -160,6 +160,9 @@ class Node(TreeNode):
 
     kind: ClassVar[str] = "leaf"
     ports: ClassVar[tuple[Port, ...]] = ()
+    #: The world protocols the node needs (a skill: a robot world); a tree that has the node and
+    #: is run in a world without them is refused before it starts, at the node's line.
+    needs_world: ClassVar[tuple[type, ...]] = ()
 
     def __init__(
         self,

@@ -85,6 +85,9 @@ class NodeType:
     check_tree: TreeCheck | None = None
     #: A composite that takes at most this many children (1: the file gives it one ``child:``).
     max_children: int | None = None
+    #: The world protocols a node of this type needs (a skill: a robot world), so that a tree
+    #: run without a scene is refused before it starts (:func:`hrc.orchestrator.needs.unmet_needs`).
+    needs_world: tuple[type, ...] = ()
 
     def port(self, name: str) -> Port | None:
         for port in self.ports:
@@ -107,7 +110,8 @@ class NodeType:
         doc = (node_class.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
         kind = getattr(node_class, "kind", "leaf")
         check_tree = getattr(node_class, "check_tree", None)
-        return cls(name, kind, ports, doc, factory, source, check_tree=check_tree)
+        needs = tuple(getattr(node_class, "needs_world", ()))
+        return cls(name, kind, ports, doc, factory, source, check_tree=check_tree, needs_world=needs)
 
     def describe(self) -> dict[str, Any]:
         """A JSON-ready description, as printed by ``hrc list --json``."""

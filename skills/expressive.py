@@ -54,6 +54,8 @@ class Face(Node):
         Input("hold_s", float, 0.0, "seconds until the face goes back to neutral (0: it stays)", minimum=0.0),
     )
 
+    needs_world = (FaceWorld,)
+
     def setup(self, **kwargs: Any) -> None:
         node_needs(self, FaceWorld)
 
@@ -221,4 +223,5 @@ ROBOT_CUES = NodeType(
     ),
     "Run the child; write each tick which target the head looks at, the arm points at, the hand hovers over.",
     _robot_cues,
+    needs_world=(RobotWorld,),
 )

@@ -15,7 +15,7 @@ it); ``person_stack`` is the person putting a block on the tower themselves::
 from __future__ import annotations
 
 import math
-from typing import Any, cast
+from typing import Any, ClassVar, cast
 
 import numpy as np
 from py_trees.common import Status
@@ -39,10 +39,10 @@ from .world import PersonShareWorld, RobotWorld, node_needs
 class _TowerNode(Node):
     """A node that reads the tower of a robot world (the layout from its ports)."""
 
-    protocols: tuple[type, ...] = (RobotWorld,)
+    needs_world: ClassVar[tuple[type, ...]] = (RobotWorld,)
 
     def setup(self, **kwargs: Any) -> None:
-        for protocol in self.protocols:
+        for protocol in self.needs_world:
             node_needs(self, protocol)
 
     @property
@@ -105,7 +105,7 @@ class TowerState(_TowerNode):
 class PersonNode(_TowerNode):
     """A node that has the person's hand do something (Jenga's and the letter assembly's)."""
 
-    protocols = (RobotWorld, PersonShareWorld)
+    needs_world = (RobotWorld, PersonShareWorld)
 
     @property
     def person(self) -> PersonShareWorld:

@@ -13,7 +13,7 @@ from hrc.orchestrator import Input, Output
 from .motion import Unreachable
 from .poses import closing_yaw, rotation_about, top_down
 from .skill import Run, Skill, SkillFailed
-from .world import PersonShareWorld, node_needs
+from .world import PersonShareWorld, RobotWorld, node_needs
 
 
 class Receive(Skill):
@@ -47,6 +47,8 @@ class Receive(Skill):
         Input("max_wait_s", float, 15.0, "how long to wait for the person to hold it out (s)", minimum=0.0),
         Output("holding", "the key that receives the part's name once it is held"),
     )
+
+    needs_world = (RobotWorld, PersonShareWorld)
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)

@@ -78,6 +78,7 @@ class Skill(Node):
     SPEED = Input("speed", float, 0.5, "speed scale of the motions, in (0, 1]", minimum=0.01)
     REASON = Output("reason", "the key that receives the failure reason (null on success)")
     ports: ClassVar[tuple[Port, ...]] = (SPEED, REASON)
+    needs_world: ClassVar[tuple[type, ...]] = (RobotWorld,)
 
     _planner: MotionPlanner | None = None
 

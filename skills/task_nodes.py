@@ -53,6 +53,8 @@ class Deviate(Node):
         Output("injected", "the key that receives {part: kind} of what was injected"),
     )
 
+    needs_world = (DeviationWorld,)
+
     def setup(self, **kwargs: Any) -> None:
         node_needs(self, DeviationWorld)
 
@@ -120,6 +122,8 @@ class PersonPlace(Node):
         Input("place", str, doc="where it goes", names="place"),
         Input("timeout_s", float, 60.0, "how long to wait for it (simulated s)", minimum=0.0),
     )
+
+    needs_world = (PersonTaskWorld,)
 
     def setup(self, **kwargs: Any) -> None:
         node_needs(self, PersonTaskWorld)

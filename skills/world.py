@@ -30,6 +30,7 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 
 from hrc.errors import UsageError
+from hrc.orchestrator.needs import scene_fix
 from hrc.orchestrator.world import World
 
 from .motion import RobotSpec, Trajectory
@@ -305,15 +306,7 @@ def require_robot_world(world: object, who: str, protocol: type = RobotWorld, tr
     if isinstance(world, protocol):
         return
     missing = [name for name in _members(protocol) if not hasattr(world, name)]
-    if tree_file.endswith(".xml"):
-        stem = tree_file[: -len(".xml")]
-        fix = (
-            f'give {tree_file} a scene: <hrc version="1">scene: NAME</hrc> inside its <root>, or a '
-            f"sidecar {stem}.hrc.yaml beside it with 'scene: NAME' (an editor that saves the file "
-            "without <hrc> drops the scene)"
-        )
-    else:
-        fix = "give the tree a 'scene:'"
+    fix = scene_fix(tree_file)
     raise UsageError(
         f"{who} needs a robot world ({protocol.__name__}); {fix} "
         f"(the world here is {type(world).__name__}, without {', '.join(missing[:6])}"

@@ -145,6 +145,9 @@ an XML file of very many attributes
     tests/test_xml_hostile.py::test_a_huge_tree_without_subtrees_is_not_said_to_expand_through_them
 an XML file in another encoding
     tests/test_xml_hostile.py::test_a_file_in_the_encoding_its_declaration_names_is_read
+a tree with skills (or other nodes that need a robot world) and no scene
+    tests/test_needs.py::test_hrc_run_refuses_it_with_exit_2_and_validate_warns
+    tests/test_needs.py::test_an_xml_tree_is_told_what_to_add_in_xml_terms
 a participant's `name:` that is not a plain file name
     tests/test_experiment_setup.py::test_a_name_that_is_not_a_plain_file_name_is_refused_at_its_line
 control characters in a log's tree name

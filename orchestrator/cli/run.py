@@ -22,6 +22,7 @@ from hrc.policies.store import PolicyStateError
 from hrc.source import load_yaml_text
 
 from ..hri.participant import PARTICIPANT
+from ..needs import unmet_needs
 from ..ports import parse_key
 from ..registry import Registry
 from ..runner import DEFAULT_TIME_LIMIT_S, EpisodeResult, Runner, write_json_atomic
@@ -174,6 +175,10 @@ def _run(args: argparse.Namespace, monitor: LiveMonitor) -> int:
         if args.log is not None:
             log_stream = open_stream(args.log, "log")
         world = _world_for(tree, args, progress)
+        unmet = unmet_needs(tree, world)
+        if unmet:  # a tree with skills and no scene: refused at its nodes' lines, before it runs
+            world.close()
+            raise TreeError(unmet)
         if args.monitor:
             monitor.open(tree, world, args)  # prints the page's URL
         runner = Runner(

@@ -17,9 +17,11 @@ import sys
 from hrc.errors import TreeError, UsageError, printable
 from hrc.policies.registry import policy_kinds, problems
 
+from ..needs import unmet_needs
 from ..registry import Registry
 from ..scene_names import look_up_scene
 from ..treefile import load_tree, shipped_trees
+from ..world import MemoryWorld
 from .common import EXIT_INVALID, EXIT_OK, print_diagnostics, write_out
 
 
@@ -33,6 +35,9 @@ def cmd_validate(args: argparse.Namespace) -> int:
             status = EXIT_INVALID
             continue
         n_nodes = sum(1 for _ in tree.root.walk()) if tree.root is not None else 0
+        if not tree.scene:  # valid, and still it cannot run as it is: say so, at the nodes' lines
+            for warning in unmet_needs(tree, MemoryWorld(), severity="warning"):
+                print(printable(str(warning)), file=sys.stderr)
         where = ""
         if tree.scene:  # the scene was read to check the tree against it: say what robot it runs
             lookup = look_up_scene(tree.scene)
