@@ -41,7 +41,8 @@ def test_each_node_that_needs_a_robot_world_is_named_at_its_line():
         "  hint: give the tree a 'scene:', or run it with --scene NAME",
     ]
     assert unmet_needs(tree, FakeWorld()) == []  # a robot world: nothing unmet
-    assert unmet_needs(load_tree_text("version: 1\nname: w\nroot: {wait: {seconds: 1}}\n"), MemoryWorld()) == []
+    plain = load_tree_text("version: 1\nname: w\nroot: {wait: {seconds: 1}}\n")
+    assert unmet_needs(plain, MemoryWorld()) == []  # nothing that needs a robot
 
 
 def test_past_a_few_nodes_the_rest_are_counted():
