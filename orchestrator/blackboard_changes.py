@@ -75,4 +75,4 @@ class BlackboardChanges:
             del seen[key]
         if not changed and not gone:
             return None
-        return {"set": changed, "unset": sorted(gone)}
+        return {"set": dict(sorted(changed.items())), "unset": sorted(gone)}  # in key order: canonical

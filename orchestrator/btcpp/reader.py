@@ -487,7 +487,22 @@ def load_btcpp_text(
     if len(data) > MAX_FILE_BYTES:
         raise TreeError([Diagnostic(Location(file, 1, 1), f"file is larger than {MAX_FILE_BYTES} bytes")])
     root = parse_xml(data, file)
+    for tree in root.children:
+        if tree.tag == "BehaviorTree":
+            for node in tree.children:
+                _drop_default_names(node)
     return _Importer(root, file, registry or Registry.default(), sidecar).document()
+
+
+def _drop_default_names(element: Element) -> None:
+    """Forget a ``name`` that is the node's registration name (``<gaze name="gaze">``,
+    ``<ForceFailure name="ForceFailure">``): BT.CPP gives it to a node without one, and its writer
+    (``WriteTreeToXML``) writes it out, so it says nothing the file did not. Of the node and its
+    descendants."""
+    if element.attrs.get("name") == element.attrs.get("ID", element.tag):
+        del element.attrs["name"]
+    for child in element.children:
+        _drop_default_names(child)
 
 
 def sidecar_path(path: str | Path) -> Path:
