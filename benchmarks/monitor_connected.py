@@ -49,14 +49,6 @@ COUNT_FRAMES = """(() => {
   window.WebSocket.prototype = Socket.prototype;
   window.WebSocket.OPEN = Socket.OPEN;
 })()"""
-FLAGS = [
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    *(["--no-sandbox"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []),
-]
 
 
 def _watched(browser: Any, fps: int | None, episodes: int) -> tuple[float, float, int]:
@@ -112,6 +104,8 @@ def measure(quick: bool) -> dict[str, Any]:
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")
     try:
         from playwright.sync_api import sync_playwright
+
+        from hrc.orchestrator.monitor import headless_chromium_flags
     except ImportError:
         return {"_skipped": "needs Playwright (pip install playwright, in the [test] extra)"}
     if chromium is None:
@@ -119,7 +113,8 @@ def measure(quick: bool) -> dict[str, Any]:
     episodes = 1 if quick else 2
     figures: dict[str, Any] = {}
     with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=chromium, headless=True, args=FLAGS)
+        flags = headless_chromium_flags()
+        browser = playwright.chromium.launch(executable_path=chromium, headless=True, args=flags)
         try:
             for suffix, fps in (("", None), ("_15fps", 15), ("_camera_off", 0), ("_loaded", None)):
                 with _busy(2 if suffix == "_loaded" else 0):

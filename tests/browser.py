@@ -34,6 +34,8 @@ sync_api = pytest.importorskip(
     "playwright.sync_api", reason="Playwright is not installed (pip install playwright)"
 )
 pytest.importorskip("starlette", reason="the monitor's extra is not installed: pip install '.[monitor]'")
+from hrc.orchestrator.monitor import headless_chromium_flags  # noqa: E402 - after the skips above
+
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 if CHROMIUM is None:
     pytest.skip(
@@ -41,24 +43,29 @@ if CHROMIUM is None:
         allow_module_level=True,
     )
 
-#: Chromium's flags for a machine without network: no sandbox as root, no background traffic.
-FLAGS = [
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    *(["--no-sandbox"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []),
-]
 WAIT_MS = 60_000  # the longest any condition may take on a loaded machine
 
 
 def launch() -> Iterator[object]:
     """A headless chromium, for the ``browser`` fixture of tests/conftest.py."""
     with sync_api.sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
+        flags = headless_chromium_flags()
+        browser = playwright.chromium.launch(executable_path=CHROMIUM, headless=True, args=flags)
         yield browser
         browser.close()
+
+
+@contextlib.contextmanager
+def running(*args: str) -> Iterator[subprocess.Popen[str]]:
+    """``hrc ARGS`` as a process for the block (:func:`hrc`); killed at the end if it still runs
+    (the test failed before it ended), its pipes read."""
+    proc = hrc(*args)
+    try:
+        yield proc
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        proc.communicate()
 
 
 def hrc(*args: str) -> subprocess.Popen[str]:

@@ -13,7 +13,7 @@ import json
 from pathlib import Path
 
 import pytest
-from browser import WAIT_MS, hrc, logged, replaying, stop, url_of, watch_errors
+from browser import WAIT_MS, hrc, logged, replaying, running, stop, url_of, watch_errors
 
 from hrc.orchestrator import load_tree
 from hrc.orchestrator.export import to_json
@@ -83,10 +83,9 @@ def test_the_page_shows_the_tree_and_a_node_changing_status_during_a_run(browser
     tree = tmp_path / "watched.yaml"
     tree.write_text(TREE)
     # 1 simulated second of `first` at a quarter of real time: running for 4 s of the page's time
-    proc = hrc(
+    with running(
         "run", str(tree), "--monitor", "--monitor-start-on-connect", "--monitor-speed", "0.25", "--quiet"
-    )
-    try:
+    ) as proc:
         url = url_of(proc)
         page = browser.new_page()
         errors = watch_errors(page)
@@ -111,10 +110,6 @@ def test_the_page_shows_the_tree_and_a_node_changing_status_during_a_run(browser
         page.wait_for_selector('#connection:has-text("run ended")', timeout=WAIT_MS)
         assert not errors, errors
         page.close()
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-        proc.communicate()
 
 
 def test_the_timeline_scrubs_through_a_replayed_run(browser, demo_log: Path):

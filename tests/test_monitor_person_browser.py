@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from browser import WAIT_MS, hrc, url_of
+from browser import WAIT_MS, running, url_of, watch_errors
 
 #: A gamepad the page finds through the Gamepad API; the test moves its axis 0 (window.__pad).
 FAKE_GAMEPAD = """
@@ -39,18 +39,15 @@ root:
 
 
 def finish(proc) -> tuple[int, str]:
-    try:
-        code = proc.wait(timeout=WAIT_MS / 1000)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-        _, err = proc.communicate()
+    """Its exit code and stderr, once the run has ended (``running`` kills one that does not)."""
+    code = proc.wait(timeout=WAIT_MS / 1000)
+    _, err = proc.communicate()
     return code, err
 
 
 def test_the_person_picks_a_card_and_likes_it_at_the_page(browser, tmp_path: Path):
     report = tmp_path / "report.json"
-    proc = hrc(
+    with running(
         "run",
         "box_assembly",
         "--participant",
@@ -64,11 +61,9 @@ def test_the_person_picks_a_card_and_likes_it_at_the_page(browser, tmp_path: Pat
         "--report",
         str(report),
         "--quiet",
-    )
-    try:
+    ) as proc:
         page = browser.new_page()
-        errors: list[str] = []
-        page.on("pageerror", lambda error: errors.append(str(error)))
+        errors = watch_errors(page)
         page.goto(url_of(proc))
         page.wait_for_selector("#person:not([hidden])", timeout=WAIT_MS)  # the panel, before any question
         card = '#person[data-open="yes"] .person-option[data-value="pick_place tray"]'
@@ -100,23 +95,17 @@ def test_the_person_picks_a_card_and_likes_it_at_the_page(browser, tmp_path: Pat
         assert entry["action"] == "pick_place tray" and entry["asked"] == 1 and entry["liked"] is True
         assert not errors, errors
         page.close()
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.communicate()
 
 
 def test_the_person_types_letters_and_moves_the_stick_by_pointer_and_gamepad(browser, tmp_path: Path):
     tree = tmp_path / "stick.yaml"
     tree.write_text(STICK_TREE)
     report, log = tmp_path / "report.json", tmp_path / "events.jsonl"
-    proc = hrc(
+    with running(
         "run", str(tree), "--participant", "web", "--report", str(report), "--log", str(log), "--quiet"
-    )
-    try:
+    ) as proc:
         page = browser.new_page()
-        errors: list[str] = []
-        page.on("pageerror", lambda error: errors.append(str(error)))
+        errors = watch_errors(page)
         page.add_init_script(FAKE_GAMEPAD)
         page.goto(url_of(proc))
         # letters: a wrong answer is refused with the reason, then a right one is taken
@@ -174,7 +163,3 @@ def test_the_person_types_letters_and_moves_the_stick_by_pointer_and_gamepad(bro
         assert said == [("begin", "RO"), ("request", "go"), ("request", "stay")]
         assert not errors, errors
         page.close()
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.communicate()

@@ -10,7 +10,6 @@ chromium (``apt-get install chromium``).
 from __future__ import annotations
 
 import io
-import os
 import shutil
 import subprocess
 import sys
@@ -19,10 +18,11 @@ from pathlib import Path
 from PIL import Image
 from playwright.sync_api import sync_playwright
 
+from hrc.orchestrator.monitor import headless_chromium_flags
+
 OUT = Path(__file__).with_name("monitor.png")
 MAX_BYTES = 300_000
 TREE = "birdhouse_handover"
-FLAGS = ["--disable-gpu", "--disable-background-networking", "--disable-component-update", "--no-first-run"]
 
 
 def main() -> int:
@@ -36,7 +36,7 @@ def main() -> int:
         assert proc.stdout is not None
         url = proc.stdout.readline().strip()
         with sync_playwright() as playwright:
-            flags = FLAGS + (["--no-sandbox"] if os.geteuid() == 0 else [])
+            flags = headless_chromium_flags()
             browser = playwright.chromium.launch(executable_path=chromium, headless=True, args=flags)
             page = browser.new_page(viewport={"width": 1280, "height": 920})
             page.goto(url)

@@ -34,6 +34,7 @@ tree, ``person.js`` the person). Only :mod:`.server` needs the optional packages
 
 from __future__ import annotations
 
+import os
 from typing import TYPE_CHECKING, Any
 
 from hrc.errors import UsageError
@@ -53,6 +54,19 @@ if TYPE_CHECKING:
 #: What to install when the server's packages are missing.
 MONITOR_EXTRA = "pip install 'hrc-orchestrator[monitor]'"
 
+
+def headless_chromium_flags() -> list[str]:
+    """The flags to open the monitor's page in a headless chromium on a machine without network or
+    display (the browser tests, the benchmark, the screenshot; a lab automating its page): no GPU,
+    no background traffic, and no sandbox when run as root, where chromium refuses one::
+
+        playwright.chromium.launch(executable_path="/usr/bin/chromium", args=headless_chromium_flags())
+    """
+    flags = ["--disable-gpu", "--disable-background-networking", "--disable-component-update"]
+    flags += ["--disable-sync", "--no-first-run"]
+    return flags + (["--no-sandbox"] if hasattr(os, "geteuid") and os.geteuid() == 0 else [])
+
+
 __all__ = [
     "MONITOR_EXTRA",
     "Debugger",
@@ -61,6 +75,7 @@ __all__ = [
     "LiveWatcher",
     "LogError",
     "WebParticipant",
+    "headless_chromium_flags",
     "live_hub",
     "read_log",
     "replay_hub",
